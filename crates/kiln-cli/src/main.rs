@@ -1,0 +1,239 @@
+//! `kiln`: validate and compile render graphs, with no GPU.
+//!
+//! Exit codes: 0 valid (warnings allowed unless `--deny-warnings`), 1 errors in the input,
+//! 2 usage or I/O errors.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use kiln_graph::report::{plan_to_dot, plan_to_text, render_diagnostics, DiagnosticFormat};
+use kiln_graph::{compile, load_graph, CompileOptions, Diagnostics, FsLoader, LimitsProfile, SceneFeatures, ScheduleStrategy, Sources};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "kiln", version, about = "Kiln render graphs: validate, compile")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check graph files (or every *.graph.ron under directories) at every feature setting.
+    Validate {
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+        #[command(flatten)]
+        common: Common,
+        /// Diagnostics format.
+        #[arg(long, value_enum, default_value = "human")]
+        format: DiagFormatArg,
+    },
+    /// Compile one graph into a plan and print it.
+    Compile {
+        graph: PathBuf,
+        #[command(flatten)]
+        common: Common,
+        /// Plan format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: PlanFormat,
+        /// Diagnostics format (written to stderr).
+        #[arg(long, value_enum, default_value = "human")]
+        diagnostics: DiagFormatArg,
+        /// Output resolution, WIDTHxHEIGHT.
+        #[arg(long, default_value = "1920x1080", value_parser = parse_size)]
+        size: (u32, u32),
+        /// Scene features, comma separated (`local_lights,sun_shadows`), `all` or `none`.
+        #[arg(long, default_value = "all", value_parser = parse_features)]
+        features: SceneFeatures,
+        /// Pass order: as declared, or reordered to lower peak memory.
+        #[arg(long, value_enum, default_value = "declaration")]
+        schedule: ScheduleArg,
+    },
+}
+
+#[derive(clap::Args)]
+struct Common {
+    /// Device limits to check sizes against.
+    #[arg(long, value_enum, default_value = "default")]
+    limits: LimitsArg,
+    /// Fail on warnings too.
+    #[arg(long)]
+    deny_warnings: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DiagFormatArg {
+    Human,
+    Json,
+    Github,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PlanFormat {
+    Text,
+    Json,
+    Dot,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LimitsArg {
+    Default,
+    Downlevel,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ScheduleArg {
+    Declaration,
+    MinMemory,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or("expected WIDTHxHEIGHT, e.g. 1920x1080")?;
+    let w: u32 = w.trim().parse().map_err(|_| format!("bad width `{w}`"))?;
+    let h: u32 = h.trim().parse().map_err(|_| format!("bad height `{h}`"))?;
+    if w == 0 || h == 0 || w > 65536 || h > 65536 {
+        return Err("width and height must be 1 to 65536".into());
+    }
+    Ok((w, h))
+}
+
+fn parse_features(s: &str) -> Result<SceneFeatures, String> {
+    SceneFeatures::parse_list(s)
+}
+
+impl From<DiagFormatArg> for DiagnosticFormat {
+    fn from(f: DiagFormatArg) -> Self {
+        match f {
+            DiagFormatArg::Human => DiagnosticFormat::Human,
+            DiagFormatArg::Json => DiagnosticFormat::Json,
+            DiagFormatArg::Github => DiagnosticFormat::Github,
+        }
+    }
+}
+
+impl From<LimitsArg> for LimitsProfile {
+    fn from(l: LimitsArg) -> Self {
+        match l {
+            LimitsArg::Default => LimitsProfile::Default,
+            LimitsArg::Downlevel => LimitsProfile::Downlevel,
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Validate { paths, common, format } => validate(&paths, &common, format.into()),
+        Command::Compile { graph, common, format, diagnostics, size, features, schedule } => {
+            let options = CompileOptions {
+                width: size.0,
+                height: size.1,
+                features,
+                limits: common.limits.into(),
+                schedule: match schedule {
+                    ScheduleArg::Declaration => ScheduleStrategy::Declaration,
+                    ScheduleArg::MinMemory => ScheduleStrategy::MinMemory,
+                },
+            };
+            compile_one(&graph, &options, &common, format, diagnostics.into())
+        }
+    }
+}
+
+/// Graph files named directly, plus every `*.graph.ron` under named directories, sorted.
+fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            walk(p, &mut out).map_err(|e| format!("cannot read `{}`: {e}", p.display()))?;
+        } else if p.exists() {
+            out.push(p.clone());
+        } else {
+            return Err(format!("`{}` does not exist", p.display()));
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
+    for entry in std::fs::read_dir(dir)? {
+        let path = entry?.path();
+        if path.is_dir() {
+            walk(&path, out)?;
+        } else if path.to_string_lossy().ends_with(".graph.ron") {
+            out.push(path);
+        }
+    }
+    Ok(())
+}
+
+fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> ExitCode {
+    let files = match collect(paths) {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let mut sources = Sources::new();
+    let mut all = Diagnostics::default();
+    let mut io_error = false;
+    for file in &files {
+        let mut diags = Diagnostics::default();
+        if let Some(desc) = load_graph(file, &mut FsLoader, &mut sources, &mut diags) {
+            // Validity does not depend on the scene: compile with every feature on, so no
+            // pass is culled before it is checked.
+            let options = CompileOptions { limits: common.limits.into(), ..CompileOptions::default() };
+            compile(&desc, &options, &mut diags);
+        }
+        io_error |= diags.items.iter().any(|d| d.code == "io");
+        diags.sort();
+        all.extend(diags);
+    }
+    print_diagnostics(&all, &sources, format);
+    if format == DiagnosticFormat::Human {
+        eprintln!("validated {} graph file(s): {} error(s), {} warning(s)", files.len(), all.error_count(), all.warning_count());
+    }
+    exit_code(&all, common.deny_warnings, io_error)
+}
+
+fn compile_one(graph: &Path, options: &CompileOptions, common: &Common, format: PlanFormat, diag_format: DiagnosticFormat) -> ExitCode {
+    let mut sources = Sources::new();
+    let mut diags = Diagnostics::default();
+    let plan = load_graph(graph, &mut FsLoader, &mut sources, &mut diags).and_then(|d| compile(&d, options, &mut diags));
+    diags.sort();
+    print_diagnostics(&diags, &sources, diag_format);
+    let io_error = diags.items.iter().any(|d| d.code == "io");
+    let code = exit_code(&diags, common.deny_warnings, io_error);
+    if let Some(plan) = plan
+        && code == ExitCode::SUCCESS
+    {
+        let text = match format {
+            PlanFormat::Text => plan_to_text(&plan),
+            PlanFormat::Json => plan.to_json() + "\n",
+            PlanFormat::Dot => plan_to_dot(&plan),
+        };
+        print!("{text}");
+    }
+    code
+}
+
+fn print_diagnostics(diags: &Diagnostics, sources: &Sources, format: DiagnosticFormat) {
+    let text = render_diagnostics(&diags.items, sources, format);
+    match format {
+        // Machine-readable forms go to stdout so scripts can read them alone.
+        DiagnosticFormat::Json | DiagnosticFormat::Github => print!("{text}"),
+        DiagnosticFormat::Human => eprint!("{text}"),
+    }
+}
+
+fn exit_code(diags: &Diagnostics, deny_warnings: bool, io_error: bool) -> ExitCode {
+    if io_error {
+        ExitCode::from(2)
+    } else if diags.has_errors() || (deny_warnings && diags.warning_count() > 0) {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}

@@ -1,0 +1,91 @@
+//! Stage 4, cull: a pass is kept when its `when` holds for the scene, its required inputs
+//! still have producers, and its results reach the output or a side-effect pass.
+
+use super::deps::DepGraph;
+use super::resolve::{PassIndex, ResolvedGraph, ResourceId};
+use crate::desc::Origin;
+use crate::features::SceneFeatures;
+use serde::Serialize;
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CulledPass {
+    pub pass: String,
+    pub reason: String,
+}
+
+pub struct CullResult {
+    pub alive: Vec<bool>,
+    pub culled: Vec<CulledPass>,
+    /// Optional reads dropped because nothing writes the resource this frame.
+    pub dropped: Vec<(PassIndex, ResourceId)>,
+}
+
+pub fn cull(g: &ResolvedGraph, dg: &DepGraph, topo: &[PassIndex], features: SceneFeatures) -> CullResult {
+    let n = g.pass_count();
+    let mut alive = vec![true; n];
+    let mut reason: Vec<Option<String>> = vec![None; n];
+    for (i, p) in g.desc.passes.iter().enumerate() {
+        if let Some(w) = &p.when
+            && !w.value.holds(features)
+        {
+            alive[i] = false;
+            reason[i] = Some(w.value.why_false(features));
+        }
+    }
+    // In dependency order, so a removed producer removes its consumers in the same sweep.
+    let mut dropped = Vec::new();
+    for &p in topo {
+        if !alive[p.index()] {
+            continue;
+        }
+        for a in &g.passes[p.index()].accesses {
+            if !a.access.reads_contents() || g.origins[a.resource.index()] != Origin::Transient {
+                continue;
+            }
+            let u = &dg.users[a.resource.index()];
+            // Updaters read what overwriters wrote; plain readers read any writer's result.
+            let producers: Vec<PassIndex> = if a.access.writes() { u.overwriters.clone() } else { u.writers().collect() };
+            if producers.iter().any(|w| alive[w.index()]) {
+                continue;
+            }
+            if a.optional {
+                dropped.push((p, a.resource));
+            } else if let Some(w) = producers.first() {
+                alive[p.index()] = false;
+                reason[p.index()] = Some(format!("input `{}` has no producer (`{}` culled)", g.resource_name(a.resource), g.pass_name(*w)));
+                break;
+            }
+        }
+    }
+    // Keep what the output and the side effects need.
+    let mut needed = vec![false; n];
+    let mut stack: Vec<usize> = Vec::new();
+    for (i, p) in g.desc.passes.iter().enumerate() {
+        let writes_output = g.passes[i].accesses.iter().any(|a| a.access.writes() && Some(a.resource) == g.output);
+        if alive[i] && (p.side_effect || writes_output) {
+            needed[i] = true;
+            stack.push(i);
+        }
+    }
+    while let Some(p) = stack.pop() {
+        for &ei in &dg.inc[p] {
+            let e = dg.edges[ei as usize];
+            let from = e.from.index();
+            if e.keeps_alive && alive[from] && !needed[from] && !dropped.contains(&(PassIndex(p as u32), e.resource.unwrap_or(ResourceId(u32::MAX)))) {
+                needed[from] = true;
+                stack.push(from);
+            }
+        }
+    }
+    let mut culled = Vec::new();
+    for i in 0..n {
+        if alive[i] && !needed[i] {
+            alive[i] = false;
+            reason[i] = Some("output unused: nothing it writes reaches the output or a side-effect pass".into());
+        }
+        if let Some(r) = reason[i].take() {
+            culled.push(CulledPass { pass: g.desc.passes[i].name.value.clone(), reason: r });
+        }
+    }
+    CullResult { alive, culled, dropped }
+}

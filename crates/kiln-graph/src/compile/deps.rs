@@ -1,0 +1,289 @@
+//! Dependencies between passes, derived from what each pass does to each resource.
+//!
+//! The rules, per resource, independent of declaration order:
+//! - writers that overwrite (Clear, DontCare, StorageWrite, CopyDst, Resolve) come before
+//!   writers that update in place (Load, StorageReadWrite);
+//! - plain readers come after every writer: they see the frame's final contents;
+//! - for a history resource, readers see the previous frame, so they come before the
+//!   writers; the writers are kept alive by the readers all the same;
+//! - `after: [...]` adds an order without a data dependency.
+//!
+//! Every writer of a resource must then be ordered against every other one, or the graph
+//! is ambiguous and rejected.
+
+use super::resolve::{PassIndex, ResolvedGraph, ResourceId};
+use crate::desc::Origin;
+use crate::diagnostic::{Diagnostic, Diagnostics};
+use std::collections::BinaryHeap;
+use std::cmp::Reverse;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Edge {
+    pub from: PassIndex,
+    pub to: PassIndex,
+    pub resource: Option<ResourceId>,
+    /// `from` must run before `to`.
+    pub orders: bool,
+    /// `to` being kept keeps `from` (its producer) alive.
+    pub keeps_alive: bool,
+}
+
+/// Who touches each resource, by pass, split the way the rules above need.
+#[derive(Default, Clone)]
+pub struct ResourceUsers {
+    pub overwriters: Vec<PassIndex>,
+    pub updaters: Vec<PassIndex>,
+    /// Readers with a required read.
+    pub readers: Vec<PassIndex>,
+    pub optional_readers: Vec<PassIndex>,
+}
+
+impl ResourceUsers {
+    pub fn writers(&self) -> impl Iterator<Item = PassIndex> + '_ {
+        self.overwriters.iter().chain(&self.updaters).copied()
+    }
+}
+
+pub struct DepGraph {
+    pub edges: Vec<Edge>,
+    /// Outgoing edge indices per pass.
+    pub out: Vec<Vec<u32>>,
+    /// Incoming edge indices per pass.
+    pub inc: Vec<Vec<u32>>,
+    pub users: Vec<ResourceUsers>,
+    /// A topological order of all passes (declaration order breaks ties); `None` on a cycle.
+    pub topo: Option<Vec<PassIndex>>,
+}
+
+pub fn build(g: &ResolvedGraph, diags: &mut Diagnostics) -> DepGraph {
+    let n = g.pass_count();
+    let mut users = vec![ResourceUsers::default(); g.resource_count()];
+    for (i, p) in g.passes.iter().enumerate() {
+        let pi = PassIndex(i as u32);
+        for a in &p.accesses {
+            let u = &mut users[a.resource.index()];
+            if a.access.writes() {
+                if a.access.reads_contents() { u.updaters.push(pi) } else { u.overwriters.push(pi) }
+            } else if a.optional {
+                u.optional_readers.push(pi);
+            } else {
+                u.readers.push(pi);
+            }
+        }
+    }
+    let mut edges = Vec::new();
+    for (r, u) in users.iter().enumerate() {
+        let rid = Some(ResourceId(r as u32));
+        let data = |from, to| Edge { from, to, resource: rid, orders: true, keeps_alive: true };
+        for &w in &u.overwriters {
+            for &m in &u.updaters {
+                edges.push(data(w, m));
+            }
+        }
+        let readers = u.readers.iter().chain(&u.optional_readers);
+        if g.origins[r] == Origin::History {
+            for &rd in readers {
+                for w in u.writers() {
+                    edges.push(Edge { from: rd, to: w, resource: rid, orders: true, keeps_alive: false });
+                    edges.push(Edge { from: w, to: rd, resource: rid, orders: false, keeps_alive: true });
+                }
+            }
+        } else {
+            for &rd in readers {
+                for w in u.writers() {
+                    edges.push(data(w, rd));
+                }
+            }
+        }
+    }
+    for (i, p) in g.passes.iter().enumerate() {
+        for &a in &p.after {
+            edges.push(Edge { from: a, to: PassIndex(i as u32), resource: None, orders: true, keeps_alive: false });
+        }
+    }
+    edges.retain(|e| e.from != e.to);
+    let mut out = vec![Vec::new(); n];
+    let mut inc = vec![Vec::new(); n];
+    for (i, e) in edges.iter().enumerate() {
+        out[e.from.index()].push(i as u32);
+        inc[e.to.index()].push(i as u32);
+    }
+    let mut dg = DepGraph { edges, out, inc, users, topo: None };
+    check_reads_have_writers(g, &dg, diags);
+    dg.topo = topo_order(&dg, n, &|_| true);
+    match &dg.topo {
+        None => report_cycle(g, &dg, diags),
+        Some(order) => check_writer_order(g, &dg, order, diags),
+    }
+    dg
+}
+
+/// Kahn's algorithm over ordering edges among the passes `alive` admits, smallest
+/// declaration index first. `None` if those passes contain a cycle.
+pub fn topo_order(dg: &DepGraph, n: usize, alive: &dyn Fn(usize) -> bool) -> Option<Vec<PassIndex>> {
+    let mut indegree = vec![0u32; n];
+    for e in dg.edges.iter().filter(|e| e.orders && alive(e.from.index()) && alive(e.to.index())) {
+        indegree[e.to.index()] += 1;
+    }
+    let mut ready: BinaryHeap<Reverse<u32>> = (0..n).filter(|&i| alive(i) && indegree[i] == 0).map(|i| Reverse(i as u32)).collect();
+    let mut order = Vec::with_capacity(n);
+    while let Some(Reverse(p)) = ready.pop() {
+        order.push(PassIndex(p));
+        for &ei in &dg.out[p as usize] {
+            let e = dg.edges[ei as usize];
+            if e.orders && alive(e.to.index()) {
+                indegree[e.to.index()] -= 1;
+                if indegree[e.to.index()] == 0 {
+                    ready.push(Reverse(e.to.0));
+                }
+            }
+        }
+    }
+    let expected = (0..n).filter(|&i| alive(i)).count();
+    (order.len() == expected).then_some(order)
+}
+
+fn check_reads_have_writers(g: &ResolvedGraph, dg: &DepGraph, diags: &mut Diagnostics) {
+    for (r, u) in dg.users.iter().enumerate() {
+        if g.origins[r] != Origin::Transient || !u.overwriters.is_empty() {
+            continue;
+        }
+        let name = &g.desc.resources[r].name.value;
+        let decl = g.desc.resources[r].span;
+        let span_of = |p: PassIndex| {
+            g.passes[p.index()].accesses.iter().find(|a| a.resource.index() == r).map(|a| a.span).unwrap_or(decl)
+        };
+        if u.updaters.is_empty() {
+            for &rd in &u.readers {
+                diags.push(
+                    Diagnostic::error("never-written", span_of(rd), format!("`{}` reads `{name}`, but no pass writes it", g.pass_name(rd)))
+                        .with_label(decl, "declared here")
+                        .with_hint("add a pass that writes it, make the read `Optional(...)`, or mark it `origin: Imported`"),
+                );
+            }
+        } else {
+            for &m in &u.updaters {
+                diags.push(
+                    Diagnostic::error("never-written", span_of(m), format!("`{}` loads `{name}`, but no pass initializes it", g.pass_name(m)))
+                        .with_label(decl, "declared here")
+                        .with_hint("the first writer of a transient uses `Clear(...)`, `DontCare` or `StorageWrite`"),
+                );
+            }
+        }
+    }
+}
+
+fn report_cycle(g: &ResolvedGraph, dg: &DepGraph, diags: &mut Diagnostics) {
+    // Passes left after peeling off every pass with no predecessors all lie on or after a
+    // cycle; walking predecessors from any of them must revisit a pass.
+    let n = g.pass_count();
+    let mut indegree = vec![0u32; n];
+    for e in dg.edges.iter().filter(|e| e.orders) {
+        indegree[e.to.index()] += 1;
+    }
+    let mut stack: Vec<usize> = (0..n).filter(|&i| indegree[i] == 0).collect();
+    let mut removed = vec![false; n];
+    while let Some(p) = stack.pop() {
+        removed[p] = true;
+        for &ei in &dg.out[p] {
+            let e = dg.edges[ei as usize];
+            if e.orders {
+                indegree[e.to.index()] -= 1;
+                if indegree[e.to.index()] == 0 {
+                    stack.push(e.to.index());
+                }
+            }
+        }
+    }
+    let Some(start) = (0..n).find(|&i| !removed[i]) else { return };
+    // Walk back along incoming edges from unremoved passes until a pass repeats.
+    let mut seen_at = vec![usize::MAX; n];
+    let mut path: Vec<(usize, Option<ResourceId>)> = Vec::new();
+    let mut cur = start;
+    loop {
+        if seen_at[cur] != usize::MAX {
+            break;
+        }
+        seen_at[cur] = path.len();
+        let e = dg.inc[cur]
+            .iter()
+            .map(|&ei| dg.edges[ei as usize])
+            .find(|e| e.orders && !removed[e.from.index()])
+            .expect("a pass left by Kahn's algorithm has an unremoved predecessor");
+        path.push((cur, e.resource));
+        cur = e.from.index();
+    }
+    let mut cycle: Vec<(usize, Option<ResourceId>)> = path[seen_at[cur]..].to_vec();
+    cycle.reverse();
+    // `cycle` now lists passes in execution order, each with the resource leading to the next.
+    let mut text = String::new();
+    for (i, (p, _)) in cycle.iter().enumerate() {
+        let next_res = cycle[(i + 1) % cycle.len()].1;
+        text.push_str(g.pass_name(PassIndex(*p as u32)));
+        text.push_str(" → ");
+        match next_res {
+            Some(r) => text.push_str(&format!("`{}` → ", g.resource_name(r))),
+            None => text.push_str("(after) → "),
+        }
+    }
+    text.push_str(g.pass_name(PassIndex(cycle[0].0 as u32)));
+    let first = &g.desc.passes[cycle[0].0];
+    let mut d = Diagnostic::error("cycle", first.name.span, format!("passes form a cycle: {text}"))
+        .with_hint("break the cycle: write a new resource instead of feeding a result back, or use a History resource");
+    for (p, _) in cycle.iter().skip(1) {
+        d = d.with_label(g.desc.passes[*p].name.span, "in the cycle");
+    }
+    diags.push(d);
+}
+
+fn check_writer_order(g: &ResolvedGraph, dg: &DepGraph, order: &[PassIndex], diags: &mut Diagnostics) {
+    let mut position = vec![0u32; g.pass_count()];
+    for (i, p) in order.iter().enumerate() {
+        position[p.index()] = i as u32;
+    }
+    let mut stamp = vec![0u32; g.pass_count()];
+    let mut generation = 0u32;
+    for (r, u) in dg.users.iter().enumerate() {
+        let mut writers: Vec<PassIndex> = u.writers().collect();
+        if writers.len() < 2 {
+            continue;
+        }
+        writers.sort_by_key(|p| position[p.index()]);
+        for pair in writers.windows(2) {
+            generation += 1;
+            if !reaches(dg, pair[0], pair[1], &position, &mut stamp, generation) {
+                let span_of = |p: PassIndex| {
+                    g.passes[p.index()].accesses.iter().find(|a| a.resource.index() == r).map(|a| a.name_span).unwrap_or(g.desc.passes[p.index()].span)
+                };
+                let name = g.resource_name(ResourceId(r as u32));
+                let (a, b) = (g.pass_name(pair[0]), g.pass_name(pair[1]));
+                diags.push(
+                    Diagnostic::error("unordered-writers", span_of(pair[1]), format!("`{a}` and `{b}` both write `{name}` with no order between them"))
+                        .with_label(span_of(pair[0]), format!("`{a}` writes it here"))
+                        .with_hint(format!("add `after: [\"{a}\"]` to `{b}`, load the first result with `Color(Load)`, or write a separate resource")),
+                );
+            }
+        }
+    }
+}
+
+/// Whether `to` is reachable from `from` along ordering edges. Only passes scheduled no
+/// later than `to` can lie on such a path, which keeps the search local.
+fn reaches(dg: &DepGraph, from: PassIndex, to: PassIndex, position: &[u32], stamp: &mut [u32], generation: u32) -> bool {
+    let limit = position[to.index()];
+    let mut stack = vec![from];
+    stamp[from.index()] = generation;
+    while let Some(p) = stack.pop() {
+        if p == to {
+            return true;
+        }
+        for &ei in &dg.out[p.index()] {
+            let e = dg.edges[ei as usize];
+            if e.orders && position[e.to.index()] <= limit && stamp[e.to.index()] != generation {
+                stamp[e.to.index()] = generation;
+                stack.push(e.to);
+            }
+        }
+    }
+    false
+}

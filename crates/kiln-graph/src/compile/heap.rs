@@ -1,0 +1,141 @@
+//! Stage 8b, heap placement: every transient gets a byte offset in one heap, so that two
+//! resources whose lifetimes overlap never overlap in bytes.
+//!
+//! Finding the smallest heap is dynamic storage allocation, which is NP-hard. Placing the
+//! largest resources first, each into the tightest gap left between the resources it is
+//! alive with, is the heuristic behind AMD RPS's and TFLite's planners; a few orderings are
+//! tried and the smallest heap kept.
+
+use super::lifetimes::Lifetime;
+
+/// Heap offsets and sizes are multiples of this.
+pub const HEAP_ALIGNMENT: u64 = 64 * 1024;
+
+#[derive(Clone, Copy, Debug)]
+pub struct HeapItem {
+    pub bytes: u64,
+    pub life: Lifetime,
+}
+
+pub fn align_up(bytes: u64, alignment: u64) -> u64 {
+    bytes.div_ceil(alignment).saturating_mul(alignment)
+}
+
+/// The most bytes alive at any step: no placement can use less.
+pub fn lower_bound(items: &[HeapItem]) -> u64 {
+    let steps = items.iter().map(|i| i.life.last as usize + 2).max().unwrap_or(0);
+    let mut delta = vec![0i128; steps];
+    for i in items {
+        delta[i.life.first as usize] += i128::from(i.bytes);
+        delta[i.life.last as usize + 1] -= i128::from(i.bytes);
+    }
+    let mut live = 0i128;
+    let mut peak = 0i128;
+    for d in delta {
+        live += d;
+        peak = peak.max(live);
+    }
+    peak as u64
+}
+
+/// Offsets for each item (in input order) and the heap size they reach.
+pub fn place(items: &[HeapItem]) -> (Vec<u64>, u64) {
+    // Trying several orders costs a few passes over the items; past a few thousand items
+    // one order is kept so compile time stays linear in practice.
+    let orders: &[fn(&HeapItem) -> (u64, u64)] = if items.len() <= 4096 {
+        &[
+            |i| (i.bytes, u64::from(i.life.last - i.life.first)),
+            |i| (i.bytes.saturating_mul(u64::from(i.life.last - i.life.first) + 1), i.bytes),
+            |i| (u64::from(i.life.last - i.life.first), i.bytes),
+        ]
+    } else {
+        &[|i| (i.bytes, u64::from(i.life.last - i.life.first))]
+    };
+    let mut best: Option<(Vec<u64>, u64)> = None;
+    for key in orders {
+        let mut idx: Vec<usize> = (0..items.len()).collect();
+        idx.sort_by(|&a, &b| key(&items[b]).cmp(&key(&items[a])).then(items[a].life.first.cmp(&items[b].life.first)).then(a.cmp(&b)));
+        let placed = place_in_order(items, &idx);
+        if best.as_ref().is_none_or(|b| placed.1 < b.1) {
+            best = Some(placed);
+        }
+    }
+    best.unwrap_or_default()
+}
+
+fn place_in_order(items: &[HeapItem], order: &[usize]) -> (Vec<u64>, u64) {
+    let steps = items.iter().map(|i| i.life.last as usize + 1).max().unwrap_or(0);
+    // Placed items alive at each step, to find an item's neighbours in time quickly.
+    let mut live_at: Vec<Vec<u32>> = vec![Vec::new(); steps];
+    let mut offsets = vec![0u64; items.len()];
+    let mut seen = vec![u32::MAX; items.len()];
+    let mut heap = 0u64;
+    let mut neighbours: Vec<(u64, u64)> = Vec::new();
+    for (n, &i) in order.iter().enumerate() {
+        let item = items[i];
+        neighbours.clear();
+        for t in item.life.first..=item.life.last {
+            for &j in &live_at[t as usize] {
+                if seen[j as usize] != n as u32 {
+                    seen[j as usize] = n as u32;
+                    let j = j as usize;
+                    neighbours.push((offsets[j], offsets[j] + items[j].bytes));
+                }
+            }
+        }
+        neighbours.sort_unstable();
+        // Best fit: the smallest gap between neighbours that holds the item.
+        let mut best: Option<(u64, u64)> = None; // (gap size, offset)
+        let mut cursor = 0u64;
+        for &(start, end) in &neighbours {
+            if start > cursor {
+                let gap = start - cursor;
+                if gap >= item.bytes && best.is_none_or(|(g, _)| gap < g) {
+                    best = Some((gap, cursor));
+                }
+            }
+            cursor = cursor.max(end);
+        }
+        let offset = best.map_or(cursor, |(_, o)| o);
+        offsets[i] = offset;
+        heap = heap.max(offset + item.bytes);
+        for t in item.life.first..=item.life.last {
+            live_at[t as usize].push(i as u32);
+        }
+    }
+    (offsets, heap)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn item(bytes: u64, first: u32, last: u32) -> HeapItem {
+        HeapItem { bytes, life: Lifetime { first, last } }
+    }
+
+    #[test]
+    fn disjoint_lifetimes_share_bytes() {
+        let items = [item(4, 0, 1), item(4, 2, 3), item(2, 0, 3)];
+        let (offsets, heap) = place(&items);
+        assert_eq!(heap, 6);
+        assert_eq!(lower_bound(&items), 6);
+        assert_eq!(offsets[0], offsets[1]);
+    }
+
+    #[test]
+    fn overlapping_items_never_share_bytes() {
+        let items = [item(3, 0, 2), item(5, 1, 3), item(2, 2, 2), item(7, 3, 4)];
+        let (offsets, heap) = place(&items);
+        for a in 0..items.len() {
+            for b in a + 1..items.len() {
+                if items[a].life.overlaps(items[b].life) {
+                    let (a0, a1) = (offsets[a], offsets[a] + items[a].bytes);
+                    let (b0, b1) = (offsets[b], offsets[b] + items[b].bytes);
+                    assert!(a1 <= b0 || b1 <= a0, "{a} and {b} overlap");
+                }
+            }
+        }
+        assert!(heap >= lower_bound(&items));
+    }
+}

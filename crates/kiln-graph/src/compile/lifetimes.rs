@@ -1,0 +1,42 @@
+//! Stage 6, lifetimes: the first and last schedule step at which each resource is used.
+
+use super::resolve::{PassIndex, ResolvedGraph, ResourceId};
+use crate::desc::Origin;
+use serde::Serialize;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Lifetime {
+    pub first: u32,
+    pub last: u32,
+}
+
+impl Lifetime {
+    pub fn overlaps(self, other: Lifetime) -> bool {
+        self.first <= other.last && other.first <= self.last
+    }
+}
+
+/// `None` for resources no kept pass uses. Imported and history resources live for the
+/// whole frame: their contents exist before the first pass and after the last.
+pub fn lifetimes(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, ResourceId)]) -> Vec<Option<Lifetime>> {
+    let mut out: Vec<Option<Lifetime>> = vec![None; g.resource_count()];
+    for (step, p) in order.iter().enumerate() {
+        let step = step as u32;
+        for a in &g.passes[p.index()].accesses {
+            if dropped.contains(&(*p, a.resource)) {
+                continue;
+            }
+            let l = out[a.resource.index()].get_or_insert(Lifetime { first: step, last: step });
+            l.last = step;
+        }
+    }
+    let last = order.len().saturating_sub(1) as u32;
+    for (r, l) in out.iter_mut().enumerate() {
+        if let Some(l) = l
+            && g.origins[r] != Origin::Transient
+        {
+            *l = Lifetime { first: 0, last };
+        }
+    }
+    out
+}

@@ -1,0 +1,270 @@
+//! The compiler: parse → resolve → validate → cull → schedule → lifetimes →
+//! usages/transitions → aliasing → plan. Each stage is a module with its own input and
+//! output types; this file only runs them in order.
+
+pub mod cull;
+pub mod deps;
+pub mod extent;
+pub mod heap;
+pub mod lifetimes;
+pub mod physical;
+pub mod resolve;
+pub mod schedule;
+pub mod usage;
+pub mod validate;
+
+use crate::desc::{GraphDesc, Origin};
+use crate::diagnostic::{Diagnostic, Diagnostics};
+use crate::features::SceneFeatures;
+use crate::plan::{Memory, Plan, PlannedPass, PlannedResource, ResourceShape, Stats};
+use extent::ResourceSize;
+use heap::{align_up, HeapItem, HEAP_ALIGNMENT};
+use physical::{PhysicalTexture, ReuseCandidate};
+use resolve::{PassIndex, ResourceId};
+use schedule::ScheduleStrategy;
+use wgpu_types::Limits;
+
+/// Buffers in the arena are aligned like storage-buffer binding offsets.
+pub const ARENA_ALIGNMENT: u64 = 256;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LimitsProfile {
+    /// wgpu's `Limits::default()`.
+    Default,
+    /// wgpu's `Limits::downlevel_defaults()`.
+    Downlevel,
+}
+
+impl LimitsProfile {
+    pub fn limits(self) -> Limits {
+        match self {
+            LimitsProfile::Default => Limits::default(),
+            LimitsProfile::Downlevel => Limits::downlevel_defaults(),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            LimitsProfile::Default => "default",
+            LimitsProfile::Downlevel => "downlevel",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct CompileOptions {
+    pub width: u32,
+    pub height: u32,
+    pub features: SceneFeatures,
+    pub limits: LimitsProfile,
+    pub schedule: ScheduleStrategy,
+}
+
+impl Default for CompileOptions {
+    fn default() -> Self {
+        CompileOptions {
+            width: 1920,
+            height: 1080,
+            features: SceneFeatures::all(),
+            limits: LimitsProfile::Default,
+            schedule: ScheduleStrategy::Declaration,
+        }
+    }
+}
+
+/// Compile a parsed graph. Returns `None` when there are errors; all of them are in `diags`.
+pub fn compile(desc: &GraphDesc, options: &CompileOptions, diags: &mut Diagnostics) -> Option<Plan> {
+    let before = diags.error_count();
+    let limits = options.limits.limits();
+    let g = resolve::resolve(desc, diags);
+    let sizes = extent::resolve_sizes(&g, options.width, options.height, &limits, diags);
+    let params = validate::validate(&g, &sizes, &limits, diags);
+    let dg = deps::build(&g, diags);
+    if diags.error_count() > before {
+        return None;
+    }
+    let sizes: Vec<ResourceSize> = sizes.into_iter().map(|s| s.expect("sizes are valid when there are no errors")).collect();
+    let topo = dg.topo.clone().expect("no cycle when there are no errors");
+    let culled = cull::cull(&g, &dg, &topo, options.features);
+    let Some(output) = g.output else { return None };
+    if !dg.users[output.index()].writers().any(|w| culled.alive[w.index()]) {
+        let d = Diagnostic::error("no-output", desc.output.span, format!("nothing writes the output `{}`", desc.output.value));
+        diags.push(if dg.users[output.index()].writers().next().is_some() {
+            d.with_hint("every pass that writes it was culled for this scene; see the culled passes")
+        } else {
+            d.with_hint("add a pass that writes it, e.g. a `tonemap` fullscreen pass")
+        });
+        return None;
+    }
+    let aligned: Vec<u64> = (0..g.resource_count())
+        .map(|r| if g.origins[r] == Origin::Transient { align_up(sizes[r].bytes(), HEAP_ALIGNMENT) } else { 0 })
+        .collect();
+    let order = schedule::schedule(&g, &dg, &culled.alive, options.schedule, &aligned);
+    let lifetimes = lifetimes::lifetimes(&g, &order, &culled.dropped);
+    let mut usage = usage::derive(&g, &order, &culled.dropped, &lifetimes);
+    for (r, size) in sizes.iter().enumerate() {
+        if let ResourceSize::Texture(t) = size
+            && (t.mips > 1 || t.depth_or_layers > 1)
+        {
+            usage.transient_attachment[r] = false;
+        }
+    }
+    Some(assemble(&g, options, &sizes, &aligned, &params, &culled, &order, &lifetimes, &usage, dg.edges.len()))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn assemble(
+    g: &resolve::ResolvedGraph,
+    options: &CompileOptions,
+    sizes: &[ResourceSize],
+    aligned: &[u64],
+    params: &[Vec<(String, validate::ParamValue)>],
+    culled: &cull::CullResult,
+    order: &[PassIndex],
+    lifetimes: &[Option<lifetimes::Lifetime>],
+    usage: &usage::UsageResult,
+    edge_count: usize,
+) -> Plan {
+    let used: Vec<ResourceId> = (0..g.resource_count()).map(|r| ResourceId(r as u32)).filter(|r| lifetimes[r.index()].is_some()).collect();
+    let transients: Vec<ResourceId> = used.iter().copied().filter(|r| g.origins[r.index()] == Origin::Transient).collect();
+
+    // Heap placement over every transient.
+    let items: Vec<HeapItem> = transients.iter().map(|r| HeapItem { bytes: aligned[r.index()], life: lifetimes[r.index()].expect("used") }).collect();
+    let (heap_offsets, heap_bytes) = heap::place(&items);
+    let lower_bound_bytes = heap::lower_bound(&items);
+    let naive_bytes: u64 = items.iter().map(|i| i.bytes).sum();
+
+    // Physical reuse: textures by descriptor, buffers in one arena.
+    let tex: Vec<ResourceId> = transients.iter().copied().filter(|r| g.is_texture(*r)).collect();
+    let candidates: Vec<ReuseCandidate> = tex
+        .iter()
+        .map(|r| {
+            let ResourceSize::Texture(extent) = sizes[r.index()] else { unreachable!("filtered to textures") };
+            ReuseCandidate {
+                extent,
+                life: lifetimes[r.index()].expect("used"),
+                transient_attachment: usage.transient_attachment[r.index()],
+                usages: usage.usages[r.index()],
+            }
+        })
+        .collect();
+    let (slot_of, slots) = physical::assign(&candidates);
+    let mut physical_textures: Vec<PhysicalTexture> = slots
+        .iter()
+        .enumerate()
+        .map(|(i, (e, transient, bits))| PhysicalTexture {
+            slot: i as u32,
+            format: crate::formats::format_name(e.format),
+            width: e.width,
+            height: e.height,
+            depth_or_layers: e.depth_or_layers,
+            mips: e.mips,
+            samples: e.samples,
+            usages: usage::usage_names(*bits),
+            usage_bits: *bits,
+            transient_attachment: *transient,
+            bytes: align_up(e.bytes(), HEAP_ALIGNMENT),
+            resources: Vec::new(),
+        })
+        .collect();
+    for (k, r) in tex.iter().enumerate() {
+        physical_textures[slot_of[k] as usize].resources.push(g.resource_name(*r).to_string());
+    }
+    let bufs: Vec<ResourceId> = transients.iter().copied().filter(|r| !g.is_texture(*r)).collect();
+    let buf_items: Vec<HeapItem> = bufs
+        .iter()
+        .map(|r| HeapItem { bytes: align_up(sizes[r.index()].bytes(), ARENA_ALIGNMENT), life: lifetimes[r.index()].expect("used") })
+        .collect();
+    let (arena_offsets, arena_bytes) = heap::place(&buf_items);
+    let buffer_arena_bytes = align_up(arena_bytes, HEAP_ALIGNMENT);
+    let physical_bytes = physical_textures.iter().map(|p| p.bytes).sum::<u64>() + buffer_arena_bytes;
+
+    let resources: Vec<PlannedResource> = used
+        .iter()
+        .map(|&r| {
+            let i = r.index();
+            let desc = match sizes[i] {
+                ResourceSize::Texture(t) => ResourceShape::Texture {
+                    format: crate::formats::format_name(t.format),
+                    width: t.width,
+                    height: t.height,
+                    depth_or_layers: t.depth_or_layers,
+                    dimension: if t.is_3d { "D3" } else { "D2" },
+                    mips: t.mips,
+                    samples: t.samples,
+                },
+                ResourceSize::Buffer(b) => ResourceShape::Buffer { size: b },
+            };
+            let ti = transients.iter().position(|x| *x == r);
+            PlannedResource {
+                name: g.resource_name(r).to_string(),
+                origin: g.origins[i],
+                desc,
+                usages: usage::usage_names(usage.usages[i]),
+                lifetime: lifetimes[i].expect("used"),
+                bytes: sizes[i].bytes(),
+                heap_bytes: aligned[i],
+                transient_attachment: usage.transient_attachment[i],
+                physical_slot: tex.iter().position(|x| *x == r).map(|k| slot_of[k]),
+                arena_offset: bufs.iter().position(|x| *x == r).map(|k| arena_offsets[k]),
+                heap_offset: ti.map(|k| heap_offsets[k]),
+            }
+        })
+        .collect();
+    let persistent_bytes = used.iter().filter(|r| g.origins[r.index()] != Origin::Transient).map(|r| sizes[r.index()].bytes()).sum();
+
+    let passes: Vec<PlannedPass> = order
+        .iter()
+        .enumerate()
+        .map(|(step, &p)| {
+            let d = &g.desc.passes[p.index()];
+            PlannedPass {
+                name: d.name.value.clone(),
+                kind: d.kind.value.clone(),
+                shader: d.shader.as_ref().map(|s| s.value.clone()),
+                entry: d.entry.as_ref().map(|s| s.value.clone()),
+                label: d.label.clone(),
+                group: d.group.clone(),
+                side_effect: d.side_effect,
+                params: params[p.index()].clone(),
+                slots: g.passes[p.index()]
+                    .slots
+                    .iter()
+                    .filter(|(_, r)| !culled.dropped.contains(&(p, *r)))
+                    .map(|(s, r)| (s.clone(), g.resource_name(*r).to_string()))
+                    .collect(),
+                defaulted: culled.dropped.iter().filter(|(q, _)| *q == p).map(|(_, r)| g.resource_name(*r).to_string()).collect(),
+                accesses: usage.accesses[step].clone(),
+                transitions: usage.transitions[step].clone(),
+            }
+        })
+        .collect();
+    let unused_resources = (0..g.resource_count()).filter(|&r| lifetimes[r].is_none()).map(|r| g.desc.resources[r].name.value.clone()).collect();
+    let stats = Stats {
+        declared_passes: g.pass_count(),
+        kept_passes: order.len(),
+        culled_passes: culled.culled.len(),
+        resources: used.len(),
+        transients: transients.len(),
+        physical_textures: physical_textures.len(),
+        transitions: passes.iter().map(|p| p.transitions.len()).sum(),
+        dependency_edges: edge_count,
+        persistent_bytes,
+    };
+    Plan {
+        graph: g.desc.name.value.clone(),
+        width: options.width,
+        height: options.height,
+        features: options.features.iter().map(|f| f.cli_name()).collect(),
+        limits: options.limits.name().to_string(),
+        schedule: options.schedule,
+        passes,
+        culled: culled.culled.clone(),
+        resources,
+        unused_resources,
+        physical_textures,
+        buffer_arena_bytes,
+        memory: Memory { naive_bytes, lower_bound_bytes, heap_bytes, physical_bytes },
+        stats,
+    }
+}

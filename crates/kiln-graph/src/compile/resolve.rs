@@ -1,0 +1,209 @@
+//! Stage 2, resolve: names become ids. Unknown names are errors with a "did you mean".
+
+use crate::desc::{Access, GraphDesc, Origin, ResourceKind};
+use crate::diagnostic::{did_you_mean, Diagnostic, Diagnostics};
+use crate::kinds::{self, KindSchema};
+use crate::source::Span;
+use std::collections::HashMap;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ResourceId(pub u32);
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct PassIndex(pub u32);
+
+impl ResourceId {
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl PassIndex {
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A graph with every name resolved. Ids index `desc.resources` and `desc.passes`.
+pub struct ResolvedGraph<'d> {
+    pub desc: &'d GraphDesc,
+    pub output: Option<ResourceId>,
+    pub passes: Vec<ResolvedPass>,
+    /// Effective origin of each resource: the output is always imported.
+    pub origins: Vec<Origin>,
+}
+
+pub struct ResolvedPass {
+    pub kind: Option<&'static KindSchema>,
+    pub accesses: Vec<PassAccess>,
+    pub after: Vec<PassIndex>,
+    /// Slot name and the resource bound to it.
+    pub slots: Vec<(String, ResourceId)>,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct PassAccess {
+    pub resource: ResourceId,
+    pub access: Access,
+    pub optional: bool,
+    /// The resource name in the pass entry.
+    pub name_span: Span,
+    /// The access itself (`Color(Clear(...))`).
+    pub span: Span,
+}
+
+impl<'d> ResolvedGraph<'d> {
+    pub fn resource_name(&self, r: ResourceId) -> &'d str {
+        &self.desc.resources[r.index()].name.value
+    }
+
+    pub fn pass_name(&self, p: PassIndex) -> &'d str {
+        &self.desc.passes[p.index()].name.value
+    }
+
+    pub fn pass_count(&self) -> usize {
+        self.passes.len()
+    }
+
+    pub fn resource_count(&self) -> usize {
+        self.desc.resources.len()
+    }
+
+    pub fn is_texture(&self, r: ResourceId) -> bool {
+        matches!(self.desc.resources[r.index()].kind, ResourceKind::Texture(_))
+    }
+}
+
+pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGraph<'d> {
+    let mut resource_ids: HashMap<&str, ResourceId> = HashMap::new();
+    for (i, r) in desc.resources.iter().enumerate() {
+        if let Some(first) = resource_ids.get(r.name.value.as_str()) {
+            diags.push(
+                Diagnostic::error("duplicate", r.name.span, format!("resource `{}` is declared twice", r.name.value))
+                    .with_label(desc.resources[first.index()].name.span, "first declared here"),
+            );
+            continue;
+        }
+        resource_ids.insert(&r.name.value, ResourceId(i as u32));
+    }
+    let mut pass_ids: HashMap<&str, PassIndex> = HashMap::new();
+    for (i, p) in desc.passes.iter().enumerate() {
+        if let Some(first) = pass_ids.get(p.name.value.as_str()) {
+            diags.push(
+                Diagnostic::error("duplicate", p.name.span, format!("pass `{}` is declared twice", p.name.value))
+                    .with_label(desc.passes[first.index()].name.span, "first declared here"),
+            );
+            continue;
+        }
+        pass_ids.insert(&p.name.value, PassIndex(i as u32));
+    }
+    let resource_names: Vec<&str> = desc.resources.iter().map(|r| r.name.value.as_str()).collect();
+    let pass_names: Vec<&str> = desc.passes.iter().map(|p| p.name.value.as_str()).collect();
+
+    let unknown_resource = |name: &str, span: Span| {
+        let d = Diagnostic::error("unknown-resource", span, format!("unknown resource `{name}`"));
+        match did_you_mean(name, resource_names.iter().copied()) {
+            Some(h) => d.with_hint(h),
+            None => d.with_hint("declare it under `resources`"),
+        }
+    };
+
+    let output = resource_ids.get(desc.output.value.as_str()).copied();
+    if output.is_none() {
+        diags.push(unknown_resource(&desc.output.value, desc.output.span));
+    }
+    let mut origins: Vec<Origin> = desc.resources.iter().map(|r| r.origin.value).collect();
+    if let Some(out) = output {
+        let r = &desc.resources[out.index()];
+        match (&r.kind, r.origin.value) {
+            (ResourceKind::Buffer(_), _) => diags.push(
+                Diagnostic::error("output-kind", desc.output.span, format!("the output `{}` is a buffer", r.name.value))
+                    .with_label(r.span, "declared here")
+                    .with_hint("the output is the texture the frame is presented in"),
+            ),
+            (_, Origin::History) => diags.push(
+                Diagnostic::error("output-kind", r.origin.span, "the output cannot be a history resource")
+                    .with_hint("write the frame to the output and keep a separate history texture"),
+            ),
+            _ => origins[out.index()] = Origin::Imported,
+        }
+    }
+
+    let mut passes = Vec::with_capacity(desc.passes.len());
+    for p in &desc.passes {
+        let kind = kinds::kind(&p.kind.value);
+        if kind.is_none() {
+            let d = Diagnostic::error("unknown-kind", p.kind.span, format!("unknown pass kind `{}`", p.kind.value));
+            let known = kinds::kind_names().collect::<Vec<_>>().join(", ");
+            diags.push(match did_you_mean(&p.kind.value, kinds::kind_names()) {
+                Some(h) => d.with_hint(format!("{h} (known kinds: {known})")),
+                None => d.with_hint(format!("known kinds: {known}")),
+            });
+        }
+        let mut accesses = Vec::new();
+        let mut seen: HashMap<ResourceId, Span> = HashMap::new();
+        for a in p.reads.iter().chain(&p.writes) {
+            let Some(&id) = resource_ids.get(a.resource.value.as_str()) else {
+                diags.push(unknown_resource(&a.resource.value, a.resource.span));
+                continue;
+            };
+            if let Some(first) = seen.get(&id) {
+                diags.push(
+                    Diagnostic::error(
+                        "read-write-conflict",
+                        a.resource.span,
+                        format!("pass `{}` both reads and writes `{}`", p.name.value, a.resource.value),
+                    )
+                    .with_label(*first, "also accessed here")
+                    .with_hint("use `StorageReadWrite` or `Color(Load)` to update in place, or write a new resource"),
+                );
+                continue;
+            }
+            seen.insert(id, a.resource.span);
+            let is_texture = matches!(desc.resources[id.index()].kind, ResourceKind::Texture(_));
+            if let Some(texture_only) = a.access.value.texture_only()
+                && texture_only != is_texture
+            {
+                let (what, other) = if is_texture { ("texture", "buffer") } else { ("buffer", "texture") };
+                diags.push(
+                    Diagnostic::error(
+                        "access-kind",
+                        a.access.span,
+                        format!("`{}` is a {what}, but `{}` is a {other} access", a.resource.value, a.access.value.name()),
+                    )
+                    .with_label(desc.resources[id.index()].span, "declared here"),
+                );
+                continue;
+            }
+            accesses.push(PassAccess {
+                resource: id,
+                access: a.access.value,
+                optional: a.optional,
+                name_span: a.resource.span,
+                span: a.access.span,
+            });
+        }
+        let mut after = Vec::new();
+        for a in &p.after {
+            match pass_ids.get(a.value.as_str()) {
+                Some(&id) => after.push(id),
+                None => {
+                    let d = Diagnostic::error("unknown-pass", a.span, format!("unknown pass `{}`", a.value));
+                    diags.push(match did_you_mean(&a.value, pass_names.iter().copied()) {
+                        Some(h) => d.with_hint(h),
+                        None => d,
+                    });
+                }
+            }
+        }
+        let mut slots = Vec::new();
+        for (slot, res) in &p.slots {
+            match resource_ids.get(res.value.as_str()) {
+                Some(&id) => slots.push((slot.value.clone(), id)),
+                None => diags.push(unknown_resource(&res.value, res.span)),
+            }
+        }
+        passes.push(ResolvedPass { kind, accesses, after, slots });
+    }
+    ResolvedGraph { desc, output, passes, origins }
+}

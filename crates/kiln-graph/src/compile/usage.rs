@@ -1,0 +1,225 @@
+//! Stage 7, usages and transitions: the exact usage flags each resource needs, the state
+//! changes before each pass with their hazards, the attachments' load and store operations,
+//! and which textures can be transient attachments (never leaving tile memory).
+
+use super::lifetimes::Lifetime;
+use super::resolve::{PassIndex, ResolvedGraph, ResourceId};
+use crate::desc::{Access, LoadOp, Origin};
+use serde::Serialize;
+
+/// Usage flags, named as in wgpu's `TextureUsages` and `BufferUsages`.
+pub const COPY_SRC: u32 = 1;
+pub const COPY_DST: u32 = 2;
+pub const TEXTURE_BINDING: u32 = 4;
+pub const STORAGE_BINDING: u32 = 8;
+pub const RENDER_ATTACHMENT: u32 = 16;
+pub const UNIFORM: u32 = 32;
+pub const STORAGE: u32 = 64;
+pub const VERTEX: u32 = 128;
+pub const INDEX: u32 = 256;
+pub const INDIRECT: u32 = 512;
+
+const USAGE_NAMES: [(u32, &str); 10] = [
+    (COPY_SRC, "COPY_SRC"),
+    (COPY_DST, "COPY_DST"),
+    (TEXTURE_BINDING, "TEXTURE_BINDING"),
+    (STORAGE_BINDING, "STORAGE_BINDING"),
+    (RENDER_ATTACHMENT, "RENDER_ATTACHMENT"),
+    (UNIFORM, "UNIFORM"),
+    (STORAGE, "STORAGE"),
+    (VERTEX, "VERTEX"),
+    (INDEX, "INDEX"),
+    (INDIRECT, "INDIRECT"),
+];
+
+pub fn usage_names(bits: u32) -> Vec<&'static str> {
+    USAGE_NAMES.iter().filter(|(b, _)| bits & b != 0).map(|(_, n)| *n).collect()
+}
+
+pub fn usage_of(access: Access, is_texture: bool) -> u32 {
+    match access {
+        Access::Sampled(_) => TEXTURE_BINDING,
+        Access::StorageRead | Access::StorageWrite | Access::StorageReadWrite => {
+            if is_texture { STORAGE_BINDING } else { STORAGE }
+        }
+        Access::Color(_) | Access::Depth(_) | Access::DepthReadOnly | Access::Resolve => RENDER_ATTACHMENT,
+        Access::CopySrc => COPY_SRC,
+        Access::CopyDst => COPY_DST,
+        Access::Uniform => UNIFORM,
+        Access::Vertex => VERTEX,
+        Access::Index => INDEX,
+        Access::Indirect => INDIRECT,
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum State {
+    /// A transient's contents before its first use.
+    Undefined,
+    /// An imported or history resource's contents from outside this frame.
+    External,
+    Sampled,
+    StorageRead,
+    StorageWrite,
+    StorageReadWrite,
+    ColorAttachment,
+    DepthWrite,
+    DepthRead,
+    ResolveDst,
+    CopySrc,
+    CopyDst,
+    Uniform,
+    Vertex,
+    Index,
+    Indirect,
+}
+
+pub fn state_of(access: Access) -> State {
+    match access {
+        Access::Sampled(_) => State::Sampled,
+        Access::StorageRead => State::StorageRead,
+        Access::StorageWrite => State::StorageWrite,
+        Access::StorageReadWrite => State::StorageReadWrite,
+        Access::Color(_) => State::ColorAttachment,
+        Access::Depth(_) => State::DepthWrite,
+        Access::DepthReadOnly => State::DepthRead,
+        Access::Resolve => State::ResolveDst,
+        Access::CopySrc => State::CopySrc,
+        Access::CopyDst => State::CopyDst,
+        Access::Uniform => State::Uniform,
+        Access::Vertex => State::Vertex,
+        Access::Index => State::Index,
+        Access::Indirect => State::Indirect,
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Hazard {
+    /// Read after write.
+    Raw,
+    /// Write after read.
+    War,
+    /// Write after write.
+    Waw,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Transition {
+    pub resource: String,
+    pub before: State,
+    pub after: State,
+    /// `None` for a first use or a read-to-read state change.
+    pub hazard: Option<Hazard>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Load {
+    Clear,
+    Load,
+    DontCare,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Store {
+    Store,
+    Discard,
+    /// A read-only depth attachment stores nothing.
+    ReadOnly,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlannedAccess {
+    pub resource: String,
+    pub access: Access,
+    pub optional: bool,
+    pub load: Option<Load>,
+    pub store: Option<Store>,
+}
+
+pub struct UsageResult {
+    /// Per resource: usage bits over all kept accesses.
+    pub usages: Vec<u32>,
+    /// Per schedule step.
+    pub transitions: Vec<Vec<Transition>>,
+    pub accesses: Vec<Vec<PlannedAccess>>,
+    pub transient_attachment: Vec<bool>,
+}
+
+pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, ResourceId)], lifetimes: &[Option<Lifetime>]) -> UsageResult {
+    let nr = g.resource_count();
+    let mut usages = vec![0u32; nr];
+    let mut last: Vec<(State, bool)> =
+        (0..nr).map(|r| (if g.origins[r] == Origin::Transient { State::Undefined } else { State::External }, false)).collect();
+    let mut transitions = Vec::with_capacity(order.len());
+    let mut kept: Vec<Vec<crate::compile::resolve::PassAccess>> = Vec::with_capacity(order.len());
+    for &p in order {
+        let mut accesses: Vec<_> = g.passes[p.index()].accesses.iter().filter(|a| !dropped.contains(&(p, a.resource))).copied().collect();
+        accesses.sort_by_key(|a| a.resource);
+        let mut list = Vec::new();
+        for a in &accesses {
+            let r = a.resource.index();
+            usages[r] |= usage_of(a.access, g.is_texture(a.resource));
+            let (before, before_writes) = last[r];
+            let after = state_of(a.access);
+            let writes = a.access.writes();
+            let hazard = match (before, before_writes, writes) {
+                (State::Undefined | State::External, _, _) => None,
+                (_, true, true) if a.access.reads_contents() => Some(Hazard::Raw),
+                (_, true, true) => Some(Hazard::Waw),
+                (_, true, false) => Some(Hazard::Raw),
+                (_, false, true) => Some(Hazard::War),
+                (_, false, false) => None,
+            };
+            let needed = hazard.is_some() || before != after;
+            if needed {
+                list.push(Transition { resource: g.resource_name(a.resource).to_string(), before, after, hazard });
+            }
+            last[r] = (after, writes);
+        }
+        transitions.push(list);
+        kept.push(accesses);
+    }
+    // Backwards: does anything after this step read what this step leaves in the resource?
+    let mut read_later: Vec<bool> = (0..nr).map(|r| g.origins[r] != Origin::Transient).collect();
+    let mut planned: Vec<Vec<PlannedAccess>> = vec![Vec::new(); order.len()];
+    let mut transient_attachment: Vec<bool> = (0..nr).map(|r| g.origins[r] == Origin::Transient && lifetimes[r].is_some()).collect();
+    for step in (0..order.len()).rev() {
+        let mut list = Vec::new();
+        for a in &kept[step] {
+            let r = a.resource.index();
+            let (load, store) = match a.access {
+                Access::Color(op) | Access::Depth(op) => {
+                    let load = match op {
+                        LoadOp::Clear(_) => Load::Clear,
+                        LoadOp::Load => Load::Load,
+                        LoadOp::DontCare => Load::DontCare,
+                    };
+                    (Some(load), Some(if read_later[r] { Store::Store } else { Store::Discard }))
+                }
+                Access::DepthReadOnly => (Some(Load::Load), Some(Store::ReadOnly)),
+                Access::Resolve => (None, Some(if read_later[r] { Store::Store } else { Store::Discard })),
+                _ => (None, None),
+            };
+            if load == Some(Load::Load) || store == Some(Store::Store) {
+                transient_attachment[r] = false;
+            }
+            list.push(PlannedAccess { resource: g.resource_name(a.resource).to_string(), access: a.access, optional: a.optional, load, store });
+        }
+        for a in &kept[step] {
+            let r = a.resource.index();
+            if a.access.writes() && !a.access.reads_contents() {
+                read_later[r] = false;
+            }
+        }
+        for a in &kept[step] {
+            if a.access.reads_contents() {
+                read_later[a.resource.index()] = true;
+            }
+        }
+        planned[step] = list;
+    }
+    for (r, t) in transient_attachment.iter_mut().enumerate() {
+        *t = *t && usages[r] == RENDER_ATTACHMENT;
+    }
+    UsageResult { usages, transitions, accesses: planned, transient_attachment }
+}

@@ -1,0 +1,202 @@
+//! Loading graph files and composing variants. A file with `extends: "base.graph.ron"` is
+//! its base with the passes and resources it names replaced, removed or patched, so a
+//! technique variant is a few lines. Diagnostics keep pointing into the file each piece of
+//! text came from.
+
+use crate::desc::{GraphDesc, PassDesc, ResourceDesc};
+use crate::diagnostic::{did_you_mean, Diagnostic, Diagnostics};
+use crate::lower::{lower_graph, GraphFile, PassPatch};
+use crate::source::{Sources, Span, Spanned};
+use crate::syntax;
+use std::path::{Path, PathBuf};
+
+/// Longest chain of `extends` followed.
+pub const MAX_EXTENDS_DEPTH: usize = 16;
+
+/// Where graph text comes from: the file system, or memory in tests and the editor.
+pub trait GraphLoader {
+    fn read(&mut self, path: &Path) -> std::io::Result<Vec<u8>>;
+}
+
+pub struct FsLoader;
+
+impl GraphLoader for FsLoader {
+    fn read(&mut self, path: &Path) -> std::io::Result<Vec<u8>> {
+        std::fs::read(path)
+    }
+}
+
+/// Load a graph file and every base it extends into one flat [`GraphDesc`].
+/// Returns `None` when errors prevent building it; they are in `diags`.
+pub fn load_graph(path: &Path, loader: &mut dyn GraphLoader, sources: &mut Sources, diags: &mut Diagnostics) -> Option<GraphDesc> {
+    let bytes = match loader.read(path) {
+        Ok(b) => b,
+        Err(e) => {
+            diags.push(Diagnostic::global("io", format!("cannot read `{}`: {e}", path.display())));
+            return None;
+        }
+    };
+    load_from_bytes(path, bytes, loader, sources, diags, &mut Vec::new())
+}
+
+/// Parse graph text that is already in memory (the editor's buffer, a test string).
+pub fn parse_graph_text(name: &str, text: &str, sources: &mut Sources, diags: &mut Diagnostics) -> Option<GraphDesc> {
+    load_from_bytes(Path::new(name), text.as_bytes().to_vec(), &mut FsLoader, sources, diags, &mut Vec::new())
+}
+
+fn load_from_bytes(
+    path: &Path,
+    bytes: Vec<u8>,
+    loader: &mut dyn GraphLoader,
+    sources: &mut Sources,
+    diags: &mut Diagnostics,
+    chain: &mut Vec<PathBuf>,
+) -> Option<GraphDesc> {
+    let display = path.display().to_string();
+    let text = match String::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(e) => {
+            let at = e.utf8_error().valid_up_to();
+            let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
+            let file = sources.add(display, lossy);
+            diags.push(
+                Diagnostic::error("not-utf8", Span::new(file, at, at + 1), "the file is not valid UTF-8 text")
+                    .with_hint("graph files are UTF-8 RON text; is this a binary file?"),
+            );
+            return None;
+        }
+    };
+    let file = sources.add(display, text);
+    let value = match syntax::parse(&sources.get(file).text, file) {
+        Ok(v) => v,
+        Err(d) => {
+            diags.push(d);
+            return None;
+        }
+    };
+    let graph = lower_graph(&value, file, diags)?;
+    let Some(extends) = graph.extends.clone() else {
+        return flat(graph);
+    };
+    if chain.len() >= MAX_EXTENDS_DEPTH {
+        diags.push(Diagnostic::error("extends-depth", extends.span, format!("more than {MAX_EXTENDS_DEPTH} levels of `extends`")));
+        return None;
+    }
+    let base_path = path.parent().unwrap_or(Path::new("")).join(&extends.value);
+    let key = std::fs::canonicalize(&base_path).unwrap_or_else(|_| base_path.clone());
+    let own_key = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    if chain.contains(&key) || key == own_key {
+        diags.push(Diagnostic::error("extends-cycle", extends.span, format!("`{}` extends itself through this chain", extends.value))
+            .with_hint("remove one `extends` so the chain ends in a graph without one"));
+        return None;
+    }
+    let bytes = match loader.read(&base_path) {
+        Ok(b) => b,
+        Err(e) => {
+            diags.push(
+                Diagnostic::error("extends-missing", extends.span, format!("cannot read base graph `{}`: {e}", base_path.display()))
+                    .with_hint("`extends` is a path relative to this file"),
+            );
+            return None;
+        }
+    };
+    chain.push(own_key);
+    let base = load_from_bytes(&base_path, bytes, loader, sources, diags, chain);
+    chain.pop();
+    apply_variant(base?, graph, diags)
+}
+
+fn flat(g: GraphFile) -> Option<GraphDesc> {
+    Some(GraphDesc { file: g.file, name: g.name?, output: g.output?, resources: g.resources, passes: g.passes })
+}
+
+/// The base graph with a variant's differences applied.
+fn apply_variant(mut base: GraphDesc, v: GraphFile, diags: &mut Diagnostics) -> Option<GraphDesc> {
+    let before = diags.error_count();
+    base.file = v.file;
+    if let Some(name) = v.name {
+        base.name = name;
+    }
+    if let Some(output) = v.output {
+        base.output = output;
+    }
+    for r in &v.remove_resources {
+        match base.resources.iter().position(|x| x.name.value == r.value) {
+            Some(i) => {
+                base.resources.remove(i);
+            }
+            None => diags.push(unknown_in_base("resource", r, base.resources.iter().map(|x| x.name.value.as_str()))),
+        }
+    }
+    for p in &v.remove_passes {
+        match base.passes.iter().position(|x| x.name.value == p.value) {
+            Some(i) => {
+                base.passes.remove(i);
+            }
+            None => diags.push(unknown_in_base("pass", p, base.passes.iter().map(|x| x.name.value.as_str()))),
+        }
+    }
+    for r in v.resources {
+        replace_or_push(&mut base.resources, r, |x: &ResourceDesc| x.name.value.clone());
+    }
+    for p in v.passes {
+        replace_or_push(&mut base.passes, p, |x: &PassDesc| x.name.value.clone());
+    }
+    for patch in v.overrides {
+        match base.passes.iter_mut().find(|x| x.name.value == patch.pass.value) {
+            Some(pass) => apply_patch(pass, patch),
+            None => {
+                let names: Vec<String> = base.passes.iter().map(|x| x.name.value.clone()).collect();
+                diags.push(unknown_in_base("pass", &patch.pass, names.iter().map(String::as_str)));
+            }
+        }
+    }
+    (diags.error_count() == before).then_some(base)
+}
+
+fn replace_or_push<T>(items: &mut Vec<T>, item: T, name: impl Fn(&T) -> String) {
+    let key = name(&item);
+    match items.iter_mut().find(|x| name(x) == key) {
+        Some(slot) => *slot = item,
+        None => items.push(item),
+    }
+}
+
+fn apply_patch(pass: &mut PassDesc, patch: PassPatch) {
+    if let Some(r) = patch.reads {
+        pass.reads = r;
+    }
+    if let Some(w) = patch.writes {
+        pass.writes = w;
+    }
+    for p in patch.params {
+        replace_or_push(&mut pass.params, p, |x| x.name.value.clone());
+    }
+    if let Some(w) = patch.when {
+        pass.when = w;
+    }
+    if let Some(s) = patch.shader {
+        pass.shader = Some(s);
+    }
+    if let Some(e) = patch.entry {
+        pass.entry = Some(e);
+    }
+    if let Some(s) = patch.slots {
+        pass.slots = s;
+    }
+    if let Some(s) = patch.side_effect {
+        pass.side_effect = s;
+    }
+    if let Some(a) = patch.after {
+        pass.after = a;
+    }
+}
+
+fn unknown_in_base<'a>(what: &str, name: &Spanned<String>, names: impl Iterator<Item = &'a str>) -> Diagnostic {
+    let names: Vec<&str> = names.collect();
+    let d = Diagnostic::error("unknown-name", name.span, format!("the base graph has no {what} `{}`", name.value));
+    match did_you_mean(&name.value, names.iter().copied()) {
+        Some(h) => d.with_hint(h),
+        None => d.with_hint(format!("the base graph's {what}s are: {}", names.join(", "))),
+    }
+}

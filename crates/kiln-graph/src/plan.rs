@@ -1,0 +1,118 @@
+//! The Plan: everything the compiler decided, as plain serializable data. The same value
+//! is printed by `kiln compile`, snapshot-tested, drawn by the editor and executed.
+
+use crate::compile::cull::CulledPass;
+use crate::compile::lifetimes::Lifetime;
+use crate::compile::physical::PhysicalTexture;
+use crate::compile::usage::{PlannedAccess, Transition};
+use crate::compile::validate::ParamValue;
+use crate::desc::Origin;
+use serde::Serialize;
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Plan {
+    pub graph: String,
+    pub width: u32,
+    pub height: u32,
+    pub features: Vec<String>,
+    pub limits: String,
+    pub schedule: crate::compile::schedule::ScheduleStrategy,
+    /// Kept passes in execution order.
+    pub passes: Vec<PlannedPass>,
+    pub culled: Vec<CulledPass>,
+    /// Resources used by kept passes, in declaration order.
+    pub resources: Vec<PlannedResource>,
+    /// Declared resources no kept pass uses.
+    pub unused_resources: Vec<String>,
+    pub physical_textures: Vec<PhysicalTexture>,
+    pub buffer_arena_bytes: u64,
+    pub memory: Memory,
+    pub stats: Stats,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlannedPass {
+    pub name: String,
+    pub kind: String,
+    pub shader: Option<String>,
+    pub entry: Option<String>,
+    pub label: Option<String>,
+    pub group: Option<String>,
+    pub side_effect: bool,
+    pub params: Vec<(String, ParamValue)>,
+    pub slots: Vec<(String, String)>,
+    /// Optional reads with no producer this frame: the executor binds a default.
+    pub defaulted: Vec<String>,
+    pub accesses: Vec<PlannedAccess>,
+    /// State changes needed before the pass runs.
+    pub transitions: Vec<Transition>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlannedResource {
+    pub name: String,
+    pub origin: Origin,
+    pub desc: ResourceShape,
+    pub usages: Vec<&'static str>,
+    pub lifetime: Lifetime,
+    /// Bytes of the resource itself.
+    pub bytes: u64,
+    /// Bytes it takes in the heap (aligned).
+    pub heap_bytes: u64,
+    pub transient_attachment: bool,
+    /// Physical texture slot (textures) under physical reuse.
+    pub physical_slot: Option<u32>,
+    /// Offset in the buffer arena (buffers) under physical reuse.
+    pub arena_offset: Option<u64>,
+    /// Offset in the heap under heap placement.
+    pub heap_offset: Option<u64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub enum ResourceShape {
+    Texture {
+        format: String,
+        width: u32,
+        height: u32,
+        depth_or_layers: u32,
+        dimension: &'static str,
+        mips: u32,
+        samples: u32,
+    },
+    Buffer {
+        size: u64,
+    },
+}
+
+/// The four memory figures, for transients only; imported and history resources are
+/// counted in `Stats::persistent_bytes`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Memory {
+    /// Every transient in its own allocation.
+    pub naive_bytes: u64,
+    /// The most bytes alive at any step of the schedule.
+    pub lower_bound_bytes: u64,
+    /// The heap size heap placement reaches.
+    pub heap_bytes: u64,
+    /// What physical reuse allocates: shared textures plus the buffer arena.
+    pub physical_bytes: u64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Stats {
+    pub declared_passes: usize,
+    pub kept_passes: usize,
+    pub culled_passes: usize,
+    pub resources: usize,
+    pub transients: usize,
+    pub physical_textures: usize,
+    pub transitions: usize,
+    pub dependency_edges: usize,
+    pub persistent_bytes: u64,
+}
+
+impl Plan {
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("plans are plain data")
+    }
+}

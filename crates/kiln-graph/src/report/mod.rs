@@ -1,0 +1,9 @@
+//! Output forms: diagnostics (human, JSON, GitHub annotations) and plans (text, DOT).
+
+mod diagnostics;
+mod dot;
+mod text;
+
+pub use diagnostics::{render_diagnostics, DiagnosticFormat, JsonDiagnostic};
+pub use dot::plan_to_dot;
+pub use text::plan_to_text;
