@@ -29,3 +29,4 @@ pub fn compile_text(name: &str, text: &str, options: &CompileOptions) -> (Option
     diags.sort();
     (plan, diags, sources)
 }
+pub mod synthetic;
