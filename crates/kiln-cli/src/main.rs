@@ -191,7 +191,7 @@ fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> Exi
         diags.sort();
         all.extend(diags);
     }
-    print_diagnostics(&all, &sources, format);
+    print_diagnostics(&all, &sources, format, true);
     if format == DiagnosticFormat::Human {
         eprintln!("validated {} graph file(s): {} error(s), {} warning(s)", files.len(), all.error_count(), all.warning_count());
     }
@@ -203,7 +203,8 @@ fn compile_one(graph: &Path, options: &CompileOptions, common: &Common, format: 
     let mut diags = Diagnostics::default();
     let plan = load_graph(graph, &mut FsLoader, &mut sources, &mut diags).and_then(|d| compile(&d, options, &mut diags));
     diags.sort();
-    print_diagnostics(&diags, &sources, diag_format);
+    // The plan owns stdout here, so diagnostics of every format go to stderr.
+    print_diagnostics(&diags, &sources, diag_format, false);
     let io_error = diags.items.iter().any(|d| d.code == "io");
     let code = exit_code(&diags, common.deny_warnings, io_error);
     if let Some(plan) = plan
@@ -219,12 +220,14 @@ fn compile_one(graph: &Path, options: &CompileOptions, common: &Common, format: 
     code
 }
 
-fn print_diagnostics(diags: &Diagnostics, sources: &Sources, format: DiagnosticFormat) {
+/// Machine-readable forms go to stdout when nothing else is printed there, so scripts can
+/// read them alone; human text always goes to stderr.
+fn print_diagnostics(diags: &Diagnostics, sources: &Sources, format: DiagnosticFormat, stdout_free: bool) {
     let text = render_diagnostics(&diags.items, sources, format);
-    match format {
-        // Machine-readable forms go to stdout so scripts can read them alone.
-        DiagnosticFormat::Json | DiagnosticFormat::Github => print!("{text}"),
-        DiagnosticFormat::Human => eprint!("{text}"),
+    if stdout_free && format != DiagnosticFormat::Human {
+        print!("{text}");
+    } else {
+        eprint!("{text}");
     }
 }
 

@@ -224,6 +224,8 @@ pub enum ParamLiteral {
     Float(f64),
     /// A bare name, for enum parameters: `operator: AgX`.
     Name(String),
+    /// A string; no parameter takes one, but it is kept so the error can name the parameter.
+    Text(String),
     Vector(Vec<f64>),
     /// A value with its type spelled out: `U32(3)`, `F32(1)`, `I32(-2)`.
     Typed(ParamType, f64),

@@ -592,6 +592,7 @@ impl Lowerer<'_> {
             ValueKind::Int(i) => ParamLiteral::Int(*i),
             ValueKind::Float(f) if f.is_finite() => ParamLiteral::Float(*f),
             ValueKind::Ident(n) => ParamLiteral::Name(n.clone()),
+            ValueKind::Str(t) => ParamLiteral::Text(t.clone()),
             ValueKind::Tuple { name: None, items } if (2..=4).contains(&items.len()) => {
                 let mut out = Vec::new();
                 for i in items {

@@ -33,6 +33,7 @@ pub fn validate(g: &ResolvedGraph, sizes: &[Option<ResourceSize>], limits: &Limi
             continue;
         };
         check_kind_shape(g, i, kind, sizes, limits, diags);
+        check_binding_limits(g, i, sizes, limits, diags);
         params.push(check_params(g, i, kind, diags));
         check_slots(g, i, kind, diags);
         if kind.needs_shader && desc.shader.is_none() {
@@ -420,7 +421,7 @@ fn generic_param(p: &crate::desc::ParamDesc, diags: &mut Diagnostics) -> Option<
             ParamValue::I32(*x as i32)
         }
         ParamLiteral::Typed(ParamType::F32, x) => ParamValue::F32(*x as f32),
-        ParamLiteral::Name(n) => {
+        ParamLiteral::Name(n) | ParamLiteral::Text(n) => {
             diags.push(Diagnostic::error("param-type", span, format!("parameter `{}` is the name `{n}`", p.name.value))
                 .with_hint("generic passes take numbers, booleans and vectors; select options with a `U32` index"));
             return None;
@@ -474,6 +475,46 @@ fn check_slots(g: &ResolvedGraph, i: usize, kind: &KindSchema, diags: &mut Diagn
         if !desc.slots.iter().any(|(n, _)| n.value == s.name) {
             diags.push(Diagnostic::error("missing-slot", desc.kind.span, format!("a `{}` pass needs its `{}` slot bound", kind.name, s.name))
                 .with_hint(format!("add `slots: {{\"{}\": \"resource\"}}`", s.name)));
+        }
+    }
+}
+
+/// Per-stage binding counts and binding sizes against the limits profile.
+fn check_binding_limits(g: &ResolvedGraph, i: usize, sizes: &[Option<ResourceSize>], limits: &Limits, diags: &mut Diagnostics) {
+    let pass = &g.passes[i];
+    let desc = &g.desc.passes[i];
+    let is_storage = |a: &&PassAccess| matches!(a.access, Access::StorageRead | Access::StorageWrite | Access::StorageReadWrite);
+    let count = |f: &dyn Fn(&&PassAccess) -> bool| pass.accesses.iter().filter(|a| f(a)).count() as u32;
+    let checks: [(&str, u32, u32); 4] = [
+        ("storage buffers", count(&|a| is_storage(a) && !g.is_texture(a.resource)), limits.max_storage_buffers_per_shader_stage),
+        ("storage textures", count(&|a| is_storage(a) && g.is_texture(a.resource)), limits.max_storage_textures_per_shader_stage),
+        ("sampled textures", count(&|a| matches!(a.access, Access::Sampled(_))), limits.max_sampled_textures_per_shader_stage),
+        ("uniform buffers", count(&|a| a.access == Access::Uniform), limits.max_uniform_buffers_per_shader_stage),
+    ];
+    for (what, n, max) in checks {
+        if n > max {
+            diags.push(
+                Diagnostic::error("limit", desc.name.span, format!("pass `{}` binds {n} {what}, over the limit of {max}", desc.name.value))
+                    .with_hint("split the pass, or choose a larger `--limits` profile"),
+            );
+        }
+    }
+    for a in &pass.accesses {
+        let Some(ResourceSize::Buffer(bytes)) = sizes[a.resource.index()] else { continue };
+        let max = match a.access {
+            Access::Uniform => u64::from(limits.max_uniform_buffer_binding_size),
+            Access::StorageRead | Access::StorageWrite | Access::StorageReadWrite => limits.max_storage_buffer_binding_size,
+            _ => continue,
+        };
+        if bytes > max {
+            diags.push(
+                Diagnostic::error(
+                    "limit",
+                    a.span,
+                    format!("`{}` is {bytes} bytes, over the {max}-byte limit for one {} binding", g.resource_name(a.resource), a.access.name()),
+                )
+                .with_hint("bind a smaller buffer, or choose a larger `--limits` profile"),
+            );
         }
     }
 }
