@@ -107,13 +107,14 @@ fn load_from_bytes(
 }
 
 fn flat(g: GraphFile) -> Option<GraphDesc> {
-    Some(GraphDesc { file: g.file, name: g.name?, output: g.output?, resources: g.resources, passes: g.passes })
+    Some(GraphDesc { file: g.file, name: g.name?, output: g.output?, resources: g.resources, passes: g.passes, broken: g.broken })
 }
 
 /// The base graph with a variant's differences applied.
 fn apply_variant(mut base: GraphDesc, v: GraphFile, diags: &mut Diagnostics) -> Option<GraphDesc> {
     let before = diags.error_count();
     base.file = v.file;
+    base.broken.extend(v.broken);
     if let Some(name) = v.name {
         base.name = name;
     }

@@ -14,6 +14,9 @@ pub struct GraphDesc {
     pub output: Spanned<String>,
     pub resources: Vec<ResourceDesc>,
     pub passes: Vec<PassDesc>,
+    /// Names of resources and passes whose declarations had errors. References to them are
+    /// not reported again as unknown names.
+    pub broken: Vec<String>,
 }
 
 #[derive(Clone, Debug)]

@@ -18,6 +18,7 @@ pub struct GraphFile {
     pub output: Option<Spanned<String>>,
     pub resources: Vec<ResourceDesc>,
     pub passes: Vec<PassDesc>,
+    pub broken: Vec<String>,
     pub remove_passes: Vec<Spanned<String>>,
     pub remove_resources: Vec<Spanned<String>>,
     pub overrides: Vec<PassPatch>,
@@ -50,12 +51,14 @@ const PASS_FIELDS: &[&str] = &[
 const PATCH_FIELDS: &[&str] = &["reads", "writes", "params", "when", "shader", "entry", "slots", "side_effect", "after"];
 
 pub fn lower_graph(value: &Value, file: FileId, diags: &mut Diagnostics) -> Option<GraphFile> {
-    let mut l = Lowerer { diags };
+    let mut l = Lowerer { diags, broken: Vec::new() };
     l.graph(value, file)
 }
 
 struct Lowerer<'d> {
     diags: &'d mut Diagnostics,
+    /// Names of declarations that failed to lower.
+    broken: Vec<String>,
 }
 
 /// The fields of one struct value, checked against the names it may have.
@@ -252,7 +255,16 @@ impl Lowerer<'_> {
         let output = f.take("output").and_then(|v| self.string(v));
         let resources = f.take("resources").map(|v| self.resources(v)).unwrap_or_default();
         let passes = match f.take("passes") {
-            Some(Value { kind: ValueKind::List(items), .. }) => items.iter().filter_map(|p| self.pass(p)).collect(),
+            Some(Value { kind: ValueKind::List(items), .. }) => items
+                .iter()
+                .filter_map(|p| {
+                    let pass = self.pass(p);
+                    if pass.is_none() && let Some(name) = declared_name(p) {
+                        self.broken.push(name);
+                    }
+                    pass
+                })
+                .collect(),
             Some(other) => {
                 self.expected("a list of passes `[Pass(...), ...]`", other);
                 Vec::new()
@@ -273,12 +285,23 @@ impl Lowerer<'_> {
             }
         }
         let _ = f.used;
-        Some(GraphFile { file, span: v.span, name, extends, output, resources, passes, remove_passes, remove_resources, overrides })
+        let broken = std::mem::take(&mut self.broken);
+        Some(GraphFile { file, span: v.span, name, extends, output, resources, passes, broken, remove_passes, remove_resources, overrides })
     }
 
     fn resources(&mut self, v: &Value) -> Vec<ResourceDesc> {
         let entries = self.map_entries(v, "resources");
-        entries.into_iter().filter_map(|(name, val)| self.resource(name, val)).collect()
+        entries
+            .into_iter()
+            .filter_map(|(name, val)| {
+                let before = self.diags.error_count();
+                let r = self.resource(name.clone(), val);
+                if r.is_none() || self.diags.error_count() > before {
+                    self.broken.push(name.value);
+                }
+                r
+            })
+            .collect()
     }
 
     fn origin(&mut self, f: &mut Fields) -> Spanned<Origin> {
@@ -675,4 +698,13 @@ impl Lowerer<'_> {
 
 fn fix_origin_span(origin: Spanned<Origin>, decl: Span) -> Spanned<Origin> {
     if origin.span.start == 0 && origin.span.end == 0 { Spanned::new(origin.value, decl) } else { origin }
+}
+
+/// The `name:` of a `Pass(...)` that failed to lower, if it has one.
+fn declared_name(v: &Value) -> Option<String> {
+    let ValueKind::Struct { fields, .. } = &v.kind else { return None };
+    fields.iter().find(|f| f.name.value == "name").and_then(|f| match &f.value.kind {
+        ValueKind::Str(s) => Some(s.clone()),
+        _ => None,
+    })
 }

@@ -100,6 +100,7 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
     let resource_names: Vec<&str> = desc.resources.iter().map(|r| r.name.value.as_str()).collect();
     let pass_names: Vec<&str> = desc.passes.iter().map(|p| p.name.value.as_str()).collect();
 
+    let broken = &desc.broken;
     let unknown_resource = |name: &str, span: Span| {
         let d = Diagnostic::error("unknown-resource", span, format!("unknown resource `{name}`"));
         match did_you_mean(name, resource_names.iter().copied()) {
@@ -109,7 +110,7 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
     };
 
     let output = resource_ids.get(desc.output.value.as_str()).copied();
-    if output.is_none() {
+    if output.is_none() && !broken.contains(&desc.output.value) {
         diags.push(unknown_resource(&desc.output.value, desc.output.span));
     }
     let mut origins: Vec<Origin> = desc.resources.iter().map(|r| r.origin.value).collect();
@@ -144,7 +145,9 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         let mut seen: HashMap<ResourceId, Span> = HashMap::new();
         for a in p.reads.iter().chain(&p.writes) {
             let Some(&id) = resource_ids.get(a.resource.value.as_str()) else {
-                diags.push(unknown_resource(&a.resource.value, a.resource.span));
+                if !broken.contains(&a.resource.value) {
+                    diags.push(unknown_resource(&a.resource.value, a.resource.span));
+                }
                 continue;
             };
             if let Some(first) = seen.get(&id) {
@@ -187,6 +190,7 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         for a in &p.after {
             match pass_ids.get(a.value.as_str()) {
                 Some(&id) => after.push(id),
+                None if broken.contains(&a.value) => {}
                 None => {
                     let d = Diagnostic::error("unknown-pass", a.span, format!("unknown pass `{}`", a.value));
                     diags.push(match did_you_mean(&a.value, pass_names.iter().copied()) {
@@ -200,10 +204,22 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         for (slot, res) in &p.slots {
             match resource_ids.get(res.value.as_str()) {
                 Some(&id) => slots.push((slot.value.clone(), id)),
+                None if broken.contains(&res.value) => {}
                 None => diags.push(unknown_resource(&res.value, res.span)),
             }
         }
         passes.push(ResolvedPass { kind, accesses, after, slots });
+    }
+    // A resource declared in this file that no pass touches is likely a typo or leftover.
+    // Resources a variant inherits from its base and leaves unused are expected.
+    for (i, r) in desc.resources.iter().enumerate() {
+        let used = passes.iter().any(|p| p.accesses.iter().any(|a| a.resource.index() == i)) || output == Some(ResourceId(i as u32));
+        if !used && r.name.span.file == desc.file {
+            diags.push(
+                Diagnostic::warning("unused-resource", r.name.span, format!("resource `{}` is declared but no pass uses it", r.name.value))
+                    .with_hint("remove it, or add it to a pass's `reads` or `writes`"),
+            );
+        }
     }
     ResolvedGraph { desc, output, passes, origins }
 }
