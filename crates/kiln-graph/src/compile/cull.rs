@@ -89,3 +89,46 @@ pub fn cull(g: &ResolvedGraph, dg: &DepGraph, topo: &[PassIndex], features: Scen
     }
     CullResult { alive, culled, dropped }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compile::{deps, fixture, resolve::resolve};
+    use crate::diagnostic::Diagnostics;
+
+    fn cull_of(text: &str, features: SceneFeatures) -> CullResult {
+        let d = fixture::desc(text);
+        let mut diags = Diagnostics::default();
+        let g = resolve(&d, &mut diags);
+        let dg = deps::build(&g, &mut diags);
+        assert!(diags.items.is_empty(), "{:?}", diags.items);
+        let topo = dg.topo.clone().unwrap();
+        cull(&g, &dg, &topo, features)
+    }
+
+    const GRAPH: &str = r#"Graph(name: "t", output: "out", resources: {
+        "lights": Buffer(size: Bytes(256)), "unused": Texture(format: R32Float), "x": Texture(format: R32Float),
+        "out": Texture(format: Rgba8Unorm)}, passes: [
+        Pass(name: "cull", kind: "compute", shader: "c.wgsl", when: Has(LocalLights), writes: {"lights": StorageWrite}),
+        Pass(name: "needs_lights", kind: "compute", shader: "c.wgsl", reads: {"lights": StorageRead}, writes: {"x": StorageWrite}),
+        Pass(name: "dead", kind: "compute", shader: "c.wgsl", writes: {"unused": StorageWrite}),
+        Pass(name: "shade", kind: "compute", shader: "c.wgsl", reads: {"lights": Optional(StorageRead)}, writes: {"out": StorageWrite}),
+    ])"#;
+
+    #[test]
+    fn unreachable_passes_are_culled_with_a_reason() {
+        let r = cull_of(GRAPH, SceneFeatures::all());
+        assert_eq!(r.alive, [true, false, false, true]);
+        assert!(r.culled.iter().all(|c| c.reason.starts_with("output unused")));
+        assert!(r.dropped.is_empty());
+    }
+
+    #[test]
+    fn a_false_condition_culls_and_defaults_optional_reads() {
+        let r = cull_of(GRAPH, SceneFeatures::none());
+        assert_eq!(r.alive, [false, false, false, true]);
+        assert_eq!(r.culled[0], CulledPass { pass: "cull".into(), reason: "scene has no local lights".into() });
+        assert_eq!(r.culled[1].reason, "input `lights` has no producer (`cull` culled)");
+        assert_eq!(r.dropped, [(PassIndex(3), ResourceId(0))]);
+    }
+}

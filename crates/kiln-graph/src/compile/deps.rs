@@ -287,3 +287,47 @@ fn reaches(dg: &DepGraph, from: PassIndex, to: PassIndex, position: &[u32], stam
     }
     false
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compile::{fixture, resolve::resolve};
+
+    fn build_of(d: &crate::desc::GraphDesc) -> (DepGraph, Diagnostics) {
+        let mut diags = Diagnostics::default();
+        let g = resolve(d, &mut diags);
+        let dg = build(&g, &mut diags);
+        (dg, diags)
+    }
+
+    #[test]
+    fn readers_depend_on_writers_whatever_the_declaration_order() {
+        let d = fixture::chain(&[("late", &["x"], &["out"]), ("early", &[], &["x"])]);
+        let (dg, diags) = build_of(&d);
+        assert!(diags.items.is_empty(), "{:?}", diags.items);
+        assert_eq!(dg.topo.unwrap(), [PassIndex(1), PassIndex(0)]);
+        assert!(dg.edges.iter().any(|e| e.from == PassIndex(1) && e.to == PassIndex(0) && e.keeps_alive));
+    }
+
+    #[test]
+    fn cycles_and_unordered_writers_are_errors() {
+        let (_, diags) = build_of(&fixture::chain(&[("a", &["y"], &["x"]), ("b", &["x"], &["y", "out"])]));
+        assert_eq!(diags.items[0].code, "cycle");
+        let (_, diags) = build_of(&fixture::chain(&[("a", &[], &["x"]), ("b", &[], &["x"]), ("c", &["x"], &["out"])]));
+        assert_eq!(diags.items[0].code, "unordered-writers");
+    }
+
+    #[test]
+    fn history_readers_run_before_writers() {
+        let d = fixture::desc(
+            r#"Graph(name: "t", output: "out", resources: {
+                "h": Texture(format: Rgba16Float, origin: History), "out": Texture(format: Rgba8Unorm)}, passes: [
+                Pass(name: "write", kind: "compute", shader: "c.wgsl", writes: {"h": StorageWrite}),
+                Pass(name: "read", kind: "compute", shader: "c.wgsl", reads: {"h": Sampled}, writes: {"out": StorageWrite}),
+            ])"#,
+        );
+        let (dg, diags) = build_of(&d);
+        assert!(diags.items.is_empty(), "{:?}", diags.items);
+        assert_eq!(dg.topo.unwrap(), [PassIndex(1), PassIndex(0)]);
+    }
+}

@@ -40,3 +40,24 @@ pub fn lifetimes(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, 
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compile::{fixture, resolve::resolve};
+    use crate::diagnostic::Diagnostics;
+
+    #[test]
+    fn first_and_last_use_in_schedule_order() {
+        let d = fixture::chain(&[("a", &[], &["x"]), ("b", &["x"], &["y"]), ("c", &["x", "y"], &["out"])]);
+        let mut diags = Diagnostics::default();
+        let g = resolve(&d, &mut diags);
+        let order = [PassIndex(0), PassIndex(1), PassIndex(2)];
+        let l = lifetimes(&g, &order, &[]);
+        let by_name = |n: &str| l[d.resources.iter().position(|r| r.name.value == n).unwrap()].unwrap();
+        assert_eq!(by_name("x"), Lifetime { first: 0, last: 2 });
+        assert_eq!(by_name("y"), Lifetime { first: 1, last: 2 });
+        // The imported output lives for the whole frame.
+        assert_eq!(by_name("out"), Lifetime { first: 0, last: 2 });
+    }
+}

@@ -72,15 +72,15 @@ impl Default for CompileOptions {
     }
 }
 
-/// Compile a parsed graph. Returns `None` when there are errors; all of them are in `diags`.
+/// Compile a parsed graph. Returns `None` when `diags` holds errors, from this or from an
+/// earlier stage (a declaration dropped while parsing must not yield a plan without it).
 pub fn compile(desc: &GraphDesc, options: &CompileOptions, diags: &mut Diagnostics) -> Option<Plan> {
-    let before = diags.error_count();
     let limits = options.limits.limits();
     let g = resolve::resolve(desc, diags);
     let sizes = extent::resolve_sizes(&g, options.width, options.height, &limits, diags);
     let params = validate::validate(&g, &sizes, &limits, diags);
     let dg = deps::build(&g, diags);
-    if diags.error_count() > before {
+    if diags.has_errors() {
         return None;
     }
     let sizes: Vec<ResourceSize> = sizes.into_iter().map(|s| s.expect("sizes are valid when there are no errors")).collect();
@@ -266,5 +266,43 @@ fn assemble(
         buffer_arena_bytes,
         memory: Memory { naive_bytes, lower_bound_bytes, heap_bytes, physical_bytes },
         stats,
+    }
+}
+
+/// Helpers for the stage tests: a graph parsed from text, ready for any stage.
+#[cfg(test)]
+pub(crate) mod fixture {
+    use crate::desc::GraphDesc;
+    use crate::diagnostic::Diagnostics;
+    use crate::source::Sources;
+
+    pub fn desc(text: &str) -> GraphDesc {
+        let mut sources = Sources::new();
+        let mut diags = Diagnostics::default();
+        let d = crate::compose::parse_graph_text("t.graph.ron", text, &mut sources, &mut diags);
+        assert!(!diags.has_errors(), "{:?}", diags.items);
+        d.expect("parses")
+    }
+
+    /// A graph of compute passes `"name": (reads, writes)` over R32Float textures named in
+    /// the lists; the last pass writes the output `out`.
+    pub fn chain(passes: &[(&str, &[&str], &[&str])]) -> GraphDesc {
+        let mut names: Vec<&str> = passes.iter().flat_map(|(_, r, w)| r.iter().chain(w.iter()).copied()).collect();
+        names.sort();
+        names.dedup();
+        let resources: String = names
+            .iter()
+            .filter(|n| **n != "out")
+            .map(|n| format!("\"{n}\": Texture(format: R32Float, size: Output),"))
+            .collect();
+        let body: String = passes
+            .iter()
+            .map(|(name, reads, writes)| {
+                let r: String = reads.iter().map(|x| format!("\"{x}\": Sampled(UnfilterableFloat),")).collect();
+                let w: String = writes.iter().map(|x| format!("\"{x}\": StorageWrite,")).collect();
+                format!("Pass(name: \"{name}\", kind: \"compute\", shader: \"c.wgsl\", reads: {{{r}}}, writes: {{{w}}}),")
+            })
+            .collect();
+        desc(&format!("Graph(name: \"t\", output: \"out\", resources: {{{resources} \"out\": Texture(format: Rgba8Unorm, size: Output)}}, passes: [{body}])"))
     }
 }

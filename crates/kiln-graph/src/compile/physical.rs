@@ -62,3 +62,30 @@ pub fn assign(candidates: &[ReuseCandidate]) -> (Vec<u32>, Vec<(TextureExtent, b
     }
     (slot_of, slots)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wgpu_types::TextureFormat;
+
+    fn cand(format: TextureFormat, first: u32, last: u32) -> ReuseCandidate {
+        let extent = TextureExtent { format, width: 64, height: 64, depth_or_layers: 1, is_3d: false, mips: 1, samples: 1 };
+        ReuseCandidate { extent, life: Lifetime { first, last }, transient_attachment: false, usages: 1 }
+    }
+
+    #[test]
+    fn disjoint_same_descriptor_textures_share_a_slot() {
+        let c = [cand(TextureFormat::R32Float, 0, 1), cand(TextureFormat::R32Float, 2, 3), cand(TextureFormat::R32Float, 1, 2)];
+        let (slot_of, slots) = assign(&c);
+        assert_eq!(slots.len(), 2);
+        assert_eq!(slot_of[0], slot_of[1]);
+        assert_ne!(slot_of[0], slot_of[2]);
+    }
+
+    #[test]
+    fn different_descriptors_never_share() {
+        let c = [cand(TextureFormat::R32Float, 0, 0), cand(TextureFormat::Rgba8Unorm, 1, 1)];
+        let (_, slots) = assign(&c);
+        assert_eq!(slots.len(), 2);
+    }
+}

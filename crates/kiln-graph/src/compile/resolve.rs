@@ -223,3 +223,35 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
     }
     ResolvedGraph { desc, output, passes, origins }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compile::fixture;
+
+    #[test]
+    fn names_become_ids_and_the_output_is_imported() {
+        let d = fixture::chain(&[("a", &[], &["x"]), ("b", &["x"], &["out"])]);
+        let mut diags = Diagnostics::default();
+        let g = resolve(&d, &mut diags);
+        assert!(diags.items.is_empty());
+        assert_eq!(g.passes[1].accesses[0].resource, ResourceId(0));
+        assert_eq!(g.resource_name(g.output.unwrap()), "out");
+        assert_eq!(g.origins[g.output.unwrap().index()], Origin::Imported);
+    }
+
+    #[test]
+    fn duplicate_and_unknown_names_are_errors() {
+        let d = fixture::desc(
+            r#"Graph(name: "t", output: "out", resources: {"out": Texture(format: Rgba8Unorm)}, passes: [
+                Pass(name: "a", kind: "compute", shader: "c.wgsl", after: ["b"], writes: {"out": StorageWrite}),
+                Pass(name: "a", kind: "computer", shader: "c.wgsl", writes: {"outt": StorageWrite}),
+            ])"#,
+        );
+        let mut diags = Diagnostics::default();
+        resolve(&d, &mut diags);
+        let mut codes: Vec<&str> = diags.items.iter().map(|d| d.code).collect();
+        codes.sort();
+        assert_eq!(codes, ["duplicate", "unknown-kind", "unknown-pass", "unknown-resource"]);
+    }
+}

@@ -108,3 +108,33 @@ fn min_memory(g: &ResolvedGraph, dg: &DepGraph, alive: &[bool], bytes: &[u64]) -
     }
     order
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compile::{deps, fixture, resolve::resolve};
+    use crate::diagnostic::Diagnostics;
+
+    #[test]
+    fn declaration_order_breaks_ties_and_min_memory_never_raises_the_peak() {
+        // Two independent chains; declared interleaved so the declaration order keeps both
+        // intermediates alive, while running each chain to completion frees one first.
+        let d = fixture::chain(&[
+            ("a1", &[], &["a"]),
+            ("b1", &[], &["b"]),
+            ("a2", &["a"], &["a_done"]),
+            ("b2", &["b"], &["b_done"]),
+            ("join", &["a_done", "b_done"], &["out"]),
+        ]);
+        let mut diags = Diagnostics::default();
+        let g = resolve(&d, &mut diags);
+        let dg = deps::build(&g, &mut diags);
+        let alive = vec![true; g.pass_count()];
+        let bytes = vec![100; g.resource_count()];
+        let declared = schedule(&g, &dg, &alive, ScheduleStrategy::Declaration, &bytes);
+        assert_eq!(declared.iter().map(|p| p.0).collect::<Vec<_>>(), [0, 1, 2, 3, 4]);
+        let min = schedule(&g, &dg, &alive, ScheduleStrategy::MinMemory, &bytes);
+        assert!(peak_bytes(&g, &min, &bytes) <= peak_bytes(&g, &declared, &bytes));
+        assert_eq!(min.len(), 5);
+    }
+}

@@ -223,3 +223,58 @@ pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, Res
     }
     UsageResult { usages, transitions, accesses: planned, transient_attachment }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compile::{fixture, resolve::resolve};
+    use crate::diagnostic::Diagnostics;
+
+    #[test]
+    fn transitions_hazards_and_store_ops() {
+        let d = fixture::desc(
+            r#"Graph(name: "t", output: "out", resources: {
+                "depth": Texture(format: Depth32Float), "hdr": Texture(format: Rgba16Float), "out": Texture(format: Rgba8Unorm)}, passes: [
+                Pass(name: "pre", kind: "depth_prepass", writes: {"depth": Depth(Clear(0.0))}),
+                Pass(name: "fwd", kind: "forward_pbr", reads: {"depth": DepthReadOnly}, writes: {"hdr": Color(Clear((0.0, 0.0, 0.0, 1.0)))}),
+                Pass(name: "sky", kind: "sky", reads: {"depth": DepthReadOnly}, writes: {"hdr": Color(Load)}),
+                Pass(name: "tm", kind: "fullscreen", shader: "t.wgsl", reads: {"hdr": Sampled}, writes: {"out": Color(DontCare)}),
+            ])"#,
+        );
+        let mut diags = Diagnostics::default();
+        let g = resolve(&d, &mut diags);
+        let order: Vec<PassIndex> = (0..4).map(PassIndex).collect();
+        let l = crate::compile::lifetimes::lifetimes(&g, &order, &[]);
+        let u = derive(&g, &order, &[], &l);
+        // Depth: written, then read-only twice: one RAW transition, none for the second read.
+        assert_eq!(u.transitions[1].iter().find(|t| t.resource == "depth").unwrap().hazard, Some(Hazard::Raw));
+        assert!(u.transitions[2].iter().all(|t| t.resource != "depth"));
+        // HDR: cleared, then loaded (RAW on the attachment), then sampled.
+        assert_eq!(u.transitions[2].iter().find(|t| t.resource == "hdr").unwrap().hazard, Some(Hazard::Raw));
+        assert_eq!(u.accesses[1].iter().find(|a| a.resource == "hdr").unwrap().store, Some(Store::Store));
+        assert_eq!(u.usages[0], RENDER_ATTACHMENT);
+        assert_eq!(u.usages[1], RENDER_ATTACHMENT | TEXTURE_BINDING);
+        // Depth is only ever an attachment and never stored past the last reader.
+        assert!(u.transient_attachment[0] == false, "depth is loaded by later passes, so it is stored");
+    }
+
+    #[test]
+    fn unread_attachments_are_discarded_and_transient() {
+        let d = fixture::desc(
+            r#"Graph(name: "t", output: "out", resources: {
+                "depth": Texture(format: Depth32Float), "out": Texture(format: Rgba8Unorm)}, passes: [
+                Pass(name: "draw", kind: "forward_pbr", writes: {"depth": Depth(Clear(0.0)), "out": Color(DontCare)}),
+            ])"#,
+        );
+        let mut diags = Diagnostics::default();
+        let g = resolve(&d, &mut diags);
+        let order = [PassIndex(0)];
+        let l = crate::compile::lifetimes::lifetimes(&g, &order, &[]);
+        let u = derive(&g, &order, &[], &l);
+        let depth = u.accesses[0].iter().find(|a| a.resource == "depth").unwrap();
+        assert_eq!((depth.load, depth.store), (Some(Load::Clear), Some(Store::Discard)));
+        assert!(u.transient_attachment[0]);
+        let out = u.accesses[0].iter().find(|a| a.resource == "out").unwrap();
+        assert_eq!(out.store, Some(Store::Store), "the output is always stored");
+    }
+}
