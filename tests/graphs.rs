@@ -61,13 +61,13 @@ fn shipped_graphs_compile_for_every_scene_and_profile() {
 fn culling_follows_the_scene() {
     let fp = root().join("graphs/forward_plus.graph.ron");
     let plan = compile_file(&fp, &CompileOptions { features: SceneFeatures::none(), ..CompileOptions::default() });
-    let reason = |pass: &str| plan.culled.iter().find(|c| c.pass == pass).map(|c| c.reason.clone());
+    let reason = |pass: &str| plan.culled.iter().find(|c| &*c.pass == pass).map(|c| c.reason.clone());
     assert_eq!(reason("light_cull").as_deref(), Some("scene has no local lights"));
     assert_eq!(reason("shadows").as_deref(), Some("scene has no sun shadows"));
     assert_eq!(reason("clouds").as_deref(), Some("scene has no clouds"));
     assert_eq!(reason("fog_inject").as_deref(), Some("scene has no fog"));
-    let forward = plan.passes.iter().find(|p| p.name == "forward").unwrap();
-    assert_eq!(forward.defaulted, ["shadow_map", "light_grid"]);
+    let forward = plan.passes.iter().find(|p| &*p.name == "forward").unwrap();
+    assert_eq!(forward.defaulted.iter().map(|s| &**s).collect::<Vec<_>>(), ["shadow_map", "light_grid"]);
     // The scene that needs everything culls nothing.
     assert!(compile_file(&fp, &CompileOptions::default()).culled.is_empty());
 }
@@ -80,12 +80,12 @@ fn variants_differ_from_their_base_only_where_they_say() {
     let mut expected = names(&base);
     expected.retain(|n| !n.starts_with("gtao"));
     assert_eq!(names(&no_ao), expected);
-    assert_eq!(no_ao.passes.iter().find(|p| p.name == "forward").unwrap().defaulted, ["ao"]);
-    assert!(no_ao.unused_resources.contains(&"ao".to_string()));
+    assert_eq!(no_ao.passes.iter().find(|p| &*p.name == "forward").unwrap().defaulted.iter().map(|s| &**s).collect::<Vec<_>>(), ["ao"]);
+    assert!(no_ao.unused_resources.iter().any(|r| r == "ao"));
     let cheap = compile_file(&root().join("graphs/forward_plus_cheap_clouds.graph.ron"), &CompileOptions::default());
-    let clouds = cheap.passes.iter().find(|p| p.name == "clouds").unwrap();
+    let clouds = cheap.passes.iter().find(|p| &*p.name == "clouds").unwrap();
     assert!(clouds.params.iter().any(|(n, v)| n == "steps" && *v == kiln_graph::compile::validate::ParamValue::U32(32)));
-    let res = cheap.resources.iter().find(|r| r.name == "clouds_half").unwrap();
+    let res = cheap.resources.iter().find(|r| &*r.name == "clouds_half").unwrap();
     assert!(matches!(res.desc, kiln_graph::plan::ResourceShape::Texture { width: 480, height: 270, .. }));
 }
 
@@ -93,14 +93,14 @@ fn variants_differ_from_their_base_only_where_they_say() {
 fn transient_attachments_and_store_ops() {
     let plan = compile_file(&root().join("graphs/forward_plus.graph.ron"), &CompileOptions::default());
     // The prepass depth is sampled later, so it is stored and cannot be transient.
-    let depth = plan.resources.iter().find(|r| r.name == "depth").unwrap();
+    let depth = plan.resources.iter().find(|r| &*r.name == "depth").unwrap();
     assert!(!depth.transient_attachment);
     let prepass = &plan.passes[0];
-    assert_eq!(prepass.accesses.iter().find(|a| a.resource == "depth").unwrap().store, Some(kiln_graph::compile::usage::Store::Store));
+    assert_eq!(prepass.accesses.iter().find(|a| &*a.resource == "depth").unwrap().store, Some(kiln_graph::compile::usage::Store::Store));
     // Every usage set is exactly what the accesses need.
-    let hdr = plan.resources.iter().find(|r| r.name == "hdr").unwrap();
+    let hdr = plan.resources.iter().find(|r| &*r.name == "hdr").unwrap();
     assert_eq!(hdr.usages, ["TEXTURE_BINDING", "RENDER_ATTACHMENT"]);
-    let grid = plan.resources.iter().find(|r| r.name == "light_grid").unwrap();
+    let grid = plan.resources.iter().find(|r| &*r.name == "light_grid").unwrap();
     assert_eq!(grid.usages, ["STORAGE"]);
 }
 
@@ -118,6 +118,6 @@ fn a_msaa_target_resolved_in_its_pass_is_a_transient_attachment() {
     let (plan, diags, _) = kiln_graph::compile_text("msaa.graph.ron", text, &CompileOptions::default());
     assert!(diags.items.is_empty(), "{:#?}", diags.items);
     let plan = plan.unwrap();
-    let flag = |n: &str| plan.resources.iter().find(|r| r.name == n).unwrap().transient_attachment;
+    let flag = |n: &str| plan.resources.iter().find(|r| &*r.name == n).unwrap().transient_attachment;
     assert!(flag("depth") && flag("hdr_msaa") && !flag("hdr"));
 }

@@ -5,6 +5,7 @@
 
 use clap::{Parser, Subcommand, ValueEnum};
 use kiln_graph::report::{plan_to_dot, plan_to_text, render_diagnostics, DiagnosticFormat};
+use kiln_graph::compile::{compile_timed, StageTimes};
 use kiln_graph::{compile, load_graph, CompileOptions, Diagnostics, FsLoader, LimitsProfile, SceneFeatures, ScheduleStrategy, Sources};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -48,6 +49,9 @@ enum Command {
         /// Pass order: as declared, or reordered to lower peak memory.
         #[arg(long, value_enum, default_value = "declaration")]
         schedule: ScheduleArg,
+        /// Print the time each compiler stage took to stderr.
+        #[arg(long)]
+        timings: bool,
     },
 }
 
@@ -124,7 +128,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Validate { paths, common, format } => validate(&paths, &common, format.into()),
-        Command::Compile { graph, common, format, diagnostics, size, features, schedule } => {
+        Command::Compile { graph, common, format, diagnostics, size, features, schedule, timings } => {
             let options = CompileOptions {
                 width: size.0,
                 height: size.1,
@@ -135,7 +139,7 @@ fn main() -> ExitCode {
                     ScheduleArg::MinMemory => ScheduleStrategy::MinMemory,
                 },
             };
-            compile_one(&graph, &options, &common, format, diagnostics.into())
+            compile_one(&graph, &options, &common, format, diagnostics.into(), timings)
         }
     }
 }
@@ -198,10 +202,20 @@ fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> Exi
     exit_code(&all, common.deny_warnings, io_error)
 }
 
-fn compile_one(graph: &Path, options: &CompileOptions, common: &Common, format: PlanFormat, diag_format: DiagnosticFormat) -> ExitCode {
+fn compile_one(graph: &Path, options: &CompileOptions, common: &Common, format: PlanFormat, diag_format: DiagnosticFormat, timings: bool) -> ExitCode {
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
-    let plan = load_graph(graph, &mut FsLoader, &mut sources, &mut diags).and_then(|d| compile(&d, options, &mut diags));
+    let mut times = StageTimes::default();
+    let parse_start = std::time::Instant::now();
+    let desc = load_graph(graph, &mut FsLoader, &mut sources, &mut diags);
+    times.0.push(("read+parse", parse_start.elapsed()));
+    let plan = desc.and_then(|d| compile_timed(&d, options, &mut diags, &mut times));
+    if timings {
+        for (stage, t) in &times.0 {
+            eprintln!("{stage:>14} {:>10.1} µs", t.as_secs_f64() * 1e6);
+        }
+        eprintln!("{:>14} {:>10.1} µs", "total", times.0.iter().map(|(_, t)| t.as_secs_f64()).sum::<f64>() * 1e6);
+    }
     diags.sort();
     // The plan owns stdout here, so diagnostics of every format go to stderr.
     print_diagnostics(&diags, &sources, diag_format, false);

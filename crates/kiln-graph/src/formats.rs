@@ -22,15 +22,18 @@ pub const FORMATS: &[F] = &[
 ];
 
 /// The graph-file name of a format: the wgpu-types variant name.
-pub fn format_name(format: F) -> String {
-    format!("{format:?}")
+pub fn format_name(format: F) -> &'static str {
+    static NAMES: std::sync::OnceLock<Vec<(F, &'static str)>> = std::sync::OnceLock::new();
+    let names = NAMES.get_or_init(|| FORMATS.iter().map(|f| (*f, &*Box::leak(format!("{f:?}").into_boxed_str()))).collect());
+    names.iter().find(|(f, _)| *f == format).map_or("Unknown", |(_, n)| n)
 }
 
 pub fn parse_format(name: &str) -> Option<F> {
-    FORMATS.iter().copied().find(|f| format_name(*f) == name)
+    static BY_NAME: std::sync::OnceLock<std::collections::HashMap<String, F>> = std::sync::OnceLock::new();
+    BY_NAME.get_or_init(|| FORMATS.iter().map(|f| (format_name(*f).to_string(), *f)).collect()).get(name).copied()
 }
 
-pub fn format_names() -> Vec<String> {
+pub fn format_names() -> Vec<&'static str> {
     FORMATS.iter().map(|f| format_name(*f)).collect()
 }
 
@@ -57,7 +60,7 @@ mod tests {
     #[test]
     fn names_round_trip() {
         for f in FORMATS {
-            assert_eq!(parse_format(&format_name(*f)), Some(*f));
+            assert_eq!(parse_format(format_name(*f)), Some(*f));
         }
         assert_eq!(parse_format("Rgba16Float"), Some(F::Rgba16Float));
         assert_eq!(parse_format("rgba16float"), None);

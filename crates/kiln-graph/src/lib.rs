@@ -6,6 +6,7 @@ pub mod syntax;
 pub mod desc;
 pub mod features;
 pub mod formats;
+pub mod hash;
 pub mod kinds;
 pub mod lower;
 pub mod compose;

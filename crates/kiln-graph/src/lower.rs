@@ -198,14 +198,16 @@ impl Lowerer<'_> {
             return Vec::new();
         };
         let mut out: Vec<(Spanned<String>, &Value)> = Vec::new();
+        let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
         for (k, val) in entries {
             let Some(key) = self.string(k) else { continue };
-            if let Some((first, _)) = out.iter().find(|(n, _)| n.value == key.value) {
+            if let Some(&first) = index.get(&key.value) {
                 let d = Diagnostic::error("duplicate", key.span, format!("`{}` is listed twice in {what}", key.value))
-                    .with_label(first.span, "first listed here");
+                    .with_label(out[first].0.span, "first listed here");
                 self.err(d);
                 continue;
             }
+            index.insert(key.value.clone(), out.len());
             out.push((key, val));
         }
         out
@@ -377,7 +379,7 @@ impl Lowerer<'_> {
             None => {
                 let names = formats::format_names();
                 let mut d = Diagnostic::error("unknown-format", v.span, format!("unknown texture format `{name}`"));
-                d = d.with_hint(match did_you_mean(name, names.iter().map(String::as_str)) {
+                d = d.with_hint(match did_you_mean(name, names.iter().copied()) {
                     Some(h) => format!("{h} (formats are named as in wgpu-types `TextureFormat`)"),
                     None => "formats are named as in wgpu-types `TextureFormat`, e.g. `Rgba16Float`".into(),
                 });

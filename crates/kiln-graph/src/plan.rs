@@ -8,6 +8,10 @@ use crate::compile::usage::{PlannedAccess, Transition};
 use crate::compile::validate::ParamValue;
 use crate::desc::Origin;
 use serde::Serialize;
+use std::sync::Arc;
+
+/// A name shared by every place in the plan that mentions it.
+pub type Name = Arc<str>;
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Plan {
@@ -32,17 +36,17 @@ pub struct Plan {
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlannedPass {
-    pub name: String,
-    pub kind: String,
+    pub name: Name,
+    pub kind: Name,
     pub shader: Option<String>,
     pub entry: Option<String>,
     pub label: Option<String>,
     pub group: Option<String>,
     pub side_effect: bool,
     pub params: Vec<(String, ParamValue)>,
-    pub slots: Vec<(String, String)>,
+    pub slots: Vec<(String, Name)>,
     /// Optional reads with no producer this frame: the executor binds a default.
-    pub defaulted: Vec<String>,
+    pub defaulted: Vec<Name>,
     pub accesses: Vec<PlannedAccess>,
     /// State changes needed before the pass runs.
     pub transitions: Vec<Transition>,
@@ -50,7 +54,7 @@ pub struct PlannedPass {
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlannedResource {
-    pub name: String,
+    pub name: Name,
     pub origin: Origin,
     pub desc: ResourceShape,
     pub usages: Vec<&'static str>,
@@ -71,7 +75,7 @@ pub struct PlannedResource {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum ResourceShape {
     Texture {
-        format: String,
+        format: &'static str,
         width: u32,
         height: u32,
         depth_or_layers: u32,

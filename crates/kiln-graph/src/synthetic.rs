@@ -98,8 +98,14 @@ pub fn synth_graph(o: &SynthOptions) -> SynthGraph {
         let mut rd: Vec<usize> = Vec::new();
         if !resources.is_empty() {
             for _ in 0..1 + rng.below(2) {
-                // Mostly recent resources, sometimes one from far back.
-                let back = if rng.chance(85) { 1 + rng.below(6.min(resources.len())) } else { 1 + rng.below(resources.len()) };
+                // Frames are pipelines: mostly the last few results, sometimes one from a
+                // few dozen passes back, rarely one from anywhere (a depth buffer, say).
+                let window = match rng.below(100) {
+                    0..85 => 6,
+                    85..98 => 64,
+                    _ => resources.len(),
+                };
+                let back = 1 + rng.below(window.min(resources.len()));
                 let r = resources.len() - back;
                 if !rd.contains(&r) {
                     rd.push(r);

@@ -18,7 +18,7 @@ fn plan_of(text: &str, features: SceneFeatures) -> Plan {
 fn accesses(plan: &Plan) -> Vec<(String, Vec<(String, bool, bool)>)> {
     plan.passes
         .iter()
-        .map(|p| (p.name.clone(), p.accesses.iter().map(|a| (a.resource.clone(), a.access.writes(), a.access.reads_contents())).collect()))
+        .map(|p| (p.name.to_string(), p.accesses.iter().map(|a| (a.resource.to_string(), a.access.writes(), a.access.reads_contents())).collect()))
         .collect()
 }
 
@@ -67,7 +67,7 @@ proptest! {
             for (i, &(a, a_writes)) in uses.iter().enumerate() {
                 for &(b, b_writes) in &uses[i + 1..] {
                     if a_writes || b_writes {
-                        let covered = (a + 1..=b).any(|s| plan.passes[s].transitions.iter().any(|t| t.resource == *r && t.hazard.is_some()));
+                        let covered = (a + 1..=b).any(|s| plan.passes[s].transitions.iter().any(|t| &*t.resource == *r && t.hazard.is_some()));
                         prop_assert!(covered, "hazard on {r} between steps {a} and {b} has no transition");
                     }
                 }
@@ -117,7 +117,7 @@ proptest! {
         let features = features_for(seed);
         let text = g.text();
         let plan = plan_of(&text, features);
-        let kept: HashSet<String> = plan.passes.iter().map(|p| p.name.clone()).collect();
+        let kept: HashSet<String> = plan.passes.iter().map(|p| p.name.to_string()).collect();
         prop_assert_eq!(kept, brute_force_kept(&text, features));
     }
 

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CulledPass {
-    pub pass: String,
+    pub pass: crate::plan::Name,
     pub reason: String,
 }
 
@@ -84,7 +84,7 @@ pub fn cull(g: &ResolvedGraph, dg: &DepGraph, topo: &[PassIndex], features: Scen
             reason[i] = Some("output unused: nothing it writes reaches the output or a side-effect pass".into());
         }
         if let Some(r) = reason[i].take() {
-            culled.push(CulledPass { pass: g.desc.passes[i].name.value.clone(), reason: r });
+            culled.push(CulledPass { pass: g.pass_names[i].clone(), reason: r });
         }
     }
     CullResult { alive, culled, dropped }
@@ -127,7 +127,7 @@ mod tests {
     fn a_false_condition_culls_and_defaults_optional_reads() {
         let r = cull_of(GRAPH, SceneFeatures::none());
         assert_eq!(r.alive, [false, false, false, true]);
-        assert_eq!(r.culled[0], CulledPass { pass: "cull".into(), reason: "scene has no local lights".into() });
+        assert_eq!((&*r.culled[0].pass, r.culled[0].reason.as_str()), ("cull", "scene has no local lights"));
         assert_eq!(r.culled[1].reason, "input `lights` has no producer (`cull` culled)");
         assert_eq!(r.dropped, [(PassIndex(3), ResourceId(0))]);
     }

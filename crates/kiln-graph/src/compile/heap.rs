@@ -51,11 +51,12 @@ pub fn place(items: &[HeapItem]) -> (Vec<u64>, u64) {
     } else {
         &[|i| (i.bytes, u64::from(i.life.last - i.life.first))]
     };
+    let index = TimeIndex::new(items);
     let mut best: Option<(Vec<u64>, u64)> = None;
     for key in orders {
         let mut idx: Vec<usize> = (0..items.len()).collect();
         idx.sort_by(|&a, &b| key(&items[b]).cmp(&key(&items[a])).then(items[a].life.first.cmp(&items[b].life.first)).then(a.cmp(&b)));
-        let placed = place_in_order(items, &idx);
+        let placed = place_in_order(items, &idx, &index);
         if best.as_ref().is_none_or(|b| placed.1 < b.1) {
             best = Some(placed);
         }
@@ -63,24 +64,69 @@ pub fn place(items: &[HeapItem]) -> (Vec<u64>, u64) {
     best.unwrap_or_default()
 }
 
-fn place_in_order(items: &[HeapItem], order: &[usize]) -> (Vec<u64>, u64) {
-    let steps = items.iter().map(|i| i.life.last as usize + 1).max().unwrap_or(0);
-    // Placed items alive at each step, to find an item's neighbours in time quickly.
-    let mut live_at: Vec<Vec<u32>> = vec![Vec::new(); steps];
+/// Which items are alive at each step and which start there, as flat lists (one
+/// allocation each, shared by every placement order).
+struct TimeIndex {
+    live_start: Vec<u32>,
+    live: Vec<u32>,
+    begin_start: Vec<u32>,
+    begins: Vec<u32>,
+}
+
+impl TimeIndex {
+    fn new(items: &[HeapItem]) -> Self {
+        let steps = items.iter().map(|i| i.life.last as usize + 1).max().unwrap_or(0);
+        let mut live_count = vec![0u32; steps + 1];
+        let mut begin_count = vec![0u32; steps + 1];
+        for i in items {
+            begin_count[i.life.first as usize + 1] += 1;
+            for t in i.life.first..=i.life.last {
+                live_count[t as usize + 1] += 1;
+            }
+        }
+        for t in 0..steps {
+            live_count[t + 1] += live_count[t];
+            begin_count[t + 1] += begin_count[t];
+        }
+        let mut live = vec![0u32; live_count[steps] as usize];
+        let mut begins = vec![0u32; begin_count[steps] as usize];
+        let (mut live_fill, mut begin_fill) = (live_count.clone(), begin_count.clone());
+        for (k, i) in items.iter().enumerate() {
+            let f = i.life.first as usize;
+            begins[begin_fill[f] as usize] = k as u32;
+            begin_fill[f] += 1;
+            for t in i.life.first..=i.life.last {
+                live[live_fill[t as usize] as usize] = k as u32;
+                live_fill[t as usize] += 1;
+            }
+        }
+        TimeIndex { live_start: live_count, live, begin_start: begin_count, begins }
+    }
+
+    fn live_at(&self, t: u32) -> &[u32] {
+        &self.live[self.live_start[t as usize] as usize..self.live_start[t as usize + 1] as usize]
+    }
+
+    fn beginning_in(&self, from: u32, to: u32) -> &[u32] {
+        &self.begins[self.begin_start[from as usize] as usize..self.begin_start[to as usize + 1] as usize]
+    }
+}
+
+fn place_in_order(items: &[HeapItem], order: &[usize], index: &TimeIndex) -> (Vec<u64>, u64) {
+    // A placed item overlaps item X in time if it is alive at X's first step, or starts
+    // later within X's lifetime. The two sets are disjoint, so no item is seen twice.
+    let mut placed = vec![false; items.len()];
     let mut offsets = vec![0u64; items.len()];
-    let mut seen = vec![u32::MAX; items.len()];
     let mut heap = 0u64;
     let mut neighbours: Vec<(u64, u64)> = Vec::new();
-    for (n, &i) in order.iter().enumerate() {
+    for &i in order {
         let item = items[i];
         neighbours.clear();
-        for t in item.life.first..=item.life.last {
-            for &j in &live_at[t as usize] {
-                if seen[j as usize] != n as u32 {
-                    seen[j as usize] = n as u32;
-                    let j = j as usize;
-                    neighbours.push((offsets[j], offsets[j] + items[j].bytes));
-                }
+        let later = if item.life.first < item.life.last { index.beginning_in(item.life.first + 1, item.life.last) } else { &[] };
+        for &j in index.live_at(item.life.first).iter().chain(later) {
+            let j = j as usize;
+            if placed[j] {
+                neighbours.push((offsets[j], offsets[j] + items[j].bytes));
             }
         }
         neighbours.sort_unstable();
@@ -98,10 +144,8 @@ fn place_in_order(items: &[HeapItem], order: &[usize]) -> (Vec<u64>, u64) {
         }
         let offset = best.map_or(cursor, |(_, o)| o);
         offsets[i] = offset;
+        placed[i] = true;
         heap = heap.max(offset + item.bytes);
-        for t in item.life.first..=item.life.last {
-            live_at[t as usize].push(i as u32);
-        }
     }
     (offsets, heap)
 }

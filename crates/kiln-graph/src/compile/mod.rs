@@ -75,18 +75,36 @@ impl Default for CompileOptions {
 /// Compile a parsed graph. Returns `None` when `diags` holds errors, from this or from an
 /// earlier stage (a declaration dropped while parsing must not yield a plan without it).
 pub fn compile(desc: &GraphDesc, options: &CompileOptions, diags: &mut Diagnostics) -> Option<Plan> {
+    compile_timed(desc, options, diags, &mut StageTimes::default())
+}
+
+/// Wall time spent in each stage of one compile, in stage order.
+#[derive(Clone, Debug, Default)]
+pub struct StageTimes(pub Vec<(&'static str, std::time::Duration)>);
+
+impl StageTimes {
+    fn run<T>(&mut self, stage: &'static str, f: impl FnOnce() -> T) -> T {
+        let start = std::time::Instant::now();
+        let out = f();
+        self.0.push((stage, start.elapsed()));
+        out
+    }
+}
+
+/// [`compile`], recording how long each stage took.
+pub fn compile_timed(desc: &GraphDesc, options: &CompileOptions, diags: &mut Diagnostics, times: &mut StageTimes) -> Option<Plan> {
     let limits = options.limits.limits();
-    let g = resolve::resolve(desc, diags);
-    let sizes = extent::resolve_sizes(&g, options.width, options.height, &limits, diags);
-    let params = validate::validate(&g, &sizes, &limits, diags);
-    let dg = deps::build(&g, diags);
+    let g = times.run("resolve", || resolve::resolve(desc, diags));
+    let sizes = times.run("sizes", || extent::resolve_sizes(&g, options.width, options.height, &limits, diags));
+    let params = times.run("validate", || validate::validate(&g, &sizes, &limits, diags));
+    let dg = times.run("dependencies", || deps::build(&g, diags));
     if diags.has_errors() {
         return None;
     }
     let sizes: Vec<ResourceSize> = sizes.into_iter().map(|s| s.expect("sizes are valid when there are no errors")).collect();
     let topo = dg.topo.clone().expect("no cycle when there are no errors");
-    let culled = cull::cull(&g, &dg, &topo, options.features);
-    let Some(output) = g.output else { return None };
+    let culled = times.run("cull", || cull::cull(&g, &dg, &topo, options.features));
+    let output = g.output?;
     if !dg.users[output.index()].writers().any(|w| culled.alive[w.index()]) {
         let d = Diagnostic::error("no-output", desc.output.span, format!("nothing writes the output `{}`", desc.output.value));
         diags.push(if dg.users[output.index()].writers().next().is_some() {
@@ -99,9 +117,9 @@ pub fn compile(desc: &GraphDesc, options: &CompileOptions, diags: &mut Diagnosti
     let aligned: Vec<u64> = (0..g.resource_count())
         .map(|r| if g.origins[r] == Origin::Transient { align_up(sizes[r].bytes(), HEAP_ALIGNMENT) } else { 0 })
         .collect();
-    let order = schedule::schedule(&g, &dg, &culled.alive, options.schedule, &aligned);
-    let lifetimes = lifetimes::lifetimes(&g, &order, &culled.dropped);
-    let mut usage = usage::derive(&g, &order, &culled.dropped, &lifetimes);
+    let order = times.run("schedule", || schedule::schedule(&g, &dg, &culled.alive, options.schedule, &aligned));
+    let lifetimes = times.run("lifetimes", || lifetimes::lifetimes(&g, &order, &culled.dropped));
+    let mut usage = times.run("usages", || usage::derive(&g, &order, &culled.dropped, &lifetimes));
     for (r, size) in sizes.iter().enumerate() {
         if let ResourceSize::Texture(t) = size
             && (t.mips > 1 || t.depth_or_layers > 1)
@@ -109,7 +127,8 @@ pub fn compile(desc: &GraphDesc, options: &CompileOptions, diags: &mut Diagnosti
             usage.transient_attachment[r] = false;
         }
     }
-    Some(assemble(&g, options, &sizes, &aligned, &params, &culled, &order, &lifetimes, &usage, dg.edges.len()))
+    let edges = dg.edges.len();
+    Some(times.run("aliasing+plan", || assemble(&g, options, &sizes, &aligned, &params, &culled, &order, &lifetimes, usage, edges)))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -122,7 +141,7 @@ fn assemble(
     culled: &cull::CullResult,
     order: &[PassIndex],
     lifetimes: &[Option<lifetimes::Lifetime>],
-    usage: &usage::UsageResult,
+    mut usage: usage::UsageResult,
     edge_count: usize,
 ) -> Plan {
     let used: Vec<ResourceId> = (0..g.resource_count()).map(|r| ResourceId(r as u32)).filter(|r| lifetimes[r.index()].is_some()).collect();
@@ -168,7 +187,7 @@ fn assemble(
         })
         .collect();
     for (k, r) in tex.iter().enumerate() {
-        physical_textures[slot_of[k] as usize].resources.push(g.resource_name(*r).to_string());
+        physical_textures[slot_of[k] as usize].resources.push(g.names[r.index()].clone());
     }
     let bufs: Vec<ResourceId> = transients.iter().copied().filter(|r| !g.is_texture(*r)).collect();
     let buf_items: Vec<HeapItem> = bufs
@@ -179,6 +198,14 @@ fn assemble(
     let buffer_arena_bytes = align_up(arena_bytes, HEAP_ALIGNMENT);
     let physical_bytes = physical_textures.iter().map(|p| p.bytes).sum::<u64>() + buffer_arena_bytes;
 
+    let position = |list: &[ResourceId]| {
+        let mut at = vec![None; g.resource_count()];
+        for (k, r) in list.iter().enumerate() {
+            at[r.index()] = Some(k);
+        }
+        at
+    };
+    let (transient_at, tex_at, buf_at) = (position(&transients), position(&tex), position(&bufs));
     let resources: Vec<PlannedResource> = used
         .iter()
         .map(|&r| {
@@ -195,9 +222,8 @@ fn assemble(
                 },
                 ResourceSize::Buffer(b) => ResourceShape::Buffer { size: b },
             };
-            let ti = transients.iter().position(|x| *x == r);
             PlannedResource {
-                name: g.resource_name(r).to_string(),
+                name: g.names[i].clone(),
                 origin: g.origins[i],
                 desc,
                 usages: usage::usage_names(usage.usages[i]),
@@ -205,9 +231,9 @@ fn assemble(
                 bytes: sizes[i].bytes(),
                 heap_bytes: aligned[i],
                 transient_attachment: usage.transient_attachment[i],
-                physical_slot: tex.iter().position(|x| *x == r).map(|k| slot_of[k]),
-                arena_offset: bufs.iter().position(|x| *x == r).map(|k| arena_offsets[k]),
-                heap_offset: ti.map(|k| heap_offsets[k]),
+                physical_slot: tex_at[i].map(|k| slot_of[k]),
+                arena_offset: buf_at[i].map(|k| arena_offsets[k]),
+                heap_offset: transient_at[i].map(|k| heap_offsets[k]),
             }
         })
         .collect();
@@ -219,8 +245,8 @@ fn assemble(
         .map(|(step, &p)| {
             let d = &g.desc.passes[p.index()];
             PlannedPass {
-                name: d.name.value.clone(),
-                kind: d.kind.value.clone(),
+                name: g.pass_names[p.index()].clone(),
+                kind: d.kind.value.as_str().into(),
                 shader: d.shader.as_ref().map(|s| s.value.clone()),
                 entry: d.entry.as_ref().map(|s| s.value.clone()),
                 label: d.label.clone(),
@@ -231,11 +257,11 @@ fn assemble(
                     .slots
                     .iter()
                     .filter(|(_, r)| !culled.dropped.contains(&(p, *r)))
-                    .map(|(s, r)| (s.clone(), g.resource_name(*r).to_string()))
+                    .map(|(s, r)| (s.clone(), g.names[r.index()].clone()))
                     .collect(),
-                defaulted: culled.dropped.iter().filter(|(q, _)| *q == p).map(|(_, r)| g.resource_name(*r).to_string()).collect(),
-                accesses: usage.accesses[step].clone(),
-                transitions: usage.transitions[step].clone(),
+                defaulted: culled.dropped.iter().filter(|(q, _)| *q == p).map(|(_, r)| g.names[r.index()].clone()).collect(),
+                accesses: std::mem::take(&mut usage.accesses[step]),
+                transitions: std::mem::take(&mut usage.transitions[step]),
             }
         })
         .collect();

@@ -19,7 +19,7 @@ pub struct ReuseCandidate {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PhysicalTexture {
     pub slot: u32,
-    pub format: String,
+    pub format: &'static str,
     pub width: u32,
     pub height: u32,
     pub depth_or_layers: u32,
@@ -30,7 +30,7 @@ pub struct PhysicalTexture {
     pub usage_bits: u32,
     pub transient_attachment: bool,
     pub bytes: u64,
-    pub resources: Vec<String>,
+    pub resources: Vec<crate::plan::Name>,
 }
 
 /// A slot per candidate (in input order) and the physical textures. Within a descriptor

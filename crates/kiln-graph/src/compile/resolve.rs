@@ -4,7 +4,7 @@ use crate::desc::{Access, GraphDesc, Origin, ResourceKind};
 use crate::diagnostic::{did_you_mean, Diagnostic, Diagnostics};
 use crate::kinds::{self, KindSchema};
 use crate::source::Span;
-use std::collections::HashMap;
+use crate::hash::FxHashMap;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct ResourceId(pub u32);
@@ -31,6 +31,9 @@ pub struct ResolvedGraph<'d> {
     pub passes: Vec<ResolvedPass>,
     /// Effective origin of each resource: the output is always imported.
     pub origins: Vec<Origin>,
+    /// Resource names, shared with the plan.
+    pub names: Vec<crate::plan::Name>,
+    pub pass_names: Vec<crate::plan::Name>,
 }
 
 pub struct ResolvedPass {
@@ -75,7 +78,8 @@ impl<'d> ResolvedGraph<'d> {
 }
 
 pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGraph<'d> {
-    let mut resource_ids: HashMap<&str, ResourceId> = HashMap::new();
+    let mut resource_ids: FxHashMap<&str, ResourceId> = FxHashMap::default();
+    resource_ids.reserve(desc.resources.len());
     for (i, r) in desc.resources.iter().enumerate() {
         if let Some(first) = resource_ids.get(r.name.value.as_str()) {
             diags.push(
@@ -86,7 +90,8 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         }
         resource_ids.insert(&r.name.value, ResourceId(i as u32));
     }
-    let mut pass_ids: HashMap<&str, PassIndex> = HashMap::new();
+    let mut pass_ids: FxHashMap<&str, PassIndex> = FxHashMap::default();
+    pass_ids.reserve(desc.passes.len());
     for (i, p) in desc.passes.iter().enumerate() {
         if let Some(first) = pass_ids.get(p.name.value.as_str()) {
             diags.push(
@@ -131,7 +136,10 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
     }
 
     let mut passes = Vec::with_capacity(desc.passes.len());
-    for p in &desc.passes {
+    // Which pass last accessed each resource, and where: finds a resource listed twice in
+    // one pass without a table per pass.
+    let mut seen_by: Vec<(u32, Span)> = vec![(u32::MAX, desc.output.span); desc.resources.len()];
+    for (pi, p) in desc.passes.iter().enumerate() {
         let kind = kinds::kind(&p.kind.value);
         if kind.is_none() {
             let d = Diagnostic::error("unknown-kind", p.kind.span, format!("unknown pass kind `{}`", p.kind.value));
@@ -141,8 +149,7 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
                 None => d.with_hint(format!("known kinds: {known}")),
             });
         }
-        let mut accesses = Vec::new();
-        let mut seen: HashMap<ResourceId, Span> = HashMap::new();
+        let mut accesses = Vec::with_capacity(p.reads.len() + p.writes.len());
         for a in p.reads.iter().chain(&p.writes) {
             let Some(&id) = resource_ids.get(a.resource.value.as_str()) else {
                 if !broken.contains(&a.resource.value) {
@@ -150,7 +157,8 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
                 }
                 continue;
             };
-            if let Some(first) = seen.get(&id) {
+            if seen_by[id.index()].0 == pi as u32 {
+                let first = &seen_by[id.index()].1;
                 diags.push(
                     Diagnostic::error(
                         "read-write-conflict",
@@ -162,7 +170,7 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
                 );
                 continue;
             }
-            seen.insert(id, a.resource.span);
+            seen_by[id.index()] = (pi as u32, a.resource.span);
             let is_texture = matches!(desc.resources[id.index()].kind, ResourceKind::Texture(_));
             if let Some(texture_only) = a.access.value.texture_only()
                 && texture_only != is_texture
@@ -212,16 +220,24 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
     }
     // A resource declared in this file that no pass touches is likely a typo or leftover.
     // Resources a variant inherits from its base and leaves unused are expected.
+    let mut used = vec![false; desc.resources.len()];
+    for a in passes.iter().flat_map(|p| &p.accesses) {
+        used[a.resource.index()] = true;
+    }
+    if let Some(out) = output {
+        used[out.index()] = true;
+    }
     for (i, r) in desc.resources.iter().enumerate() {
-        let used = passes.iter().any(|p| p.accesses.iter().any(|a| a.resource.index() == i)) || output == Some(ResourceId(i as u32));
-        if !used && r.name.span.file == desc.file {
+        if !used[i] && r.name.span.file == desc.file {
             diags.push(
                 Diagnostic::warning("unused-resource", r.name.span, format!("resource `{}` is declared but no pass uses it", r.name.value))
                     .with_hint("remove it, or add it to a pass's `reads` or `writes`"),
             );
         }
     }
-    ResolvedGraph { desc, output, passes, origins }
+    let names = desc.resources.iter().map(|r| crate::plan::Name::from(r.name.value.as_str())).collect();
+    let pass_names = desc.passes.iter().map(|p| crate::plan::Name::from(p.name.value.as_str())).collect();
+    ResolvedGraph { desc, output, passes, origins, names, pass_names }
 }
 
 #[cfg(test)]

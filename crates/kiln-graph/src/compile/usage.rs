@@ -105,7 +105,7 @@ pub enum Hazard {
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Transition {
-    pub resource: String,
+    pub resource: crate::plan::Name,
     pub before: State,
     pub after: State,
     /// `None` for a first use or a read-to-read state change.
@@ -129,7 +129,7 @@ pub enum Store {
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlannedAccess {
-    pub resource: String,
+    pub resource: crate::plan::Name,
     pub access: Access,
     pub optional: bool,
     pub load: Option<Load>,
@@ -172,7 +172,7 @@ pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, Res
             };
             let needed = hazard.is_some() || before != after;
             if needed {
-                list.push(Transition { resource: g.resource_name(a.resource).to_string(), before, after, hazard });
+                list.push(Transition { resource: g.names[a.resource.index()].clone(), before, after, hazard });
             }
             last[r] = (after, writes);
         }
@@ -203,7 +203,7 @@ pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, Res
             if load == Some(Load::Load) || store == Some(Store::Store) {
                 transient_attachment[r] = false;
             }
-            list.push(PlannedAccess { resource: g.resource_name(a.resource).to_string(), access: a.access, optional: a.optional, load, store });
+            list.push(PlannedAccess { resource: g.names[a.resource.index()].clone(), access: a.access, optional: a.optional, load, store });
         }
         for a in &kept[step] {
             let r = a.resource.index();
@@ -247,11 +247,11 @@ mod tests {
         let l = crate::compile::lifetimes::lifetimes(&g, &order, &[]);
         let u = derive(&g, &order, &[], &l);
         // Depth: written, then read-only twice: one RAW transition, none for the second read.
-        assert_eq!(u.transitions[1].iter().find(|t| t.resource == "depth").unwrap().hazard, Some(Hazard::Raw));
-        assert!(u.transitions[2].iter().all(|t| t.resource != "depth"));
+        assert_eq!(u.transitions[1].iter().find(|t| &*t.resource == "depth").unwrap().hazard, Some(Hazard::Raw));
+        assert!(u.transitions[2].iter().all(|t| &*t.resource != "depth"));
         // HDR: cleared, then loaded (RAW on the attachment), then sampled.
-        assert_eq!(u.transitions[2].iter().find(|t| t.resource == "hdr").unwrap().hazard, Some(Hazard::Raw));
-        assert_eq!(u.accesses[1].iter().find(|a| a.resource == "hdr").unwrap().store, Some(Store::Store));
+        assert_eq!(u.transitions[2].iter().find(|t| &*t.resource == "hdr").unwrap().hazard, Some(Hazard::Raw));
+        assert_eq!(u.accesses[1].iter().find(|a| &*a.resource == "hdr").unwrap().store, Some(Store::Store));
         assert_eq!(u.usages[0], RENDER_ATTACHMENT);
         assert_eq!(u.usages[1], RENDER_ATTACHMENT | TEXTURE_BINDING);
         // Depth is only ever an attachment and never stored past the last reader.
@@ -271,10 +271,10 @@ mod tests {
         let order = [PassIndex(0)];
         let l = crate::compile::lifetimes::lifetimes(&g, &order, &[]);
         let u = derive(&g, &order, &[], &l);
-        let depth = u.accesses[0].iter().find(|a| a.resource == "depth").unwrap();
+        let depth = u.accesses[0].iter().find(|a| &*a.resource == "depth").unwrap();
         assert_eq!((depth.load, depth.store), (Some(Load::Clear), Some(Store::Discard)));
         assert!(u.transient_attachment[0]);
-        let out = u.accesses[0].iter().find(|a| a.resource == "out").unwrap();
+        let out = u.accesses[0].iter().find(|a| &*a.resource == "out").unwrap();
         assert_eq!(out.store, Some(Store::Store), "the output is always stored");
     }
 }

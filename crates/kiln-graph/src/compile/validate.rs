@@ -62,6 +62,10 @@ fn check_access(g: &ResolvedGraph, a: &PassAccess, sizes: &[Option<ResourceSize>
     let name = g.resource_name(a.resource);
     let decl = g.desc.resources[a.resource.index()].span;
     let format = t.format;
+    // Plain reads need no format check; skip the feature table for them.
+    if matches!(a.access, Access::Sampled(SampleKind::Auto) | Access::CopySrc | Access::CopyDst) {
+        return;
+    }
     let features = format.guaranteed_format_features(wgpu_types::Features::empty());
     let fname = crate::formats::format_name(format);
     let err = |code, msg: String| Diagnostic::error(code, a.span, msg).with_label(decl, "declared here");
