@@ -99,14 +99,13 @@ pub fn synth_graph(o: &SynthOptions) -> SynthGraph {
         if !resources.is_empty() {
             for _ in 0..1 + rng.below(2) {
                 // Frames are pipelines: mostly the last few results, sometimes one from a
-                // few dozen passes back, rarely one from anywhere (a depth buffer, say).
-                let window = match rng.below(100) {
-                    0..85 => 6,
-                    85..98 => 64,
-                    _ => resources.len(),
+                // few dozen passes back, and now and then one of the first few resources,
+                // which play the part of frame-wide inputs such as depth or the G-buffer.
+                let r = match rng.below(100) {
+                    0..85 => resources.len() - 1 - rng.below(6.min(resources.len())),
+                    85..98 => resources.len() - 1 - rng.below(64.min(resources.len())),
+                    _ => rng.below(8.min(resources.len())),
                 };
-                let back = 1 + rng.below(window.min(resources.len()));
-                let r = resources.len() - back;
                 if !rd.contains(&r) {
                     rd.push(r);
                 }

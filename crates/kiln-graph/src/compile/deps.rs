@@ -47,9 +47,9 @@ impl ResourceUsers {
 pub struct DepGraph {
     pub edges: Vec<Edge>,
     /// Outgoing edge indices per pass.
-    pub out: Vec<Vec<u32>>,
+    pub out: Adjacency,
     /// Incoming edge indices per pass.
-    pub inc: Vec<Vec<u32>>,
+    pub inc: Adjacency,
     pub users: Vec<ResourceUsers>,
     /// A topological order of all passes (declaration order breaks ties); `None` on a cycle.
     pub topo: Option<Vec<PassIndex>>,
@@ -102,12 +102,8 @@ pub fn build(g: &ResolvedGraph, diags: &mut Diagnostics) -> DepGraph {
         }
     }
     edges.retain(|e| e.from != e.to);
-    let mut out = vec![Vec::new(); n];
-    let mut inc = vec![Vec::new(); n];
-    for (i, e) in edges.iter().enumerate() {
-        out[e.from.index()].push(i as u32);
-        inc[e.to.index()].push(i as u32);
-    }
+    let out = Adjacency::new(n, edges.iter().map(|e| e.from.index()));
+    let inc = Adjacency::new(n, edges.iter().map(|e| e.to.index()));
     let mut dg = DepGraph { edges, out, inc, users, topo: None };
     check_reads_have_writers(g, &dg, diags);
     dg.topo = topo_order(&dg, n, &|_| true);
@@ -116,6 +112,40 @@ pub fn build(g: &ResolvedGraph, diags: &mut Diagnostics) -> DepGraph {
         Some(order) => check_writer_order(g, &dg, order, diags),
     }
     dg
+}
+
+/// Edge indices grouped by pass, in one flat array (a pass's list is a slice of it).
+pub struct Adjacency {
+    start: Vec<u32>,
+    edges: Vec<u32>,
+}
+
+impl Adjacency {
+    /// `key_of_edge` gives, for each edge in order, the pass it is listed under.
+    fn new(n: usize, key_of_edge: impl Iterator<Item = usize> + Clone) -> Self {
+        let mut start = vec![0u32; n + 1];
+        for k in key_of_edge.clone() {
+            start[k + 1] += 1;
+        }
+        for i in 0..n {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut edges = vec![0u32; start[n] as usize];
+        for (e, k) in key_of_edge.enumerate() {
+            edges[fill[k] as usize] = e as u32;
+            fill[k] += 1;
+        }
+        Adjacency { start, edges }
+    }
+}
+
+impl std::ops::Index<usize> for Adjacency {
+    type Output = [u32];
+
+    fn index(&self, pass: usize) -> &[u32] {
+        &self.edges[self.start[pass] as usize..self.start[pass + 1] as usize]
+    }
 }
 
 /// Kahn's algorithm over ordering edges among the passes `alive` admits, smallest

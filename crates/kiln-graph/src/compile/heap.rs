@@ -52,8 +52,13 @@ pub fn place(items: &[HeapItem]) -> (Vec<u64>, u64) {
         &[|i| (i.bytes, u64::from(i.life.last - i.life.first))]
     };
     let index = TimeIndex::new(items);
+    let bound = lower_bound(items);
     let mut best: Option<(Vec<u64>, u64)> = None;
     for key in orders {
+        // A placement at the lower bound is optimal; no other order can beat it.
+        if best.as_ref().is_some_and(|b| b.1 == bound) {
+            break;
+        }
         let mut idx: Vec<usize> = (0..items.len()).collect();
         idx.sort_by(|&a, &b| key(&items[b]).cmp(&key(&items[a])).then(items[a].life.first.cmp(&items[b].life.first)).then(a.cmp(&b)));
         let placed = place_in_order(items, &idx, &index);
