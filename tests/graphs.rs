@@ -99,9 +99,9 @@ fn transient_attachments_and_store_ops() {
     assert_eq!(prepass.accesses.iter().find(|a| &*a.resource == "depth").unwrap().store, Some(kiln_graph::compile::usage::Store::Store));
     // Every usage set is exactly what the accesses need.
     let hdr = plan.resources.iter().find(|r| &*r.name == "hdr").unwrap();
-    assert_eq!(hdr.usages, ["TEXTURE_BINDING", "RENDER_ATTACHMENT"]);
+    assert_eq!(hdr.usages.names(), ["TEXTURE_BINDING", "RENDER_ATTACHMENT"]);
     let grid = plan.resources.iter().find(|r| &*r.name == "light_grid").unwrap();
-    assert_eq!(grid.usages, ["STORAGE"]);
+    assert_eq!(grid.usages.names(), ["STORAGE"]);
 }
 
 #[test]

@@ -57,7 +57,7 @@ pub struct PlannedResource {
     pub name: Name,
     pub origin: Origin,
     pub desc: ResourceShape,
-    pub usages: Vec<&'static str>,
+    pub usages: crate::compile::usage::Usages,
     pub lifetime: Lifetime,
     /// Bytes of the resource itself.
     pub bytes: u64,

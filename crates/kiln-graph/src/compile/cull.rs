@@ -42,15 +42,15 @@ pub fn cull(g: &ResolvedGraph, dg: &DepGraph, topo: &[PassIndex], features: Scen
             if !a.access.reads_contents() || g.origins[a.resource.index()] != Origin::Transient {
                 continue;
             }
-            let u = &dg.users[a.resource.index()];
+            let u = dg.users.of(a.resource);
             // Updaters read what overwriters wrote; plain readers read any writer's result.
-            let producers: Vec<PassIndex> = if a.access.writes() { u.overwriters.clone() } else { u.writers().collect() };
-            if producers.iter().any(|w| alive[w.index()]) {
+            let mut producers = u.overwriters.iter().chain(if a.access.writes() { &[][..] } else { u.updaters });
+            if producers.clone().any(|w| alive[w.index()]) {
                 continue;
             }
             if a.optional {
                 dropped.push((p, a.resource));
-            } else if let Some(w) = producers.first() {
+            } else if let Some(w) = producers.next() {
                 alive[p.index()] = false;
                 reason[p.index()] = Some(format!("input `{}` has no producer (`{}` culled)", g.resource_name(a.resource), g.pass_name(*w)));
                 break;

@@ -28,19 +28,77 @@ pub struct Edge {
     pub keeps_alive: bool,
 }
 
-/// Who touches each resource, by pass, split the way the rules above need.
-#[derive(Default, Clone)]
-pub struct ResourceUsers {
-    pub overwriters: Vec<PassIndex>,
-    pub updaters: Vec<PassIndex>,
+/// Who touches one resource, by pass, split the way the rules above need.
+#[derive(Clone, Copy)]
+pub struct ResourceUsers<'a> {
+    pub overwriters: &'a [PassIndex],
+    pub updaters: &'a [PassIndex],
     /// Readers with a required read.
-    pub readers: Vec<PassIndex>,
-    pub optional_readers: Vec<PassIndex>,
+    pub readers: &'a [PassIndex],
+    pub optional_readers: &'a [PassIndex],
 }
 
-impl ResourceUsers {
-    pub fn writers(&self) -> impl Iterator<Item = PassIndex> + '_ {
-        self.overwriters.iter().chain(&self.updaters).copied()
+impl<'a> ResourceUsers<'a> {
+    pub fn writers(&self) -> impl Iterator<Item = PassIndex> + Clone + 'a {
+        self.overwriters.iter().chain(self.updaters).copied()
+    }
+}
+
+/// The users of every resource in one flat array, grouped by resource and then by role.
+pub struct Users {
+    passes: Vec<PassIndex>,
+    /// Per resource, where each role's group starts (and where the next resource starts).
+    starts: Vec<u32>,
+}
+
+const ROLES: usize = 4;
+
+impl Users {
+    fn new(g: &ResolvedGraph) -> Users {
+        let role = |a: &super::resolve::PassAccess| match (a.access.writes(), a.access.reads_contents(), a.optional) {
+            (true, false, _) => 0,
+            (true, true, _) => 1,
+            (false, _, false) => 2,
+            (false, _, true) => 3,
+        };
+        let key = |a: &super::resolve::PassAccess| a.resource.index() * ROLES + role(a);
+        let mut starts = vec![0u32; g.resource_count() * ROLES + 1];
+        for a in g.passes.iter().flat_map(|p| &p.accesses) {
+            starts[key(a) + 1] += 1;
+        }
+        for i in 0..starts.len() - 1 {
+            starts[i + 1] += starts[i];
+        }
+        let mut fill = starts.clone();
+        let mut passes = vec![PassIndex(0); *starts.last().expect("one entry at least") as usize];
+        for (i, p) in g.passes.iter().enumerate() {
+            for a in &p.accesses {
+                let k = key(a);
+                passes[fill[k] as usize] = PassIndex(i as u32);
+                fill[k] += 1;
+            }
+        }
+        Users { passes, starts }
+    }
+
+    pub fn of(&self, r: ResourceId) -> ResourceUsers<'_> {
+        let group = |role: usize| {
+            let k = r.index() * ROLES + role;
+            &self.passes[self.starts[k] as usize..self.starts[k + 1] as usize]
+        };
+        ResourceUsers { overwriters: group(0), updaters: group(1), readers: group(2), optional_readers: group(3) }
+    }
+
+    pub fn len(&self) -> usize {
+        (self.starts.len() - 1) / ROLES
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = (usize, ResourceUsers<'_>)> {
+        (0..self.len()).map(|r| (r, self.of(ResourceId(r as u32))))
     }
 }
 
@@ -50,37 +108,24 @@ pub struct DepGraph {
     pub out: Adjacency,
     /// Incoming edge indices per pass.
     pub inc: Adjacency,
-    pub users: Vec<ResourceUsers>,
+    pub users: Users,
     /// A topological order of all passes (declaration order breaks ties); `None` on a cycle.
     pub topo: Option<Vec<PassIndex>>,
 }
 
 pub fn build(g: &ResolvedGraph, diags: &mut Diagnostics) -> DepGraph {
     let n = g.pass_count();
-    let mut users = vec![ResourceUsers::default(); g.resource_count()];
-    for (i, p) in g.passes.iter().enumerate() {
-        let pi = PassIndex(i as u32);
-        for a in &p.accesses {
-            let u = &mut users[a.resource.index()];
-            if a.access.writes() {
-                if a.access.reads_contents() { u.updaters.push(pi) } else { u.overwriters.push(pi) }
-            } else if a.optional {
-                u.optional_readers.push(pi);
-            } else {
-                u.readers.push(pi);
-            }
-        }
-    }
+    let users = Users::new(g);
     let mut edges = Vec::new();
-    for (r, u) in users.iter().enumerate() {
+    for (r, u) in users.iter() {
         let rid = Some(ResourceId(r as u32));
         let data = |from, to| Edge { from, to, resource: rid, orders: true, keeps_alive: true };
-        for &w in &u.overwriters {
-            for &m in &u.updaters {
+        for &w in u.overwriters {
+            for &m in u.updaters {
                 edges.push(data(w, m));
             }
         }
-        let readers = u.readers.iter().chain(&u.optional_readers);
+        let readers = u.readers.iter().chain(u.optional_readers);
         if g.origins[r] == Origin::History {
             for &rd in readers {
                 for w in u.writers() {
@@ -174,7 +219,7 @@ pub fn topo_order(dg: &DepGraph, n: usize, alive: &dyn Fn(usize) -> bool) -> Opt
 }
 
 fn check_reads_have_writers(g: &ResolvedGraph, dg: &DepGraph, diags: &mut Diagnostics) {
-    for (r, u) in dg.users.iter().enumerate() {
+    for (r, u) in dg.users.iter() {
         if g.origins[r] != Origin::Transient || !u.overwriters.is_empty() {
             continue;
         }
@@ -184,7 +229,7 @@ fn check_reads_have_writers(g: &ResolvedGraph, dg: &DepGraph, diags: &mut Diagno
             g.passes[p.index()].accesses.iter().find(|a| a.resource.index() == r).map(|a| a.span).unwrap_or(decl)
         };
         if u.updaters.is_empty() {
-            for &rd in &u.readers {
+            for &rd in u.readers {
                 diags.push(
                     Diagnostic::error("never-written", span_of(rd), format!("`{}` reads `{name}`, but no pass writes it", g.pass_name(rd)))
                         .with_label(decl, "declared here")
@@ -192,7 +237,7 @@ fn check_reads_have_writers(g: &ResolvedGraph, dg: &DepGraph, diags: &mut Diagno
                 );
             }
         } else {
-            for &m in &u.updaters {
+            for &m in u.updaters {
                 diags.push(
                     Diagnostic::error("never-written", span_of(m), format!("`{}` loads `{name}`, but no pass initializes it", g.pass_name(m)))
                         .with_label(decl, "declared here")
@@ -273,7 +318,7 @@ fn check_writer_order(g: &ResolvedGraph, dg: &DepGraph, order: &[PassIndex], dia
     }
     let mut stamp = vec![0u32; g.pass_count()];
     let mut generation = 0u32;
-    for (r, u) in dg.users.iter().enumerate() {
+    for (r, u) in dg.users.iter() {
         let mut writers: Vec<PassIndex> = u.writers().collect();
         if writers.len() < 2 {
             continue;

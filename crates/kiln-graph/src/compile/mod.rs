@@ -105,9 +105,9 @@ pub fn compile_timed(desc: &GraphDesc, options: &CompileOptions, diags: &mut Dia
     let topo = dg.topo.clone().expect("no cycle when there are no errors");
     let culled = times.run("cull", || cull::cull(&g, &dg, &topo, options.features));
     let output = g.output?;
-    if !dg.users[output.index()].writers().any(|w| culled.alive[w.index()]) {
+    if !dg.users.of(output).writers().any(|w| culled.alive[w.index()]) {
         let d = Diagnostic::error("no-output", desc.output.span, format!("nothing writes the output `{}`", desc.output.value));
-        diags.push(if dg.users[output.index()].writers().next().is_some() {
+        diags.push(if dg.users.of(output).writers().next().is_some() {
             d.with_hint("every pass that writes it was culled for this scene; see the culled passes")
         } else {
             d.with_hint("add a pass that writes it, e.g. a `tonemap` fullscreen pass")
@@ -179,8 +179,7 @@ fn assemble(
             depth_or_layers: e.depth_or_layers,
             mips: e.mips,
             samples: e.samples,
-            usages: usage::usage_names(*bits),
-            usage_bits: *bits,
+            usages: usage::Usages(*bits),
             transient_attachment: *transient,
             bytes: align_up(e.bytes(), HEAP_ALIGNMENT),
             resources: Vec::new(),
@@ -226,7 +225,7 @@ fn assemble(
                 name: g.names[i].clone(),
                 origin: g.origins[i],
                 desc,
-                usages: usage::usage_names(usage.usages[i]),
+                usages: usage::Usages(usage.usages[i]),
                 lifetime: lifetimes[i].expect("used"),
                 bytes: sizes[i].bytes(),
                 heap_bytes: aligned[i],

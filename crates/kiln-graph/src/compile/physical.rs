@@ -5,7 +5,8 @@ use super::extent::TextureExtent;
 use super::lifetimes::Lifetime;
 use serde::Serialize;
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use crate::hash::FxHashMap;
+use std::collections::BinaryHeap;
 
 #[derive(Clone, Copy, Debug)]
 pub struct ReuseCandidate {
@@ -25,9 +26,7 @@ pub struct PhysicalTexture {
     pub depth_or_layers: u32,
     pub mips: u32,
     pub samples: u32,
-    pub usages: Vec<&'static str>,
-    #[serde(skip)]
-    pub usage_bits: u32,
+    pub usages: super::usage::Usages,
     pub transient_attachment: bool,
     pub bytes: u64,
     pub resources: Vec<crate::plan::Name>,
@@ -39,7 +38,7 @@ pub struct PhysicalTexture {
 pub fn assign(candidates: &[ReuseCandidate]) -> (Vec<u32>, Vec<(TextureExtent, bool, u32)>) {
     let mut order: Vec<usize> = (0..candidates.len()).collect();
     order.sort_by_key(|&i| (candidates[i].life.first, i));
-    let mut free_by_class: HashMap<(TextureExtent, bool), BinaryHeap<Reverse<(u32, u32)>>> = HashMap::new();
+    let mut free_by_class: FxHashMap<(TextureExtent, bool), BinaryHeap<Reverse<(u32, u32)>>> = FxHashMap::default();
     let mut slots: Vec<(TextureExtent, bool, u32)> = Vec::new();
     let mut slot_of = vec![0u32; candidates.len()];
     for i in order {

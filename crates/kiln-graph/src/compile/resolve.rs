@@ -102,13 +102,13 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         }
         pass_ids.insert(&p.name.value, PassIndex(i as u32));
     }
-    let resource_names: Vec<&str> = desc.resources.iter().map(|r| r.name.value.as_str()).collect();
-    let pass_names: Vec<&str> = desc.passes.iter().map(|p| p.name.value.as_str()).collect();
+    let resource_names = || desc.resources.iter().map(|r| r.name.value.as_str());
+    let pass_names = || desc.passes.iter().map(|p| p.name.value.as_str());
 
     let broken = &desc.broken;
     let unknown_resource = |name: &str, span: Span| {
         let d = Diagnostic::error("unknown-resource", span, format!("unknown resource `{name}`"));
-        match did_you_mean(name, resource_names.iter().copied()) {
+        match did_you_mean(name, resource_names()) {
             Some(h) => d.with_hint(h),
             None => d.with_hint("declare it under `resources`"),
         }
@@ -201,7 +201,7 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
                 None if broken.contains(&a.value) => {}
                 None => {
                     let d = Diagnostic::error("unknown-pass", a.span, format!("unknown pass `{}`", a.value));
-                    diags.push(match did_you_mean(&a.value, pass_names.iter().copied()) {
+                    diags.push(match did_you_mean(&a.value, pass_names()) {
                         Some(h) => d.with_hint(h),
                         None => d,
                     });

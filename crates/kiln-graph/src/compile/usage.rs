@@ -32,8 +32,24 @@ const USAGE_NAMES: [(u32, &str); 10] = [
     (INDIRECT, "INDIRECT"),
 ];
 
-pub fn usage_names(bits: u32) -> Vec<&'static str> {
-    USAGE_NAMES.iter().filter(|(b, _)| bits & b != 0).map(|(_, n)| *n).collect()
+pub fn usage_names(bits: u32) -> impl Iterator<Item = &'static str> {
+    USAGE_NAMES.iter().filter(move |(b, _)| bits & b != 0).map(|(_, n)| *n)
+}
+
+/// A set of usage flags; serialized as the list of their wgpu names.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Usages(pub u32);
+
+impl Usages {
+    pub fn names(self) -> Vec<&'static str> {
+        usage_names(self.0).collect()
+    }
+}
+
+impl Serialize for Usages {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(usage_names(self.0))
+    }
 }
 
 pub fn usage_of(access: Access, is_texture: bool) -> u32 {

@@ -105,7 +105,7 @@ pub fn plan_to_text(p: &Plan) -> String {
             _ => "-".into(),
         };
         let offset = r.heap_offset.map(|o| o.to_string()).unwrap_or_else(|| "-".into());
-        let mut usages = r.usages.join("|");
+        let mut usages = r.usages.names().join("|");
         if r.transient_attachment {
             usages.push_str(" (transient attachment)");
         }
