@@ -81,7 +81,7 @@ fn variants_differ_from_their_base_only_where_they_say() {
     expected.retain(|n| !n.starts_with("gtao"));
     assert_eq!(names(&no_ao), expected);
     assert_eq!(no_ao.passes.iter().find(|p| &*p.name == "forward").unwrap().defaulted.iter().map(|s| &**s).collect::<Vec<_>>(), ["ao"]);
-    assert!(no_ao.unused_resources.iter().any(|r| r == "ao"));
+    assert!(no_ao.unused_resources.iter().any(|r| &**r == "ao"));
     let cheap = compile_file(&root().join("graphs/forward_plus_cheap_clouds.graph.ron"), &CompileOptions::default());
     let clouds = cheap.passes.iter().find(|p| &*p.name == "clouds").unwrap();
     assert!(clouds.params.iter().any(|(n, v)| n == "steps" && *v == kiln_graph::compile::validate::ParamValue::U32(32)));

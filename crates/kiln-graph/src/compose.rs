@@ -122,32 +122,32 @@ fn apply_variant(mut base: GraphDesc, v: GraphFile, diags: &mut Diagnostics) -> 
         base.output = output;
     }
     for r in &v.remove_resources {
-        match base.resources.iter().position(|x| x.name.value == r.value) {
+        match base.resources.iter().position(|x| *x.name.value == *r.value) {
             Some(i) => {
                 base.resources.remove(i);
             }
-            None => diags.push(unknown_in_base("resource", r, base.resources.iter().map(|x| x.name.value.as_str()))),
+            None => diags.push(unknown_in_base("resource", r, base.resources.iter().map(|x| x.name.value.as_ref()))),
         }
     }
     for p in &v.remove_passes {
-        match base.passes.iter().position(|x| x.name.value == p.value) {
+        match base.passes.iter().position(|x| *x.name.value == *p.value) {
             Some(i) => {
                 base.passes.remove(i);
             }
-            None => diags.push(unknown_in_base("pass", p, base.passes.iter().map(|x| x.name.value.as_str()))),
+            None => diags.push(unknown_in_base("pass", p, base.passes.iter().map(|x| x.name.value.as_ref()))),
         }
     }
     for r in v.resources {
-        replace_or_push(&mut base.resources, r, |x: &ResourceDesc| x.name.value.clone());
+        replace_or_push(&mut base.resources, r, |x: &ResourceDesc| x.name.value.to_string());
     }
     for p in v.passes {
-        replace_or_push(&mut base.passes, p, |x: &PassDesc| x.name.value.clone());
+        replace_or_push(&mut base.passes, p, |x: &PassDesc| x.name.value.to_string());
     }
     for patch in v.overrides {
-        match base.passes.iter_mut().find(|x| x.name.value == patch.pass.value) {
+        match base.passes.iter_mut().find(|x| *x.name.value == *patch.pass.value) {
             Some(pass) => apply_patch(pass, patch),
             None => {
-                let names: Vec<String> = base.passes.iter().map(|x| x.name.value.clone()).collect();
+                let names: Vec<String> = base.passes.iter().map(|x| x.name.value.to_string()).collect();
                 diags.push(unknown_in_base("pass", &patch.pass, names.iter().map(String::as_str)));
             }
         }

@@ -21,7 +21,7 @@ pub struct GraphDesc {
 
 #[derive(Clone, Debug)]
 pub struct ResourceDesc {
-    pub name: Spanned<String>,
+    pub name: Spanned<crate::plan::Name>,
     pub kind: ResourceKind,
     pub origin: Spanned<Origin>,
     /// The whole declaration, for "defined here" labels.
@@ -85,7 +85,7 @@ pub enum BufferSize {
 
 #[derive(Clone, Debug)]
 pub struct PassDesc {
-    pub name: Spanned<String>,
+    pub name: Spanned<crate::plan::Name>,
     pub kind: Spanned<String>,
     pub shader: Option<Spanned<String>>,
     pub entry: Option<Spanned<String>>,

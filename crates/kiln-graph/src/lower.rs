@@ -102,7 +102,7 @@ impl Lowerer<'_> {
         }
         let mut seen: Vec<&str> = Vec::new();
         for f in fields {
-            if !allowed.contains(&f.name.value.as_str()) {
+            if !allowed.contains(&f.name.value.as_ref()) {
                 let mut d = Diagnostic::error(
                     "unknown-field",
                     f.name.span,
@@ -114,7 +114,7 @@ impl Lowerer<'_> {
                     None => d.with_hint(valid),
                 };
                 self.err(d);
-            } else if seen.contains(&f.name.value.as_str()) {
+            } else if seen.contains(&f.name.value.as_ref()) {
                 self.err(Diagnostic::error("duplicate", f.name.span, format!("field `{}` is given twice", f.name.value)));
             }
             seen.push(&f.name.value);
@@ -322,6 +322,7 @@ impl Lowerer<'_> {
     }
 
     fn resource(&mut self, name: Spanned<String>, v: &Value) -> Option<ResourceDesc> {
+        let name = Spanned::new(crate::plan::Name::from(name.value), name.span);
         let (kind, _) = self.variant(v, "resource", &["Texture", "Buffer"])?;
         if kind.value == "Texture" {
             let mut f = self.open_struct(v, "Texture", TEXTURE_FIELDS)?;
@@ -485,6 +486,7 @@ impl Lowerer<'_> {
         let slots = f.take("slots").map(|s| self.slots(s)).unwrap_or_default();
         let label = f.take("label").and_then(|s| self.string(s)).map(|s| s.value);
         let group = f.take("group").and_then(|s| self.string(s)).map(|s| s.value);
+        let name = Spanned::new(crate::plan::Name::from(name.value), name.span);
         Some(PassDesc { name, kind, shader, entry, reads, writes, params, when, side_effect, after, slots, label, group, span: v.span })
     }
 

@@ -27,7 +27,7 @@ pub struct Plan {
     /// Resources used by kept passes, in declaration order.
     pub resources: Vec<PlannedResource>,
     /// Declared resources no kept pass uses.
-    pub unused_resources: Vec<String>,
+    pub unused_resources: Vec<Name>,
     pub physical_textures: Vec<PhysicalTexture>,
     pub buffer_arena_bytes: u64,
     pub memory: Memory,
@@ -37,7 +37,7 @@ pub struct Plan {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlannedPass {
     pub name: Name,
-    pub kind: Name,
+    pub kind: &'static str,
     pub shader: Option<String>,
     pub entry: Option<String>,
     pub label: Option<String>,

@@ -194,5 +194,5 @@ fn brute_force_kept(text: &str, features: SceneFeatures) -> HashSet<String> {
         }
         false
     };
-    (0..passes.len()).filter(|&i| alive[i] && reaches_root(i)).map(|i| passes[i].name.value.clone()).collect()
+    (0..passes.len()).filter(|&i| alive[i] && reaches_root(i)).map(|i| passes[i].name.value.to_string()).collect()
 }

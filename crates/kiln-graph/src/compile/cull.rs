@@ -84,7 +84,7 @@ pub fn cull(g: &ResolvedGraph, dg: &DepGraph, topo: &[PassIndex], features: Scen
             reason[i] = Some("output unused: nothing it writes reaches the output or a side-effect pass".into());
         }
         if let Some(r) = reason[i].take() {
-            culled.push(CulledPass { pass: g.pass_names[i].clone(), reason: r });
+            culled.push(CulledPass { pass: g.desc.passes[i].name.value.clone(), reason: r });
         }
     }
     CullResult { alive, culled, dropped }

@@ -128,9 +128,9 @@ fn size_of(
                 SizeSpec::Fixed(w, h) => Some((*w, *h)),
                 SizeSpec::Scaled(f) => scaled(*f, out_w, out_h, t.size.span, diags),
                 SizeSpec::SameAs { name, scale } => {
-                    match g.desc.resources.iter().position(|x| x.name.value == name.value) {
+                    match g.desc.resources.iter().position(|x| *x.name.value == *name.value) {
                         None => {
-                            let names = g.desc.resources.iter().map(|x| x.name.value.as_str());
+                            let names = g.desc.resources.iter().map(|x| x.name.value.as_ref());
                             let mut d = Diagnostic::error("unknown-resource", name.span, format!("unknown resource `{}`", name.value));
                             if let Some(h) = crate::diagnostic::did_you_mean(&name.value, names) {
                                 d = d.with_hint(h);

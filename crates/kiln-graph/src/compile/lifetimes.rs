@@ -54,7 +54,7 @@ mod tests {
         let g = resolve(&d, &mut diags);
         let order = [PassIndex(0), PassIndex(1), PassIndex(2)];
         let l = lifetimes(&g, &order, &[]);
-        let by_name = |n: &str| l[d.resources.iter().position(|r| r.name.value == n).unwrap()].unwrap();
+        let by_name = |n: &str| l[d.resources.iter().position(|r| &*r.name.value == n).unwrap()].unwrap();
         assert_eq!(by_name("x"), Lifetime { first: 0, last: 2 });
         assert_eq!(by_name("y"), Lifetime { first: 1, last: 2 });
         // The imported output lives for the whole frame.

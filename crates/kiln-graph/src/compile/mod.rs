@@ -128,7 +128,7 @@ pub fn compile_timed(desc: &GraphDesc, options: &CompileOptions, diags: &mut Dia
         }
     }
     let edges = dg.edges.len();
-    Some(times.run("aliasing+plan", || assemble(&g, options, &sizes, &aligned, &params, &culled, &order, &lifetimes, usage, edges)))
+    Some(times.run("aliasing+plan", || assemble(&g, options, &sizes, &aligned, params, &culled, &order, &lifetimes, usage, edges)))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -137,7 +137,7 @@ fn assemble(
     options: &CompileOptions,
     sizes: &[ResourceSize],
     aligned: &[u64],
-    params: &[Vec<(String, validate::ParamValue)>],
+    mut params: Vec<Vec<(String, validate::ParamValue)>>,
     culled: &cull::CullResult,
     order: &[PassIndex],
     lifetimes: &[Option<lifetimes::Lifetime>],
@@ -186,7 +186,7 @@ fn assemble(
         })
         .collect();
     for (k, r) in tex.iter().enumerate() {
-        physical_textures[slot_of[k] as usize].resources.push(g.names[r.index()].clone());
+        physical_textures[slot_of[k] as usize].resources.push(g.name_of(*r));
     }
     let bufs: Vec<ResourceId> = transients.iter().copied().filter(|r| !g.is_texture(*r)).collect();
     let buf_items: Vec<HeapItem> = bufs
@@ -222,7 +222,7 @@ fn assemble(
                 ResourceSize::Buffer(b) => ResourceShape::Buffer { size: b },
             };
             PlannedResource {
-                name: g.names[i].clone(),
+                name: g.name_of(r),
                 origin: g.origins[i],
                 desc,
                 usages: usage::Usages(usage.usages[i]),
@@ -244,21 +244,21 @@ fn assemble(
         .map(|(step, &p)| {
             let d = &g.desc.passes[p.index()];
             PlannedPass {
-                name: g.pass_names[p.index()].clone(),
-                kind: d.kind.value.as_str().into(),
+                name: g.desc.passes[p.index()].name.value.clone(),
+                kind: g.passes[p.index()].kind.expect("kinds are known when there are no errors").name,
                 shader: d.shader.as_ref().map(|s| s.value.clone()),
                 entry: d.entry.as_ref().map(|s| s.value.clone()),
                 label: d.label.clone(),
                 group: d.group.clone(),
                 side_effect: d.side_effect,
-                params: params[p.index()].clone(),
+                params: std::mem::take(&mut params[p.index()]),
                 slots: g.passes[p.index()]
                     .slots
                     .iter()
                     .filter(|(_, r)| !culled.dropped.contains(&(p, *r)))
-                    .map(|(s, r)| (s.clone(), g.names[r.index()].clone()))
+                    .map(|(s, r)| (s.clone(), g.name_of(*r)))
                     .collect(),
-                defaulted: culled.dropped.iter().filter(|(q, _)| *q == p).map(|(_, r)| g.names[r.index()].clone()).collect(),
+                defaulted: culled.dropped.iter().filter(|(q, _)| *q == p).map(|(_, r)| g.name_of(*r)).collect(),
                 accesses: std::mem::take(&mut usage.accesses[step]),
                 transitions: std::mem::take(&mut usage.transitions[step]),
             }

@@ -31,9 +31,6 @@ pub struct ResolvedGraph<'d> {
     pub passes: Vec<ResolvedPass>,
     /// Effective origin of each resource: the output is always imported.
     pub origins: Vec<Origin>,
-    /// Resource names, shared with the plan.
-    pub names: Vec<crate::plan::Name>,
-    pub pass_names: Vec<crate::plan::Name>,
 }
 
 pub struct ResolvedPass {
@@ -60,6 +57,11 @@ impl<'d> ResolvedGraph<'d> {
         &self.desc.resources[r.index()].name.value
     }
 
+    /// The resource's name, shared with the plan.
+    pub fn name_of(&self, r: ResourceId) -> crate::plan::Name {
+        self.desc.resources[r.index()].name.value.clone()
+    }
+
     pub fn pass_name(&self, p: PassIndex) -> &'d str {
         &self.desc.passes[p.index()].name.value
     }
@@ -81,7 +83,7 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
     let mut resource_ids: FxHashMap<&str, ResourceId> = FxHashMap::default();
     resource_ids.reserve(desc.resources.len());
     for (i, r) in desc.resources.iter().enumerate() {
-        if let Some(first) = resource_ids.get(r.name.value.as_str()) {
+        if let Some(first) = resource_ids.get(r.name.value.as_ref()) {
             diags.push(
                 Diagnostic::error("duplicate", r.name.span, format!("resource `{}` is declared twice", r.name.value))
                     .with_label(desc.resources[first.index()].name.span, "first declared here"),
@@ -93,7 +95,7 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
     let mut pass_ids: FxHashMap<&str, PassIndex> = FxHashMap::default();
     pass_ids.reserve(desc.passes.len());
     for (i, p) in desc.passes.iter().enumerate() {
-        if let Some(first) = pass_ids.get(p.name.value.as_str()) {
+        if let Some(first) = pass_ids.get(p.name.value.as_ref()) {
             diags.push(
                 Diagnostic::error("duplicate", p.name.span, format!("pass `{}` is declared twice", p.name.value))
                     .with_label(desc.passes[first.index()].name.span, "first declared here"),
@@ -102,8 +104,8 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         }
         pass_ids.insert(&p.name.value, PassIndex(i as u32));
     }
-    let resource_names = || desc.resources.iter().map(|r| r.name.value.as_str());
-    let pass_names = || desc.passes.iter().map(|p| p.name.value.as_str());
+    let resource_names = || desc.resources.iter().map(|r| r.name.value.as_ref());
+    let pass_names = || desc.passes.iter().map(|p| p.name.value.as_ref());
 
     let broken = &desc.broken;
     let unknown_resource = |name: &str, span: Span| {
@@ -235,9 +237,7 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
             );
         }
     }
-    let names = desc.resources.iter().map(|r| crate::plan::Name::from(r.name.value.as_str())).collect();
-    let pass_names = desc.passes.iter().map(|p| crate::plan::Name::from(p.name.value.as_str())).collect();
-    ResolvedGraph { desc, output, passes, origins, names, pass_names }
+    ResolvedGraph { desc, output, passes, origins }
 }
 
 #[cfg(test)]

@@ -20,6 +20,9 @@ pub enum ScheduleStrategy {
 pub fn schedule(g: &ResolvedGraph, dg: &DepGraph, alive: &[bool], strategy: ScheduleStrategy, bytes: &[u64]) -> Vec<PassIndex> {
     let n = g.pass_count();
     match strategy {
+        // With nothing culled the order over all passes, found while checking for cycles, is
+        // the answer already.
+        ScheduleStrategy::Declaration if alive.iter().all(|a| *a) => dg.topo.clone().expect("cycles were rejected before scheduling"),
         ScheduleStrategy::Declaration => topo_order(dg, n, &|i| alive[i]).expect("cycles were rejected before scheduling"),
         ScheduleStrategy::MinMemory => {
             let declared = topo_order(dg, n, &|i| alive[i]).expect("cycles were rejected before scheduling");

@@ -167,12 +167,16 @@ pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, Res
     let mut last: Vec<(State, bool)> =
         (0..nr).map(|r| (if g.origins[r] == Origin::Transient { State::Undefined } else { State::External }, false)).collect();
     let mut transitions = Vec::with_capacity(order.len());
-    let mut kept: Vec<Vec<crate::compile::resolve::PassAccess>> = Vec::with_capacity(order.len());
+    // The accesses each step keeps, sorted by resource, in one flat list.
+    let mut kept: Vec<crate::compile::resolve::PassAccess> = Vec::new();
+    let mut kept_start: Vec<usize> = Vec::with_capacity(order.len() + 1);
     for &p in order {
-        let mut accesses: Vec<_> = g.passes[p.index()].accesses.iter().filter(|a| !dropped.contains(&(p, a.resource))).copied().collect();
-        accesses.sort_by_key(|a| a.resource);
+        let begin = kept.len();
+        kept_start.push(begin);
+        kept.extend(g.passes[p.index()].accesses.iter().filter(|a| !dropped.contains(&(p, a.resource))).copied());
+        kept[begin..].sort_by_key(|a| a.resource);
         let mut list = Vec::new();
-        for a in &accesses {
+        for a in &kept[begin..] {
             let r = a.resource.index();
             usages[r] |= usage_of(a.access, g.is_texture(a.resource));
             let (before, before_writes) = last[r];
@@ -188,20 +192,21 @@ pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, Res
             };
             let needed = hazard.is_some() || before != after;
             if needed {
-                list.push(Transition { resource: g.names[a.resource.index()].clone(), before, after, hazard });
+                list.push(Transition { resource: g.name_of(a.resource), before, after, hazard });
             }
             last[r] = (after, writes);
         }
         transitions.push(list);
-        kept.push(accesses);
     }
+    kept_start.push(kept.len());
+    let step_accesses = |step: usize| &kept[kept_start[step]..kept_start[step + 1]];
     // Backwards: does anything after this step read what this step leaves in the resource?
     let mut read_later: Vec<bool> = (0..nr).map(|r| g.origins[r] != Origin::Transient).collect();
     let mut planned: Vec<Vec<PlannedAccess>> = vec![Vec::new(); order.len()];
     let mut transient_attachment: Vec<bool> = (0..nr).map(|r| g.origins[r] == Origin::Transient && lifetimes[r].is_some()).collect();
     for step in (0..order.len()).rev() {
         let mut list = Vec::new();
-        for a in &kept[step] {
+        for a in step_accesses(step) {
             let r = a.resource.index();
             let (load, store) = match a.access {
                 Access::Color(op) | Access::Depth(op) => {
@@ -219,15 +224,15 @@ pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, Res
             if load == Some(Load::Load) || store == Some(Store::Store) {
                 transient_attachment[r] = false;
             }
-            list.push(PlannedAccess { resource: g.names[a.resource.index()].clone(), access: a.access, optional: a.optional, load, store });
+            list.push(PlannedAccess { resource: g.name_of(a.resource), access: a.access, optional: a.optional, load, store });
         }
-        for a in &kept[step] {
+        for a in step_accesses(step) {
             let r = a.resource.index();
             if a.access.writes() && !a.access.reads_contents() {
                 read_later[r] = false;
             }
         }
-        for a in &kept[step] {
+        for a in step_accesses(step) {
             if a.access.reads_contents() {
                 read_later[a.resource.index()] = true;
             }

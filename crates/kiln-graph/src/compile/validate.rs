@@ -158,10 +158,10 @@ fn check_sample_kind(
 fn check_kind_shape(g: &ResolvedGraph, i: usize, kind: &KindSchema, sizes: &[Option<ResourceSize>], limits: &Limits, diags: &mut Diagnostics) {
     let pass = &g.passes[i];
     let desc = &g.desc.passes[i];
-    let colors: Vec<&PassAccess> = pass.accesses.iter().filter(|a| matches!(a.access, Access::Color(_))).collect();
-    let depths: Vec<&PassAccess> =
-        pass.accesses.iter().filter(|a| matches!(a.access, Access::Depth(_) | Access::DepthReadOnly)).collect();
-    let n = colors.len() as u32;
+    let n = pass.accesses.iter().filter(|a| matches!(a.access, Access::Color(_))).count() as u32;
+    let is_depth = |a: &&PassAccess| matches!(a.access, Access::Depth(_) | Access::DepthReadOnly);
+    let depth_count = pass.accesses.iter().filter(is_depth).count();
+    let first_depth = pass.accesses.iter().find(is_depth);
     let kname = kind.name;
     if n < kind.attachments.color_min || n > kind.attachments.color_max {
         let want = if kind.attachments.color_min == kind.attachments.color_max {
@@ -183,10 +183,10 @@ fn check_kind_shape(g: &ResolvedGraph, i: usize, kind: &KindSchema, sizes: &[Opt
         ));
     }
     let depth_ok = match kind.attachments.depth {
-        DepthNeed::None => depths.is_empty(),
-        DepthNeed::Optional => depths.len() <= 1,
-        DepthNeed::Write => depths.len() == 1 && matches!(depths[0].access, Access::Depth(_)),
-        DepthNeed::Any => depths.len() == 1,
+        DepthNeed::None => depth_count == 0,
+        DepthNeed::Optional => depth_count <= 1,
+        DepthNeed::Write => depth_count == 1 && first_depth.is_some_and(|a| matches!(a.access, Access::Depth(_))),
+        DepthNeed::Any => depth_count == 1,
     };
     if !depth_ok {
         let want = match kind.attachments.depth {

@@ -206,7 +206,7 @@ mod tests {
         let v = p(r#"Graph(a: 1, b: [1.5, "x"], c: {"k": Fixed(2, 3)}, d: Output, e: (1, 2))"#).unwrap();
         let ValueKind::Struct { name, fields } = v.kind else { panic!("not a struct") };
         assert_eq!(name.unwrap().value, "Graph");
-        let names: Vec<_> = fields.iter().map(|f| f.name.value.as_str()).collect();
+        let names: Vec<&str> = fields.iter().map(|f| f.name.value.as_str()).collect();
         assert_eq!(names, ["a", "b", "c", "d", "e"]);
         assert_eq!(fields[0].value.kind, ValueKind::Int(1));
         assert_eq!(fields[3].value.kind, ValueKind::Ident("Output".into()));
