@@ -4,14 +4,21 @@
 //! 2 usage or I/O errors.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use kiln_graph::report::{plan_to_dot, plan_to_text, render_diagnostics, DiagnosticFormat};
-use kiln_graph::compile::{compile_timed, StageTimes};
-use kiln_graph::{compile, load_graph, CompileOptions, Diagnostics, FsLoader, LimitsProfile, SceneFeatures, ScheduleStrategy, Sources};
+use kiln_graph::compile::{StageTimes, compile_timed};
+use kiln_graph::report::{DiagnosticFormat, plan_to_dot, plan_to_text, render_diagnostics};
+use kiln_graph::{
+    CompileOptions, Diagnostics, FsLoader, LimitsProfile, SceneFeatures, ScheduleStrategy, Sources,
+    compile, load_graph,
+};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "kiln", version, about = "Kiln render graphs: validate, compile")]
+#[command(
+    name = "kiln",
+    version,
+    about = "Kiln render graphs: validate, compile"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -92,7 +99,9 @@ enum ScheduleArg {
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s.split_once(['x', 'X']).ok_or("expected WIDTHxHEIGHT, e.g. 1920x1080")?;
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or("expected WIDTHxHEIGHT, e.g. 1920x1080")?;
     let w: u32 = w.trim().parse().map_err(|_| format!("bad width `{w}`"))?;
     let h: u32 = h.trim().parse().map_err(|_| format!("bad height `{h}`"))?;
     if w == 0 || h == 0 || w > 65536 || h > 65536 {
@@ -127,8 +136,21 @@ impl From<LimitsArg> for LimitsProfile {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Validate { paths, common, format } => validate(&paths, &common, format.into()),
-        Command::Compile { graph, common, format, diagnostics, size, features, schedule, timings } => {
+        Command::Validate {
+            paths,
+            common,
+            format,
+        } => validate(&paths, &common, format.into()),
+        Command::Compile {
+            graph,
+            common,
+            format,
+            diagnostics,
+            size,
+            features,
+            schedule,
+            timings,
+        } => {
             let options = CompileOptions {
                 width: size.0,
                 height: size.1,
@@ -139,7 +161,14 @@ fn main() -> ExitCode {
                     ScheduleArg::MinMemory => ScheduleStrategy::MinMemory,
                 },
             };
-            compile_one(&graph, &options, &common, format, diagnostics.into(), timings)
+            compile_one(
+                &graph,
+                &options,
+                &common,
+                format,
+                diagnostics.into(),
+                timings,
+            )
         }
     }
 }
@@ -188,7 +217,10 @@ fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> Exi
         if let Some(desc) = load_graph(file, &mut FsLoader, &mut sources, &mut diags) {
             // Validity does not depend on the scene: compile with every feature on, so no
             // pass is culled before it is checked.
-            let options = CompileOptions { limits: common.limits.into(), ..CompileOptions::default() };
+            let options = CompileOptions {
+                limits: common.limits.into(),
+                ..CompileOptions::default()
+            };
             compile(&desc, &options, &mut diags);
         }
         io_error |= diags.items.iter().any(|d| d.code == "io");
@@ -197,12 +229,24 @@ fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> Exi
     }
     print_diagnostics(&all, &sources, format, true);
     if format == DiagnosticFormat::Human {
-        eprintln!("validated {} graph file(s): {} error(s), {} warning(s)", files.len(), all.error_count(), all.warning_count());
+        eprintln!(
+            "validated {} graph file(s): {} error(s), {} warning(s)",
+            files.len(),
+            all.error_count(),
+            all.warning_count()
+        );
     }
     exit_code(&all, common.deny_warnings, io_error)
 }
 
-fn compile_one(graph: &Path, options: &CompileOptions, common: &Common, format: PlanFormat, diag_format: DiagnosticFormat, timings: bool) -> ExitCode {
+fn compile_one(
+    graph: &Path,
+    options: &CompileOptions,
+    common: &Common,
+    format: PlanFormat,
+    diag_format: DiagnosticFormat,
+    timings: bool,
+) -> ExitCode {
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
     let mut times = StageTimes::default();
@@ -214,7 +258,11 @@ fn compile_one(graph: &Path, options: &CompileOptions, common: &Common, format: 
         for (stage, t) in &times.0 {
             eprintln!("{stage:>14} {:>10.1} µs", t.as_secs_f64() * 1e6);
         }
-        eprintln!("{:>14} {:>10.1} µs", "total", times.0.iter().map(|(_, t)| t.as_secs_f64()).sum::<f64>() * 1e6);
+        eprintln!(
+            "{:>14} {:>10.1} µs",
+            "total",
+            times.0.iter().map(|(_, t)| t.as_secs_f64()).sum::<f64>() * 1e6
+        );
     }
     diags.sort();
     // The plan owns stdout here, so diagnostics of every format go to stderr.
@@ -236,7 +284,12 @@ fn compile_one(graph: &Path, options: &CompileOptions, common: &Common, format: 
 
 /// Machine-readable forms go to stdout when nothing else is printed there, so scripts can
 /// read them alone; human text always goes to stderr.
-fn print_diagnostics(diags: &Diagnostics, sources: &Sources, format: DiagnosticFormat, stdout_free: bool) {
+fn print_diagnostics(
+    diags: &Diagnostics,
+    sources: &Sources,
+    format: DiagnosticFormat,
+    stdout_free: bool,
+) {
     let text = render_diagnostics(&diags.items, sources, format);
     if stdout_free && format != DiagnosticFormat::Human {
         print!("{text}");

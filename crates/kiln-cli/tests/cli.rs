@@ -8,7 +8,11 @@ fn root() -> PathBuf {
 }
 
 fn kiln(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kiln")).args(args).current_dir(root()).output().expect("kiln runs")
+    Command::new(env!("CARGO_BIN_EXE_kiln"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("kiln runs")
 }
 
 fn scratch(name: &str, contents: &[u8]) -> PathBuf {
@@ -27,29 +31,63 @@ fn code(o: &Output) -> i32 {
 fn validate_shipped_graphs_succeeds() {
     let o = kiln(&["validate", "graphs/"]);
     assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("validated 5 graph file(s): 0 error(s), 0 warning(s)"));
-    let o = kiln(&["validate", "--limits", "downlevel", "--deny-warnings", "graphs/"]);
+    assert!(
+        String::from_utf8_lossy(&o.stderr)
+            .contains("validated 5 graph file(s): 0 error(s), 0 warning(s)")
+    );
+    let o = kiln(&[
+        "validate",
+        "--limits",
+        "downlevel",
+        "--deny-warnings",
+        "graphs/",
+    ]);
     assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
 }
 
 #[test]
 fn compile_json_has_exactly_the_four_memory_figures() {
-    let o = kiln(&["compile", "graphs/forward_plus.graph.ron", "--format", "json"]);
+    let o = kiln(&[
+        "compile",
+        "graphs/forward_plus.graph.ron",
+        "--format",
+        "json",
+    ]);
     assert_eq!(code(&o), 0);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json plan");
     let memory = v["memory"].as_object().expect("memory object");
     let mut keys: Vec<&str> = memory.keys().map(String::as_str).collect();
     keys.sort();
-    assert_eq!(keys, ["heap_bytes", "lower_bound_bytes", "naive_bytes", "physical_bytes"]);
+    assert_eq!(
+        keys,
+        [
+            "heap_bytes",
+            "lower_bound_bytes",
+            "naive_bytes",
+            "physical_bytes"
+        ]
+    );
     assert!(memory.values().all(|x| x.as_u64().is_some_and(|b| b > 0)));
     // Deterministic across runs.
-    let again = kiln(&["compile", "graphs/forward_plus.graph.ron", "--format", "json"]);
+    let again = kiln(&[
+        "compile",
+        "graphs/forward_plus.graph.ron",
+        "--format",
+        "json",
+    ]);
     assert_eq!(o.stdout, again.stdout);
 }
 
 #[test]
 fn compile_text_lists_culled_passes_with_reasons() {
-    let o = kiln(&["compile", "graphs/forward_plus.graph.ron", "--features", "sun,sun_shadows", "--size", "320x180"]);
+    let o = kiln(&[
+        "compile",
+        "graphs/forward_plus.graph.ron",
+        "--features",
+        "sun,sun_shadows",
+        "--size",
+        "320x180",
+    ]);
     assert_eq!(code(&o), 0);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("plan `forward_plus` at 320x180"));
@@ -61,34 +99,77 @@ fn compile_text_lists_culled_passes_with_reasons() {
 fn dot_output_is_accepted_by_graphviz() {
     let o = kiln(&["compile", "graphs/deferred.graph.ron", "--format", "dot"]);
     assert_eq!(code(&o), 0);
-    let dot = Command::new("dot").arg("-Tsvg").stdin(std::process::Stdio::piped()).stdout(std::process::Stdio::piped()).spawn();
+    let dot = Command::new("dot")
+        .arg("-Tsvg")
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn();
     // graphviz is installed by scripts/test.sh; without it this check cannot be made.
     let mut child = dot.expect("graphviz `dot` must be installed (scripts/test.sh installs it)");
     use std::io::Write;
     child.stdin.take().unwrap().write_all(&o.stdout).unwrap();
     let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(String::from_utf8_lossy(&out.stdout).contains("<svg"));
 }
 
 #[test]
 fn exit_codes() {
-    let bad = scratch("bad.graph.ron", b"Graph(name: \"x\", output: \"ldr\", resources: {}, passes: [])");
+    let bad = scratch(
+        "bad.graph.ron",
+        b"Graph(name: \"x\", output: \"ldr\", resources: {}, passes: [])",
+    );
     let o = kiln(&["validate", bad.to_str().unwrap()]);
     assert_eq!(code(&o), 1, "errors in the input");
     assert!(String::from_utf8_lossy(&o.stderr).contains("unknown resource `ldr`"));
-    assert_eq!(code(&kiln(&["validate", "no/such/file.graph.ron"])), 2, "missing file");
-    assert_eq!(code(&kiln(&["compile", "graphs/minimal.graph.ron", "--size", "wide"])), 2, "bad option");
-    assert_eq!(code(&kiln(&["compile", "graphs/minimal.graph.ron", "--features", "local_light"])), 2, "unknown feature");
+    assert_eq!(
+        code(&kiln(&["validate", "no/such/file.graph.ron"])),
+        2,
+        "missing file"
+    );
+    assert_eq!(
+        code(&kiln(&[
+            "compile",
+            "graphs/minimal.graph.ron",
+            "--size",
+            "wide"
+        ])),
+        2,
+        "bad option"
+    );
+    assert_eq!(
+        code(&kiln(&[
+            "compile",
+            "graphs/minimal.graph.ron",
+            "--features",
+            "local_light"
+        ])),
+        2,
+        "unknown feature"
+    );
     assert_eq!(code(&kiln(&["frobnicate"])), 2, "unknown command");
-    let unreadable_base = scratch("v.graph.ron", b"Graph(extends: \"missing.graph.ron\", name: \"v\")");
-    assert_eq!(code(&kiln(&["validate", unreadable_base.to_str().unwrap()])), 1, "a bad `extends` is an input error");
+    let unreadable_base = scratch(
+        "v.graph.ron",
+        b"Graph(extends: \"missing.graph.ron\", name: \"v\")",
+    );
+    assert_eq!(
+        code(&kiln(&["validate", unreadable_base.to_str().unwrap()])),
+        1,
+        "a bad `extends` is an input error"
+    );
 }
 
 #[test]
 fn warnings_pass_unless_denied() {
     let text = std::fs::read_to_string(root().join("graphs/minimal.graph.ron")).unwrap();
-    let with_unused = text.replace("\"ldr\": Texture", "\"spare\": Texture(format: R8Unorm, size: Output),\n        \"ldr\": Texture");
+    let with_unused = text.replace(
+        "\"ldr\": Texture",
+        "\"spare\": Texture(format: R8Unorm, size: Output),\n        \"ldr\": Texture",
+    );
     let path = scratch("warn.graph.ron", with_unused.as_bytes());
     let p = path.to_str().unwrap();
     let o = kiln(&["validate", p]);
@@ -105,20 +186,47 @@ fn json_and_github_diagnostics() {
     assert_eq!(code(&o), 1);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json array");
     let d = &v.as_array().unwrap()[0];
-    for key in ["severity", "code", "message", "file", "line", "column", "end_line", "end_column", "hint"] {
+    for key in [
+        "severity",
+        "code",
+        "message",
+        "file",
+        "line",
+        "column",
+        "end_line",
+        "end_column",
+        "hint",
+    ] {
         assert!(d.get(key).is_some(), "missing {key} in {d}");
     }
-    assert_eq!((d["line"].as_u64(), d["column"].as_u64()), (Some(4), Some(56)));
-    assert_eq!(d["hint"], "did you mean `Output`? (expected one of `Output`, `Scaled`, `Fixed` or `SameAs`)");
+    assert_eq!(
+        (d["line"].as_u64(), d["column"].as_u64()),
+        (Some(4), Some(56))
+    );
+    assert_eq!(
+        d["hint"],
+        "did you mean `Output`? (expected one of `Output`, `Scaled`, `Fixed` or `SameAs`)"
+    );
     let o = kiln(&["validate", "--format", "github", p]);
     let line = String::from_utf8_lossy(&o.stdout);
-    assert!(line.starts_with(&format!("::error file={},line=4,col=56,", p.replace(':', "%3A"))), "{line}");
+    assert!(
+        line.starts_with(&format!(
+            "::error file={},line=4,col=56,",
+            p.replace(':', "%3A")
+        )),
+        "{line}"
+    );
 }
 
 #[test]
 fn bad_inputs_never_panic() {
     let good = std::fs::read(root().join("graphs/forward_plus.graph.ron")).unwrap();
-    let mut inputs: Vec<Vec<u8>> = vec![Vec::new(), vec![0xff, 0xfe, 0x00], b"[[[[[[".to_vec(), b"\"unterminated".to_vec()];
+    let mut inputs: Vec<Vec<u8>> = vec![
+        Vec::new(),
+        vec![0xff, 0xfe, 0x00],
+        b"[[[[[[".to_vec(),
+        b"\"unterminated".to_vec(),
+    ];
     for cut in (0..good.len()).step_by(good.len() / 12) {
         inputs.push(good[..cut].to_vec());
     }
@@ -128,7 +236,12 @@ fn bad_inputs_never_panic() {
             let mut args = args.clone();
             args.push(path.to_str().unwrap());
             let o = kiln(&args);
-            assert!(matches!(code(&o), 0 | 1), "{args:?} exited {}: {}", code(&o), String::from_utf8_lossy(&o.stderr));
+            assert!(
+                matches!(code(&o), 0 | 1),
+                "{args:?} exited {}: {}",
+                code(&o),
+                String::from_utf8_lossy(&o.stderr)
+            );
         }
     }
 }

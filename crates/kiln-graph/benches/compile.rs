@@ -6,22 +6,31 @@
 //! and the aliasing figures. `-- --quick` shortens the criterion part.
 
 use criterion::{BenchmarkId, Criterion};
-use kiln_graph::synthetic::{synth_graph, Defect, SynthOptions};
-use kiln_graph::{compile, CompileOptions, Diagnostics, GraphLoader, ScheduleStrategy, Sources};
+use kiln_graph::synthetic::{Defect, SynthOptions, synth_graph};
+use kiln_graph::{CompileOptions, Diagnostics, GraphLoader, ScheduleStrategy, Sources, compile};
 use std::collections::HashMap;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 const SIZES: [usize; 4] = [10, 100, 1000, 10_000];
-const SHIPPED: [&str; 5] = ["minimal", "forward_plus", "forward_plus_no_ao", "forward_plus_cheap_clouds", "deferred"];
+const SHIPPED: [&str; 5] = [
+    "minimal",
+    "forward_plus",
+    "forward_plus_no_ao",
+    "forward_plus_cheap_clouds",
+    "deferred",
+];
 
 /// Graph files held in memory, so reading them is not part of what is timed.
 struct MemLoader(HashMap<PathBuf, Vec<u8>>);
 
 impl GraphLoader for MemLoader {
     fn read(&mut self, path: &Path) -> std::io::Result<Vec<u8>> {
-        self.0.get(path).cloned().ok_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound))
+        self.0
+            .get(path)
+            .cloned()
+            .ok_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound))
     }
 }
 
@@ -32,25 +41,46 @@ fn shipped_loader() -> MemLoader {
             .iter()
             .map(|n| {
                 let file = format!("{n}.graph.ron");
-                (PathBuf::from(&file), std::fs::read(dir.join(&file)).expect("shipped graph"))
+                (
+                    PathBuf::from(&file),
+                    std::fs::read(dir.join(&file)).expect("shipped graph"),
+                )
             })
             .collect(),
     )
 }
 
-fn compile_shipped(loader: &mut MemLoader, name: &str, options: &CompileOptions) -> kiln_graph::Plan {
+fn compile_shipped(
+    loader: &mut MemLoader,
+    name: &str,
+    options: &CompileOptions,
+) -> kiln_graph::Plan {
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
-    let desc = kiln_graph::load_graph(Path::new(&format!("{name}.graph.ron")), loader, &mut sources, &mut diags).expect("loads");
+    let desc = kiln_graph::load_graph(
+        Path::new(&format!("{name}.graph.ron")),
+        loader,
+        &mut sources,
+        &mut diags,
+    )
+    .expect("loads");
     compile(&desc, options, &mut diags).expect("compiles")
 }
 
 fn synthetic_text(passes: usize) -> String {
-    synth_graph(&SynthOptions { passes, seed: 42, defect: Defect::None, conditional_percent: 0 }).text()
+    synth_graph(&SynthOptions {
+        passes,
+        seed: 42,
+        defect: Defect::None,
+        conditional_percent: 0,
+    })
+    .text()
 }
 
 fn compile_text(text: &str) -> kiln_graph::Plan {
-    kiln_graph::compile_text("s.graph.ron", text, &CompileOptions::default()).0.expect("compiles")
+    kiln_graph::compile_text("s.graph.ron", text, &CompileOptions::default())
+        .0
+        .expect("compiles")
 }
 
 fn parse_desc(text: &str) -> kiln_graph::desc::GraphDesc {
@@ -60,7 +90,12 @@ fn parse_desc(text: &str) -> kiln_graph::desc::GraphDesc {
 }
 
 fn compile_desc(desc: &kiln_graph::desc::GraphDesc) -> kiln_graph::Plan {
-    compile(desc, &CompileOptions::default(), &mut Diagnostics::default()).expect("compiles")
+    compile(
+        desc,
+        &CompileOptions::default(),
+        &mut Diagnostics::default(),
+    )
+    .expect("compiles")
 }
 
 fn parse_only(text: &str) -> bool {
@@ -74,7 +109,9 @@ fn criterion_benches(c: &mut Criterion) {
     let options = CompileOptions::default();
     let mut group = c.benchmark_group("shipped");
     for name in SHIPPED {
-        group.bench_function(name, |b| b.iter(|| black_box(compile_shipped(&mut loader, name, &options))));
+        group.bench_function(name, |b| {
+            b.iter(|| black_box(compile_shipped(&mut loader, name, &options)))
+        });
     }
     group.finish();
     let mut group = c.benchmark_group("synthetic");
@@ -82,9 +119,15 @@ fn criterion_benches(c: &mut Criterion) {
     for n in SIZES {
         let text = synthetic_text(n);
         let desc = parse_desc(&text);
-        group.bench_with_input(BenchmarkId::new("parse", n), &text, |b, t| b.iter(|| black_box(parse_only(t))));
-        group.bench_with_input(BenchmarkId::new("compile", n), &desc, |b, d| b.iter(|| black_box(compile_desc(d))));
-        group.bench_with_input(BenchmarkId::new("parse+compile", n), &text, |b, t| b.iter(|| black_box(compile_text(t))));
+        group.bench_with_input(BenchmarkId::new("parse", n), &text, |b, t| {
+            b.iter(|| black_box(parse_only(t)))
+        });
+        group.bench_with_input(BenchmarkId::new("compile", n), &desc, |b, d| {
+            b.iter(|| black_box(compile_desc(d)))
+        });
+        group.bench_with_input(BenchmarkId::new("parse+compile", n), &text, |b, t| {
+            b.iter(|| black_box(compile_text(t)))
+        });
     }
     group.finish();
 }
@@ -118,8 +161,13 @@ fn report() {
     }
     let mut points = Vec::new();
     let mut total_points = Vec::new();
-    println!("  synthetic graphs, about 3 resources per pass; compile = GraphDesc to Plan, parse = RON text to GraphDesc");
-    println!("  {:<10} {:>12} {:>12} {:>16} {:>14} {:>16}", "passes", "compile µs", "parse µs", "parse+compile µs", "compile µs/pass", "compile/parse");
+    println!(
+        "  synthetic graphs, about 3 resources per pass; compile = GraphDesc to Plan, parse = RON text to GraphDesc"
+    );
+    println!(
+        "  {:<10} {:>12} {:>12} {:>16} {:>14} {:>16}",
+        "passes", "compile µs", "parse µs", "parse+compile µs", "compile µs/pass", "compile/parse"
+    );
     for n in SIZES {
         let text = synthetic_text(n);
         let desc = parse_desc(&text);
@@ -132,7 +180,11 @@ fn report() {
         let total = median_us(1000.0, || {
             black_box(compile_text(&text));
         });
-        println!("  {n:<10} {only:>12.1} {parse:>12.1} {total:>16.1} {:>14.2} {:>16.2}", only / n as f64, only / parse);
+        println!(
+            "  {n:<10} {only:>12.1} {parse:>12.1} {total:>16.1} {:>14.2} {:>16.2}",
+            only / n as f64,
+            only / parse
+        );
         points.push(((n as f64).ln(), only.ln()));
         total_points.push(((n as f64).ln(), total.ln()));
     }
@@ -144,13 +196,29 @@ fn report() {
         let den: f64 = pts.iter().map(|(x, _)| (x - mx).powi(2)).sum();
         num / den
     };
-    println!("  fitted exponent of compile time, 10..10,000 passes: {:.3} (100..10,000: {:.3})", slope(&points), slope(&points[1..]));
-    println!("  fitted exponent of parse+compile time, 10..10,000 passes: {:.3} (100..10,000: {:.3})", slope(&total_points), slope(&total_points[1..]));
+    println!(
+        "  fitted exponent of compile time, 10..10,000 passes: {:.3} (100..10,000: {:.3})",
+        slope(&points),
+        slope(&points[1..])
+    );
+    println!(
+        "  fitted exponent of parse+compile time, 10..10,000 passes: {:.3} (100..10,000: {:.3})",
+        slope(&total_points),
+        slope(&total_points[1..])
+    );
 
     println!("\n== aliasing quality ==");
     for name in SHIPPED {
         let m = compile_shipped(&mut loader, name, &options).memory;
-        let min = compile_shipped(&mut loader, name, &CompileOptions { schedule: ScheduleStrategy::MinMemory, ..options }).memory;
+        let min = compile_shipped(
+            &mut loader,
+            name,
+            &CompileOptions {
+                schedule: ScheduleStrategy::MinMemory,
+                ..options
+            },
+        )
+        .memory;
         println!(
             "  {name:<28} heap/lower {:.4}  heap saves {:>5.1}% vs naive  physical saves {:>5.1}%  min-memory schedule lower bound {:+.1}%",
             m.heap_bytes as f64 / m.lower_bound_bytes as f64,
@@ -162,13 +230,25 @@ fn report() {
     let (mut ratio_sum, mut worst, mut min_sched_gain) = (0.0, 1.0f64, 0.0);
     let count = 1000;
     for seed in 0..count {
-        let text = synth_graph(&SynthOptions { passes: 10 + (seed as usize * 7) % 190, seed, defect: Defect::None, conditional_percent: 0 }).text();
+        let text = synth_graph(&SynthOptions {
+            passes: 10 + (seed as usize * 7) % 190,
+            seed,
+            defect: Defect::None,
+            conditional_percent: 0,
+        })
+        .text();
         let m = compile_text(&text).memory;
         let r = m.heap_bytes as f64 / m.lower_bound_bytes as f64;
         ratio_sum += r;
         worst = worst.max(r);
-        let opts = CompileOptions { schedule: ScheduleStrategy::MinMemory, ..CompileOptions::default() };
-        let min = kiln_graph::compile_text("s.graph.ron", &text, &opts).0.expect("compiles").memory;
+        let opts = CompileOptions {
+            schedule: ScheduleStrategy::MinMemory,
+            ..CompileOptions::default()
+        };
+        let min = kiln_graph::compile_text("s.graph.ron", &text, &opts)
+            .0
+            .expect("compiles")
+            .memory;
         min_sched_gain += 1.0 - min.lower_bound_bytes as f64 / m.lower_bound_bytes as f64;
     }
     println!(

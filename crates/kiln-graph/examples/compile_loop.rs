@@ -7,13 +7,19 @@ fn main() {
     let text = std::fs::read_to_string(&path).expect("readable");
     let mut sources = kiln_graph::Sources::new();
     let mut diags = kiln_graph::Diagnostics::default();
-    let desc = kiln_graph::parse_graph_text(&path, &text, &mut sources, &mut diags).expect("parses");
+    let desc =
+        kiln_graph::parse_graph_text(&path, &text, &mut sources, &mut diags).expect("parses");
     let options = kiln_graph::CompileOptions::default();
     let mut per_stage: Vec<(&'static str, f64)> = Vec::new();
     let start = std::time::Instant::now();
     for _ in 0..times {
         let mut stages = kiln_graph::compile::StageTimes::default();
-        let plan = kiln_graph::compile::compile_timed(&desc, &options, &mut kiln_graph::Diagnostics::default(), &mut stages);
+        let plan = kiln_graph::compile::compile_timed(
+            &desc,
+            &options,
+            &mut kiln_graph::Diagnostics::default(),
+            &mut stages,
+        );
         let drop_start = std::time::Instant::now();
         drop(std::hint::black_box(plan));
         stages.0.push(("drop plan", drop_start.elapsed()));
@@ -24,7 +30,10 @@ fn main() {
             per_stage[i].1 += t.as_secs_f64() * 1e6 / times as f64;
         }
     }
-    println!("{:.1} µs per compile", start.elapsed().as_secs_f64() * 1e6 / times as f64);
+    println!(
+        "{:.1} µs per compile",
+        start.elapsed().as_secs_f64() * 1e6 / times as f64
+    );
     for (name, us) in per_stage {
         println!("  {name:>14} {us:>9.1} µs");
     }

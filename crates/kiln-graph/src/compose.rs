@@ -4,8 +4,8 @@
 //! text came from.
 
 use crate::desc::{GraphDesc, PassDesc, ResourceDesc};
-use crate::diagnostic::{did_you_mean, Diagnostic, Diagnostics};
-use crate::lower::{lower_graph, GraphFile, PassPatch};
+use crate::diagnostic::{Diagnostic, Diagnostics, did_you_mean};
+use crate::lower::{GraphFile, PassPatch, lower_graph};
 use crate::source::{Sources, Span, Spanned};
 use crate::syntax;
 use std::path::{Path, PathBuf};
@@ -28,11 +28,19 @@ impl GraphLoader for FsLoader {
 
 /// Load a graph file and every base it extends into one flat [`GraphDesc`].
 /// Returns `None` when errors prevent building it; they are in `diags`.
-pub fn load_graph(path: &Path, loader: &mut dyn GraphLoader, sources: &mut Sources, diags: &mut Diagnostics) -> Option<GraphDesc> {
+pub fn load_graph(
+    path: &Path,
+    loader: &mut dyn GraphLoader,
+    sources: &mut Sources,
+    diags: &mut Diagnostics,
+) -> Option<GraphDesc> {
     let bytes = match loader.read(path) {
         Ok(b) => b,
         Err(e) => {
-            diags.push(Diagnostic::global("io", format!("cannot read `{}`: {e}", path.display())));
+            diags.push(Diagnostic::global(
+                "io",
+                format!("cannot read `{}`: {e}", path.display()),
+            ));
             return None;
         }
     };
@@ -40,8 +48,20 @@ pub fn load_graph(path: &Path, loader: &mut dyn GraphLoader, sources: &mut Sourc
 }
 
 /// Parse graph text that is already in memory (the editor's buffer, a test string).
-pub fn parse_graph_text(name: &str, text: &str, sources: &mut Sources, diags: &mut Diagnostics) -> Option<GraphDesc> {
-    load_from_bytes(Path::new(name), text.as_bytes().to_vec(), &mut FsLoader, sources, diags, &mut Vec::new())
+pub fn parse_graph_text(
+    name: &str,
+    text: &str,
+    sources: &mut Sources,
+    diags: &mut Diagnostics,
+) -> Option<GraphDesc> {
+    load_from_bytes(
+        Path::new(name),
+        text.as_bytes().to_vec(),
+        &mut FsLoader,
+        sources,
+        diags,
+        &mut Vec::new(),
+    )
 }
 
 fn load_from_bytes(
@@ -60,8 +80,12 @@ fn load_from_bytes(
             let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
             let file = sources.add(display, lossy);
             diags.push(
-                Diagnostic::error("not-utf8", Span::new(file, at, at + 1), "the file is not valid UTF-8 text")
-                    .with_hint("graph files are UTF-8 RON text; is this a binary file?"),
+                Diagnostic::error(
+                    "not-utf8",
+                    Span::new(file, at, at + 1),
+                    "the file is not valid UTF-8 text",
+                )
+                .with_hint("graph files are UTF-8 RON text; is this a binary file?"),
             );
             return None;
         }
@@ -79,23 +103,37 @@ fn load_from_bytes(
         return flat(graph);
     };
     if chain.len() >= MAX_EXTENDS_DEPTH {
-        diags.push(Diagnostic::error("extends-depth", extends.span, format!("more than {MAX_EXTENDS_DEPTH} levels of `extends`")));
+        diags.push(Diagnostic::error(
+            "extends-depth",
+            extends.span,
+            format!("more than {MAX_EXTENDS_DEPTH} levels of `extends`"),
+        ));
         return None;
     }
     let base_path = path.parent().unwrap_or(Path::new("")).join(&extends.value);
     let key = std::fs::canonicalize(&base_path).unwrap_or_else(|_| base_path.clone());
     let own_key = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
     if chain.contains(&key) || key == own_key {
-        diags.push(Diagnostic::error("extends-cycle", extends.span, format!("`{}` extends itself through this chain", extends.value))
-            .with_hint("remove one `extends` so the chain ends in a graph without one"));
+        diags.push(
+            Diagnostic::error(
+                "extends-cycle",
+                extends.span,
+                format!("`{}` extends itself through this chain", extends.value),
+            )
+            .with_hint("remove one `extends` so the chain ends in a graph without one"),
+        );
         return None;
     }
     let bytes = match loader.read(&base_path) {
         Ok(b) => b,
         Err(e) => {
             diags.push(
-                Diagnostic::error("extends-missing", extends.span, format!("cannot read base graph `{}`: {e}", base_path.display()))
-                    .with_hint("`extends` is a path relative to this file"),
+                Diagnostic::error(
+                    "extends-missing",
+                    extends.span,
+                    format!("cannot read base graph `{}`: {e}", base_path.display()),
+                )
+                .with_hint("`extends` is a path relative to this file"),
             );
             return None;
         }
@@ -107,7 +145,14 @@ fn load_from_bytes(
 }
 
 fn flat(g: GraphFile) -> Option<GraphDesc> {
-    Some(GraphDesc { file: g.file, name: g.name?, output: g.output?, resources: g.resources, passes: g.passes, broken: g.broken })
+    Some(GraphDesc {
+        file: g.file,
+        name: g.name?,
+        output: g.output?,
+        resources: g.resources,
+        passes: g.passes,
+        broken: g.broken,
+    })
 }
 
 /// The base graph with a variant's differences applied.
@@ -122,11 +167,19 @@ fn apply_variant(mut base: GraphDesc, v: GraphFile, diags: &mut Diagnostics) -> 
         base.output = output;
     }
     for r in &v.remove_resources {
-        match base.resources.iter().position(|x| *x.name.value == *r.value) {
+        match base
+            .resources
+            .iter()
+            .position(|x| *x.name.value == *r.value)
+        {
             Some(i) => {
                 base.resources.remove(i);
             }
-            None => diags.push(unknown_in_base("resource", r, base.resources.iter().map(|x| x.name.value.as_ref()))),
+            None => diags.push(unknown_in_base(
+                "resource",
+                r,
+                base.resources.iter().map(|x| x.name.value.as_ref()),
+            )),
         }
     }
     for p in &v.remove_passes {
@@ -134,21 +187,39 @@ fn apply_variant(mut base: GraphDesc, v: GraphFile, diags: &mut Diagnostics) -> 
             Some(i) => {
                 base.passes.remove(i);
             }
-            None => diags.push(unknown_in_base("pass", p, base.passes.iter().map(|x| x.name.value.as_ref()))),
+            None => diags.push(unknown_in_base(
+                "pass",
+                p,
+                base.passes.iter().map(|x| x.name.value.as_ref()),
+            )),
         }
     }
     for r in v.resources {
-        replace_or_push(&mut base.resources, r, |x: &ResourceDesc| x.name.value.to_string());
+        replace_or_push(&mut base.resources, r, |x: &ResourceDesc| {
+            x.name.value.to_string()
+        });
     }
     for p in v.passes {
         replace_or_push(&mut base.passes, p, |x: &PassDesc| x.name.value.to_string());
     }
     for patch in v.overrides {
-        match base.passes.iter_mut().find(|x| *x.name.value == *patch.pass.value) {
+        match base
+            .passes
+            .iter_mut()
+            .find(|x| *x.name.value == *patch.pass.value)
+        {
             Some(pass) => apply_patch(pass, patch),
             None => {
-                let names: Vec<String> = base.passes.iter().map(|x| x.name.value.to_string()).collect();
-                diags.push(unknown_in_base("pass", &patch.pass, names.iter().map(String::as_str)));
+                let names: Vec<String> = base
+                    .passes
+                    .iter()
+                    .map(|x| x.name.value.to_string())
+                    .collect();
+                diags.push(unknown_in_base(
+                    "pass",
+                    &patch.pass,
+                    names.iter().map(String::as_str),
+                ));
             }
         }
     }
@@ -193,11 +264,22 @@ fn apply_patch(pass: &mut PassDesc, patch: PassPatch) {
     }
 }
 
-fn unknown_in_base<'a>(what: &str, name: &Spanned<String>, names: impl Iterator<Item = &'a str>) -> Diagnostic {
+fn unknown_in_base<'a>(
+    what: &str,
+    name: &Spanned<String>,
+    names: impl Iterator<Item = &'a str>,
+) -> Diagnostic {
     let names: Vec<&str> = names.collect();
-    let d = Diagnostic::error("unknown-name", name.span, format!("the base graph has no {what} `{}`", name.value));
+    let d = Diagnostic::error(
+        "unknown-name",
+        name.span,
+        format!("the base graph has no {what} `{}`", name.value),
+    );
     match did_you_mean(&name.value, names.iter().copied()) {
         Some(h) => d.with_hint(h),
-        None => d.with_hint(format!("the base graph's {what}s are: {}", names.join(", "))),
+        None => d.with_hint(format!(
+            "the base graph's {what}s are: {}",
+            names.join(", ")
+        )),
     }
 }

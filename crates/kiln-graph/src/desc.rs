@@ -173,7 +173,10 @@ impl Access {
     }
 
     pub fn is_attachment(self) -> bool {
-        matches!(self, Access::Color(_) | Access::Depth(_) | Access::DepthReadOnly | Access::Resolve)
+        matches!(
+            self,
+            Access::Color(_) | Access::Depth(_) | Access::DepthReadOnly | Access::Resolve
+        )
     }
 
     pub fn name(self) -> &'static str {

@@ -38,7 +38,10 @@ impl Diagnostic {
     }
 
     pub fn warning(code: &'static str, span: Span, message: impl Into<String>) -> Self {
-        Diagnostic { severity: Severity::Warning, ..Self::error(code, span, message) }
+        Diagnostic {
+            severity: Severity::Warning,
+            ..Self::error(code, span, message)
+        }
     }
 
     /// An error about something that has no place in a source file.
@@ -97,12 +100,16 @@ impl Diagnostics {
 
     /// Sort by file and position so output is stable whatever order stages ran in.
     pub fn sort(&mut self) {
-        self.items.sort_by_key(|d| d.span.map(|s| (s.file, s.start, s.end)));
+        self.items
+            .sort_by_key(|d| d.span.map(|s| (s.file, s.start, s.end)));
     }
 }
 
 /// "did you mean" for an unknown name: the closest candidate within a small edit distance.
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<String> {
     let limit = (name.chars().count() / 3).max(1) + 1;
     candidates
         .into_iter()
@@ -154,7 +161,10 @@ mod tests {
 
     #[test]
     fn suggests_close_names_only() {
-        assert_eq!(did_you_mean("deph", ["depth", "hdr"]).as_deref(), Some("did you mean `depth`?"));
+        assert_eq!(
+            did_you_mean("deph", ["depth", "hdr"]).as_deref(),
+            Some("did you mean `depth`?")
+        );
         assert_eq!(did_you_mean("zzzzzz", ["depth", "hdr"]), None);
     }
 }

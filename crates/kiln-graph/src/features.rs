@@ -52,7 +52,9 @@ impl SceneFeature {
     }
 
     pub fn from_name(name: &str) -> Option<SceneFeature> {
-        Self::ALL.into_iter().find(|f| f.name() == name || f.cli_name() == name)
+        Self::ALL
+            .into_iter()
+            .find(|f| f.name() == name || f.cli_name() == name)
     }
 
     /// Why a pass needing this feature is culled: "scene has no local lights".
@@ -106,11 +108,16 @@ impl SceneFeatures {
             match SceneFeature::from_name(item) {
                 Some(f) => set.insert(f),
                 None => {
-                    let names: Vec<String> = SceneFeature::ALL.iter().map(|f| f.cli_name()).collect();
-                    let hint = crate::diagnostic::did_you_mean(item, names.iter().map(String::as_str))
-                        .map(|h| format!("; {h}"))
-                        .unwrap_or_default();
-                    return Err(format!("unknown scene feature `{item}`{hint} (known: {}, or `all`/`none`)", names.join(", ")));
+                    let names: Vec<String> =
+                        SceneFeature::ALL.iter().map(|f| f.cli_name()).collect();
+                    let hint =
+                        crate::diagnostic::did_you_mean(item, names.iter().map(String::as_str))
+                            .map(|h| format!("; {h}"))
+                            .unwrap_or_default();
+                    return Err(format!(
+                        "unknown scene feature `{item}`{hint} (known: {}, or `all`/`none`)",
+                        names.join(", ")
+                    ));
                 }
             }
         }
@@ -129,7 +136,11 @@ impl FromIterator<SceneFeature> for SceneFeatures {
 impl fmt::Display for SceneFeatures {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let names: Vec<String> = self.iter().map(|x| x.cli_name()).collect();
-        if names.is_empty() { write!(f, "none") } else { write!(f, "{}", names.join(", ")) }
+        if names.is_empty() {
+            write!(f, "none")
+        } else {
+            write!(f, "{}", names.join(", "))
+        }
     }
 }
 
@@ -161,7 +172,9 @@ impl Condition {
                 .find(|c| !c.holds(features))
                 .map(|c| c.why_false(features))
                 .unwrap_or_default(),
-            Condition::Any(_) | Condition::Not(_) => format!("condition `{self}` is false for this scene"),
+            Condition::Any(_) | Condition::Not(_) => {
+                format!("condition `{self}` is false for this scene")
+            }
         }
     }
 }
@@ -196,18 +209,38 @@ mod tests {
     #[test]
     fn conditions_evaluate_and_explain() {
         let f: SceneFeatures = [SceneFeature::Sun].into_iter().collect();
-        let c = Condition::All(vec![Condition::Has(SceneFeature::Sun), Condition::Has(SceneFeature::LocalLights)]);
+        let c = Condition::All(vec![
+            Condition::Has(SceneFeature::Sun),
+            Condition::Has(SceneFeature::LocalLights),
+        ]);
         assert!(!c.holds(f));
         assert_eq!(c.why_false(f), "scene has no local lights");
         assert!(Condition::Not(Box::new(Condition::Has(SceneFeature::Fog))).holds(f));
-        assert!(Condition::Any(vec![Condition::Has(SceneFeature::Fog), Condition::Has(SceneFeature::Sun)]).holds(f));
+        assert!(
+            Condition::Any(vec![
+                Condition::Has(SceneFeature::Fog),
+                Condition::Has(SceneFeature::Sun)
+            ])
+            .holds(f)
+        );
     }
 
     #[test]
     fn feature_lists_parse() {
         let f = SceneFeatures::parse_list("local_lights, SunShadows").unwrap();
-        assert!(f.has(SceneFeature::LocalLights) && f.has(SceneFeature::SunShadows) && !f.has(SceneFeature::Fog));
-        assert!(SceneFeatures::parse_list("local_light").unwrap_err().contains("did you mean `local_lights`"));
-        assert_eq!(SceneFeatures::parse_list("none").unwrap(), SceneFeatures::none());
+        assert!(
+            f.has(SceneFeature::LocalLights)
+                && f.has(SceneFeature::SunShadows)
+                && !f.has(SceneFeature::Fog)
+        );
+        assert!(
+            SceneFeatures::parse_list("local_light")
+                .unwrap_err()
+                .contains("did you mean `local_lights`")
+        );
+        assert_eq!(
+            SceneFeatures::parse_list("none").unwrap(),
+            SceneFeatures::none()
+        );
     }
 }

@@ -78,18 +78,47 @@ pub struct KindSchema {
     pub doc: &'static str,
 }
 
-const fn num(name: &'static str, ty: ParamType, default: f64, lo: f64, hi: f64, doc: &'static str) -> ParamSchema {
-    ParamSchema { name, ty, default: ParamDefault::Number(default), range: Some((lo, hi)), choices: &[], doc }
+const fn num(
+    name: &'static str,
+    ty: ParamType,
+    default: f64,
+    lo: f64,
+    hi: f64,
+    doc: &'static str,
+) -> ParamSchema {
+    ParamSchema {
+        name,
+        ty,
+        default: ParamDefault::Number(default),
+        range: Some((lo, hi)),
+        choices: &[],
+        doc,
+    }
 }
 
 const fn flag(name: &'static str, default: bool, doc: &'static str) -> ParamSchema {
-    ParamSchema { name, ty: ParamType::Bool, default: ParamDefault::Bool(default), range: None, choices: &[], doc }
+    ParamSchema {
+        name,
+        ty: ParamType::Bool,
+        default: ParamDefault::Bool(default),
+        range: None,
+        choices: &[],
+        doc,
+    }
 }
 
-const NO_ATTACHMENTS: Attachments = Attachments { color_min: 0, color_max: 0, depth: DepthNeed::None };
+const NO_ATTACHMENTS: Attachments = Attachments {
+    color_min: 0,
+    color_max: 0,
+    depth: DepthNeed::None,
+};
 
 const fn slot(name: &'static str, access: SlotAccess, required: bool) -> SlotSchema {
-    SlotSchema { name, access, required }
+    SlotSchema {
+        name,
+        access,
+        required,
+    }
 }
 
 use ParamType::{F32, U32};
@@ -100,27 +129,74 @@ pub const KINDS: &[KindSchema] = &[
         name: "depth_prepass",
         category: KindCategory::Scene,
         needs_shader: false,
-        attachments: Attachments { color_min: 0, color_max: 1, depth: DepthNeed::Write },
+        attachments: Attachments {
+            color_min: 0,
+            color_max: 1,
+            depth: DepthNeed::Write,
+        },
         compute: false,
         slots: &[],
-        params: Some(&[num("alpha_cutoff", F32, 0.5, 0.0, 1.0, "mask materials discard below this alpha")]),
+        params: Some(&[num(
+            "alpha_cutoff",
+            F32,
+            0.5,
+            0.0,
+            1.0,
+            "mask materials discard below this alpha",
+        )]),
         doc: "Draws opaque and masked meshes into depth (and optionally a velocity or normal target).",
     },
     KindSchema {
         name: "shadow_cascades",
         category: KindCategory::Scene,
         needs_shader: false,
-        attachments: Attachments { color_min: 0, color_max: 0, depth: DepthNeed::Write },
+        attachments: Attachments {
+            color_min: 0,
+            color_max: 0,
+            depth: DepthNeed::Write,
+        },
         compute: false,
         slots: &[],
         params: Some(&[
-            num("cascades", U32, 4.0, 1.0, 8.0, "number of cascades; equals the depth texture's layers"),
-            num("split_lambda", F32, 0.75, 0.0, 1.0, "blend between uniform (0) and logarithmic (1) splits"),
-            num("max_distance", F32, 150.0, 1.0, 100_000.0, "metres covered by the last cascade"),
-            num("depth_bias", F32, 1.0, 0.0, 64.0, "constant bias in depth units"),
+            num(
+                "cascades",
+                U32,
+                4.0,
+                1.0,
+                8.0,
+                "number of cascades; equals the depth texture's layers",
+            ),
+            num(
+                "split_lambda",
+                F32,
+                0.75,
+                0.0,
+                1.0,
+                "blend between uniform (0) and logarithmic (1) splits",
+            ),
+            num(
+                "max_distance",
+                F32,
+                150.0,
+                1.0,
+                100_000.0,
+                "metres covered by the last cascade",
+            ),
+            num(
+                "depth_bias",
+                F32,
+                1.0,
+                0.0,
+                64.0,
+                "constant bias in depth units",
+            ),
             num("slope_bias", F32, 2.0, 0.0, 64.0, "slope-scaled bias"),
             num("bias_clamp", F32, 0.01, 0.0, 1.0, "largest bias applied"),
-            flag("stabilize", true, "snap cascades to texels so shadows do not shimmer"),
+            flag(
+                "stabilize",
+                true,
+                "snap cascades to texels so shadows do not shimmer",
+            ),
         ]),
         doc: "Renders the sun's cascaded shadow maps into the layers of one depth array.",
     },
@@ -128,7 +204,11 @@ pub const KINDS: &[KindSchema] = &[
         name: "forward_pbr",
         category: KindCategory::Scene,
         needs_shader: false,
-        attachments: Attachments { color_min: 1, color_max: 2, depth: DepthNeed::Any },
+        attachments: Attachments {
+            color_min: 1,
+            color_max: 2,
+            depth: DepthNeed::Any,
+        },
         compute: false,
         slots: &[
             slot("ao", SampledTexture, false),
@@ -137,10 +217,35 @@ pub const KINDS: &[KindSchema] = &[
             slot("environment", SampledTexture, false),
         ],
         params: Some(&[
-            num("min_roughness", F32, 0.045, 0.0, 1.0, "perceptual roughness floor against specular aliasing"),
-            num("pcf_radius", F32, 1.5, 0.0, 8.0, "shadow filter radius in texels"),
-            num("exposure_ev", F32, 0.0, -16.0, 16.0, "exposure compensation in stops"),
-            flag("transparent", false, "draw blended materials (back to front) instead of opaque ones"),
+            num(
+                "min_roughness",
+                F32,
+                0.045,
+                0.0,
+                1.0,
+                "perceptual roughness floor against specular aliasing",
+            ),
+            num(
+                "pcf_radius",
+                F32,
+                1.5,
+                0.0,
+                8.0,
+                "shadow filter radius in texels",
+            ),
+            num(
+                "exposure_ev",
+                F32,
+                0.0,
+                -16.0,
+                16.0,
+                "exposure compensation in stops",
+            ),
+            flag(
+                "transparent",
+                false,
+                "draw blended materials (back to front) instead of opaque ones",
+            ),
         ]),
         doc: "Cook-Torrance GGX shading of the scene's opaque or blended meshes.",
     },
@@ -148,17 +253,32 @@ pub const KINDS: &[KindSchema] = &[
         name: "gbuffer",
         category: KindCategory::Scene,
         needs_shader: false,
-        attachments: Attachments { color_min: 1, color_max: 8, depth: DepthNeed::Any },
+        attachments: Attachments {
+            color_min: 1,
+            color_max: 8,
+            depth: DepthNeed::Any,
+        },
         compute: false,
         slots: &[],
-        params: Some(&[num("alpha_cutoff", F32, 0.5, 0.0, 1.0, "mask materials discard below this alpha")]),
+        params: Some(&[num(
+            "alpha_cutoff",
+            F32,
+            0.5,
+            0.0,
+            1.0,
+            "mask materials discard below this alpha",
+        )]),
         doc: "Writes material attributes of opaque meshes for deferred lighting.",
     },
     KindSchema {
         name: "deferred_lighting",
         category: KindCategory::Scene,
         needs_shader: false,
-        attachments: Attachments { color_min: 1, color_max: 1, depth: DepthNeed::None },
+        attachments: Attachments {
+            color_min: 1,
+            color_max: 1,
+            depth: DepthNeed::None,
+        },
         compute: false,
         slots: &[
             slot("albedo", SampledTexture, true),
@@ -171,8 +291,22 @@ pub const KINDS: &[KindSchema] = &[
             slot("environment", SampledTexture, false),
         ],
         params: Some(&[
-            num("pcf_radius", F32, 1.5, 0.0, 8.0, "shadow filter radius in texels"),
-            num("exposure_ev", F32, 0.0, -16.0, 16.0, "exposure compensation in stops"),
+            num(
+                "pcf_radius",
+                F32,
+                1.5,
+                0.0,
+                8.0,
+                "shadow filter radius in texels",
+            ),
+            num(
+                "exposure_ev",
+                F32,
+                0.0,
+                -16.0,
+                16.0,
+                "exposure compensation in stops",
+            ),
         ]),
         doc: "Shades the G-buffer with the scene's lights in one fullscreen pass.",
     },
@@ -180,12 +314,23 @@ pub const KINDS: &[KindSchema] = &[
         name: "sky",
         category: KindCategory::Scene,
         needs_shader: false,
-        attachments: Attachments { color_min: 1, color_max: 1, depth: DepthNeed::Optional },
+        attachments: Attachments {
+            color_min: 1,
+            color_max: 1,
+            depth: DepthNeed::Optional,
+        },
         compute: false,
         slots: &[slot("environment", SampledTexture, false)],
         params: Some(&[
             num("turbidity", F32, 2.5, 1.0, 10.0, "haze of the analytic sky"),
-            num("sun_disk_scale", F32, 1.0, 0.0, 20.0, "apparent size of the sun disk"),
+            num(
+                "sun_disk_scale",
+                F32,
+                1.0,
+                0.0,
+                20.0,
+                "apparent size of the sun disk",
+            ),
         ]),
         doc: "An analytic sky, or the scene's HDR environment, behind everything else.",
     },
@@ -203,7 +348,11 @@ pub const KINDS: &[KindSchema] = &[
         name: "fullscreen",
         category: KindCategory::Generic,
         needs_shader: true,
-        attachments: Attachments { color_min: 1, color_max: 8, depth: DepthNeed::None },
+        attachments: Attachments {
+            color_min: 1,
+            color_max: 8,
+            depth: DepthNeed::None,
+        },
         compute: false,
         slots: &[],
         params: None,
@@ -223,7 +372,11 @@ pub const KINDS: &[KindSchema] = &[
         name: "blit",
         category: KindCategory::Generic,
         needs_shader: false,
-        attachments: Attachments { color_min: 1, color_max: 1, depth: DepthNeed::None },
+        attachments: Attachments {
+            color_min: 1,
+            color_max: 1,
+            depth: DepthNeed::None,
+        },
         compute: false,
         slots: &[],
         params: Some(&[flag("linear", true, "filter linearly when sizes differ")]),

@@ -1,32 +1,37 @@
 //! Kiln's graph language and compiler.
 
-pub mod diagnostic;
-pub mod source;
-pub mod syntax;
+pub mod compile;
+pub mod compose;
 pub mod desc;
+pub mod diagnostic;
 pub mod features;
 pub mod formats;
 pub mod hash;
 pub mod kinds;
 pub mod lower;
-pub mod compose;
-pub mod compile;
 pub mod plan;
 pub mod report;
+pub mod source;
+pub mod syntax;
 
-pub use compile::{compile, CompileOptions, LimitsProfile};
 pub use compile::schedule::ScheduleStrategy;
-pub use compose::{load_graph, parse_graph_text, FsLoader, GraphLoader};
+pub use compile::{CompileOptions, LimitsProfile, compile};
+pub use compose::{FsLoader, GraphLoader, load_graph, parse_graph_text};
 pub use diagnostic::{Diagnostic, Diagnostics, Severity};
 pub use features::{SceneFeature, SceneFeatures};
 pub use plan::Plan;
 pub use source::Sources;
 
 /// Parse and compile graph text in one call: the plan, or the diagnostics.
-pub fn compile_text(name: &str, text: &str, options: &CompileOptions) -> (Option<Plan>, Diagnostics, Sources) {
+pub fn compile_text(
+    name: &str,
+    text: &str,
+    options: &CompileOptions,
+) -> (Option<Plan>, Diagnostics, Sources) {
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
-    let plan = parse_graph_text(name, text, &mut sources, &mut diags).and_then(|desc| compile(&desc, options, &mut diags));
+    let plan = parse_graph_text(name, text, &mut sources, &mut diags)
+        .and_then(|desc| compile(&desc, options, &mut diags));
     diags.sort();
     (plan, diags, sources)
 }

@@ -2,7 +2,7 @@
 //! unknown field, wrong type and bad name reported (all of them, not only the first).
 
 use crate::desc::*;
-use crate::diagnostic::{did_you_mean, one_of, Diagnostic, Diagnostics};
+use crate::diagnostic::{Diagnostic, Diagnostics, did_you_mean, one_of};
 use crate::features::{Condition, SceneFeature};
 use crate::formats;
 use crate::source::{FileId, Span, Spanned};
@@ -40,18 +40,52 @@ pub struct PassPatch {
     pub after: Option<Vec<Spanned<String>>>,
 }
 
-const GRAPH_FIELDS: &[&str] =
-    &["name", "extends", "output", "resources", "passes", "remove_passes", "remove_resources", "overrides"];
-const TEXTURE_FIELDS: &[&str] = &["format", "size", "mips", "layers", "slices", "samples", "origin"];
+const GRAPH_FIELDS: &[&str] = &[
+    "name",
+    "extends",
+    "output",
+    "resources",
+    "passes",
+    "remove_passes",
+    "remove_resources",
+    "overrides",
+];
+const TEXTURE_FIELDS: &[&str] = &[
+    "format", "size", "mips", "layers", "slices", "samples", "origin",
+];
 const BUFFER_FIELDS: &[&str] = &["size", "origin"];
 const PASS_FIELDS: &[&str] = &[
-    "name", "kind", "shader", "entry", "reads", "writes", "params", "when", "side_effect", "after", "slots",
-    "label", "group",
+    "name",
+    "kind",
+    "shader",
+    "entry",
+    "reads",
+    "writes",
+    "params",
+    "when",
+    "side_effect",
+    "after",
+    "slots",
+    "label",
+    "group",
 ];
-const PATCH_FIELDS: &[&str] = &["reads", "writes", "params", "when", "shader", "entry", "slots", "side_effect", "after"];
+const PATCH_FIELDS: &[&str] = &[
+    "reads",
+    "writes",
+    "params",
+    "when",
+    "shader",
+    "entry",
+    "slots",
+    "side_effect",
+    "after",
+];
 
 pub fn lower_graph(value: &Value, file: FileId, diags: &mut Diagnostics) -> Option<GraphFile> {
-    let mut l = Lowerer { diags, broken: Vec::new() };
+    let mut l = Lowerer {
+        diags,
+        broken: Vec::new(),
+    };
     l.graph(value, file)
 }
 
@@ -81,11 +115,20 @@ impl Lowerer<'_> {
     }
 
     fn expected(&mut self, what: &str, v: &Value) {
-        self.err(Diagnostic::error("type", v.span, format!("expected {what}, found {}", v.describe())));
+        self.err(Diagnostic::error(
+            "type",
+            v.span,
+            format!("expected {what}, found {}", v.describe()),
+        ));
     }
 
     /// Open `Name(field: ...)` (or `(field: ...)`), checking the name and the field names.
-    fn open_struct<'v>(&mut self, v: &'v Value, type_name: &str, allowed: &[&str]) -> Option<Fields<'v>> {
+    fn open_struct<'v>(
+        &mut self,
+        v: &'v Value,
+        type_name: &str,
+        allowed: &[&str],
+    ) -> Option<Fields<'v>> {
         let (name, fields): (_, &'v [Field]) = match &v.kind {
             ValueKind::Struct { name, fields } => (name.as_ref(), fields),
             ValueKind::Tuple { name, items } if items.is_empty() => (name.as_ref(), &[]),
@@ -97,7 +140,11 @@ impl Lowerer<'_> {
         if let Some(n) = name
             && n.value != type_name
         {
-            self.err(Diagnostic::error("type", n.span, format!("expected `{type_name}(...)`, found `{}(...)`", n.value)));
+            self.err(Diagnostic::error(
+                "type",
+                n.span,
+                format!("expected `{type_name}(...)`, found `{}(...)`", n.value),
+            ));
             return None;
         }
         let mut seen: Vec<&str> = Vec::new();
@@ -115,11 +162,18 @@ impl Lowerer<'_> {
                 };
                 self.err(d);
             } else if seen.contains(&f.name.value.as_ref()) {
-                self.err(Diagnostic::error("duplicate", f.name.span, format!("field `{}` is given twice", f.name.value)));
+                self.err(Diagnostic::error(
+                    "duplicate",
+                    f.name.span,
+                    format!("field `{}` is given twice", f.name.value),
+                ));
             }
             seen.push(&f.name.value);
         }
-        Some(Fields { fields, used: vec![false; fields.len()] })
+        Some(Fields {
+            fields,
+            used: vec![false; fields.len()],
+        })
     }
 
     fn string(&mut self, v: &Value) -> Option<Spanned<String>> {
@@ -146,7 +200,11 @@ impl Lowerer<'_> {
         match v.kind {
             ValueKind::Int(i) if i >= 0 => Some(i as u64),
             ValueKind::Int(_) => {
-                self.err(Diagnostic::error("range", v.span, format!("{what} cannot be negative")));
+                self.err(Diagnostic::error(
+                    "range",
+                    v.span,
+                    format!("{what} cannot be negative"),
+                ));
                 None
             }
             _ => {
@@ -161,7 +219,11 @@ impl Lowerer<'_> {
         match u32::try_from(n) {
             Ok(n) => Some(n),
             Err(_) => {
-                self.err(Diagnostic::error("range", v.span, format!("{what} {n} does not fit in 32 bits")));
+                self.err(Diagnostic::error(
+                    "range",
+                    v.span,
+                    format!("{what} {n} does not fit in 32 bits"),
+                ));
                 None
             }
         }
@@ -171,7 +233,11 @@ impl Lowerer<'_> {
         match v.as_f64() {
             Some(f) if f.is_finite() => Some(f),
             Some(_) => {
-                self.err(Diagnostic::error("range", v.span, "expected a finite number"));
+                self.err(Diagnostic::error(
+                    "range",
+                    v.span,
+                    "expected a finite number",
+                ));
                 None
             }
             None => {
@@ -202,8 +268,12 @@ impl Lowerer<'_> {
         for (k, val) in entries {
             let Some(key) = self.string(k) else { continue };
             if let Some(&first) = index.get(&key.value) {
-                let d = Diagnostic::error("duplicate", key.span, format!("`{}` is listed twice in {what}", key.value))
-                    .with_label(out[first].0.span, "first listed here");
+                let d = Diagnostic::error(
+                    "duplicate",
+                    key.span,
+                    format!("`{}` is listed twice in {what}", key.value),
+                )
+                .with_label(out[first].0.span, "first listed here");
                 self.err(d);
                 continue;
             }
@@ -214,20 +284,35 @@ impl Lowerer<'_> {
     }
 
     /// `Name`, `Name(args)` or `Name(fields)`: the variant name and its payload.
-    fn variant<'v>(&mut self, v: &'v Value, what: &str, choices: &[&str]) -> Option<(Spanned<String>, &'v Value)> {
+    fn variant<'v>(
+        &mut self,
+        v: &'v Value,
+        what: &str,
+        choices: &[&str],
+    ) -> Option<(Spanned<String>, &'v Value)> {
         let name = match &v.kind {
             ValueKind::Ident(n) => Spanned::new(n.clone(), v.span),
-            ValueKind::Tuple { name: Some(n), .. } | ValueKind::Struct { name: Some(n), .. } => n.clone(),
+            ValueKind::Tuple { name: Some(n), .. } | ValueKind::Struct { name: Some(n), .. } => {
+                n.clone()
+            }
             _ => {
                 self.err(
-                    Diagnostic::error("type", v.span, format!("expected {what}, found {}", v.describe()))
-                        .with_hint(format!("one of {}", one_of(choices))),
+                    Diagnostic::error(
+                        "type",
+                        v.span,
+                        format!("expected {what}, found {}", v.describe()),
+                    )
+                    .with_hint(format!("one of {}", one_of(choices))),
                 );
                 return None;
             }
         };
         if !choices.contains(&name.value.as_str()) {
-            let mut d = Diagnostic::error("unknown-variant", name.span, format!("unknown {what} `{}`", name.value));
+            let mut d = Diagnostic::error(
+                "unknown-variant",
+                name.span,
+                format!("unknown {what} `{}`", name.value),
+            );
             let valid = format!("expected one of {}", one_of(choices));
             d = match did_you_mean(&name.value, choices.iter().copied()) {
                 Some(h) => d.with_hint(format!("{h} ({valid})")),
@@ -244,7 +329,11 @@ impl Lowerer<'_> {
         match &v.kind {
             ValueKind::Tuple { items, .. } if items.len() == n => Some(items),
             _ => {
-                self.err(Diagnostic::error("type", v.span, format!("expected `{usage}`")));
+                self.err(Diagnostic::error(
+                    "type",
+                    v.span,
+                    format!("expected `{usage}`"),
+                ));
                 None
             }
         }
@@ -255,13 +344,21 @@ impl Lowerer<'_> {
         let name = f.take("name").and_then(|v| self.string(v));
         let extends = f.take("extends").and_then(|v| self.string(v));
         let output = f.take("output").and_then(|v| self.string(v));
-        let resources = f.take("resources").map(|v| self.resources(v)).unwrap_or_default();
+        let resources = f
+            .take("resources")
+            .map(|v| self.resources(v))
+            .unwrap_or_default();
         let passes = match f.take("passes") {
-            Some(Value { kind: ValueKind::List(items), .. }) => items
+            Some(Value {
+                kind: ValueKind::List(items),
+                ..
+            }) => items
                 .iter()
                 .filter_map(|p| {
                     let pass = self.pass(p);
-                    if pass.is_none() && let Some(name) = declared_name(p) {
+                    if pass.is_none()
+                        && let Some(name) = declared_name(p)
+                    {
                         self.broken.push(name);
                     }
                     pass
@@ -273,22 +370,47 @@ impl Lowerer<'_> {
             }
             None => Vec::new(),
         };
-        let remove_passes = f.take("remove_passes").map(|v| self.string_list(v)).unwrap_or_default();
-        let remove_resources = f.take("remove_resources").map(|v| self.string_list(v)).unwrap_or_default();
-        let overrides = f.take("overrides").map(|v| self.overrides(v)).unwrap_or_default();
+        let remove_passes = f
+            .take("remove_passes")
+            .map(|v| self.string_list(v))
+            .unwrap_or_default();
+        let remove_resources = f
+            .take("remove_resources")
+            .map(|v| self.string_list(v))
+            .unwrap_or_default();
+        let overrides = f
+            .take("overrides")
+            .map(|v| self.overrides(v))
+            .unwrap_or_default();
         if extends.is_none() {
             for (field, present) in [("name", name.is_some()), ("output", output.is_some())] {
                 if !present && !f.fields.iter().any(|x| x.name.value == field) {
                     self.err(
-                        Diagnostic::error("missing-field", v.span, format!("`Graph` needs a `{field}` field"))
-                            .with_hint(format!("add `{field}: \"...\"`")),
+                        Diagnostic::error(
+                            "missing-field",
+                            v.span,
+                            format!("`Graph` needs a `{field}` field"),
+                        )
+                        .with_hint(format!("add `{field}: \"...\"`")),
                     );
                 }
             }
         }
         let _ = f.used;
         let broken = std::mem::take(&mut self.broken);
-        Some(GraphFile { file, span: v.span, name, extends, output, resources, passes, broken, remove_passes, remove_resources, overrides })
+        Some(GraphFile {
+            file,
+            span: v.span,
+            name,
+            extends,
+            output,
+            resources,
+            passes,
+            broken,
+            remove_passes,
+            remove_resources,
+            overrides,
+        })
     }
 
     fn resources(&mut self, v: &Value) -> Vec<ResourceDesc> {
@@ -327,8 +449,14 @@ impl Lowerer<'_> {
         if kind.value == "Texture" {
             let mut f = self.open_struct(v, "Texture", TEXTURE_FIELDS)?;
             let Some(format_v) = f.take("format") else {
-                self.err(Diagnostic::error("missing-field", v.span, format!("texture `{}` needs a `format`", name.value))
-                    .with_hint("for example `format: Rgba16Float`"));
+                self.err(
+                    Diagnostic::error(
+                        "missing-field",
+                        v.span,
+                        format!("texture `{}` needs a `format`", name.value),
+                    )
+                    .with_hint("for example `format: Rgba16Float`"),
+                );
                 return None;
             };
             let format = self.format(format_v);
@@ -340,9 +468,15 @@ impl Lowerer<'_> {
                 Some(m) => self.mips(m),
                 None => Some(Spanned::new(Mips::Count(1), v.span)),
             };
-            let layers = f.take("layers").map(|l| self.u32(l, "layer count").map(|n| Spanned::new(n, l.span)));
-            let slices = f.take("slices").map(|l| self.u32(l, "slice count").map(|n| Spanned::new(n, l.span)));
-            let samples = f.take("samples").map(|l| self.u32(l, "sample count").map(|n| Spanned::new(n, l.span)));
+            let layers = f
+                .take("layers")
+                .map(|l| self.u32(l, "layer count").map(|n| Spanned::new(n, l.span)));
+            let slices = f
+                .take("slices")
+                .map(|l| self.u32(l, "slice count").map(|n| Spanned::new(n, l.span)));
+            let samples = f
+                .take("samples")
+                .map(|l| self.u32(l, "sample count").map(|n| Spanned::new(n, l.span)));
             let origin = self.origin(&mut f);
             let layers = layers.unwrap_or(Some(Spanned::new(1, v.span)))?;
             let samples = samples.unwrap_or(Some(Spanned::new(1, v.span)))?;
@@ -350,13 +484,33 @@ impl Lowerer<'_> {
                 Some(s) => Some(s?),
                 None => None,
             };
-            let texture = TextureDesc { format: format?, size: size?, mips: mips?, layers, slices, samples };
-            Some(ResourceDesc { name, kind: ResourceKind::Texture(texture), origin: fix_origin_span(origin, v.span), span: v.span })
+            let texture = TextureDesc {
+                format: format?,
+                size: size?,
+                mips: mips?,
+                layers,
+                slices,
+                samples,
+            };
+            Some(ResourceDesc {
+                name,
+                kind: ResourceKind::Texture(texture),
+                origin: fix_origin_span(origin, v.span),
+                span: v.span,
+            })
         } else {
             let mut f = self.open_struct(v, "Buffer", BUFFER_FIELDS)?;
             let Some(size_v) = f.take("size") else {
-                self.err(Diagnostic::error("missing-field", v.span, format!("buffer `{}` needs a `size`", name.value))
-                    .with_hint("`Bytes(n)`, `PerPixel(n)` or `PerTile(tile: 16, bytes_per_tile: n)`"));
+                self.err(
+                    Diagnostic::error(
+                        "missing-field",
+                        v.span,
+                        format!("buffer `{}` needs a `size`", name.value),
+                    )
+                    .with_hint(
+                        "`Bytes(n)`, `PerPixel(n)` or `PerTile(tile: 16, bytes_per_tile: n)`",
+                    ),
+                );
                 return None;
             };
             let size = self.buffer_size(size_v);
@@ -379,10 +533,17 @@ impl Lowerer<'_> {
             Some(f) => Some(Spanned::new(f, v.span)),
             None => {
                 let names = formats::format_names();
-                let mut d = Diagnostic::error("unknown-format", v.span, format!("unknown texture format `{name}`"));
+                let mut d = Diagnostic::error(
+                    "unknown-format",
+                    v.span,
+                    format!("unknown texture format `{name}`"),
+                );
                 d = d.with_hint(match did_you_mean(name, names.iter().copied()) {
                     Some(h) => format!("{h} (formats are named as in wgpu-types `TextureFormat`)"),
-                    None => "formats are named as in wgpu-types `TextureFormat`, e.g. `Rgba16Float`".into(),
+                    None => {
+                        "formats are named as in wgpu-types `TextureFormat`, e.g. `Rgba16Float`"
+                            .into()
+                    }
                 });
                 self.err(d);
                 None
@@ -413,7 +574,11 @@ impl Lowerer<'_> {
                 let items = match &v.kind {
                     ValueKind::Tuple { items, .. } if (1..=2).contains(&items.len()) => items,
                     _ => {
-                        self.err(Diagnostic::error("type", v.span, "expected `SameAs(\"name\")` or `SameAs(\"name\", scale)`"));
+                        self.err(Diagnostic::error(
+                            "type",
+                            v.span,
+                            "expected `SameAs(\"name\")` or `SameAs(\"name\", scale)`",
+                        ));
                         return None;
                     }
                 };
@@ -422,7 +587,10 @@ impl Lowerer<'_> {
                     Some(s) => self.number(s),
                     None => Some(1.0),
                 };
-                SizeSpec::SameAs { name: name?, scale: scale? }
+                SizeSpec::SameAs {
+                    name: name?,
+                    scale: scale?,
+                }
             }
         };
         Some(Spanned::new(spec, v.span))
@@ -453,11 +621,20 @@ impl Lowerer<'_> {
             _ => {
                 let mut f = self.open_struct(v, "PerTile", &["tile", "bytes_per_tile"])?;
                 let tile = f.take("tile").and_then(|t| self.u32(t, "tile size"));
-                let bytes = f.take("bytes_per_tile").and_then(|b| self.uint(b, "bytes per tile"));
+                let bytes = f
+                    .take("bytes_per_tile")
+                    .and_then(|b| self.uint(b, "bytes per tile"));
                 match (tile, bytes) {
-                    (Some(tile), Some(bytes_per_tile)) => BufferSize::PerTile { tile, bytes_per_tile },
+                    (Some(tile), Some(bytes_per_tile)) => BufferSize::PerTile {
+                        tile,
+                        bytes_per_tile,
+                    },
                     _ => {
-                        self.err(Diagnostic::error("missing-field", v.span, "expected `PerTile(tile: 16, bytes_per_tile: n)`"));
+                        self.err(Diagnostic::error(
+                            "missing-field",
+                            v.span,
+                            "expected `PerTile(tile: 16, bytes_per_tile: n)`",
+                        ));
                         return None;
                     }
                 }
@@ -471,28 +648,72 @@ impl Lowerer<'_> {
         let name = f.take("name").and_then(|n| self.string(n));
         let kind = f.take("kind").and_then(|k| self.string(k));
         let (Some(name), Some(kind)) = (name, kind) else {
-            self.err(Diagnostic::error("missing-field", v.span, "a pass needs a `name` and a `kind`")
-                .with_hint("for example `Pass(name: \"tonemap\", kind: \"fullscreen\", ...)`"));
+            self.err(
+                Diagnostic::error(
+                    "missing-field",
+                    v.span,
+                    "a pass needs a `name` and a `kind`",
+                )
+                .with_hint("for example `Pass(name: \"tonemap\", kind: \"fullscreen\", ...)`"),
+            );
             return None;
         };
         let shader = f.take("shader").and_then(|s| self.string(s));
         let entry = f.take("entry").and_then(|s| self.string(s));
-        let reads = f.take("reads").map(|r| self.accesses(r, false)).unwrap_or_default();
-        let writes = f.take("writes").map(|w| self.accesses(w, true)).unwrap_or_default();
+        let reads = f
+            .take("reads")
+            .map(|r| self.accesses(r, false))
+            .unwrap_or_default();
+        let writes = f
+            .take("writes")
+            .map(|w| self.accesses(w, true))
+            .unwrap_or_default();
         let params = f.take("params").map(|p| self.params(p)).unwrap_or_default();
-        let when = f.take("when").and_then(|c| self.condition(c).map(|cond| Spanned::new(cond, c.span)));
-        let side_effect = f.take("side_effect").and_then(|s| self.bool(s)).unwrap_or(false);
-        let after = f.take("after").map(|a| self.string_list(a)).unwrap_or_default();
+        let when = f
+            .take("when")
+            .and_then(|c| self.condition(c).map(|cond| Spanned::new(cond, c.span)));
+        let side_effect = f
+            .take("side_effect")
+            .and_then(|s| self.bool(s))
+            .unwrap_or(false);
+        let after = f
+            .take("after")
+            .map(|a| self.string_list(a))
+            .unwrap_or_default();
         let slots = f.take("slots").map(|s| self.slots(s)).unwrap_or_default();
-        let label = f.take("label").and_then(|s| self.string(s)).map(|s| s.value);
-        let group = f.take("group").and_then(|s| self.string(s)).map(|s| s.value);
+        let label = f
+            .take("label")
+            .and_then(|s| self.string(s))
+            .map(|s| s.value);
+        let group = f
+            .take("group")
+            .and_then(|s| self.string(s))
+            .map(|s| s.value);
         let name = Spanned::new(crate::plan::Name::from(name.value), name.span);
-        Some(PassDesc { name, kind, shader, entry, reads, writes, params, when, side_effect, after, slots, label, group, span: v.span })
+        Some(PassDesc {
+            name,
+            kind,
+            shader,
+            entry,
+            reads,
+            writes,
+            params,
+            when,
+            side_effect,
+            after,
+            slots,
+            label,
+            group,
+            span: v.span,
+        })
     }
 
     fn slots(&mut self, v: &Value) -> Vec<(Spanned<String>, Spanned<String>)> {
         let entries = self.map_entries(v, "slots");
-        entries.into_iter().filter_map(|(k, val)| self.string(val).map(|r| (k, r))).collect()
+        entries
+            .into_iter()
+            .filter_map(|(k, val)| self.string(val).map(|r| (k, r)))
+            .collect()
     }
 
     fn accesses(&mut self, v: &Value, writes: bool) -> Vec<AccessDesc> {
@@ -502,31 +723,70 @@ impl Lowerer<'_> {
             .into_iter()
             .filter_map(|(resource, val)| {
                 let (access, optional) = self.access(val, writes)?;
-                Some(AccessDesc { resource, access, optional })
+                Some(AccessDesc {
+                    resource,
+                    access,
+                    optional,
+                })
             })
             .collect()
     }
 
     fn access(&mut self, v: &Value, in_writes: bool) -> Option<(Spanned<Access>, bool)> {
-        const READS: &[&str] =
-            &["Sampled", "StorageRead", "DepthReadOnly", "CopySrc", "Uniform", "Vertex", "Index", "Indirect", "Optional"];
-        const WRITES: &[&str] = &["StorageWrite", "StorageReadWrite", "Color", "Depth", "Resolve", "CopyDst"];
+        const READS: &[&str] = &[
+            "Sampled",
+            "StorageRead",
+            "DepthReadOnly",
+            "CopySrc",
+            "Uniform",
+            "Vertex",
+            "Index",
+            "Indirect",
+            "Optional",
+        ];
+        const WRITES: &[&str] = &[
+            "StorageWrite",
+            "StorageReadWrite",
+            "Color",
+            "Depth",
+            "Resolve",
+            "CopyDst",
+        ];
         let all: Vec<&str> = READS.iter().chain(WRITES).copied().collect();
         let (n, v) = self.variant(v, "access", &all)?;
-        let (here, there, other) = if in_writes { (WRITES, READS, "reads") } else { (READS, WRITES, "writes") };
+        let (here, there, other) = if in_writes {
+            (WRITES, READS, "reads")
+        } else {
+            (READS, WRITES, "writes")
+        };
         if !here.contains(&n.value.as_str()) && there.contains(&n.value.as_str()) {
             let map = if in_writes { "writes" } else { "reads" };
-            self.err(Diagnostic::error("access-direction", n.span, format!("`{}` does not belong in `{map}`", n.value))
-                .with_hint(format!("move it to `{other}`; `{map}` takes {}", one_of(here))));
+            self.err(
+                Diagnostic::error(
+                    "access-direction",
+                    n.span,
+                    format!("`{}` does not belong in `{map}`", n.value),
+                )
+                .with_hint(format!(
+                    "move it to `{other}`; `{map}` takes {}",
+                    one_of(here)
+                )),
+            );
             return None;
         }
         let access = match n.value.as_str() {
             "Optional" => {
                 let inner = &self.args(v, 1, "Optional(access)")?[0];
-                if matches!(inner.variant_name().map(|n| n.value.as_str()), Some("Optional"))
-                    || matches!(&inner.kind, ValueKind::Ident(n) if n == "Optional")
+                if matches!(
+                    inner.variant_name().map(|n| n.value.as_str()),
+                    Some("Optional")
+                ) || matches!(&inner.kind, ValueKind::Ident(n) if n == "Optional")
                 {
-                    self.err(Diagnostic::error("type", inner.span, "`Optional` cannot be nested"));
+                    self.err(Diagnostic::error(
+                        "type",
+                        inner.span,
+                        "`Optional` cannot be nested",
+                    ));
                     return None;
                 }
                 let (a, _) = self.access(inner, false)?;
@@ -548,13 +808,22 @@ impl Lowerer<'_> {
                 }
             },
             "Color" | "Depth" => {
-                let arg = &self.args(v, 1, &format!("{}(Clear(...) | Load | DontCare)", n.value))?[0];
+                let arg =
+                    &self.args(v, 1, &format!("{}(Clear(...) | Load | DontCare)", n.value))?[0];
                 let op = self.load_op(arg, n.value == "Color")?;
-                if n.value == "Color" { Access::Color(op) } else { Access::Depth(op) }
+                if n.value == "Color" {
+                    Access::Color(op)
+                } else {
+                    Access::Depth(op)
+                }
             }
             unit => {
                 if !matches!(v.kind, ValueKind::Ident(_)) {
-                    self.err(Diagnostic::error("type", v.span, format!("`{unit}` takes no arguments")));
+                    self.err(Diagnostic::error(
+                        "type",
+                        v.span,
+                        format!("`{unit}` takes no arguments"),
+                    ));
                     return None;
                 }
                 match unit {
@@ -581,13 +850,21 @@ impl Lowerer<'_> {
             "Load" => Some(LoadOp::Load),
             "DontCare" => Some(LoadOp::DontCare),
             _ => {
-                let usage = if color { "Clear((r, g, b, a))" } else { "Clear(depth)" };
+                let usage = if color {
+                    "Clear((r, g, b, a))"
+                } else {
+                    "Clear(depth)"
+                };
                 let arg = &self.args(v, 1, usage)?[0];
                 if color {
                     let items = match &arg.kind {
                         ValueKind::Tuple { name: None, items } if items.len() == 4 => items,
                         _ => {
-                            self.err(Diagnostic::error("type", arg.span, "expected a color `(r, g, b, a)`"));
+                            self.err(Diagnostic::error(
+                                "type",
+                                arg.span,
+                                "expected a color `(r, g, b, a)`",
+                            ));
                             return None;
                         }
                     };
@@ -599,7 +876,11 @@ impl Lowerer<'_> {
                 } else {
                     let d = self.number(arg)?;
                     if !(0.0..=1.0).contains(&d) {
-                        self.err(Diagnostic::error("range", arg.span, format!("depth clear value {d} is outside 0..=1")));
+                        self.err(Diagnostic::error(
+                            "range",
+                            arg.span,
+                            format!("depth clear value {d} is outside 0..=1"),
+                        ));
                         return None;
                     }
                     Some(LoadOp::Clear([d, 0.0, 0.0, 0.0]))
@@ -610,7 +891,10 @@ impl Lowerer<'_> {
 
     fn params(&mut self, v: &Value) -> Vec<ParamDesc> {
         let entries = self.map_entries(v, "params");
-        entries.into_iter().filter_map(|(name, val)| self.param(val).map(|value| ParamDesc { name, value })).collect()
+        entries
+            .into_iter()
+            .filter_map(|(name, val)| self.param(val).map(|value| ParamDesc { name, value }))
+            .collect()
     }
 
     fn param(&mut self, v: &Value) -> Option<Spanned<ParamLiteral>> {
@@ -627,14 +911,23 @@ impl Lowerer<'_> {
                 }
                 ParamLiteral::Vector(out)
             }
-            ValueKind::Tuple { name: Some(n), items } if items.len() == 1 => {
+            ValueKind::Tuple {
+                name: Some(n),
+                items,
+            } if items.len() == 1 => {
                 let ty = match n.value.as_str() {
                     "U32" => ParamType::U32,
                     "I32" => ParamType::I32,
                     "F32" => ParamType::F32,
                     _ => {
-                        self.err(Diagnostic::error("type", n.span, format!("unknown parameter type `{}`", n.value))
-                            .with_hint("typed values are `U32(n)`, `I32(n)` or `F32(x)`"));
+                        self.err(
+                            Diagnostic::error(
+                                "type",
+                                n.span,
+                                format!("unknown parameter type `{}`", n.value),
+                            )
+                            .with_hint("typed values are `U32(n)`, `I32(n)` or `F32(x)`"),
+                        );
                         return None;
                     }
                 };
@@ -672,14 +965,21 @@ impl Lowerer<'_> {
                 if cs.len() != items.len() {
                     return None;
                 }
-                Some(if all_or_any == "All" { Condition::All(cs) } else { Condition::Any(cs) })
+                Some(if all_or_any == "All" {
+                    Condition::All(cs)
+                } else {
+                    Condition::Any(cs)
+                })
             }
         }
     }
 
     fn overrides(&mut self, v: &Value) -> Vec<PassPatch> {
         let entries = self.map_entries(v, "overrides");
-        entries.into_iter().filter_map(|(pass, val)| self.patch(pass, val)).collect()
+        entries
+            .into_iter()
+            .filter_map(|(pass, val)| self.patch(pass, val))
+            .collect()
     }
 
     fn patch(&mut self, pass: Spanned<String>, v: &Value) -> Option<PassPatch> {
@@ -696,19 +996,39 @@ impl Lowerer<'_> {
         let slots = f.take("slots").map(|s| self.slots(s));
         let side_effect = f.take("side_effect").and_then(|s| self.bool(s));
         let after = f.take("after").map(|a| self.string_list(a));
-        Some(PassPatch { pass, reads, writes, params, when, shader, entry, slots, side_effect, after })
+        Some(PassPatch {
+            pass,
+            reads,
+            writes,
+            params,
+            when,
+            shader,
+            entry,
+            slots,
+            side_effect,
+            after,
+        })
     }
 }
 
 fn fix_origin_span(origin: Spanned<Origin>, decl: Span) -> Spanned<Origin> {
-    if origin.span.start == 0 && origin.span.end == 0 { Spanned::new(origin.value, decl) } else { origin }
+    if origin.span.start == 0 && origin.span.end == 0 {
+        Spanned::new(origin.value, decl)
+    } else {
+        origin
+    }
 }
 
 /// The `name:` of a `Pass(...)` that failed to lower, if it has one.
 fn declared_name(v: &Value) -> Option<String> {
-    let ValueKind::Struct { fields, .. } = &v.kind else { return None };
-    fields.iter().find(|f| f.name.value == "name").and_then(|f| match &f.value.kind {
-        ValueKind::Str(s) => Some(s.clone()),
-        _ => None,
-    })
+    let ValueKind::Struct { fields, .. } = &v.kind else {
+        return None;
+    };
+    fields
+        .iter()
+        .find(|f| f.name.value == "name")
+        .and_then(|f| match &f.value.kind {
+            ValueKind::Str(s) => Some(s.clone()),
+            _ => None,
+        })
 }

@@ -50,9 +50,30 @@ pub struct SynthOptions {
     pub conditional_percent: u64,
 }
 
-const COLOR_FORMATS: &[&str] = &["Rgba16Float", "Rgba8Unorm", "R8Unorm", "Rg16Float", "R32Float", "Rgba32Float", "R16Float"];
-const STORAGE_FORMATS: &[&str] = &["Rgba16Float", "R32Float", "Rgba8Unorm", "Rgba32Float", "R32Uint"];
-const SIZES: &[&str] = &["Output", "Scaled(0.5)", "Scaled(0.25)", "Fixed(256, 256)", "Fixed(1024, 1024)", "Scaled(0.125)"];
+const COLOR_FORMATS: &[&str] = &[
+    "Rgba16Float",
+    "Rgba8Unorm",
+    "R8Unorm",
+    "Rg16Float",
+    "R32Float",
+    "Rgba32Float",
+    "R16Float",
+];
+const STORAGE_FORMATS: &[&str] = &[
+    "Rgba16Float",
+    "R32Float",
+    "Rgba8Unorm",
+    "Rgba32Float",
+    "R32Uint",
+];
+const SIZES: &[&str] = &[
+    "Output",
+    "Scaled(0.5)",
+    "Scaled(0.25)",
+    "Fixed(256, 256)",
+    "Fixed(1024, 1024)",
+    "Scaled(0.125)",
+];
 const FEATURES: &[&str] = &["LocalLights", "SunShadows", "Clouds", "Fog", "Transparency"];
 
 struct Res {
@@ -111,24 +132,45 @@ pub fn synth_graph(o: &SynthOptions) -> SynthGraph {
                 }
             }
         }
-        let outputs = if compute { 1 + rng.below(2) } else { 1 + usize::from(rng.chance(30)) };
+        let outputs = if compute {
+            1 + rng.below(2)
+        } else {
+            1 + usize::from(rng.chance(30))
+        };
         let size = SIZES[rng.below(SIZES.len())];
         let mut wr = Vec::new();
         for k in 0..outputs {
             let name = format!("r{p}_{k}");
             let (decl, is_buffer, sampled_as) = if compute && rng.chance(25) {
-                (format!("Buffer(size: Bytes({}))", 1024 * (1 + rng.below(4096))), true, "StorageRead")
+                (
+                    format!("Buffer(size: Bytes({}))", 1024 * (1 + rng.below(4096))),
+                    true,
+                    "StorageRead",
+                )
             } else {
-                let fmt = if compute { STORAGE_FORMATS[rng.below(STORAGE_FORMATS.len())] } else { COLOR_FORMATS[rng.below(COLOR_FORMATS.len())] };
+                let fmt = if compute {
+                    STORAGE_FORMATS[rng.below(STORAGE_FORMATS.len())]
+                } else {
+                    COLOR_FORMATS[rng.below(COLOR_FORMATS.len())]
+                };
                 let sampled = match fmt {
                     "R32Float" | "Rgba32Float" => "Sampled(UnfilterableFloat)",
                     "R32Uint" => "Sampled(Uint)",
                     _ => "Sampled",
                 };
-                (format!("Texture(format: {fmt}, size: {size})"), false, sampled)
+                (
+                    format!("Texture(format: {fmt}, size: {size})"),
+                    false,
+                    sampled,
+                )
             };
             wr.push(resources.len());
-            resources.push(Res { name, decl, is_buffer, sampled_as });
+            resources.push(Res {
+                name,
+                decl,
+                is_buffer,
+                sampled_as,
+            });
         }
         let mut s = String::new();
         let kind = if compute { "compute" } else { "fullscreen" };
@@ -143,12 +185,20 @@ pub fn synth_graph(o: &SynthOptions) -> SynthGraph {
         for &r in &rd {
             let optional = o.conditional_percent > 0 && rng.chance(20);
             let access = resources[r].sampled_as;
-            if optional { write!(s, "\"{}\": Optional({access}), ", resources[r].name).ok() } else { write!(s, "\"{}\": {access}, ", resources[r].name).ok() };
+            if optional {
+                write!(s, "\"{}\": Optional({access}), ", resources[r].name).ok()
+            } else {
+                write!(s, "\"{}\": {access}, ", resources[r].name).ok()
+            };
             reads.push((p, r));
         }
         s.push_str("}, writes: {");
         for &w in &wr {
-            let access = if compute || resources[w].is_buffer { "StorageWrite" } else { "Color(DontCare)" };
+            let access = if compute || resources[w].is_buffer {
+                "StorageWrite"
+            } else {
+                "Color(DontCare)"
+            };
             write!(s, "\"{}\": {access}, ", resources[w].name).ok();
             writes.push((p, w));
         }
@@ -156,7 +206,9 @@ pub fn synth_graph(o: &SynthOptions) -> SynthGraph {
         passes.push(s);
     }
     // The last pass reads the newest few results and writes the output.
-    let mut s = String::from("        Pass(name: \"present\", kind: \"fullscreen\", shader: \"synthetic.wgsl\", entry: \"main\", reads: {");
+    let mut s = String::from(
+        "        Pass(name: \"present\", kind: \"fullscreen\", shader: \"synthetic.wgsl\", entry: \"main\", reads: {",
+    );
     let tail = resources.len().saturating_sub(3);
     for r in &resources[tail..] {
         // With conditional passes the output's inputs may all be culled; optional reads keep
@@ -175,34 +227,55 @@ pub fn synth_graph(o: &SynthOptions) -> SynthGraph {
         Defect::Cycle => {
             // p reads r (written by q): make q also read something p writes.
             if let Some(&(reader, r)) = reads.iter().find(|(_, r)| !resources[*r].is_buffer) {
-                let writer = writes.iter().find(|(_, w)| *w == r).map(|(p, _)| *p).expect("every resource has a writer");
+                let writer = writes
+                    .iter()
+                    .find(|(_, w)| *w == r)
+                    .map(|(p, _)| *p)
+                    .expect("every resource has a writer");
                 if let Some(&(_, pr)) = writes.iter().find(|(p, _)| *p == reader) {
                     let access = resources[pr].sampled_as;
-                    passes[writer] = passes[writer].replacen("reads: {", &format!("reads: {{\"{}\": {access}, ", resources[pr].name), 1);
+                    passes[writer] = passes[writer].replacen(
+                        "reads: {",
+                        &format!("reads: {{\"{}\": {access}, ", resources[pr].name),
+                        1,
+                    );
                 }
             }
         }
         Defect::UnorderedWriters => {
             let (_, r) = writes[rng.below(writes.len())];
-            let access = if resources[r].is_buffer || resources[r].decl.contains("R32Uint") || passes_is_compute(&passes, &writes, r) {
+            let access = if resources[r].is_buffer
+                || resources[r].decl.contains("R32Uint")
+                || passes_is_compute(&passes, &writes, r)
+            {
                 "StorageWrite"
             } else {
                 "Color(DontCare)"
             };
-            let kind = if access == "StorageWrite" { "compute" } else { "fullscreen" };
+            let kind = if access == "StorageWrite" {
+                "compute"
+            } else {
+                "fullscreen"
+            };
             passes.insert(
                 passes.len() - 1,
                 format!("        Pass(name: \"dup\", kind: \"{kind}\", shader: \"synthetic.wgsl\", entry: \"main\", side_effect: true, writes: {{\"{}\": {access}}}),\n", resources[r].name),
             );
         }
         Defect::ReadNeverWritten => {
-            resources.push(Res { name: "orphan".into(), decl: "Texture(format: Rgba8Unorm, size: Output)".into(), is_buffer: false, sampled_as: "Sampled" });
+            resources.push(Res {
+                name: "orphan".into(),
+                decl: "Texture(format: Rgba8Unorm, size: Output)".into(),
+                is_buffer: false,
+                sampled_as: "Sampled",
+            });
             let last = passes.len() - 1;
             passes[last] = passes[last].replacen("reads: {", "reads: {\"orphan\": Sampled, ", 1);
         }
     }
 
-    let mut header = String::from("Graph(\n    name: \"synthetic\",\n    output: \"out\",\n    resources: {\n");
+    let mut header =
+        String::from("Graph(\n    name: \"synthetic\",\n    output: \"out\",\n    resources: {\n");
     for r in &resources {
         writeln!(header, "        \"{}\": {},", r.name, r.decl).ok();
     }
@@ -211,5 +284,8 @@ pub fn synth_graph(o: &SynthOptions) -> SynthGraph {
 }
 
 fn passes_is_compute(passes: &[String], writes: &[(usize, usize)], r: usize) -> bool {
-    writes.iter().find(|(_, w)| *w == r).is_some_and(|(p, _)| passes[*p].contains("\"compute\""))
+    writes
+        .iter()
+        .find(|(_, w)| *w == r)
+        .is_some_and(|(p, _)| passes[*p].contains("\"compute\""))
 }

@@ -2,16 +2,20 @@
 //! bytes), on the shipped graphs and on 1,000 random ones. These are exact byte counts, not
 //! timings, so they are tests.
 
-use kiln_graph::synthetic::{synth_graph, Defect, SynthOptions};
-use kiln_graph::{compile, load_graph, CompileOptions, Diagnostics, FsLoader, Sources};
+use kiln_graph::synthetic::{Defect, SynthOptions, synth_graph};
+use kiln_graph::{CompileOptions, Diagnostics, FsLoader, Sources, compile, load_graph};
 use std::path::Path;
 
 fn shipped(name: &str) -> kiln_graph::Plan {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../graphs").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../graphs")
+        .join(name);
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
-    let desc = load_graph(&path, &mut FsLoader, &mut sources, &mut diags).unwrap_or_else(|| panic!("{name}: {:?}", diags.items));
-    compile(&desc, &CompileOptions::default(), &mut diags).unwrap_or_else(|| panic!("{name}: {:?}", diags.items))
+    let desc = load_graph(&path, &mut FsLoader, &mut sources, &mut diags)
+        .unwrap_or_else(|| panic!("{name}: {:?}", diags.items));
+    compile(&desc, &CompileOptions::default(), &mut diags)
+        .unwrap_or_else(|| panic!("{name}: {:?}", diags.items))
 }
 
 const SHIPPED: &[&str] = &[
@@ -27,7 +31,10 @@ fn shipped_graphs_place_within_two_percent_of_the_lower_bound() {
     for name in SHIPPED {
         let m = shipped(name).memory;
         let ratio = m.heap_bytes as f64 / m.lower_bound_bytes as f64;
-        assert!(ratio <= 1.02, "{name}: heap/lower bound = {ratio:.4} ({m:?})");
+        assert!(
+            ratio <= 1.02,
+            "{name}: heap/lower bound = {ratio:.4} ({m:?})"
+        );
     }
 }
 
@@ -39,7 +46,10 @@ fn forward_plus_heap_saves_against_naive() {
     // together with depth, HDR color and the light grid while the frame is shaded, and the
     // lower bound itself saves no more than that.
     let lower_bound_saving = 1.0 - m.lower_bound_bytes as f64 / m.naive_bytes as f64;
-    assert!((saving - lower_bound_saving).abs() < 1e-9, "heap placement reaches the lower bound");
+    assert!(
+        (saving - lower_bound_saving).abs() < 1e-9,
+        "heap placement reaches the lower bound"
+    );
     assert!(saving >= 0.43, "saving {saving:.3} ({m:?})");
 }
 
@@ -49,9 +59,17 @@ fn random_graphs_place_within_ten_percent_of_the_lower_bound_on_average() {
     let mut worst: f64 = 1.0;
     let count = 1000;
     for seed in 0..count {
-        let g = synth_graph(&SynthOptions { passes: 10 + (seed as usize * 7) % 190, seed, defect: Defect::None, conditional_percent: 0 });
-        let (plan, diags, _) = kiln_graph::compile_text("s.graph.ron", &g.text(), &CompileOptions::default());
-        let m = plan.unwrap_or_else(|| panic!("seed {seed}: {:?}", diags.items.first())).memory;
+        let g = synth_graph(&SynthOptions {
+            passes: 10 + (seed as usize * 7) % 190,
+            seed,
+            defect: Defect::None,
+            conditional_percent: 0,
+        });
+        let (plan, diags, _) =
+            kiln_graph::compile_text("s.graph.ron", &g.text(), &CompileOptions::default());
+        let m = plan
+            .unwrap_or_else(|| panic!("seed {seed}: {:?}", diags.items.first()))
+            .memory;
         let ratio = m.heap_bytes as f64 / m.lower_bound_bytes.max(1) as f64;
         sum += ratio;
         worst = worst.max(ratio);

@@ -2,29 +2,56 @@
 
 use kiln_graph::compile::usage::Hazard;
 use kiln_graph::plan::Plan;
-use kiln_graph::synthetic::{synth_graph, Defect, Rng, SynthOptions};
-use kiln_graph::{compile_text, CompileOptions, SceneFeatures};
+use kiln_graph::synthetic::{Defect, Rng, SynthOptions, synth_graph};
+use kiln_graph::{CompileOptions, SceneFeatures, compile_text};
 use proptest::prelude::*;
 use std::collections::{HashMap, HashSet};
 
 fn plan_of(text: &str, features: SceneFeatures) -> Plan {
-    let options = CompileOptions { features, ..CompileOptions::default() };
+    let options = CompileOptions {
+        features,
+        ..CompileOptions::default()
+    };
     let (plan, diags, _) = compile_text("synthetic.graph.ron", text, &options);
-    assert!(!diags.has_errors(), "generated graph is invalid: {:?}", diags.items.first());
+    assert!(
+        !diags.has_errors(),
+        "generated graph is invalid: {:?}",
+        diags.items.first()
+    );
     plan.expect("valid graphs compile")
 }
 
 /// Accesses by pass name, read back from the plan (kept passes only).
-fn accesses(plan: &Plan) -> Vec<(String, Vec<(String, bool, bool)>)> {
+/// A pass name with its accesses: (resource, writes, reads contents).
+type PassAccesses = (String, Vec<(String, bool, bool)>);
+
+fn accesses(plan: &Plan) -> Vec<PassAccesses> {
     plan.passes
         .iter()
-        .map(|p| (p.name.to_string(), p.accesses.iter().map(|a| (a.resource.to_string(), a.access.writes(), a.access.reads_contents())).collect()))
+        .map(|p| {
+            (
+                p.name.to_string(),
+                p.accesses
+                    .iter()
+                    .map(|a| {
+                        (
+                            a.resource.to_string(),
+                            a.access.writes(),
+                            a.access.reads_contents(),
+                        )
+                    })
+                    .collect(),
+            )
+        })
         .collect()
 }
 
 fn features_for(seed: u64) -> SceneFeatures {
     let mut rng = Rng::new(seed ^ 0xfeed);
-    kiln_graph::SceneFeature::ALL.into_iter().filter(|_| rng.chance(50)).collect()
+    kiln_graph::SceneFeature::ALL
+        .into_iter()
+        .filter(|_| rng.chance(50))
+        .collect()
 }
 
 proptest! {
@@ -157,14 +184,28 @@ proptest! {
 fn brute_force_kept(text: &str, features: SceneFeatures) -> HashSet<String> {
     let mut sources = kiln_graph::Sources::new();
     let mut diags = kiln_graph::Diagnostics::default();
-    let desc = kiln_graph::parse_graph_text("s.graph.ron", text, &mut sources, &mut diags).expect("parses");
+    let desc = kiln_graph::parse_graph_text("s.graph.ron", text, &mut sources, &mut diags)
+        .expect("parses");
     let passes = &desc.passes;
-    let writers = |r: &str| -> Vec<usize> { (0..passes.len()).filter(|&i| passes[i].writes.iter().any(|w| w.resource.value == r)).collect() };
-    let mut alive: Vec<bool> = passes.iter().map(|p| p.when.as_ref().is_none_or(|w| w.value.holds(features))).collect();
+    let writers = |r: &str| -> Vec<usize> {
+        (0..passes.len())
+            .filter(|&i| passes[i].writes.iter().any(|w| w.resource.value == r))
+            .collect()
+    };
+    let mut alive: Vec<bool> = passes
+        .iter()
+        .map(|p| p.when.as_ref().is_none_or(|w| w.value.holds(features)))
+        .collect();
     loop {
         let mut changed = false;
         for i in 0..passes.len() {
-            if alive[i] && passes[i].reads.iter().any(|r| !r.optional && !writers(&r.resource.value).is_empty() && writers(&r.resource.value).iter().all(|&w| !alive[w])) {
+            if alive[i]
+                && passes[i].reads.iter().any(|r| {
+                    !r.optional
+                        && !writers(&r.resource.value).is_empty()
+                        && writers(&r.resource.value).iter().all(|&w| !alive[w])
+                })
+            {
                 alive[i] = false;
                 changed = true;
             }
@@ -181,12 +222,22 @@ fn brute_force_kept(text: &str, features: SceneFeatures) -> HashSet<String> {
                 continue;
             }
             seen[p] = true;
-            if passes[p].side_effect || passes[p].writes.iter().any(|w| w.resource.value == desc.output.value) {
+            if passes[p].side_effect
+                || passes[p]
+                    .writes
+                    .iter()
+                    .any(|w| w.resource.value == desc.output.value)
+            {
                 return true;
             }
             for w in &passes[p].writes {
                 for (q, pass) in passes.iter().enumerate() {
-                    if alive[q] && pass.reads.iter().any(|r| r.resource.value == w.resource.value) {
+                    if alive[q]
+                        && pass
+                            .reads
+                            .iter()
+                            .any(|r| r.resource.value == w.resource.value)
+                    {
                         stack.push(q);
                     }
                 }
@@ -194,5 +245,8 @@ fn brute_force_kept(text: &str, features: SceneFeatures) -> HashSet<String> {
         }
         false
     };
-    (0..passes.len()).filter(|&i| alive[i] && reaches_root(i)).map(|i| passes[i].name.value.to_string()).collect()
+    (0..passes.len())
+        .filter(|&i| alive[i] && reaches_root(i))
+        .map(|i| passes[i].name.value.to_string())
+        .collect()
 }

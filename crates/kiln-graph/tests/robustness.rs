@@ -3,18 +3,27 @@
 //! `ron` crate on what is well-formed RON.
 
 use kiln_graph::synthetic::Rng;
-use kiln_graph::{compile_text, CompileOptions};
+use kiln_graph::{CompileOptions, compile_text};
 use std::path::Path;
 
 fn shipped(name: &str) -> String {
-    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../graphs").join(name)).unwrap()
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../graphs")
+            .join(name),
+    )
+    .unwrap()
 }
 
 fn compile_never_panics(text: &str) {
     let result = std::panic::catch_unwind(|| {
         let (plan, diags, sources) = compile_text("m.graph.ron", text, &CompileOptions::default());
         // Rendering is part of handling bad input too.
-        let rendered = kiln_graph::report::render_diagnostics(&diags.items, &sources, kiln_graph::report::DiagnosticFormat::Human);
+        let rendered = kiln_graph::report::render_diagnostics(
+            &diags.items,
+            &sources,
+            kiln_graph::report::DiagnosticFormat::Human,
+        );
         assert_eq!(plan.is_some(), !diags.has_errors());
         assert!(diags.items.is_empty() || !rendered.is_empty());
     });
@@ -27,8 +36,12 @@ fn every_truncation_is_an_error_not_a_panic() {
     let mut cut = 0;
     while cut < text.len() {
         if text.is_char_boundary(cut) {
-            let (plan, diags, _) = compile_text("t.graph.ron", &text[..cut], &CompileOptions::default());
-            assert!(plan.is_none() && diags.has_errors(), "a truncation at {cut} compiled");
+            let (plan, diags, _) =
+                compile_text("t.graph.ron", &text[..cut], &CompileOptions::default());
+            assert!(
+                plan.is_none() && diags.has_errors(),
+                "a truncation at {cut} compiled"
+            );
         }
         cut += 7;
     }
@@ -36,7 +49,10 @@ fn every_truncation_is_an_error_not_a_panic() {
 
 #[test]
 fn mutated_graphs_never_panic() {
-    let sources = [shipped("forward_plus.graph.ron"), shipped("minimal.graph.ron")];
+    let sources = [
+        shipped("forward_plus.graph.ron"),
+        shipped("minimal.graph.ron"),
+    ];
     let alphabet: &[u8] = b"()[]{}:,\"'0123456789.-+eE_abcxyzXYZ/*#! \n";
     let mut rng = Rng::new(7);
     for round in 0..3000 {
@@ -64,7 +80,20 @@ fn mutated_graphs_never_panic() {
 #[test]
 fn numbers_at_the_edges_never_panic() {
     let base = shipped("forward_plus.graph.ron");
-    for n in ["0", "-1", "4294967295", "4294967296", "9223372036854775807", "-9223372036854775808", "1e308", "1e309", "-0.0", "0x7fffffff", "0b1", "1_000"] {
+    for n in [
+        "0",
+        "-1",
+        "4294967295",
+        "4294967296",
+        "9223372036854775807",
+        "-9223372036854775808",
+        "1e308",
+        "1e309",
+        "-0.0",
+        "0x7fffffff",
+        "0b1",
+        "1_000",
+    ] {
         compile_never_panics(&base.replace("Fixed(2048, 2048)", &format!("Fixed({n}, {n})")));
         compile_never_panics(&base.replace("Scaled(0.5)", &format!("Scaled({n})")));
         compile_never_panics(&base.replace("layers: 4", &format!("layers: {n}")));
@@ -85,12 +114,33 @@ fn agrees_with_the_ron_crate_on_well_formed_input() {
         "#![enable(implicit_some)]\n(x: 0x1f, y: 0b101, z: 1_000)".to_string(),
     ];
     for text in &accepted {
-        assert!(ron::from_str::<ron::Value>(text).is_ok(), "ron rejects {text}");
-        assert!(kiln_graph::syntax::parse(text, kiln_graph::source::FileId(0)).is_ok(), "kiln rejects {text}");
+        assert!(
+            ron::from_str::<ron::Value>(text).is_ok(),
+            "ron rejects {text}"
+        );
+        assert!(
+            kiln_graph::syntax::parse(text, kiln_graph::source::FileId(0)).is_ok(),
+            "kiln rejects {text}"
+        );
     }
-    let rejected = ["(a: 1", "[1, 2", "{\"k\" 1}", "(a: 1 b: 2)", "\"open", "/* open", "(a: 1))", "[1,,2]"];
+    let rejected = [
+        "(a: 1",
+        "[1, 2",
+        "{\"k\" 1}",
+        "(a: 1 b: 2)",
+        "\"open",
+        "/* open",
+        "(a: 1))",
+        "[1,,2]",
+    ];
     for text in rejected {
-        assert!(ron::from_str::<ron::Value>(text).is_err(), "ron accepts {text}");
-        assert!(kiln_graph::syntax::parse(text, kiln_graph::source::FileId(0)).is_err(), "kiln accepts {text}");
+        assert!(
+            ron::from_str::<ron::Value>(text).is_err(),
+            "ron accepts {text}"
+        );
+        assert!(
+            kiln_graph::syntax::parse(text, kiln_graph::source::FileId(0)).is_err(),
+            "kiln accepts {text}"
+        );
     }
 }

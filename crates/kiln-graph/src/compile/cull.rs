@@ -20,7 +20,12 @@ pub struct CullResult {
     pub dropped: Vec<(PassIndex, ResourceId)>,
 }
 
-pub fn cull(g: &ResolvedGraph, dg: &DepGraph, topo: &[PassIndex], features: SceneFeatures) -> CullResult {
+pub fn cull(
+    g: &ResolvedGraph,
+    dg: &DepGraph,
+    topo: &[PassIndex],
+    features: SceneFeatures,
+) -> CullResult {
     let n = g.pass_count();
     let mut alive = vec![true; n];
     let mut reason: Vec<Option<String>> = vec![None; n];
@@ -44,7 +49,11 @@ pub fn cull(g: &ResolvedGraph, dg: &DepGraph, topo: &[PassIndex], features: Scen
             }
             let u = dg.users.of(a.resource);
             // Updaters read what overwriters wrote; plain readers read any writer's result.
-            let mut producers = u.overwriters.iter().chain(if a.access.writes() { &[][..] } else { u.updaters });
+            let mut producers = u.overwriters.iter().chain(if a.access.writes() {
+                &[][..]
+            } else {
+                u.updaters
+            });
             if producers.clone().any(|w| alive[w.index()]) {
                 continue;
             }
@@ -52,7 +61,11 @@ pub fn cull(g: &ResolvedGraph, dg: &DepGraph, topo: &[PassIndex], features: Scen
                 dropped.push((p, a.resource));
             } else if let Some(w) = producers.next() {
                 alive[p.index()] = false;
-                reason[p.index()] = Some(format!("input `{}` has no producer (`{}` culled)", g.resource_name(a.resource), g.pass_name(*w)));
+                reason[p.index()] = Some(format!(
+                    "input `{}` has no producer (`{}` culled)",
+                    g.resource_name(a.resource),
+                    g.pass_name(*w)
+                ));
                 break;
             }
         }
@@ -61,7 +74,10 @@ pub fn cull(g: &ResolvedGraph, dg: &DepGraph, topo: &[PassIndex], features: Scen
     let mut needed = vec![false; n];
     let mut stack: Vec<usize> = Vec::new();
     for (i, p) in g.desc.passes.iter().enumerate() {
-        let writes_output = g.passes[i].accesses.iter().any(|a| a.access.writes() && Some(a.resource) == g.output);
+        let writes_output = g.passes[i]
+            .accesses
+            .iter()
+            .any(|a| a.access.writes() && Some(a.resource) == g.output);
         if alive[i] && (p.side_effect || writes_output) {
             needed[i] = true;
             stack.push(i);
@@ -71,7 +87,14 @@ pub fn cull(g: &ResolvedGraph, dg: &DepGraph, topo: &[PassIndex], features: Scen
         for &ei in &dg.inc[p] {
             let e = dg.edges[ei as usize];
             let from = e.from.index();
-            if e.keeps_alive && alive[from] && !needed[from] && !dropped.contains(&(PassIndex(p as u32), e.resource.unwrap_or(ResourceId(u32::MAX)))) {
+            if e.keeps_alive
+                && alive[from]
+                && !needed[from]
+                && !dropped.contains(&(
+                    PassIndex(p as u32),
+                    e.resource.unwrap_or(ResourceId(u32::MAX)),
+                ))
+            {
                 needed[from] = true;
                 stack.push(from);
             }
@@ -81,13 +104,22 @@ pub fn cull(g: &ResolvedGraph, dg: &DepGraph, topo: &[PassIndex], features: Scen
     for i in 0..n {
         if alive[i] && !needed[i] {
             alive[i] = false;
-            reason[i] = Some("output unused: nothing it writes reaches the output or a side-effect pass".into());
+            reason[i] = Some(
+                "output unused: nothing it writes reaches the output or a side-effect pass".into(),
+            );
         }
         if let Some(r) = reason[i].take() {
-            culled.push(CulledPass { pass: g.desc.passes[i].name.value.clone(), reason: r });
+            culled.push(CulledPass {
+                pass: g.desc.passes[i].name.value.clone(),
+                reason: r,
+            });
         }
     }
-    CullResult { alive, culled, dropped }
+    CullResult {
+        alive,
+        culled,
+        dropped,
+    }
 }
 
 #[cfg(test)]
@@ -119,7 +151,11 @@ mod tests {
     fn unreachable_passes_are_culled_with_a_reason() {
         let r = cull_of(GRAPH, SceneFeatures::all());
         assert_eq!(r.alive, [true, false, false, true]);
-        assert!(r.culled.iter().all(|c| c.reason.starts_with("output unused")));
+        assert!(
+            r.culled
+                .iter()
+                .all(|c| c.reason.starts_with("output unused"))
+        );
         assert!(r.dropped.is_empty());
     }
 
@@ -127,8 +163,14 @@ mod tests {
     fn a_false_condition_culls_and_defaults_optional_reads() {
         let r = cull_of(GRAPH, SceneFeatures::none());
         assert_eq!(r.alive, [false, false, false, true]);
-        assert_eq!((&*r.culled[0].pass, r.culled[0].reason.as_str()), ("cull", "scene has no local lights"));
-        assert_eq!(r.culled[1].reason, "input `lights` has no producer (`cull` culled)");
+        assert_eq!(
+            (&*r.culled[0].pass, r.culled[0].reason.as_str()),
+            ("cull", "scene has no local lights")
+        );
+        assert_eq!(
+            r.culled[1].reason,
+            "input `lights` has no producer (`cull` culled)"
+        );
         assert_eq!(r.dropped, [(PassIndex(3), ResourceId(0))]);
     }
 }

@@ -14,8 +14,8 @@
 use super::resolve::{PassIndex, ResolvedGraph, ResourceId};
 use crate::desc::Origin;
 use crate::diagnostic::{Diagnostic, Diagnostics};
-use std::collections::BinaryHeap;
 use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Edge {
@@ -55,7 +55,11 @@ const ROLES: usize = 4;
 
 impl Users {
     fn new(g: &ResolvedGraph) -> Users {
-        let role = |a: &super::resolve::PassAccess| match (a.access.writes(), a.access.reads_contents(), a.optional) {
+        let role = |a: &super::resolve::PassAccess| match (
+            a.access.writes(),
+            a.access.reads_contents(),
+            a.optional,
+        ) {
             (true, false, _) => 0,
             (true, true, _) => 1,
             (false, _, false) => 2,
@@ -86,7 +90,12 @@ impl Users {
             let k = r.index() * ROLES + role;
             &self.passes[self.starts[k] as usize..self.starts[k + 1] as usize]
         };
-        ResourceUsers { overwriters: group(0), updaters: group(1), readers: group(2), optional_readers: group(3) }
+        ResourceUsers {
+            overwriters: group(0),
+            updaters: group(1),
+            readers: group(2),
+            optional_readers: group(3),
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -119,7 +128,13 @@ pub fn build(g: &ResolvedGraph, diags: &mut Diagnostics) -> DepGraph {
     let mut edges = Vec::new();
     for (r, u) in users.iter() {
         let rid = Some(ResourceId(r as u32));
-        let data = |from, to| Edge { from, to, resource: rid, orders: true, keeps_alive: true };
+        let data = |from, to| Edge {
+            from,
+            to,
+            resource: rid,
+            orders: true,
+            keeps_alive: true,
+        };
         for &w in u.overwriters {
             for &m in u.updaters {
                 edges.push(data(w, m));
@@ -129,8 +144,20 @@ pub fn build(g: &ResolvedGraph, diags: &mut Diagnostics) -> DepGraph {
         if g.origins[r] == Origin::History {
             for &rd in readers {
                 for w in u.writers() {
-                    edges.push(Edge { from: rd, to: w, resource: rid, orders: true, keeps_alive: false });
-                    edges.push(Edge { from: w, to: rd, resource: rid, orders: false, keeps_alive: true });
+                    edges.push(Edge {
+                        from: rd,
+                        to: w,
+                        resource: rid,
+                        orders: true,
+                        keeps_alive: false,
+                    });
+                    edges.push(Edge {
+                        from: w,
+                        to: rd,
+                        resource: rid,
+                        orders: false,
+                        keeps_alive: true,
+                    });
                 }
             }
         } else {
@@ -143,13 +170,25 @@ pub fn build(g: &ResolvedGraph, diags: &mut Diagnostics) -> DepGraph {
     }
     for (i, p) in g.passes.iter().enumerate() {
         for &a in &p.after {
-            edges.push(Edge { from: a, to: PassIndex(i as u32), resource: None, orders: true, keeps_alive: false });
+            edges.push(Edge {
+                from: a,
+                to: PassIndex(i as u32),
+                resource: None,
+                orders: true,
+                keeps_alive: false,
+            });
         }
     }
     edges.retain(|e| e.from != e.to);
     let out = Adjacency::new(n, edges.iter().map(|e| e.from.index()));
     let inc = Adjacency::new(n, edges.iter().map(|e| e.to.index()));
-    let mut dg = DepGraph { edges, out, inc, users, topo: None };
+    let mut dg = DepGraph {
+        edges,
+        out,
+        inc,
+        users,
+        topo: None,
+    };
     check_reads_have_writers(g, &dg, diags);
     dg.topo = topo_order(&dg, n, &|_| true);
     match &dg.topo {
@@ -195,12 +234,23 @@ impl std::ops::Index<usize> for Adjacency {
 
 /// Kahn's algorithm over ordering edges among the passes `alive` admits, smallest
 /// declaration index first. `None` if those passes contain a cycle.
-pub fn topo_order(dg: &DepGraph, n: usize, alive: &dyn Fn(usize) -> bool) -> Option<Vec<PassIndex>> {
+pub fn topo_order(
+    dg: &DepGraph,
+    n: usize,
+    alive: &dyn Fn(usize) -> bool,
+) -> Option<Vec<PassIndex>> {
     let mut indegree = vec![0u32; n];
-    for e in dg.edges.iter().filter(|e| e.orders && alive(e.from.index()) && alive(e.to.index())) {
+    for e in dg
+        .edges
+        .iter()
+        .filter(|e| e.orders && alive(e.from.index()) && alive(e.to.index()))
+    {
         indegree[e.to.index()] += 1;
     }
-    let mut ready: BinaryHeap<Reverse<u32>> = (0..n).filter(|&i| alive(i) && indegree[i] == 0).map(|i| Reverse(i as u32)).collect();
+    let mut ready: BinaryHeap<Reverse<u32>> = (0..n)
+        .filter(|&i| alive(i) && indegree[i] == 0)
+        .map(|i| Reverse(i as u32))
+        .collect();
     let mut order = Vec::with_capacity(n);
     while let Some(Reverse(p)) = ready.pop() {
         order.push(PassIndex(p));
@@ -226,7 +276,12 @@ fn check_reads_have_writers(g: &ResolvedGraph, dg: &DepGraph, diags: &mut Diagno
         let name = &g.desc.resources[r].name.value;
         let decl = g.desc.resources[r].span;
         let span_of = |p: PassIndex| {
-            g.passes[p.index()].accesses.iter().find(|a| a.resource.index() == r).map(|a| a.span).unwrap_or(decl)
+            g.passes[p.index()]
+                .accesses
+                .iter()
+                .find(|a| a.resource.index() == r)
+                .map(|a| a.span)
+                .unwrap_or(decl)
         };
         if u.updaters.is_empty() {
             for &rd in u.readers {
@@ -270,7 +325,9 @@ fn report_cycle(g: &ResolvedGraph, dg: &DepGraph, diags: &mut Diagnostics) {
             }
         }
     }
-    let Some(start) = (0..n).find(|&i| !removed[i]) else { return };
+    let Some(start) = (0..n).find(|&i| !removed[i]) else {
+        return;
+    };
     // Walk back along incoming edges from unremoved passes until a pass repeats.
     let mut seen_at = vec![usize::MAX; n];
     let mut path: Vec<(usize, Option<ResourceId>)> = Vec::new();
@@ -311,7 +368,12 @@ fn report_cycle(g: &ResolvedGraph, dg: &DepGraph, diags: &mut Diagnostics) {
     diags.push(d);
 }
 
-fn check_writer_order(g: &ResolvedGraph, dg: &DepGraph, order: &[PassIndex], diags: &mut Diagnostics) {
+fn check_writer_order(
+    g: &ResolvedGraph,
+    dg: &DepGraph,
+    order: &[PassIndex],
+    diags: &mut Diagnostics,
+) {
     let mut position = vec![0u32; g.pass_count()];
     for (i, p) in order.iter().enumerate() {
         position[p.index()] = i as u32;
@@ -328,7 +390,12 @@ fn check_writer_order(g: &ResolvedGraph, dg: &DepGraph, order: &[PassIndex], dia
             generation += 1;
             if !reaches(dg, pair[0], pair[1], &position, &mut stamp, generation) {
                 let span_of = |p: PassIndex| {
-                    g.passes[p.index()].accesses.iter().find(|a| a.resource.index() == r).map(|a| a.name_span).unwrap_or(g.desc.passes[p.index()].span)
+                    g.passes[p.index()]
+                        .accesses
+                        .iter()
+                        .find(|a| a.resource.index() == r)
+                        .map(|a| a.name_span)
+                        .unwrap_or(g.desc.passes[p.index()].span)
                 };
                 let name = g.resource_name(ResourceId(r as u32));
                 let (a, b) = (g.pass_name(pair[0]), g.pass_name(pair[1]));
@@ -344,7 +411,14 @@ fn check_writer_order(g: &ResolvedGraph, dg: &DepGraph, order: &[PassIndex], dia
 
 /// Whether `to` is reachable from `from` along ordering edges. Only passes scheduled no
 /// later than `to` can lie on such a path, which keeps the search local.
-fn reaches(dg: &DepGraph, from: PassIndex, to: PassIndex, position: &[u32], stamp: &mut [u32], generation: u32) -> bool {
+fn reaches(
+    dg: &DepGraph,
+    from: PassIndex,
+    to: PassIndex,
+    position: &[u32],
+    stamp: &mut [u32],
+    generation: u32,
+) -> bool {
     let limit = position[to.index()];
     let mut stack = vec![from];
     stamp[from.index()] = generation;
@@ -381,14 +455,25 @@ mod tests {
         let (dg, diags) = build_of(&d);
         assert!(diags.items.is_empty(), "{:?}", diags.items);
         assert_eq!(dg.topo.unwrap(), [PassIndex(1), PassIndex(0)]);
-        assert!(dg.edges.iter().any(|e| e.from == PassIndex(1) && e.to == PassIndex(0) && e.keeps_alive));
+        assert!(
+            dg.edges
+                .iter()
+                .any(|e| e.from == PassIndex(1) && e.to == PassIndex(0) && e.keeps_alive)
+        );
     }
 
     #[test]
     fn cycles_and_unordered_writers_are_errors() {
-        let (_, diags) = build_of(&fixture::chain(&[("a", &["y"], &["x"]), ("b", &["x"], &["y", "out"])]));
+        let (_, diags) = build_of(&fixture::chain(&[
+            ("a", &["y"], &["x"]),
+            ("b", &["x"], &["y", "out"]),
+        ]));
         assert_eq!(diags.items[0].code, "cycle");
-        let (_, diags) = build_of(&fixture::chain(&[("a", &[], &["x"]), ("b", &[], &["x"]), ("c", &["x"], &["out"])]));
+        let (_, diags) = build_of(&fixture::chain(&[
+            ("a", &[], &["x"]),
+            ("b", &[], &["x"]),
+            ("c", &["x"], &["out"]),
+        ]));
         assert_eq!(diags.items[0].code, "unordered-writers");
     }
 

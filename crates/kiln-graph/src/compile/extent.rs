@@ -47,7 +47,11 @@ impl TextureExtent {
         for level in 0..self.mips {
             let w = u128::from((self.width >> level).max(1)).div_ceil(u128::from(bw));
             let h = u128::from((self.height >> level).max(1)).div_ceil(u128::from(bh));
-            let d = if self.is_3d { u128::from((self.depth_or_layers >> level).max(1)) } else { u128::from(self.depth_or_layers) };
+            let d = if self.is_3d {
+                u128::from((self.depth_or_layers >> level).max(1))
+            } else {
+                u128::from(self.depth_or_layers)
+            };
             total += w * h * d * texel;
         }
         u64::try_from(total * u128::from(self.samples)).unwrap_or(u64::MAX)
@@ -60,11 +64,26 @@ pub fn full_mip_count(width: u32, height: u32) -> u32 {
 }
 
 /// Sizes of every resource; `None` where the size is invalid (the error is in `diags`).
-pub fn resolve_sizes(g: &ResolvedGraph, width: u32, height: u32, limits: &Limits, diags: &mut Diagnostics) -> Vec<Option<ResourceSize>> {
+pub fn resolve_sizes(
+    g: &ResolvedGraph,
+    width: u32,
+    height: u32,
+    limits: &Limits,
+    diags: &mut Diagnostics,
+) -> Vec<Option<ResourceSize>> {
     let mut out: Vec<Option<Option<ResourceSize>>> = vec![None; g.resource_count()];
     let mut visiting = vec![false; g.resource_count()];
     for i in 0..g.resource_count() {
-        size_of(g, ResourceId(i as u32), width, height, limits, &mut out, &mut visiting, diags);
+        size_of(
+            g,
+            ResourceId(i as u32),
+            width,
+            height,
+            limits,
+            &mut out,
+            &mut visiting,
+            diags,
+        );
     }
     out.into_iter().map(|s| s.flatten()).collect()
 }
@@ -92,27 +111,44 @@ fn size_of(
         ResourceKind::Buffer(b) => {
             let bytes: Option<u128> = match b.size.value {
                 BufferSize::Bytes(n) => Some(u128::from(n)),
-                BufferSize::PerPixel(n) => Some(u128::from(out_w) * u128::from(out_h) * u128::from(n)),
-                BufferSize::PerTile { tile, bytes_per_tile } => {
+                BufferSize::PerPixel(n) => {
+                    Some(u128::from(out_w) * u128::from(out_h) * u128::from(n))
+                }
+                BufferSize::PerTile {
+                    tile,
+                    bytes_per_tile,
+                } => {
                     if tile == 0 {
-                        diags.push(Diagnostic::error("range", b.size.span, "tile size must be at least 1"));
+                        diags.push(Diagnostic::error(
+                            "range",
+                            b.size.span,
+                            "tile size must be at least 1",
+                        ));
                         None
                     } else {
-                        let tiles = u128::from(out_w.div_ceil(tile)) * u128::from(out_h.div_ceil(tile));
+                        let tiles =
+                            u128::from(out_w.div_ceil(tile)) * u128::from(out_h.div_ceil(tile));
                         Some(tiles * u128::from(bytes_per_tile))
                     }
                 }
             };
             bytes.and_then(|bytes| {
                 if bytes == 0 {
-                    diags.push(Diagnostic::error("range", b.size.span, format!("buffer `{}` has size 0", r.name.value)));
+                    diags.push(Diagnostic::error(
+                        "range",
+                        b.size.span,
+                        format!("buffer `{}` has size 0", r.name.value),
+                    ));
                     None
                 } else if bytes > u128::from(limits.max_buffer_size) {
                     diags.push(
                         Diagnostic::error(
                             "limit",
                             b.size.span,
-                            format!("buffer `{}` needs {bytes} bytes, over the limit of {}", r.name.value, limits.max_buffer_size),
+                            format!(
+                                "buffer `{}` needs {bytes} bytes, over the limit of {}",
+                                r.name.value, limits.max_buffer_size
+                            ),
                         )
                         .with_hint("reduce the size or choose a larger `--limits` profile"),
                     );
@@ -128,10 +164,19 @@ fn size_of(
                 SizeSpec::Fixed(w, h) => Some((*w, *h)),
                 SizeSpec::Scaled(f) => scaled(*f, out_w, out_h, t.size.span, diags),
                 SizeSpec::SameAs { name, scale } => {
-                    match g.desc.resources.iter().position(|x| *x.name.value == *name.value) {
+                    match g
+                        .desc
+                        .resources
+                        .iter()
+                        .position(|x| *x.name.value == *name.value)
+                    {
                         None => {
                             let names = g.desc.resources.iter().map(|x| x.name.value.as_ref());
-                            let mut d = Diagnostic::error("unknown-resource", name.span, format!("unknown resource `{}`", name.value));
+                            let mut d = Diagnostic::error(
+                                "unknown-resource",
+                                name.span,
+                                format!("unknown resource `{}`", name.value),
+                            );
                             if let Some(h) = crate::diagnostic::did_you_mean(&name.value, names) {
                                 d = d.with_hint(h);
                             }
@@ -139,13 +184,35 @@ fn size_of(
                             None
                         }
                         Some(other) if visiting[other] => {
-                            diags.push(Diagnostic::error("size-cycle", name.span, format!("`SameAs` sizes of `{}` form a cycle", r.name.value)));
+                            diags.push(Diagnostic::error(
+                                "size-cycle",
+                                name.span,
+                                format!("`SameAs` sizes of `{}` form a cycle", r.name.value),
+                            ));
                             None
                         }
-                        Some(other) => match size_of(g, ResourceId(other as u32), out_w, out_h, limits, memo, visiting, diags) {
-                            Some(ResourceSize::Texture(o)) => scaled(*scale, o.width, o.height, t.size.span, diags),
+                        Some(other) => match size_of(
+                            g,
+                            ResourceId(other as u32),
+                            out_w,
+                            out_h,
+                            limits,
+                            memo,
+                            visiting,
+                            diags,
+                        ) {
+                            Some(ResourceSize::Texture(o)) => {
+                                scaled(*scale, o.width, o.height, t.size.span, diags)
+                            }
                             Some(ResourceSize::Buffer(_)) => {
-                                diags.push(Diagnostic::error("size", name.span, format!("`{}` is a buffer; `SameAs` needs a texture", name.value)));
+                                diags.push(Diagnostic::error(
+                                    "size",
+                                    name.span,
+                                    format!(
+                                        "`{}` is a buffer; `SameAs` needs a texture",
+                                        name.value
+                                    ),
+                                ));
                                 None
                             }
                             None => None,
@@ -161,30 +228,63 @@ fn size_of(
     result
 }
 
-fn scaled(f: f64, w: u32, h: u32, span: crate::source::Span, diags: &mut Diagnostics) -> Option<(u32, u32)> {
+fn scaled(
+    f: f64,
+    w: u32,
+    h: u32,
+    span: crate::source::Span,
+    diags: &mut Diagnostics,
+) -> Option<(u32, u32)> {
     if !(f > 0.0 && f <= MAX_SCALE) {
-        diags.push(Diagnostic::error("range", span, format!("scale {f} is outside (0, {MAX_SCALE}]")));
+        diags.push(Diagnostic::error(
+            "range",
+            span,
+            format!("scale {f} is outside (0, {MAX_SCALE}]"),
+        ));
         return None;
     }
     let dim = |x: u32| (f64::from(x) * f).ceil().max(1.0) as u32;
     Some((dim(w), dim(h)))
 }
 
-fn texture_extent(g: &ResolvedGraph, id: ResourceId, width: u32, height: u32, limits: &Limits, diags: &mut Diagnostics) -> Option<ResourceSize> {
+fn texture_extent(
+    g: &ResolvedGraph,
+    id: ResourceId,
+    width: u32,
+    height: u32,
+    limits: &Limits,
+    diags: &mut Diagnostics,
+) -> Option<ResourceSize> {
     let r = &g.desc.resources[id.index()];
-    let ResourceKind::Texture(t) = &r.kind else { return None };
+    let ResourceKind::Texture(t) = &r.kind else {
+        return None;
+    };
     let name = &r.name.value;
     let is_3d = t.slices.is_some();
-    let max_dim = if is_3d { limits.max_texture_dimension_3d } else { limits.max_texture_dimension_2d };
+    let max_dim = if is_3d {
+        limits.max_texture_dimension_3d
+    } else {
+        limits.max_texture_dimension_2d
+    };
     let mut ok = true;
     if width == 0 || height == 0 {
-        diags.push(Diagnostic::error("range", t.size.span, format!("texture `{name}` has a zero dimension ({width}x{height})")));
+        diags.push(Diagnostic::error(
+            "range",
+            t.size.span,
+            format!("texture `{name}` has a zero dimension ({width}x{height})"),
+        ));
         return None;
     }
     if width > max_dim || height > max_dim {
         diags.push(
-            Diagnostic::error("limit", t.size.span, format!("texture `{name}` is {width}x{height}, over the maximum dimension {max_dim}"))
-                .with_hint("reduce the size or choose a larger `--limits` profile"),
+            Diagnostic::error(
+                "limit",
+                t.size.span,
+                format!(
+                    "texture `{name}` is {width}x{height}, over the maximum dimension {max_dim}"
+                ),
+            )
+            .with_hint("reduce the size or choose a larger `--limits` profile"),
         );
         ok = false;
     }
@@ -193,21 +293,31 @@ fn texture_extent(g: &ResolvedGraph, id: ResourceId, width: u32, height: u32, li
         diags.push(Diagnostic::error(
             "limit",
             t.layers.span,
-            format!("texture `{name}` has {layers} layers; allowed are 1 to {}", limits.max_texture_array_layers),
+            format!(
+                "texture `{name}` has {layers} layers; allowed are 1 to {}",
+                limits.max_texture_array_layers
+            ),
         ));
         ok = false;
     }
     let mut depth_or_layers = layers;
     if let Some(slices) = &t.slices {
         if layers != 1 {
-            diags.push(Diagnostic::error("size", t.layers.span, format!("3D texture `{name}` cannot also have layers")));
+            diags.push(Diagnostic::error(
+                "size",
+                t.layers.span,
+                format!("3D texture `{name}` cannot also have layers"),
+            ));
             ok = false;
         }
         if slices.value == 0 || slices.value > limits.max_texture_dimension_3d {
             diags.push(Diagnostic::error(
                 "limit",
                 slices.span,
-                format!("texture `{name}` has {} slices; allowed are 1 to {}", slices.value, limits.max_texture_dimension_3d),
+                format!(
+                    "texture `{name}` has {} slices; allowed are 1 to {}",
+                    slices.value, limits.max_texture_dimension_3d
+                ),
             ));
             ok = false;
         }
@@ -216,8 +326,12 @@ fn texture_extent(g: &ResolvedGraph, id: ResourceId, width: u32, height: u32, li
     let samples = t.samples.value;
     if !matches!(samples, 1 | 4) {
         diags.push(
-            Diagnostic::error("samples", t.samples.span, format!("sample count {samples} is not supported"))
-                .with_hint("portable sample counts are 1 and 4"),
+            Diagnostic::error(
+                "samples",
+                t.samples.span,
+                format!("sample count {samples} is not supported"),
+            )
+            .with_hint("portable sample counts are 1 and 4"),
         );
         ok = false;
     }
@@ -237,12 +351,20 @@ fn texture_extent(g: &ResolvedGraph, id: ResourceId, width: u32, height: u32, li
         }
     };
     if samples > 1 && (mips > 1 || is_3d || layers > 1) {
-        diags.push(Diagnostic::error("samples", t.samples.span, format!("multisampled texture `{name}` must have one mip and one layer")));
+        diags.push(Diagnostic::error(
+            "samples",
+            t.samples.span,
+            format!("multisampled texture `{name}` must have one mip and one layer"),
+        ));
         ok = false;
     }
     let (bw, bh) = t.format.value.block_dimensions();
-    if width % bw != 0 || height % bh != 0 {
-        diags.push(Diagnostic::error("size", t.size.span, format!("texture `{name}` size is not a multiple of its format's block")));
+    if !width.is_multiple_of(bw) || !height.is_multiple_of(bh) {
+        diags.push(Diagnostic::error(
+            "size",
+            t.size.span,
+            format!("texture `{name}` size is not a multiple of its format's block"),
+        ));
         ok = false;
     }
     ok.then_some(ResourceSize::Texture(TextureExtent {
@@ -269,9 +391,22 @@ mod tests {
 
     #[test]
     fn texture_bytes_sum_mips_layers_and_samples() {
-        let t = TextureExtent { format: TextureFormat::Rgba8Unorm, width: 4, height: 4, depth_or_layers: 2, is_3d: false, mips: 3, samples: 1 };
+        let t = TextureExtent {
+            format: TextureFormat::Rgba8Unorm,
+            width: 4,
+            height: 4,
+            depth_or_layers: 2,
+            is_3d: false,
+            mips: 3,
+            samples: 1,
+        };
         assert_eq!(t.bytes(), (16 + 4 + 1) * 4 * 2);
-        let v = TextureExtent { is_3d: true, depth_or_layers: 4, mips: 2, ..t };
+        let v = TextureExtent {
+            is_3d: true,
+            depth_or_layers: 4,
+            mips: 2,
+            ..t
+        };
         assert_eq!(v.bytes(), (4 * 4 * 4 + 2 * 2 * 2) * 4);
     }
 }

@@ -23,7 +23,11 @@ pub fn align_up(bytes: u64, alignment: u64) -> u64 {
 
 /// The most bytes alive at any step: no placement can use less.
 pub fn lower_bound(items: &[HeapItem]) -> u64 {
-    let steps = items.iter().map(|i| i.life.last as usize + 2).max().unwrap_or(0);
+    let steps = items
+        .iter()
+        .map(|i| i.life.last as usize + 2)
+        .max()
+        .unwrap_or(0);
     let mut delta = vec![0i128; steps];
     for i in items {
         delta[i.life.first as usize] += i128::from(i.bytes);
@@ -38,14 +42,23 @@ pub fn lower_bound(items: &[HeapItem]) -> u64 {
     peak as u64
 }
 
+/// An order to place items in: larger keys first.
+type SortKey = fn(&HeapItem) -> (u64, u64);
+
 /// Offsets for each item (in input order) and the heap size they reach.
 pub fn place(items: &[HeapItem]) -> (Vec<u64>, u64) {
     // Trying several orders costs a few passes over the items; past a few thousand items
     // one order is kept so compile time stays linear in practice.
-    let orders: &[fn(&HeapItem) -> (u64, u64)] = if items.len() <= 4096 {
+    let orders: &[SortKey] = if items.len() <= 4096 {
         &[
             |i| (i.bytes, u64::from(i.life.last - i.life.first)),
-            |i| (i.bytes.saturating_mul(u64::from(i.life.last - i.life.first) + 1), i.bytes),
+            |i| {
+                (
+                    i.bytes
+                        .saturating_mul(u64::from(i.life.last - i.life.first) + 1),
+                    i.bytes,
+                )
+            },
             |i| (u64::from(i.life.last - i.life.first), i.bytes),
         ]
     } else {
@@ -60,7 +73,12 @@ pub fn place(items: &[HeapItem]) -> (Vec<u64>, u64) {
             break;
         }
         let mut idx: Vec<usize> = (0..items.len()).collect();
-        idx.sort_by(|&a, &b| key(&items[b]).cmp(&key(&items[a])).then(items[a].life.first.cmp(&items[b].life.first)).then(a.cmp(&b)));
+        idx.sort_by(|&a, &b| {
+            key(&items[b])
+                .cmp(&key(&items[a]))
+                .then(items[a].life.first.cmp(&items[b].life.first))
+                .then(a.cmp(&b))
+        });
         let placed = place_in_order(items, &idx, &index);
         if best.as_ref().is_none_or(|b| placed.1 < b.1) {
             best = Some(placed);
@@ -80,7 +98,11 @@ struct TimeIndex {
 
 impl TimeIndex {
     fn new(items: &[HeapItem]) -> Self {
-        let steps = items.iter().map(|i| i.life.last as usize + 1).max().unwrap_or(0);
+        let steps = items
+            .iter()
+            .map(|i| i.life.last as usize + 1)
+            .max()
+            .unwrap_or(0);
         let mut live_count = vec![0u32; steps + 1];
         let mut begin_count = vec![0u32; steps + 1];
         for i in items {
@@ -105,7 +127,12 @@ impl TimeIndex {
                 live_fill[t as usize] += 1;
             }
         }
-        TimeIndex { live_start: live_count, live, begin_start: begin_count, begins }
+        TimeIndex {
+            live_start: live_count,
+            live,
+            begin_start: begin_count,
+            begins,
+        }
     }
 
     fn live_at(&self, t: u32) -> &[u32] {
@@ -113,7 +140,8 @@ impl TimeIndex {
     }
 
     fn beginning_in(&self, from: u32, to: u32) -> &[u32] {
-        &self.begins[self.begin_start[from as usize] as usize..self.begin_start[to as usize + 1] as usize]
+        &self.begins
+            [self.begin_start[from as usize] as usize..self.begin_start[to as usize + 1] as usize]
     }
 }
 
@@ -127,7 +155,11 @@ fn place_in_order(items: &[HeapItem], order: &[usize], index: &TimeIndex) -> (Ve
     for &i in order {
         let item = items[i];
         neighbours.clear();
-        let later = if item.life.first < item.life.last { index.beginning_in(item.life.first + 1, item.life.last) } else { &[] };
+        let later = if item.life.first < item.life.last {
+            index.beginning_in(item.life.first + 1, item.life.last)
+        } else {
+            &[]
+        };
         for &j in index.live_at(item.life.first).iter().chain(later) {
             let j = j as usize;
             if placed[j] {
@@ -160,7 +192,10 @@ mod tests {
     use super::*;
 
     fn item(bytes: u64, first: u32, last: u32) -> HeapItem {
-        HeapItem { bytes, life: Lifetime { first, last } }
+        HeapItem {
+            bytes,
+            life: Lifetime { first, last },
+        }
     }
 
     #[test]

@@ -18,7 +18,11 @@ impl Lifetime {
 
 /// `None` for resources no kept pass uses. Imported and history resources live for the
 /// whole frame: their contents exist before the first pass and after the last.
-pub fn lifetimes(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, ResourceId)]) -> Vec<Option<Lifetime>> {
+pub fn lifetimes(
+    g: &ResolvedGraph,
+    order: &[PassIndex],
+    dropped: &[(PassIndex, ResourceId)],
+) -> Vec<Option<Lifetime>> {
     let mut out: Vec<Option<Lifetime>> = vec![None; g.resource_count()];
     for (step, p) in order.iter().enumerate() {
         let step = step as u32;
@@ -26,7 +30,10 @@ pub fn lifetimes(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, 
             if dropped.contains(&(*p, a.resource)) {
                 continue;
             }
-            let l = out[a.resource.index()].get_or_insert(Lifetime { first: step, last: step });
+            let l = out[a.resource.index()].get_or_insert(Lifetime {
+                first: step,
+                last: step,
+            });
             l.last = step;
         }
     }
@@ -49,12 +56,22 @@ mod tests {
 
     #[test]
     fn first_and_last_use_in_schedule_order() {
-        let d = fixture::chain(&[("a", &[], &["x"]), ("b", &["x"], &["y"]), ("c", &["x", "y"], &["out"])]);
+        let d = fixture::chain(&[
+            ("a", &[], &["x"]),
+            ("b", &["x"], &["y"]),
+            ("c", &["x", "y"], &["out"]),
+        ]);
         let mut diags = Diagnostics::default();
         let g = resolve(&d, &mut diags);
         let order = [PassIndex(0), PassIndex(1), PassIndex(2)];
         let l = lifetimes(&g, &order, &[]);
-        let by_name = |n: &str| l[d.resources.iter().position(|r| &*r.name.value == n).unwrap()].unwrap();
+        let by_name = |n: &str| {
+            l[d.resources
+                .iter()
+                .position(|r| &*r.name.value == n)
+                .unwrap()]
+            .unwrap()
+        };
         assert_eq!(by_name("x"), Lifetime { first: 0, last: 2 });
         assert_eq!(by_name("y"), Lifetime { first: 1, last: 2 });
         // The imported output lives for the whole frame.

@@ -18,7 +18,7 @@ use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::features::SceneFeatures;
 use crate::plan::{Memory, Plan, PlannedPass, PlannedResource, ResourceShape, Stats};
 use extent::ResourceSize;
-use heap::{align_up, HeapItem, HEAP_ALIGNMENT};
+use heap::{HEAP_ALIGNMENT, HeapItem, align_up};
 use physical::{PhysicalTexture, ReuseCandidate};
 use resolve::{PassIndex, ResourceId};
 use schedule::ScheduleStrategy;
@@ -74,7 +74,11 @@ impl Default for CompileOptions {
 
 /// Compile a parsed graph. Returns `None` when `diags` holds errors, from this or from an
 /// earlier stage (a declaration dropped while parsing must not yield a plan without it).
-pub fn compile(desc: &GraphDesc, options: &CompileOptions, diags: &mut Diagnostics) -> Option<Plan> {
+pub fn compile(
+    desc: &GraphDesc,
+    options: &CompileOptions,
+    diags: &mut Diagnostics,
+) -> Option<Plan> {
     compile_timed(desc, options, diags, &mut StageTimes::default())
 }
 
@@ -92,34 +96,69 @@ impl StageTimes {
 }
 
 /// [`compile`], recording how long each stage took.
-pub fn compile_timed(desc: &GraphDesc, options: &CompileOptions, diags: &mut Diagnostics, times: &mut StageTimes) -> Option<Plan> {
+pub fn compile_timed(
+    desc: &GraphDesc,
+    options: &CompileOptions,
+    diags: &mut Diagnostics,
+    times: &mut StageTimes,
+) -> Option<Plan> {
     let limits = options.limits.limits();
     let g = times.run("resolve", || resolve::resolve(desc, diags));
-    let sizes = times.run("sizes", || extent::resolve_sizes(&g, options.width, options.height, &limits, diags));
-    let params = times.run("validate", || validate::validate(&g, &sizes, &limits, diags));
+    let sizes = times.run("sizes", || {
+        extent::resolve_sizes(&g, options.width, options.height, &limits, diags)
+    });
+    let params = times.run("validate", || {
+        validate::validate(&g, &sizes, &limits, diags)
+    });
     let dg = times.run("dependencies", || deps::build(&g, diags));
     if diags.has_errors() {
         return None;
     }
-    let sizes: Vec<ResourceSize> = sizes.into_iter().map(|s| s.expect("sizes are valid when there are no errors")).collect();
+    let sizes: Vec<ResourceSize> = sizes
+        .into_iter()
+        .map(|s| s.expect("sizes are valid when there are no errors"))
+        .collect();
     let topo = dg.topo.clone().expect("no cycle when there are no errors");
     let culled = times.run("cull", || cull::cull(&g, &dg, &topo, options.features));
     let output = g.output?;
-    if !dg.users.of(output).writers().any(|w| culled.alive[w.index()]) {
-        let d = Diagnostic::error("no-output", desc.output.span, format!("nothing writes the output `{}`", desc.output.value));
+    if !dg
+        .users
+        .of(output)
+        .writers()
+        .any(|w| culled.alive[w.index()])
+    {
+        let d = Diagnostic::error(
+            "no-output",
+            desc.output.span,
+            format!("nothing writes the output `{}`", desc.output.value),
+        );
         diags.push(if dg.users.of(output).writers().next().is_some() {
-            d.with_hint("every pass that writes it was culled for this scene; see the culled passes")
+            d.with_hint(
+                "every pass that writes it was culled for this scene; see the culled passes",
+            )
         } else {
             d.with_hint("add a pass that writes it, e.g. a `tonemap` fullscreen pass")
         });
         return None;
     }
     let aligned: Vec<u64> = (0..g.resource_count())
-        .map(|r| if g.origins[r] == Origin::Transient { align_up(sizes[r].bytes(), HEAP_ALIGNMENT) } else { 0 })
+        .map(|r| {
+            if g.origins[r] == Origin::Transient {
+                align_up(sizes[r].bytes(), HEAP_ALIGNMENT)
+            } else {
+                0
+            }
+        })
         .collect();
-    let order = times.run("schedule", || schedule::schedule(&g, &dg, &culled.alive, options.schedule, &aligned));
-    let lifetimes = times.run("lifetimes", || lifetimes::lifetimes(&g, &order, &culled.dropped));
-    let mut usage = times.run("usages", || usage::derive(&g, &order, &culled.dropped, &lifetimes));
+    let order = times.run("schedule", || {
+        schedule::schedule(&g, &dg, &culled.alive, options.schedule, &aligned)
+    });
+    let lifetimes = times.run("lifetimes", || {
+        lifetimes::lifetimes(&g, &order, &culled.dropped)
+    });
+    let mut usage = times.run("usages", || {
+        usage::derive(&g, &order, &culled.dropped, &lifetimes)
+    });
     for (r, size) in sizes.iter().enumerate() {
         if let ResourceSize::Texture(t) = size
             && (t.mips > 1 || t.depth_or_layers > 1)
@@ -128,7 +167,11 @@ pub fn compile_timed(desc: &GraphDesc, options: &CompileOptions, diags: &mut Dia
         }
     }
     let edges = dg.edges.len();
-    Some(times.run("aliasing+plan", || assemble(&g, options, &sizes, &aligned, params, &culled, &order, &lifetimes, usage, edges)))
+    Some(times.run("aliasing+plan", || {
+        assemble(
+            &g, options, &sizes, &aligned, params, &culled, &order, &lifetimes, usage, edges,
+        )
+    }))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -144,21 +187,40 @@ fn assemble(
     mut usage: usage::UsageResult,
     edge_count: usize,
 ) -> Plan {
-    let used: Vec<ResourceId> = (0..g.resource_count()).map(|r| ResourceId(r as u32)).filter(|r| lifetimes[r.index()].is_some()).collect();
-    let transients: Vec<ResourceId> = used.iter().copied().filter(|r| g.origins[r.index()] == Origin::Transient).collect();
+    let used: Vec<ResourceId> = (0..g.resource_count())
+        .map(|r| ResourceId(r as u32))
+        .filter(|r| lifetimes[r.index()].is_some())
+        .collect();
+    let transients: Vec<ResourceId> = used
+        .iter()
+        .copied()
+        .filter(|r| g.origins[r.index()] == Origin::Transient)
+        .collect();
 
     // Heap placement over every transient.
-    let items: Vec<HeapItem> = transients.iter().map(|r| HeapItem { bytes: aligned[r.index()], life: lifetimes[r.index()].expect("used") }).collect();
+    let items: Vec<HeapItem> = transients
+        .iter()
+        .map(|r| HeapItem {
+            bytes: aligned[r.index()],
+            life: lifetimes[r.index()].expect("used"),
+        })
+        .collect();
     let (heap_offsets, heap_bytes) = heap::place(&items);
     let lower_bound_bytes = heap::lower_bound(&items);
     let naive_bytes: u64 = items.iter().map(|i| i.bytes).sum();
 
     // Physical reuse: textures by descriptor, buffers in one arena.
-    let tex: Vec<ResourceId> = transients.iter().copied().filter(|r| g.is_texture(*r)).collect();
+    let tex: Vec<ResourceId> = transients
+        .iter()
+        .copied()
+        .filter(|r| g.is_texture(*r))
+        .collect();
     let candidates: Vec<ReuseCandidate> = tex
         .iter()
         .map(|r| {
-            let ResourceSize::Texture(extent) = sizes[r.index()] else { unreachable!("filtered to textures") };
+            let ResourceSize::Texture(extent) = sizes[r.index()] else {
+                unreachable!("filtered to textures")
+            };
             ReuseCandidate {
                 extent,
                 life: lifetimes[r.index()].expect("used"),
@@ -186,16 +248,26 @@ fn assemble(
         })
         .collect();
     for (k, r) in tex.iter().enumerate() {
-        physical_textures[slot_of[k] as usize].resources.push(g.name_of(*r));
+        physical_textures[slot_of[k] as usize]
+            .resources
+            .push(g.name_of(*r));
     }
-    let bufs: Vec<ResourceId> = transients.iter().copied().filter(|r| !g.is_texture(*r)).collect();
+    let bufs: Vec<ResourceId> = transients
+        .iter()
+        .copied()
+        .filter(|r| !g.is_texture(*r))
+        .collect();
     let buf_items: Vec<HeapItem> = bufs
         .iter()
-        .map(|r| HeapItem { bytes: align_up(sizes[r.index()].bytes(), ARENA_ALIGNMENT), life: lifetimes[r.index()].expect("used") })
+        .map(|r| HeapItem {
+            bytes: align_up(sizes[r.index()].bytes(), ARENA_ALIGNMENT),
+            life: lifetimes[r.index()].expect("used"),
+        })
         .collect();
     let (arena_offsets, arena_bytes) = heap::place(&buf_items);
     let buffer_arena_bytes = align_up(arena_bytes, HEAP_ALIGNMENT);
-    let physical_bytes = physical_textures.iter().map(|p| p.bytes).sum::<u64>() + buffer_arena_bytes;
+    let physical_bytes =
+        physical_textures.iter().map(|p| p.bytes).sum::<u64>() + buffer_arena_bytes;
 
     let position = |list: &[ResourceId]| {
         let mut at = vec![None; g.resource_count()];
@@ -236,7 +308,11 @@ fn assemble(
             }
         })
         .collect();
-    let persistent_bytes = used.iter().filter(|r| g.origins[r.index()] != Origin::Transient).map(|r| sizes[r.index()].bytes()).sum();
+    let persistent_bytes = used
+        .iter()
+        .filter(|r| g.origins[r.index()] != Origin::Transient)
+        .map(|r| sizes[r.index()].bytes())
+        .sum();
 
     let passes: Vec<PlannedPass> = order
         .iter()
@@ -245,7 +321,10 @@ fn assemble(
             let d = &g.desc.passes[p.index()];
             PlannedPass {
                 name: g.desc.passes[p.index()].name.value.clone(),
-                kind: g.passes[p.index()].kind.expect("kinds are known when there are no errors").name,
+                kind: g.passes[p.index()]
+                    .kind
+                    .expect("kinds are known when there are no errors")
+                    .name,
                 shader: d.shader.as_ref().map(|s| s.value.clone()),
                 entry: d.entry.as_ref().map(|s| s.value.clone()),
                 label: d.label.clone(),
@@ -258,13 +337,21 @@ fn assemble(
                     .filter(|(_, r)| !culled.dropped.contains(&(p, *r)))
                     .map(|(s, r)| (s.clone(), g.name_of(*r)))
                     .collect(),
-                defaulted: culled.dropped.iter().filter(|(q, _)| *q == p).map(|(_, r)| g.name_of(*r)).collect(),
+                defaulted: culled
+                    .dropped
+                    .iter()
+                    .filter(|(q, _)| *q == p)
+                    .map(|(_, r)| g.name_of(*r))
+                    .collect(),
                 accesses: std::mem::take(&mut usage.accesses[step]),
                 transitions: std::mem::take(&mut usage.transitions[step]),
             }
         })
         .collect();
-    let unused_resources = (0..g.resource_count()).filter(|&r| lifetimes[r].is_none()).map(|r| g.desc.resources[r].name.value.clone()).collect();
+    let unused_resources = (0..g.resource_count())
+        .filter(|&r| lifetimes[r].is_none())
+        .map(|r| g.desc.resources[r].name.value.clone())
+        .collect();
     let stats = Stats {
         declared_passes: g.pass_count(),
         kept_passes: order.len(),
@@ -289,7 +376,12 @@ fn assemble(
         unused_resources,
         physical_textures,
         buffer_arena_bytes,
-        memory: Memory { naive_bytes, lower_bound_bytes, heap_bytes, physical_bytes },
+        memory: Memory {
+            naive_bytes,
+            lower_bound_bytes,
+            heap_bytes,
+            physical_bytes,
+        },
         stats,
     }
 }
@@ -312,7 +404,10 @@ pub(crate) mod fixture {
     /// A graph of compute passes `"name": (reads, writes)` over R32Float textures named in
     /// the lists; the last pass writes the output `out`.
     pub fn chain(passes: &[(&str, &[&str], &[&str])]) -> GraphDesc {
-        let mut names: Vec<&str> = passes.iter().flat_map(|(_, r, w)| r.iter().chain(w.iter()).copied()).collect();
+        let mut names: Vec<&str> = passes
+            .iter()
+            .flat_map(|(_, r, w)| r.iter().chain(w.iter()).copied())
+            .collect();
         names.sort();
         names.dedup();
         let resources: String = names
@@ -328,6 +423,8 @@ pub(crate) mod fixture {
                 format!("Pass(name: \"{name}\", kind: \"compute\", shader: \"c.wgsl\", reads: {{{r}}}, writes: {{{w}}}),")
             })
             .collect();
-        desc(&format!("Graph(name: \"t\", output: \"out\", resources: {{{resources} \"out\": Texture(format: Rgba8Unorm, size: Output)}}, passes: [{body}])"))
+        desc(&format!(
+            "Graph(name: \"t\", output: \"out\", resources: {{{resources} \"out\": Texture(format: Rgba8Unorm, size: Output)}}, passes: [{body}])"
+        ))
     }
 }

@@ -1,10 +1,10 @@
 //! Stage 2, resolve: names become ids. Unknown names are errors with a "did you mean".
 
 use crate::desc::{Access, GraphDesc, Origin, ResourceKind};
-use crate::diagnostic::{did_you_mean, Diagnostic, Diagnostics};
+use crate::diagnostic::{Diagnostic, Diagnostics, did_you_mean};
+use crate::hash::FxHashMap;
 use crate::kinds::{self, KindSchema};
 use crate::source::Span;
-use crate::hash::FxHashMap;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct ResourceId(pub u32);
@@ -75,7 +75,10 @@ impl<'d> ResolvedGraph<'d> {
     }
 
     pub fn is_texture(&self, r: ResourceId) -> bool {
-        matches!(self.desc.resources[r.index()].kind, ResourceKind::Texture(_))
+        matches!(
+            self.desc.resources[r.index()].kind,
+            ResourceKind::Texture(_)
+        )
     }
 }
 
@@ -85,8 +88,15 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
     for (i, r) in desc.resources.iter().enumerate() {
         if let Some(first) = resource_ids.get(r.name.value.as_ref()) {
             diags.push(
-                Diagnostic::error("duplicate", r.name.span, format!("resource `{}` is declared twice", r.name.value))
-                    .with_label(desc.resources[first.index()].name.span, "first declared here"),
+                Diagnostic::error(
+                    "duplicate",
+                    r.name.span,
+                    format!("resource `{}` is declared twice", r.name.value),
+                )
+                .with_label(
+                    desc.resources[first.index()].name.span,
+                    "first declared here",
+                ),
             );
             continue;
         }
@@ -97,8 +107,12 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
     for (i, p) in desc.passes.iter().enumerate() {
         if let Some(first) = pass_ids.get(p.name.value.as_ref()) {
             diags.push(
-                Diagnostic::error("duplicate", p.name.span, format!("pass `{}` is declared twice", p.name.value))
-                    .with_label(desc.passes[first.index()].name.span, "first declared here"),
+                Diagnostic::error(
+                    "duplicate",
+                    p.name.span,
+                    format!("pass `{}` is declared twice", p.name.value),
+                )
+                .with_label(desc.passes[first.index()].name.span, "first declared here"),
             );
             continue;
         }
@@ -109,7 +123,11 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
 
     let broken = &desc.broken;
     let unknown_resource = |name: &str, span: Span| {
-        let d = Diagnostic::error("unknown-resource", span, format!("unknown resource `{name}`"));
+        let d = Diagnostic::error(
+            "unknown-resource",
+            span,
+            format!("unknown resource `{name}`"),
+        );
         match did_you_mean(name, resource_names()) {
             Some(h) => d.with_hint(h),
             None => d.with_hint("declare it under `resources`"),
@@ -125,13 +143,21 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         let r = &desc.resources[out.index()];
         match (&r.kind, r.origin.value) {
             (ResourceKind::Buffer(_), _) => diags.push(
-                Diagnostic::error("output-kind", desc.output.span, format!("the output `{}` is a buffer", r.name.value))
-                    .with_label(r.span, "declared here")
-                    .with_hint("the output is the texture the frame is presented in"),
+                Diagnostic::error(
+                    "output-kind",
+                    desc.output.span,
+                    format!("the output `{}` is a buffer", r.name.value),
+                )
+                .with_label(r.span, "declared here")
+                .with_hint("the output is the texture the frame is presented in"),
             ),
             (_, Origin::History) => diags.push(
-                Diagnostic::error("output-kind", r.origin.span, "the output cannot be a history resource")
-                    .with_hint("write the frame to the output and keep a separate history texture"),
+                Diagnostic::error(
+                    "output-kind",
+                    r.origin.span,
+                    "the output cannot be a history resource",
+                )
+                .with_hint("write the frame to the output and keep a separate history texture"),
             ),
             _ => origins[out.index()] = Origin::Imported,
         }
@@ -144,7 +170,11 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
     for (pi, p) in desc.passes.iter().enumerate() {
         let kind = kinds::kind(&p.kind.value);
         if kind.is_none() {
-            let d = Diagnostic::error("unknown-kind", p.kind.span, format!("unknown pass kind `{}`", p.kind.value));
+            let d = Diagnostic::error(
+                "unknown-kind",
+                p.kind.span,
+                format!("unknown pass kind `{}`", p.kind.value),
+            );
             let known = kinds::kind_names().collect::<Vec<_>>().join(", ");
             diags.push(match did_you_mean(&p.kind.value, kinds::kind_names()) {
                 Some(h) => d.with_hint(format!("{h} (known kinds: {known})")),
@@ -177,12 +207,20 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
             if let Some(texture_only) = a.access.value.texture_only()
                 && texture_only != is_texture
             {
-                let (what, other) = if is_texture { ("texture", "buffer") } else { ("buffer", "texture") };
+                let (what, other) = if is_texture {
+                    ("texture", "buffer")
+                } else {
+                    ("buffer", "texture")
+                };
                 diags.push(
                     Diagnostic::error(
                         "access-kind",
                         a.access.span,
-                        format!("`{}` is a {what}, but `{}` is a {other} access", a.resource.value, a.access.value.name()),
+                        format!(
+                            "`{}` is a {what}, but `{}` is a {other} access",
+                            a.resource.value,
+                            a.access.value.name()
+                        ),
                     )
                     .with_label(desc.resources[id.index()].span, "declared here"),
                 );
@@ -202,7 +240,11 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
                 Some(&id) => after.push(id),
                 None if broken.contains(&a.value) => {}
                 None => {
-                    let d = Diagnostic::error("unknown-pass", a.span, format!("unknown pass `{}`", a.value));
+                    let d = Diagnostic::error(
+                        "unknown-pass",
+                        a.span,
+                        format!("unknown pass `{}`", a.value),
+                    );
                     diags.push(match did_you_mean(&a.value, pass_names()) {
                         Some(h) => d.with_hint(h),
                         None => d,
@@ -218,7 +260,12 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
                 None => diags.push(unknown_resource(&res.value, res.span)),
             }
         }
-        passes.push(ResolvedPass { kind, accesses, after, slots });
+        passes.push(ResolvedPass {
+            kind,
+            accesses,
+            after,
+            slots,
+        });
     }
     // A resource declared in this file that no pass touches is likely a typo or leftover.
     // Resources a variant inherits from its base and leaves unused are expected.
@@ -232,12 +279,24 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
     for (i, r) in desc.resources.iter().enumerate() {
         if !used[i] && r.name.span.file == desc.file {
             diags.push(
-                Diagnostic::warning("unused-resource", r.name.span, format!("resource `{}` is declared but no pass uses it", r.name.value))
-                    .with_hint("remove it, or add it to a pass's `reads` or `writes`"),
+                Diagnostic::warning(
+                    "unused-resource",
+                    r.name.span,
+                    format!(
+                        "resource `{}` is declared but no pass uses it",
+                        r.name.value
+                    ),
+                )
+                .with_hint("remove it, or add it to a pass's `reads` or `writes`"),
             );
         }
     }
-    ResolvedGraph { desc, output, passes, origins }
+    ResolvedGraph {
+        desc,
+        output,
+        passes,
+        origins,
+    }
 }
 
 #[cfg(test)]
@@ -268,6 +327,14 @@ mod tests {
         resolve(&d, &mut diags);
         let mut codes: Vec<&str> = diags.items.iter().map(|d| d.code).collect();
         codes.sort();
-        assert_eq!(codes, ["duplicate", "unknown-kind", "unknown-pass", "unknown-resource"]);
+        assert_eq!(
+            codes,
+            [
+                "duplicate",
+                "unknown-kind",
+                "unknown-pass",
+                "unknown-resource"
+            ]
+        );
     }
 }

@@ -1,6 +1,6 @@
 //! Stage 5, schedule: a deterministic topological order of the kept passes.
 
-use super::deps::{topo_order, DepGraph};
+use super::deps::{DepGraph, topo_order};
 use super::resolve::{PassIndex, ResolvedGraph};
 use serde::Serialize;
 
@@ -17,17 +17,33 @@ pub enum ScheduleStrategy {
 
 /// `bytes[r]` is the aligned size of transient resource `r`, or 0 for resources that never
 /// share memory.
-pub fn schedule(g: &ResolvedGraph, dg: &DepGraph, alive: &[bool], strategy: ScheduleStrategy, bytes: &[u64]) -> Vec<PassIndex> {
+pub fn schedule(
+    g: &ResolvedGraph,
+    dg: &DepGraph,
+    alive: &[bool],
+    strategy: ScheduleStrategy,
+    bytes: &[u64],
+) -> Vec<PassIndex> {
     let n = g.pass_count();
     match strategy {
         // With nothing culled the order over all passes, found while checking for cycles, is
         // the answer already.
-        ScheduleStrategy::Declaration if alive.iter().all(|a| *a) => dg.topo.clone().expect("cycles were rejected before scheduling"),
-        ScheduleStrategy::Declaration => topo_order(dg, n, &|i| alive[i]).expect("cycles were rejected before scheduling"),
+        ScheduleStrategy::Declaration if alive.iter().all(|a| *a) => dg
+            .topo
+            .clone()
+            .expect("cycles were rejected before scheduling"),
+        ScheduleStrategy::Declaration => {
+            topo_order(dg, n, &|i| alive[i]).expect("cycles were rejected before scheduling")
+        }
         ScheduleStrategy::MinMemory => {
-            let declared = topo_order(dg, n, &|i| alive[i]).expect("cycles were rejected before scheduling");
+            let declared =
+                topo_order(dg, n, &|i| alive[i]).expect("cycles were rejected before scheduling");
             let greedy = min_memory(g, dg, alive, bytes);
-            if peak_bytes(g, &greedy, bytes) < peak_bytes(g, &declared, bytes) { greedy } else { declared }
+            if peak_bytes(g, &greedy, bytes) < peak_bytes(g, &declared, bytes) {
+                greedy
+            } else {
+                declared
+            }
         }
     }
 }
@@ -61,7 +77,11 @@ pub fn peak_bytes(g: &ResolvedGraph, order: &[PassIndex], bytes: &[u64]) -> u64 
 fn min_memory(g: &ResolvedGraph, dg: &DepGraph, alive: &[bool], bytes: &[u64]) -> Vec<PassIndex> {
     let n = g.pass_count();
     let mut indegree = vec![0u32; n];
-    for e in dg.edges.iter().filter(|e| e.orders && alive[e.from.index()] && alive[e.to.index()]) {
+    for e in dg
+        .edges
+        .iter()
+        .filter(|e| e.orders && alive[e.from.index()] && alive[e.to.index()])
+    {
         indegree[e.to.index()] += 1;
     }
     // Uses left per resource, to know when a pass frees one.
@@ -135,7 +155,10 @@ mod tests {
         let alive = vec![true; g.pass_count()];
         let bytes = vec![100; g.resource_count()];
         let declared = schedule(&g, &dg, &alive, ScheduleStrategy::Declaration, &bytes);
-        assert_eq!(declared.iter().map(|p| p.0).collect::<Vec<_>>(), [0, 1, 2, 3, 4]);
+        assert_eq!(
+            declared.iter().map(|p| p.0).collect::<Vec<_>>(),
+            [0, 1, 2, 3, 4]
+        );
         let min = schedule(&g, &dg, &alive, ScheduleStrategy::MinMemory, &bytes);
         assert!(peak_bytes(&g, &min, &bytes) <= peak_bytes(&g, &declared, &bytes));
         assert_eq!(min.len(), 5);

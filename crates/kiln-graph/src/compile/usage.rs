@@ -33,7 +33,10 @@ const USAGE_NAMES: [(u32, &str); 10] = [
 ];
 
 pub fn usage_names(bits: u32) -> impl Iterator<Item = &'static str> {
-    USAGE_NAMES.iter().filter(move |(b, _)| bits & b != 0).map(|(_, n)| *n)
+    USAGE_NAMES
+        .iter()
+        .filter(move |(b, _)| bits & b != 0)
+        .map(|(_, n)| *n)
 }
 
 /// A set of usage flags; serialized as the list of their wgpu names.
@@ -56,9 +59,15 @@ pub fn usage_of(access: Access, is_texture: bool) -> u32 {
     match access {
         Access::Sampled(_) => TEXTURE_BINDING,
         Access::StorageRead | Access::StorageWrite | Access::StorageReadWrite => {
-            if is_texture { STORAGE_BINDING } else { STORAGE }
+            if is_texture {
+                STORAGE_BINDING
+            } else {
+                STORAGE
+            }
         }
-        Access::Color(_) | Access::Depth(_) | Access::DepthReadOnly | Access::Resolve => RENDER_ATTACHMENT,
+        Access::Color(_) | Access::Depth(_) | Access::DepthReadOnly | Access::Resolve => {
+            RENDER_ATTACHMENT
+        }
         Access::CopySrc => COPY_SRC,
         Access::CopyDst => COPY_DST,
         Access::Uniform => UNIFORM,
@@ -161,11 +170,26 @@ pub struct UsageResult {
     pub transient_attachment: Vec<bool>,
 }
 
-pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, ResourceId)], lifetimes: &[Option<Lifetime>]) -> UsageResult {
+pub fn derive(
+    g: &ResolvedGraph,
+    order: &[PassIndex],
+    dropped: &[(PassIndex, ResourceId)],
+    lifetimes: &[Option<Lifetime>],
+) -> UsageResult {
     let nr = g.resource_count();
     let mut usages = vec![0u32; nr];
-    let mut last: Vec<(State, bool)> =
-        (0..nr).map(|r| (if g.origins[r] == Origin::Transient { State::Undefined } else { State::External }, false)).collect();
+    let mut last: Vec<(State, bool)> = (0..nr)
+        .map(|r| {
+            (
+                if g.origins[r] == Origin::Transient {
+                    State::Undefined
+                } else {
+                    State::External
+                },
+                false,
+            )
+        })
+        .collect();
     let mut transitions = Vec::with_capacity(order.len());
     // The accesses each step keeps, sorted by resource, in one flat list.
     let mut kept: Vec<crate::compile::resolve::PassAccess> = Vec::new();
@@ -173,7 +197,13 @@ pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, Res
     for &p in order {
         let begin = kept.len();
         kept_start.push(begin);
-        kept.extend(g.passes[p.index()].accesses.iter().filter(|a| !dropped.contains(&(p, a.resource))).copied());
+        kept.extend(
+            g.passes[p.index()]
+                .accesses
+                .iter()
+                .filter(|a| !dropped.contains(&(p, a.resource)))
+                .copied(),
+        );
         kept[begin..].sort_by_key(|a| a.resource);
         let mut list = Vec::new();
         for a in &kept[begin..] {
@@ -192,7 +222,12 @@ pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, Res
             };
             let needed = hazard.is_some() || before != after;
             if needed {
-                list.push(Transition { resource: g.name_of(a.resource), before, after, hazard });
+                list.push(Transition {
+                    resource: g.name_of(a.resource),
+                    before,
+                    after,
+                    hazard,
+                });
             }
             last[r] = (after, writes);
         }
@@ -203,7 +238,9 @@ pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, Res
     // Backwards: does anything after this step read what this step leaves in the resource?
     let mut read_later: Vec<bool> = (0..nr).map(|r| g.origins[r] != Origin::Transient).collect();
     let mut planned: Vec<Vec<PlannedAccess>> = vec![Vec::new(); order.len()];
-    let mut transient_attachment: Vec<bool> = (0..nr).map(|r| g.origins[r] == Origin::Transient && lifetimes[r].is_some()).collect();
+    let mut transient_attachment: Vec<bool> = (0..nr)
+        .map(|r| g.origins[r] == Origin::Transient && lifetimes[r].is_some())
+        .collect();
     for step in (0..order.len()).rev() {
         let mut list = Vec::new();
         for a in step_accesses(step) {
@@ -215,16 +252,36 @@ pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, Res
                         LoadOp::Load => Load::Load,
                         LoadOp::DontCare => Load::DontCare,
                     };
-                    (Some(load), Some(if read_later[r] { Store::Store } else { Store::Discard }))
+                    (
+                        Some(load),
+                        Some(if read_later[r] {
+                            Store::Store
+                        } else {
+                            Store::Discard
+                        }),
+                    )
                 }
                 Access::DepthReadOnly => (Some(Load::Load), Some(Store::ReadOnly)),
-                Access::Resolve => (None, Some(if read_later[r] { Store::Store } else { Store::Discard })),
+                Access::Resolve => (
+                    None,
+                    Some(if read_later[r] {
+                        Store::Store
+                    } else {
+                        Store::Discard
+                    }),
+                ),
                 _ => (None, None),
             };
             if load == Some(Load::Load) || store == Some(Store::Store) {
                 transient_attachment[r] = false;
             }
-            list.push(PlannedAccess { resource: g.name_of(a.resource), access: a.access, optional: a.optional, load, store });
+            list.push(PlannedAccess {
+                resource: g.name_of(a.resource),
+                access: a.access,
+                optional: a.optional,
+                load,
+                store,
+            });
         }
         for a in step_accesses(step) {
             let r = a.resource.index();
@@ -242,7 +299,12 @@ pub fn derive(g: &ResolvedGraph, order: &[PassIndex], dropped: &[(PassIndex, Res
     for (r, t) in transient_attachment.iter_mut().enumerate() {
         *t = *t && usages[r] == RENDER_ATTACHMENT;
     }
-    UsageResult { usages, transitions, accesses: planned, transient_attachment }
+    UsageResult {
+        usages,
+        transitions,
+        accesses: planned,
+        transient_attachment,
+    }
 }
 
 #[cfg(test)]
@@ -268,15 +330,39 @@ mod tests {
         let l = crate::compile::lifetimes::lifetimes(&g, &order, &[]);
         let u = derive(&g, &order, &[], &l);
         // Depth: written, then read-only twice: one RAW transition, none for the second read.
-        assert_eq!(u.transitions[1].iter().find(|t| &*t.resource == "depth").unwrap().hazard, Some(Hazard::Raw));
+        assert_eq!(
+            u.transitions[1]
+                .iter()
+                .find(|t| &*t.resource == "depth")
+                .unwrap()
+                .hazard,
+            Some(Hazard::Raw)
+        );
         assert!(u.transitions[2].iter().all(|t| &*t.resource != "depth"));
         // HDR: cleared, then loaded (RAW on the attachment), then sampled.
-        assert_eq!(u.transitions[2].iter().find(|t| &*t.resource == "hdr").unwrap().hazard, Some(Hazard::Raw));
-        assert_eq!(u.accesses[1].iter().find(|a| &*a.resource == "hdr").unwrap().store, Some(Store::Store));
+        assert_eq!(
+            u.transitions[2]
+                .iter()
+                .find(|t| &*t.resource == "hdr")
+                .unwrap()
+                .hazard,
+            Some(Hazard::Raw)
+        );
+        assert_eq!(
+            u.accesses[1]
+                .iter()
+                .find(|a| &*a.resource == "hdr")
+                .unwrap()
+                .store,
+            Some(Store::Store)
+        );
         assert_eq!(u.usages[0], RENDER_ATTACHMENT);
         assert_eq!(u.usages[1], RENDER_ATTACHMENT | TEXTURE_BINDING);
         // Depth is only ever an attachment and never stored past the last reader.
-        assert!(u.transient_attachment[0] == false, "depth is loaded by later passes, so it is stored");
+        assert!(
+            !u.transient_attachment[0],
+            "depth is loaded by later passes, so it is stored"
+        );
     }
 
     #[test]
@@ -292,10 +378,19 @@ mod tests {
         let order = [PassIndex(0)];
         let l = crate::compile::lifetimes::lifetimes(&g, &order, &[]);
         let u = derive(&g, &order, &[], &l);
-        let depth = u.accesses[0].iter().find(|a| &*a.resource == "depth").unwrap();
-        assert_eq!((depth.load, depth.store), (Some(Load::Clear), Some(Store::Discard)));
+        let depth = u.accesses[0]
+            .iter()
+            .find(|a| &*a.resource == "depth")
+            .unwrap();
+        assert_eq!(
+            (depth.load, depth.store),
+            (Some(Load::Clear), Some(Store::Discard))
+        );
         assert!(u.transient_attachment[0]);
-        let out = u.accesses[0].iter().find(|a| &*a.resource == "out").unwrap();
+        let out = u.accesses[0]
+            .iter()
+            .find(|a| &*a.resource == "out")
+            .unwrap();
         assert_eq!(out.store, Some(Store::Store), "the output is always stored");
     }
 }

@@ -32,7 +32,11 @@ pub fn to_json_diagnostic(d: &Diagnostic, sources: &Sources) -> JsonDiagnostic {
     let (file, start, end) = match d.span {
         Some(s) => {
             let f = sources.get(s.file);
-            (Some(f.name.clone()), Some(f.line_col(s.start)), Some(f.line_col(s.end)))
+            (
+                Some(f.name.clone()),
+                Some(f.line_col(s.start)),
+                Some(f.line_col(s.end)),
+            )
         }
         None => (None, None, None),
     };
@@ -49,10 +53,17 @@ pub fn to_json_diagnostic(d: &Diagnostic, sources: &Sources) -> JsonDiagnostic {
     }
 }
 
-pub fn render_diagnostics(diags: &[Diagnostic], sources: &Sources, format: DiagnosticFormat) -> String {
+pub fn render_diagnostics(
+    diags: &[Diagnostic],
+    sources: &Sources,
+    format: DiagnosticFormat,
+) -> String {
     match format {
         DiagnosticFormat::Json => {
-            let items: Vec<JsonDiagnostic> = diags.iter().map(|d| to_json_diagnostic(d, sources)).collect();
+            let items: Vec<JsonDiagnostic> = diags
+                .iter()
+                .map(|d| to_json_diagnostic(d, sources))
+                .collect();
             serde_json::to_string_pretty(&items).expect("plain data") + "\n"
         }
         DiagnosticFormat::Github => diags.iter().map(|d| github_line(d, sources)).collect(),
@@ -68,11 +79,21 @@ fn github_line(d: &Diagnostic, sources: &Sources) -> String {
         msg.push_str(&format!(" (hint: {h})"));
     }
     // Annotation values must stay on one line; GitHub decodes these escapes.
-    let msg = msg.replace('%', "%25").replace('\r', "%0D").replace('\n', "%0A");
+    let msg = msg
+        .replace('%', "%25")
+        .replace('\r', "%0D")
+        .replace('\n', "%0A");
     match (j.file, j.line, j.column) {
         (Some(f), Some(l), Some(c)) => {
-            let f = f.replace('%', "%25").replace(',', "%2C").replace(':', "%3A");
-            format!("::{level} file={f},line={l},col={c},endLine={},endColumn={}::{msg}\n", j.end_line.unwrap_or(l), j.end_column.unwrap_or(c))
+            let f = f
+                .replace('%', "%25")
+                .replace(',', "%2C")
+                .replace(':', "%3A");
+            format!(
+                "::{level} file={f},line={l},col={c},endLine={},endColumn={}::{msg}\n",
+                j.end_line.unwrap_or(l),
+                j.end_column.unwrap_or(c)
+            )
         }
         _ => format!("::{level}::{msg}\n"),
     }
@@ -80,18 +101,33 @@ fn github_line(d: &Diagnostic, sources: &Sources) -> String {
 
 fn human(diags: &[Diagnostic], sources: &Sources) -> String {
     let mut files = SimpleFiles::new();
-    let ids: Vec<usize> = sources.files().map(|(_, f)| files.add(f.name.clone(), f.text.clone())).collect();
+    let ids: Vec<usize> = sources
+        .files()
+        .map(|(_, f)| files.add(f.name.clone(), f.text.clone()))
+        .collect();
     let config = term::Config::default();
     let mut out = String::new();
     for d in diags {
-        let severity = if d.is_error() { CsSeverity::Error } else { CsSeverity::Warning };
-        let mut cs = CsDiagnostic::new(severity).with_message(&d.message).with_code(d.code);
+        let severity = if d.is_error() {
+            CsSeverity::Error
+        } else {
+            CsSeverity::Warning
+        };
+        let mut cs = CsDiagnostic::new(severity)
+            .with_message(&d.message)
+            .with_code(d.code);
         let mut labels = Vec::new();
         if let Some(s) = d.span {
-            labels.push(Label::primary(ids[s.file.0 as usize], s.start as usize..s.end as usize));
+            labels.push(Label::primary(
+                ids[s.file.0 as usize],
+                s.start as usize..s.end as usize,
+            ));
         }
         for (s, text) in &d.labels {
-            labels.push(Label::secondary(ids[s.file.0 as usize], s.start as usize..s.end as usize).with_message(text));
+            labels.push(
+                Label::secondary(ids[s.file.0 as usize], s.start as usize..s.end as usize)
+                    .with_message(text),
+            );
         }
         cs = cs.with_labels(labels);
         if let Some(h) = &d.hint {
@@ -99,7 +135,11 @@ fn human(diags: &[Diagnostic], sources: &Sources) -> String {
         }
         match term::emit_into_string(&config, &files, &cs) {
             Ok(s) => out.push_str(&s),
-            Err(_) => out.push_str(&format!("{}: {}\n", if d.is_error() { "error" } else { "warning" }, d.message)),
+            Err(_) => out.push_str(&format!(
+                "{}: {}\n",
+                if d.is_error() { "error" } else { "warning" },
+                d.message
+            )),
         }
     }
     out

@@ -15,10 +15,22 @@ pub fn plan_to_dot(p: &Plan) -> String {
     writeln!(s, "  node [fontname=\"Helvetica\", fontsize=10];").ok();
     for (i, pass) in p.passes.iter().enumerate() {
         let label = format!("{i}: {}\\n{}", pass.name, pass.kind);
-        writeln!(s, "  {} [shape=box, style=filled, fillcolor=\"#dde8f8\", label={}];", quote(&format!("pass:{}", pass.name)), quote(&label).replace("\\\\n", "\\n")).ok();
+        writeln!(
+            s,
+            "  {} [shape=box, style=filled, fillcolor=\"#dde8f8\", label={}];",
+            quote(&format!("pass:{}", pass.name)),
+            quote(&label).replace("\\\\n", "\\n")
+        )
+        .ok();
     }
     for c in &p.culled {
-        writeln!(s, "  {} [shape=box, style=dashed, color=gray, fontcolor=gray, label={}];", quote(&format!("pass:{}", c.pass)), quote(&format!("{} (culled)", c.pass))).ok();
+        writeln!(
+            s,
+            "  {} [shape=box, style=dashed, color=gray, fontcolor=gray, label={}];",
+            quote(&format!("pass:{}", c.pass)),
+            quote(&format!("{} (culled)", c.pass))
+        )
+        .ok();
     }
     for r in &p.resources {
         let color = match r.origin {
@@ -26,7 +38,14 @@ pub fn plan_to_dot(p: &Plan) -> String {
             crate::desc::Origin::Imported => "#e3f4e0",
             crate::desc::Origin::History => "#f8ecd8",
         };
-        writeln!(s, "  {} [shape=ellipse, style=filled, fillcolor={}, label={}];", quote(&format!("res:{}", r.name)), quote(color), quote(&r.name)).ok();
+        writeln!(
+            s,
+            "  {} [shape=ellipse, style=filled, fillcolor={}, label={}];",
+            quote(&format!("res:{}", r.name)),
+            quote(color),
+            quote(&r.name)
+        )
+        .ok();
     }
     for pass in &p.passes {
         let pn = quote(&format!("pass:{}", pass.name));

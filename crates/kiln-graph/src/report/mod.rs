@@ -4,6 +4,6 @@ mod diagnostics;
 mod dot;
 mod text;
 
-pub use diagnostics::{render_diagnostics, DiagnosticFormat, JsonDiagnostic};
+pub use diagnostics::{DiagnosticFormat, JsonDiagnostic, render_diagnostics};
 pub use dot::plan_to_dot;
 pub use text::plan_to_text;

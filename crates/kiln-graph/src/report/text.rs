@@ -28,19 +28,45 @@ pub fn access_text(a: Access) -> String {
 
 pub fn plan_to_text(p: &Plan) -> String {
     let mut s = String::new();
-    let features = if p.features.is_empty() { "none".to_string() } else { p.features.join(", ") };
+    let features = if p.features.is_empty() {
+        "none".to_string()
+    } else {
+        p.features.join(", ")
+    };
     writeln!(s, "plan `{}` at {}x{}", p.graph, p.width, p.height).ok();
     writeln!(s, "features: {features}").ok();
     writeln!(s, "limits: {}, schedule: {:?}", p.limits, p.schedule).ok();
     writeln!(s).ok();
-    writeln!(s, "passes ({} kept, {} culled)", p.passes.len(), p.culled.len()).ok();
+    writeln!(
+        s,
+        "passes ({} kept, {} culled)",
+        p.passes.len(),
+        p.culled.len()
+    )
+    .ok();
     for (i, pass) in p.passes.iter().enumerate() {
-        let shader = pass.shader.as_ref().map(|x| format!(" {x}")).unwrap_or_default();
-        let entry = pass.entry.as_ref().map(|x| format!(":{x}")).unwrap_or_default();
+        let shader = pass
+            .shader
+            .as_ref()
+            .map(|x| format!(" {x}"))
+            .unwrap_or_default();
+        let entry = pass
+            .entry
+            .as_ref()
+            .map(|x| format!(":{x}"))
+            .unwrap_or_default();
         writeln!(s, "  {i:>3} {} [{}{shader}{entry}]", pass.name, pass.kind).ok();
         for t in &pass.transitions {
-            let hazard = t.hazard.map(|h| format!(" {h:?}").to_uppercase()).unwrap_or_default();
-            writeln!(s, "        barrier {}: {:?} -> {:?}{hazard}", t.resource, t.before, t.after).ok();
+            let hazard = t
+                .hazard
+                .map(|h| format!(" {h:?}").to_uppercase())
+                .unwrap_or_default();
+            writeln!(
+                s,
+                "        barrier {}: {:?} -> {:?}{hazard}",
+                t.resource, t.before, t.after
+            )
+            .ok();
         }
         for a in &pass.accesses {
             let mut ops = String::new();
@@ -58,14 +84,28 @@ pub fn plan_to_text(p: &Plan) -> String {
                     Store::ReadOnly => " store=read-only",
                 });
             }
-            let dir = if a.access.writes() { "writes" } else { "reads " };
-            writeln!(s, "        {dir} {} {}{ops}", a.resource, access_text(a.access)).ok();
+            let dir = if a.access.writes() {
+                "writes"
+            } else {
+                "reads "
+            };
+            writeln!(
+                s,
+                "        {dir} {} {}{ops}",
+                a.resource,
+                access_text(a.access)
+            )
+            .ok();
         }
         for d in &pass.defaulted {
             writeln!(s, "        default {d} (optional input has no producer)").ok();
         }
         if !pass.params.is_empty() {
-            let params: Vec<String> = pass.params.iter().map(|(n, v)| format!("{n}={}", param_text(v))).collect();
+            let params: Vec<String> = pass
+                .params
+                .iter()
+                .map(|(n, v)| format!("{n}={}", param_text(v)))
+                .collect();
             writeln!(s, "        params {}", params.join(" ")).ok();
         }
     }
@@ -78,10 +118,23 @@ pub fn plan_to_text(p: &Plan) -> String {
     }
     writeln!(s).ok();
     writeln!(s, "resources").ok();
-    writeln!(s, "  {:<22} {:<10} {:<34} {:>9} {:>12} {:>6} {:>12}  usages", "name", "origin", "shape", "life", "bytes", "slot", "heap offset").ok();
+    writeln!(
+        s,
+        "  {:<22} {:<10} {:<34} {:>9} {:>12} {:>6} {:>12}  usages",
+        "name", "origin", "shape", "life", "bytes", "slot", "heap offset"
+    )
+    .ok();
     for r in &p.resources {
         let shape = match &r.desc {
-            ResourceShape::Texture { format, width, height, depth_or_layers, dimension, mips, samples } => {
+            ResourceShape::Texture {
+                format,
+                width,
+                height,
+                depth_or_layers,
+                dimension,
+                mips,
+                samples,
+            } => {
                 let mut x = format!("{format} {width}x{height}");
                 if *dimension == "D3" {
                     x.push_str(&format!("x{depth_or_layers}"));
@@ -104,12 +157,26 @@ pub fn plan_to_text(p: &Plan) -> String {
             (None, Some(o)) => format!("a+{o}"),
             _ => "-".into(),
         };
-        let offset = r.heap_offset.map(|o| o.to_string()).unwrap_or_else(|| "-".into());
+        let offset = r
+            .heap_offset
+            .map(|o| o.to_string())
+            .unwrap_or_else(|| "-".into());
         let mut usages = r.usages.names().join("|");
         if r.transient_attachment {
             usages.push_str(" (transient attachment)");
         }
-        writeln!(s, "  {:<22} {:<10} {:<34} {:>9} {:>12} {:>6} {:>12}  {usages}", r.name, format!("{:?}", r.origin), shape, life, r.bytes, slot, offset).ok();
+        writeln!(
+            s,
+            "  {:<22} {:<10} {:<34} {:>9} {:>12} {:>6} {:>12}  {usages}",
+            r.name,
+            format!("{:?}", r.origin),
+            shape,
+            life,
+            r.bytes,
+            slot,
+            offset
+        )
+        .ok();
     }
     if !p.unused_resources.is_empty() {
         writeln!(s, "  unused: {}", p.unused_resources.join(", ")).ok();
@@ -117,13 +184,52 @@ pub fn plan_to_text(p: &Plan) -> String {
     writeln!(s).ok();
     let m = p.memory;
     writeln!(s, "memory (transients)").ok();
-    writeln!(s, "  naive_bytes       {:>12}  {}", m.naive_bytes, mib(m.naive_bytes)).ok();
-    writeln!(s, "  lower_bound_bytes {:>12}  {}", m.lower_bound_bytes, mib(m.lower_bound_bytes)).ok();
-    let ratio = if m.lower_bound_bytes > 0 { m.heap_bytes as f64 / m.lower_bound_bytes as f64 } else { 1.0 };
-    writeln!(s, "  heap_bytes        {:>12}  {}  ({ratio:.3}x lower bound)", m.heap_bytes, mib(m.heap_bytes)).ok();
-    let saving = if m.naive_bytes > 0 { 100.0 * (1.0 - m.physical_bytes as f64 / m.naive_bytes as f64) } else { 0.0 };
-    writeln!(s, "  physical_bytes    {:>12}  {}  ({} textures, {saving:.1}% below naive)", m.physical_bytes, mib(m.physical_bytes), p.physical_textures.len()).ok();
-    writeln!(s, "  persistent_bytes  {:>12}  {}  (imported and history, never aliased)", p.stats.persistent_bytes, mib(p.stats.persistent_bytes)).ok();
+    writeln!(
+        s,
+        "  naive_bytes       {:>12}  {}",
+        m.naive_bytes,
+        mib(m.naive_bytes)
+    )
+    .ok();
+    writeln!(
+        s,
+        "  lower_bound_bytes {:>12}  {}",
+        m.lower_bound_bytes,
+        mib(m.lower_bound_bytes)
+    )
+    .ok();
+    let ratio = if m.lower_bound_bytes > 0 {
+        m.heap_bytes as f64 / m.lower_bound_bytes as f64
+    } else {
+        1.0
+    };
+    writeln!(
+        s,
+        "  heap_bytes        {:>12}  {}  ({ratio:.3}x lower bound)",
+        m.heap_bytes,
+        mib(m.heap_bytes)
+    )
+    .ok();
+    let saving = if m.naive_bytes > 0 {
+        100.0 * (1.0 - m.physical_bytes as f64 / m.naive_bytes as f64)
+    } else {
+        0.0
+    };
+    writeln!(
+        s,
+        "  physical_bytes    {:>12}  {}  ({} textures, {saving:.1}% below naive)",
+        m.physical_bytes,
+        mib(m.physical_bytes),
+        p.physical_textures.len()
+    )
+    .ok();
+    writeln!(
+        s,
+        "  persistent_bytes  {:>12}  {}  (imported and history, never aliased)",
+        p.stats.persistent_bytes,
+        mib(p.stats.persistent_bytes)
+    )
+    .ok();
     s
 }
 
@@ -134,7 +240,13 @@ fn param_text(v: &crate::compile::validate::ParamValue) -> String {
         U32(x) => x.to_string(),
         I32(x) => x.to_string(),
         F32(x) => x.to_string(),
-        Vec(v) => format!("({})", v.iter().map(|x| x.to_string()).collect::<std::vec::Vec<_>>().join(", ")),
+        Vec(v) => format!(
+            "({})",
+            v.iter()
+                .map(|x| x.to_string())
+                .collect::<std::vec::Vec<_>>()
+                .join(", ")
+        ),
         Enum(n) => n.clone(),
     }
 }

@@ -27,7 +27,11 @@ impl Token {
 }
 
 fn truncate(s: &str) -> String {
-    if s.chars().count() > 40 { format!("{}...", s.chars().take(40).collect::<String>()) } else { s.to_string() }
+    if s.chars().count() > 40 {
+        format!("{}...", s.chars().take(40).collect::<String>())
+    } else {
+        s.to_string()
+    }
 }
 
 pub struct Lexer<'a> {
@@ -41,7 +45,12 @@ type LexResult<T> = Result<T, Diagnostic>;
 
 impl<'a> Lexer<'a> {
     pub fn new(text: &'a str, file: FileId) -> Self {
-        Lexer { text, bytes: text.as_bytes(), pos: 0, file }
+        Lexer {
+            text,
+            bytes: text.as_bytes(),
+            pos: 0,
+            file,
+        }
     }
 
     fn span(&self, start: usize, end: usize) -> Span {
@@ -61,10 +70,18 @@ impl<'a> Lexer<'a> {
                 Token::Punct(b as char)
             }
             b'"' => Token::Str(self.string()?),
-            b'r' if matches!(self.bytes.get(self.pos + 1), Some(b'"' | b'#')) => Token::Str(self.raw_string()?),
+            b'r' if matches!(self.bytes.get(self.pos + 1), Some(b'"' | b'#')) => {
+                Token::Str(self.raw_string()?)
+            }
             b'0'..=b'9' | b'-' | b'+' | b'.' => self.number()?,
-            b'\'' => return Err(Diagnostic::error("syntax", self.span(start, start + 1), "character literals are not used in graph files")
-                .with_hint("use a string in double quotes")),
+            b'\'' => {
+                return Err(Diagnostic::error(
+                    "syntax",
+                    self.span(start, start + 1),
+                    "character literals are not used in graph files",
+                )
+                .with_hint("use a string in double quotes"));
+            }
             _ if is_ident_start(self.peek_char()) => {
                 while self.pos < self.bytes.len() && is_ident_continue(self.peek_char()) {
                     self.pos += self.peek_char().len_utf8();
@@ -73,9 +90,19 @@ impl<'a> Lexer<'a> {
             }
             _ => {
                 let c = self.peek_char();
-                let shown = if c.is_control() { format!("byte 0x{:02x}", b) } else { format!("`{c}`") };
-                return Err(Diagnostic::error("syntax", self.span(start, start + c.len_utf8()), format!("unexpected character {shown}"))
-                    .with_hint("graph files are RON text: `Graph(name: ..., resources: {...}, passes: [...])`"));
+                let shown = if c.is_control() {
+                    format!("byte 0x{:02x}", b)
+                } else {
+                    format!("`{c}`")
+                };
+                return Err(Diagnostic::error(
+                    "syntax",
+                    self.span(start, start + c.len_utf8()),
+                    format!("unexpected character {shown}"),
+                )
+                .with_hint(
+                    "graph files are RON text: `Graph(name: ..., resources: {...}, passes: [...])`",
+                ));
             }
         };
         Ok((token, self.span(start, self.pos)))
@@ -99,7 +126,13 @@ impl<'a> Lexer<'a> {
                     let start = self.pos;
                     match rest.iter().position(|&c| c == b']') {
                         Some(end) => self.pos += end + 1,
-                        None => return Err(Diagnostic::error("syntax", self.span(start, start + 3), "unterminated `#![...]` attribute")),
+                        None => {
+                            return Err(Diagnostic::error(
+                                "syntax",
+                                self.span(start, start + 3),
+                                "unterminated `#![...]` attribute",
+                            ));
+                        }
                     }
                 }
                 _ => return Ok(()),
@@ -126,8 +159,12 @@ impl<'a> Lexer<'a> {
                 _ => self.pos += 1,
             }
         }
-        Err(Diagnostic::error("syntax", self.span(start, start + 2), "unterminated block comment")
-            .with_hint("close it with `*/`"))
+        Err(Diagnostic::error(
+            "syntax",
+            self.span(start, start + 2),
+            "unterminated block comment",
+        )
+        .with_hint("close it with `*/`"))
     }
 
     fn string(&mut self) -> LexResult<String> {
@@ -142,8 +179,12 @@ impl<'a> Lexer<'a> {
             self.pos += run;
             match self.bytes.get(self.pos) {
                 None => {
-                    return Err(Diagnostic::error("syntax", self.span(start, start + 1), "unterminated string")
-                        .with_hint("close the string with `\"`"));
+                    return Err(Diagnostic::error(
+                        "syntax",
+                        self.span(start, start + 1),
+                        "unterminated string",
+                    )
+                    .with_hint("close the string with `\"`"));
                 }
                 Some(b'"') => {
                     self.pos += 1;
@@ -175,10 +216,16 @@ impl<'a> Lexer<'a> {
                 if self.bytes.get(self.pos) != Some(&b'{') {
                     return Err(bad(self));
                 }
-                let close = self.text[self.pos..].find('}').filter(|&i| i <= 8).ok_or_else(|| bad(self))?;
+                let close = self.text[self.pos..]
+                    .find('}')
+                    .filter(|&i| i <= 8)
+                    .ok_or_else(|| bad(self))?;
                 let hex = &self.text[self.pos + 1..self.pos + close];
                 self.pos += close + 1;
-                u32::from_str_radix(hex, 16).ok().and_then(char::from_u32).ok_or_else(|| bad(self))?
+                u32::from_str_radix(hex, 16)
+                    .ok()
+                    .and_then(char::from_u32)
+                    .ok_or_else(|| bad(self))?
             }
             _ => return Err(bad(self)),
         })
@@ -187,10 +234,17 @@ impl<'a> Lexer<'a> {
     fn raw_string(&mut self) -> LexResult<String> {
         let start = self.pos;
         self.pos += 1;
-        let hashes = self.bytes[self.pos..].iter().take_while(|&&c| c == b'#').count();
+        let hashes = self.bytes[self.pos..]
+            .iter()
+            .take_while(|&&c| c == b'#')
+            .count();
         self.pos += hashes;
         if self.bytes.get(self.pos) != Some(&b'"') {
-            return Err(Diagnostic::error("syntax", self.span(start, self.pos), "expected `\"` to open a raw string"));
+            return Err(Diagnostic::error(
+                "syntax",
+                self.span(start, self.pos),
+                "expected `\"` to open a raw string",
+            ));
         }
         self.pos += 1;
         let terminator = format!("\"{}", "#".repeat(hashes));
@@ -200,7 +254,11 @@ impl<'a> Lexer<'a> {
                 self.pos += end + terminator.len();
                 Ok(s)
             }
-            None => Err(Diagnostic::error("syntax", self.span(start, start + 2), "unterminated raw string")),
+            None => Err(Diagnostic::error(
+                "syntax",
+                self.span(start, start + 2),
+                "unterminated raw string",
+            )),
         }
     }
 
@@ -218,10 +276,15 @@ impl<'a> Lexer<'a> {
         if radix != 10 {
             self.pos += 2;
             let digits_start = self.pos;
-            while self.pos < self.bytes.len() && (self.bytes[self.pos].is_ascii_alphanumeric() || self.bytes[self.pos] == b'_') {
+            while self.pos < self.bytes.len()
+                && (self.bytes[self.pos].is_ascii_alphanumeric() || self.bytes[self.pos] == b'_')
+            {
                 self.pos += 1;
             }
-            let digits: String = self.text[digits_start..self.pos].chars().filter(|&c| c != '_').collect();
+            let digits: String = self.text[digits_start..self.pos]
+                .chars()
+                .filter(|&c| c != '_')
+                .collect();
             let negative = self.bytes[start] == b'-';
             return match i64::from_str_radix(&digits, radix) {
                 Ok(v) => Ok(Token::Int(if negative { -v } else { v })),
@@ -250,9 +313,15 @@ impl<'a> Lexer<'a> {
         if self.pos == start + 1 && matches!(self.bytes[start], b'-' | b'+') {
             return Err(self.bad_number(start));
         }
-        let literal: String = self.text[start..self.pos].chars().filter(|&c| c != '_').collect();
+        let literal: String = self.text[start..self.pos]
+            .chars()
+            .filter(|&c| c != '_')
+            .collect();
         if is_float {
-            literal.parse::<f64>().map(Token::Float).map_err(|_| self.bad_number(start))
+            literal
+                .parse::<f64>()
+                .map(Token::Float)
+                .map_err(|_| self.bad_number(start))
         } else {
             match literal.parse::<i64>() {
                 Ok(v) => Ok(Token::Int(v)),
@@ -266,7 +335,11 @@ impl<'a> Lexer<'a> {
     }
 
     fn bad_number(&self, start: usize) -> Diagnostic {
-        Diagnostic::error("syntax", self.span(start, self.pos.max(start + 1)), "invalid number")
+        Diagnostic::error(
+            "syntax",
+            self.span(start, self.pos.max(start + 1)),
+            "invalid number",
+        )
     }
 }
 

@@ -9,5 +9,5 @@ mod lexer;
 mod parser;
 mod value;
 
-pub use parser::{parse, MAX_DEPTH};
+pub use parser::{MAX_DEPTH, parse};
 pub use value::{Field, Value, ValueKind};

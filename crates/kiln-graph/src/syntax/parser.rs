@@ -12,7 +12,11 @@ pub const MAX_DEPTH: usize = 64;
 
 /// Parse one RON document. Syntax errors stop the parse: the first one is returned.
 pub fn parse(text: &str, file: FileId) -> Result<Value, Diagnostic> {
-    let mut p = Parser { lexer: Lexer::new(text, file), ahead: VecDeque::new(), depth: 0 };
+    let mut p = Parser {
+        lexer: Lexer::new(text, file),
+        ahead: VecDeque::new(),
+        depth: 0,
+    };
     let (first, first_span) = p.peek(0)?.clone();
     if first == Token::Eof {
         return Err(Diagnostic::error("empty-file", first_span, "the file is empty")
@@ -21,8 +25,12 @@ pub fn parse(text: &str, file: FileId) -> Result<Value, Diagnostic> {
     let value = p.value()?;
     let (tok, span) = p.next()?;
     if tok != Token::Eof {
-        return Err(Diagnostic::error("syntax", span, format!("expected the end of the file, found {}", tok.describe()))
-            .with_hint("a graph file holds exactly one value"));
+        return Err(Diagnostic::error(
+            "syntax",
+            span,
+            format!("expected the end of the file, found {}", tok.describe()),
+        )
+        .with_hint("a graph file holds exactly one value"));
     }
     Ok(value)
 }
@@ -52,8 +60,14 @@ impl Parser<'_> {
     fn enter(&mut self, span: Span) -> ParseResult<()> {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
-            return Err(Diagnostic::error("too-deep", span, format!("nesting deeper than {MAX_DEPTH} levels"))
-                .with_hint("graph files nest a few levels; this looks like generated or corrupt input"));
+            return Err(Diagnostic::error(
+                "too-deep",
+                span,
+                format!("nesting deeper than {MAX_DEPTH} levels"),
+            )
+            .with_hint(
+                "graph files nest a few levels; this looks like generated or corrupt input",
+            ));
         }
         Ok(())
     }
@@ -61,22 +75,41 @@ impl Parser<'_> {
     fn value(&mut self) -> ParseResult<Value> {
         let (tok, span) = self.next()?;
         match tok {
-            Token::Int(v) => Ok(Value { kind: ValueKind::Int(v), span }),
-            Token::Float(v) => Ok(Value { kind: ValueKind::Float(v), span }),
-            Token::Str(s) => Ok(Value { kind: ValueKind::Str(s), span }),
+            Token::Int(v) => Ok(Value {
+                kind: ValueKind::Int(v),
+                span,
+            }),
+            Token::Float(v) => Ok(Value {
+                kind: ValueKind::Float(v),
+                span,
+            }),
+            Token::Str(s) => Ok(Value {
+                kind: ValueKind::Str(s),
+                span,
+            }),
             Token::Ident(name) => match name.as_str() {
-                "true" | "false" => Ok(Value { kind: ValueKind::Bool(name == "true"), span }),
+                "true" | "false" => Ok(Value {
+                    kind: ValueKind::Bool(name == "true"),
+                    span,
+                }),
                 _ if self.peek(0)?.0 == Token::Punct('(') => {
                     let open = self.next()?.1;
                     self.parens(Some(Spanned::new(name, span)), open)
                 }
-                _ => Ok(Value { kind: ValueKind::Ident(name), span }),
+                _ => Ok(Value {
+                    kind: ValueKind::Ident(name),
+                    span,
+                }),
             },
             Token::Punct('(') => self.parens(None, span),
             Token::Punct('[') => self.list(span),
             Token::Punct('{') => self.map(span),
             Token::Eof => Err(unexpected_eof(span, "a value")),
-            other => Err(Diagnostic::error("syntax", span, format!("expected a value, found {}", other.describe()))),
+            other => Err(Diagnostic::error(
+                "syntax",
+                span,
+                format!("expected a value, found {}", other.describe()),
+            )),
         }
     }
 
@@ -93,7 +126,11 @@ impl Parser<'_> {
         let d = if tok == Token::Eof {
             unexpected_eof(span, &format!("`,` or `{close}`"))
         } else {
-            Diagnostic::error("syntax", span, format!("expected `,` or `{close}`, found {}", tok.describe()))
+            Diagnostic::error(
+                "syntax",
+                span,
+                format!("expected `,` or `{close}`, found {}", tok.describe()),
+            )
         };
         Err(d.with_label(open, "opened here"))
     }
@@ -103,7 +140,8 @@ impl Parser<'_> {
     fn closing(&mut self, open: Span, close: char) -> ParseResult<Option<Span>> {
         let (tok, span) = self.peek(0)?;
         if *tok == Token::Eof {
-            return Err(unexpected_eof(*span, &format!("a value or `{close}`")).with_label(open, "opened here"));
+            return Err(unexpected_eof(*span, &format!("a value or `{close}`"))
+                .with_label(open, "opened here"));
         }
         if self.peek(0)?.0 == Token::Punct(close) {
             self.depth -= 1;
@@ -125,21 +163,33 @@ impl Parser<'_> {
                 } else {
                     ValueKind::Struct { name, fields }
                 };
-                return Ok(Value { kind, span: start.to(close) });
+                return Ok(Value {
+                    kind,
+                    span: start.to(close),
+                });
             }
             let is_field =
                 matches!(self.peek(0)?.0, Token::Ident(_)) && self.peek(1)?.0 == Token::Punct(':');
             if is_field {
                 let (tok, span) = self.next()?;
                 if !items.is_empty() {
-                    return Err(Diagnostic::error("syntax", span, "a named field after positional values")
-                        .with_label(open, "in this group")
-                        .with_hint("use either `(a, b)` or `(x: a, y: b)`"));
+                    return Err(Diagnostic::error(
+                        "syntax",
+                        span,
+                        "a named field after positional values",
+                    )
+                    .with_label(open, "in this group")
+                    .with_hint("use either `(a, b)` or `(x: a, y: b)`"));
                 }
                 self.next()?; // the colon
-                let Token::Ident(field_name) = tok else { unreachable!("checked to be an ident") };
+                let Token::Ident(field_name) = tok else {
+                    unreachable!("checked to be an ident")
+                };
                 let value = self.value()?;
-                fields.push(Field { name: Spanned::new(field_name, span), value });
+                fields.push(Field {
+                    name: Spanned::new(field_name, span),
+                    value,
+                });
             } else {
                 if !fields.is_empty() {
                     let span = self.peek(0)?.1;
@@ -157,7 +207,10 @@ impl Parser<'_> {
         let mut items = Vec::new();
         loop {
             if let Some(close) = self.closing(open, ']')? {
-                return Ok(Value { kind: ValueKind::List(items), span: open.to(close) });
+                return Ok(Value {
+                    kind: ValueKind::List(items),
+                    span: open.to(close),
+                });
             }
             items.push(self.value()?);
             self.separator(open, ']')?;
@@ -169,7 +222,10 @@ impl Parser<'_> {
         let mut entries = Vec::new();
         loop {
             if let Some(close) = self.closing(open, '}')? {
-                return Ok(Value { kind: ValueKind::Map(entries), span: open.to(close) });
+                return Ok(Value {
+                    kind: ValueKind::Map(entries),
+                    span: open.to(close),
+                });
             }
             let key = self.value()?;
             let (tok, span) = self.next()?;
@@ -177,7 +233,11 @@ impl Parser<'_> {
                 let d = if tok == Token::Eof {
                     unexpected_eof(span, "`:`")
                 } else {
-                    Diagnostic::error("syntax", span, format!("expected `:` after a map key, found {}", tok.describe()))
+                    Diagnostic::error(
+                        "syntax",
+                        span,
+                        format!("expected `:` after a map key, found {}", tok.describe()),
+                    )
                 };
                 return Err(d.with_label(open, "in this map"));
             }
@@ -189,8 +249,12 @@ impl Parser<'_> {
 }
 
 fn unexpected_eof(span: Span, expected: &str) -> Diagnostic {
-    Diagnostic::error("truncated", span, format!("unexpected end of file, expected {expected}"))
-        .with_hint("the file looks truncated: close every `(`, `[` and `{`")
+    Diagnostic::error(
+        "truncated",
+        span,
+        format!("unexpected end of file, expected {expected}"),
+    )
+    .with_hint("the file looks truncated: close every `(`, `[` and `{`")
 }
 
 #[cfg(test)]
@@ -203,8 +267,11 @@ mod tests {
 
     #[test]
     fn reads_structs_tuples_maps_and_lists() {
-        let v = p(r#"Graph(a: 1, b: [1.5, "x"], c: {"k": Fixed(2, 3)}, d: Output, e: (1, 2))"#).unwrap();
-        let ValueKind::Struct { name, fields } = v.kind else { panic!("not a struct") };
+        let v = p(r#"Graph(a: 1, b: [1.5, "x"], c: {"k": Fixed(2, 3)}, d: Output, e: (1, 2))"#)
+            .unwrap();
+        let ValueKind::Struct { name, fields } = v.kind else {
+            panic!("not a struct")
+        };
         assert_eq!(name.unwrap().value, "Graph");
         let names: Vec<&str> = fields.iter().map(|f| f.name.value.as_str()).collect();
         assert_eq!(names, ["a", "b", "c", "d", "e"]);
@@ -216,16 +283,23 @@ mod tests {
     fn keeps_spans_of_values() {
         let text = "Graph(name: \"x\", n: 42)";
         let v = p(text).unwrap();
-        let ValueKind::Struct { fields, .. } = v.kind else { panic!() };
+        let ValueKind::Struct { fields, .. } = v.kind else {
+            panic!()
+        };
         let s = fields[1].value.span;
         assert_eq!(&text[s.start as usize..s.end as usize], "42");
-        assert_eq!(&text[fields[1].name.span.start as usize..fields[1].name.span.end as usize], "n");
+        assert_eq!(
+            &text[fields[1].name.span.start as usize..fields[1].name.span.end as usize],
+            "n"
+        );
     }
 
     #[test]
     fn comments_trailing_commas_and_escapes() {
         let v = p("/* a /* nested */ */ [1, 2, // c\n \"a\\n\\u{41}\",]").unwrap();
-        let ValueKind::List(items) = v.kind else { panic!() };
+        let ValueKind::List(items) = v.kind else {
+            panic!()
+        };
         assert_eq!(items[2].kind, ValueKind::Str("a\nA".into()));
     }
 
@@ -245,6 +319,9 @@ mod tests {
 
     #[test]
     fn huge_integer_is_an_error() {
-        assert_eq!(p("123456789012345678901234567890").unwrap_err().code, "number-too-large");
+        assert_eq!(
+            p("123456789012345678901234567890").unwrap_err().code,
+            "number-too-large"
+        );
     }
 }

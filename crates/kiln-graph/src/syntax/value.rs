@@ -23,9 +23,15 @@ pub enum ValueKind {
     /// A bare name: a unit enum variant such as `Output` or `Sampled`.
     Ident(String),
     /// `Name(a, b)` or `(a, b)`.
-    Tuple { name: Option<Spanned<String>>, items: Vec<Value> },
+    Tuple {
+        name: Option<Spanned<String>>,
+        items: Vec<Value>,
+    },
     /// `Name(a: 1, b: 2)` or `(a: 1, b: 2)`.
-    Struct { name: Option<Spanned<String>>, fields: Vec<Field> },
+    Struct {
+        name: Option<Spanned<String>>,
+        fields: Vec<Field>,
+    },
     List(Vec<Value>),
     Map(Vec<(Value, Value)>),
 }
