@@ -8,7 +8,7 @@ use kiln_graph::compile::{StageTimes, compile_timed};
 use kiln_graph::report::{DiagnosticFormat, plan_to_dot, plan_to_text, render_diagnostics};
 use kiln_graph::{
     CompileOptions, Diagnostics, FsLoader, LimitsProfile, SceneFeatures, ScheduleStrategy, Sources,
-    compile, load_graph,
+    load_graph, validate_for_all_scenes,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -26,7 +26,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Check graph files (or every *.graph.ron under directories) at every feature setting.
+    /// Check graph files (or every *.graph.ron under directories) for every combination of scene features.
     Validate {
         #[arg(required = true)]
         paths: Vec<PathBuf>,
@@ -215,13 +215,7 @@ fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> Exi
     for file in &files {
         let mut diags = Diagnostics::default();
         if let Some(desc) = load_graph(file, &mut FsLoader, &mut sources, &mut diags) {
-            // Validity does not depend on the scene: compile with every feature on, so no
-            // pass is culled before it is checked.
-            let options = CompileOptions {
-                limits: common.limits.into(),
-                ..CompileOptions::default()
-            };
-            compile(&desc, &options, &mut diags);
+            validate_for_all_scenes(&desc, common.limits.into(), &mut diags);
         }
         io_error |= diags.items.iter().any(|d| d.code == "io");
         diags.sort();

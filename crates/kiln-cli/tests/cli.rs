@@ -245,3 +245,28 @@ fn bad_inputs_never_panic() {
         }
     }
 }
+
+#[test]
+fn validate_checks_every_scene() {
+    let path = scratch(
+        "sun.graph.ron",
+        b"Graph(name: \"s\", output: \"ldr\", resources: {\"ldr\": Texture(format: Rgba8UnormSrgb)}, passes: [\n  Pass(name: \"sunlit\", kind: \"fullscreen\", shader: \"s.wgsl\", when: Has(Sun), writes: {\"ldr\": Color(DontCare)}),\n])",
+    );
+    let o = kiln(&["validate", path.to_str().unwrap()]);
+    assert_eq!(code(&o), 1);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("nothing writes the output `ldr` (for a scene with features: none)"),
+        "{err}"
+    );
+    // Compiling for a scene with a sun is fine.
+    assert_eq!(
+        code(&kiln(&[
+            "compile",
+            path.to_str().unwrap(),
+            "--features",
+            "sun"
+        ])),
+        0
+    );
+}

@@ -15,7 +15,7 @@ pub mod source;
 pub mod syntax;
 
 pub use compile::schedule::ScheduleStrategy;
-pub use compile::{CompileOptions, LimitsProfile, compile};
+pub use compile::{CompileOptions, LimitsProfile, compile, validate_for_all_scenes};
 pub use compose::{FsLoader, GraphLoader, load_graph, parse_graph_text};
 pub use diagnostic::{Diagnostic, Diagnostics, Severity};
 pub use features::{SceneFeature, SceneFeatures};

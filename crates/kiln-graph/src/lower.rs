@@ -383,6 +383,16 @@ impl Lowerer<'_> {
             .map(|v| self.overrides(v))
             .unwrap_or_default();
         if extends.is_none() {
+            for field in ["remove_passes", "remove_resources", "overrides"] {
+                if let Some(f) = f.fields.iter().find(|x| x.name.value == field) {
+                    self.err(
+                        Diagnostic::error("needs-extends", f.name.span, format!("`{field}` changes a base graph, but this graph has no `extends`"))
+                            .with_hint("add `extends: \"base.graph.ron\"`, or edit the passes and resources directly"),
+                    );
+                }
+            }
+        }
+        if extends.is_none() {
             for (field, present) in [("name", name.is_some()), ("output", output.is_some())] {
                 if !present && !f.fields.iter().any(|x| x.name.value == field) {
                     self.err(
@@ -669,9 +679,11 @@ impl Lowerer<'_> {
             .map(|w| self.accesses(w, true))
             .unwrap_or_default();
         let params = f.take("params").map(|p| self.params(p)).unwrap_or_default();
-        let when = f
-            .take("when")
-            .and_then(|c| self.condition(c).map(|cond| Spanned::new(cond, c.span)));
+        // `Always` is the same as no condition; variants use it to lift a base's condition.
+        let when = f.take("when").and_then(|c| match &c.kind {
+            ValueKind::Ident(n) if n == "Always" => None,
+            _ => self.condition(c).map(|cond| Spanned::new(cond, c.span)),
+        });
         let side_effect = f
             .take("side_effect")
             .and_then(|s| self.bool(s))

@@ -684,3 +684,42 @@ fn github_and_human_formats() {
         "{human}"
     );
 }
+
+#[test]
+fn variant_fields_need_extends() {
+    let text = graph(HDR, TONEMAP).replace(
+        "    output: \"ldr\",",
+        "    output: \"ldr\",\n    remove_passes: [\"x\"],",
+    );
+    expect(
+        &run(&text),
+        "needs-extends",
+        "`remove_passes` changes a base graph, but this graph has no `extends`",
+        pos(&text, "remove_passes", 0),
+    );
+}
+
+#[test]
+fn scene_kind_parameters_take_typed_literals_of_their_type() {
+    let res =
+        "        \"shadow\": Texture(format: Depth32Float, size: Fixed(2048, 2048), layers: 4),\n";
+    let pass = |params: &str| {
+        format!(
+            "        Pass(name: \"s\", kind: \"shadow_cascades\", side_effect: true, writes: {{\"shadow\": Depth(Clear(1.0))}}, params: {{{params}}}),\n"
+        )
+    };
+    let text = |params: &str| {
+        graph(
+            &format!("{res}{HDR}{DEPTH}"),
+            &format!("{}{PREPASS}{FORWARD}{TONEMAP}", pass(params)),
+        )
+    };
+    assert!(run(&text("\"cascades\": U32(4), \"split_lambda\": F32(0.5)")).is_empty());
+    let t = text("\"cascades\": F32(4)");
+    expect(
+        &run(&t),
+        "param-type",
+        "is an integer",
+        pos(&t, "F32(4)", 0),
+    );
+}

@@ -402,7 +402,7 @@ fn check_writer_order(
                 diags.push(
                     Diagnostic::error("unordered-writers", span_of(pair[1]), format!("`{a}` and `{b}` both write `{name}` with no order between them"))
                         .with_label(span_of(pair[0]), format!("`{a}` writes it here"))
-                        .with_hint(format!("add `after: [\"{a}\"]` to `{b}`, load the first result with `Color(Load)`, or write a separate resource")),
+                        .with_hint(format!("add `after: [\"{a}\"]` to `{b}`, so it runs second, or write a separate resource")),
                 );
             }
         }

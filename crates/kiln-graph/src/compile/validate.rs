@@ -89,11 +89,8 @@ fn check_access(
     let name = g.resource_name(a.resource);
     let decl = g.desc.resources[a.resource.index()].span;
     let format = t.format;
-    // Plain reads need no format check; skip the feature table for them.
-    if matches!(
-        a.access,
-        Access::Sampled(SampleKind::Auto) | Access::CopySrc | Access::CopyDst
-    ) {
+    // Copies need no format check; skip the feature table for them.
+    if matches!(a.access, Access::CopySrc | Access::CopyDst) {
         return;
     }
     let features = format.guaranteed_format_features(wgpu_types::Features::empty());
@@ -186,7 +183,7 @@ fn check_sample_kind(
         None,
     );
     let ok = match (kind, native) {
-        (SampleKind::Auto, _) => true,
+        (SampleKind::Auto, native) => native.is_some(),
         (SampleKind::Float, Some(TextureSampleType::Float { filterable })) => filterable,
         (SampleKind::Float, _) => false,
         (
@@ -503,7 +500,20 @@ fn check_params(
                         default_text(s.default)
                     ))
                 };
-                match (s.ty, lit) {
+                // A typed literal of the parameter's own type reads as its plain value.
+                let plain = match lit {
+                    ParamLiteral::Typed(ty, x)
+                        if *ty == s.ty && (*ty == ParamType::F32 || x.fract() == 0.0) =>
+                    {
+                        if *ty == ParamType::F32 {
+                            ParamLiteral::Float(*x)
+                        } else {
+                            ParamLiteral::Int(*x as i64)
+                        }
+                    }
+                    other => other.clone(),
+                };
+                match (s.ty, &plain) {
                     (ParamType::Bool, ParamLiteral::Bool(b)) => ParamValue::Bool(*b),
                     (ParamType::Bool, _) => {
                         diags.push(type_err("a boolean"));
