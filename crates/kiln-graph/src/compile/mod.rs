@@ -386,6 +386,41 @@ fn assemble(
     }
 }
 
+/// Check a graph for every scene it could meet: compile it with every feature on (which
+/// checks every pass), then once for each combination of scene features, so that a frame
+/// that breaks only for some scenes (its output culled, say) is reported too. Each distinct
+/// problem is reported once, with the first feature set that shows it.
+pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &mut Diagnostics) {
+    let all = CompileOptions {
+        limits,
+        ..CompileOptions::default()
+    };
+    if compile(desc, &all, diags).is_none() {
+        return;
+    }
+    let mut seen: Vec<(&'static str, String)> = Vec::new();
+    let count = SceneFeature::ALL.len();
+    for mask in 0u32..(1 << count) {
+        let features: SceneFeatures = SceneFeature::ALL
+            .into_iter()
+            .enumerate()
+            .filter(|(i, _)| mask & (1 << i) != 0)
+            .map(|(_, f)| f)
+            .collect();
+        let mut scene_diags = Diagnostics::default();
+        compile(desc, &CompileOptions { features, ..all }, &mut scene_diags);
+        for mut d in scene_diags.items.into_iter().filter(|d| d.is_error()) {
+            let key = (d.code, d.message.clone());
+            if seen.contains(&key) {
+                continue;
+            }
+            seen.push(key);
+            d.message = format!("{} (for a scene with features: {features})", d.message);
+            diags.push(d);
+        }
+    }
+}
+
 /// Helpers for the stage tests: a graph parsed from text, ready for any stage.
 #[cfg(test)]
 pub(crate) mod fixture {
@@ -426,40 +461,5 @@ pub(crate) mod fixture {
         desc(&format!(
             "Graph(name: \"t\", output: \"out\", resources: {{{resources} \"out\": Texture(format: Rgba8Unorm, size: Output)}}, passes: [{body}])"
         ))
-    }
-}
-
-/// Check a graph for every scene it could meet: compile it with every feature on (which
-/// checks every pass), then once for each combination of scene features, so that a frame
-/// that breaks only for some scenes (its output culled, say) is reported too. Each distinct
-/// problem is reported once, with the first feature set that shows it.
-pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &mut Diagnostics) {
-    let all = CompileOptions {
-        limits,
-        ..CompileOptions::default()
-    };
-    if compile(desc, &all, diags).is_none() {
-        return;
-    }
-    let mut seen: Vec<(&'static str, String)> = Vec::new();
-    let count = SceneFeature::ALL.len();
-    for mask in 0u32..(1 << count) {
-        let features: SceneFeatures = SceneFeature::ALL
-            .into_iter()
-            .enumerate()
-            .filter(|(i, _)| mask & (1 << i) != 0)
-            .map(|(_, f)| f)
-            .collect();
-        let mut scene_diags = Diagnostics::default();
-        compile(desc, &CompileOptions { features, ..all }, &mut scene_diags);
-        for mut d in scene_diags.items.into_iter().filter(|d| d.is_error()) {
-            let key = (d.code, d.message.clone());
-            if seen.contains(&key) {
-                continue;
-            }
-            seen.push(key);
-            d.message = format!("{} (for a scene with features: {features})", d.message);
-            diags.push(d);
-        }
     }
 }
