@@ -1,0 +1,1 @@
+//! WGSL shaders checked against graphs.
