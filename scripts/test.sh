@@ -8,6 +8,8 @@ need_apt=()
 command -v cc >/dev/null 2>&1 || need_apt+=(build-essential)
 command -v dot >/dev/null 2>&1 || need_apt+=(graphviz)
 command -v curl >/dev/null 2>&1 || need_apt+=(curl ca-certificates)
+# The GPU tests run on Mesa's software Vulkan driver (lavapipe) when no GPU is present.
+ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1 || need_apt+=(mesa-vulkan-drivers)
 if [ ${#need_apt[@]} -gt 0 ]; then
     SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
     $SUDO apt-get update -q
@@ -21,6 +23,10 @@ if ! command -v cargo >/dev/null 2>&1; then
         export PATH="$HOME/.cargo/bin:$PATH"
     fi
 fi
+
+# The Vulkan loader wants a runtime directory; CI machines may not have one.
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp/kiln-xdg-$(id -u)}"
+mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
 
 cargo build --workspace --all-targets --locked
 cargo test --workspace --locked

@@ -239,6 +239,7 @@ fn assemble(
             width: e.width,
             height: e.height,
             depth_or_layers: e.depth_or_layers,
+            dimension: if e.is_3d { "D3" } else { "D2" },
             mips: e.mips,
             samples: e.samples,
             usages: usage::Usages(*bits),

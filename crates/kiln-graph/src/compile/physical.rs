@@ -24,6 +24,7 @@ pub struct PhysicalTexture {
     pub width: u32,
     pub height: u32,
     pub depth_or_layers: u32,
+    pub dimension: &'static str,
     pub mips: u32,
     pub samples: u32,
     pub usages: super::usage::Usages,

@@ -1,0 +1,102 @@
+//! Headless device selection. `WGPU_BACKEND` and `WGPU_ADAPTER_NAME` choose the backend and
+//! the adapter; timestamp queries are enabled where the adapter has them.
+
+use std::fmt;
+
+/// A device and its queue, with what was learnt about the adapter.
+pub struct Gpu {
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: wgpu::AdapterInfo,
+    /// Whether passes can be timed with timestamp queries.
+    pub timestamps: bool,
+}
+
+#[derive(Debug)]
+pub enum GpuError {
+    /// No adapter matched (or none exists): the message says what was asked for.
+    NoAdapter(String),
+    Device(String),
+}
+
+impl fmt::Display for GpuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            GpuError::NoAdapter(why) => write!(
+                f,
+                "no GPU adapter found ({why}); install a driver, or the software Vulkan driver \
+                 (`apt-get install mesa-vulkan-drivers`), or change WGPU_BACKEND / WGPU_ADAPTER_NAME"
+            ),
+            GpuError::Device(why) => write!(f, "the GPU adapter refused to create a device: {why}"),
+        }
+    }
+}
+
+impl std::error::Error for GpuError {}
+
+impl Gpu {
+    /// A device with no window. Blocks until the adapter answers.
+    pub fn headless() -> Result<Gpu, GpuError> {
+        pollster::block_on(Self::headless_async())
+    }
+
+    async fn headless_async() -> Result<Gpu, GpuError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = wgpu::util::initialize_adapter_from_env_or_default(&instance, None)
+            .await
+            .map_err(|e| {
+                let asked = match (
+                    std::env::var("WGPU_BACKEND"),
+                    std::env::var("WGPU_ADAPTER_NAME"),
+                ) {
+                    (Err(_), Err(_)) => "any backend, any adapter".to_string(),
+                    (b, a) => format!(
+                        "WGPU_BACKEND={}, WGPU_ADAPTER_NAME={}",
+                        b.unwrap_or_else(|_| "any".into()),
+                        a.unwrap_or_else(|_| "any".into())
+                    ),
+                };
+                GpuError::NoAdapter(format!("{asked}: {e}"))
+            })?;
+        let info = adapter.get_info();
+        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        let mut required_features = wgpu::Features::empty();
+        if timestamps {
+            required_features |= wgpu::Features::TIMESTAMP_QUERY;
+        }
+        // Passes that clip geometry in front of the shadow near plane use unclipped depth.
+        if adapter
+            .features()
+            .contains(wgpu::Features::DEPTH_CLIP_CONTROL)
+        {
+            required_features |= wgpu::Features::DEPTH_CLIP_CONTROL;
+        }
+        let required_limits = wgpu::Limits::default().using_resolution(adapter.limits());
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("kiln"),
+                required_features,
+                required_limits,
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| GpuError::Device(e.to_string()))?;
+        Ok(Gpu {
+            adapter,
+            device,
+            queue,
+            info,
+            timestamps,
+        })
+    }
+
+    /// "llvmpipe (Vulkan, Cpu)".
+    pub fn describe(&self) -> String {
+        format!(
+            "{} ({:?}, {:?})",
+            self.info.name, self.info.backend, self.info.device_type
+        )
+    }
+}

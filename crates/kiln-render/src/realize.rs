@@ -1,0 +1,220 @@
+//! Realization: the plan's physical textures and buffer arena become wgpu objects, created
+//! with exactly the usages the plan derived. Realizing again (after a resize or a graph edit)
+//! keeps every object whose descriptor is unchanged and creates only the rest.
+
+use crate::texture_bytes::texture_bytes;
+use kiln_graph::desc::Origin;
+use kiln_graph::plan::{Plan, ResourceShape};
+
+/// What wgpu needs to create one texture, and what decides whether an old one can stay.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct TextureKey {
+    pub format: wgpu::TextureFormat,
+    pub width: u32,
+    pub height: u32,
+    pub depth_or_layers: u32,
+    pub is_3d: bool,
+    pub mips: u32,
+    pub samples: u32,
+    pub usage: wgpu::TextureUsages,
+}
+
+impl TextureKey {
+    fn descriptor<'a>(&self, label: &'a str) -> wgpu::TextureDescriptor<'a> {
+        wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: self.width,
+                height: self.height,
+                depth_or_array_layers: self.depth_or_layers,
+            },
+            mip_level_count: self.mips,
+            sample_count: self.samples,
+            dimension: if self.is_3d {
+                wgpu::TextureDimension::D3
+            } else {
+                wgpu::TextureDimension::D2
+            },
+            format: self.format,
+            usage: self.usage,
+            view_formats: &[],
+        }
+    }
+}
+
+pub struct RealizedTexture {
+    pub key: TextureKey,
+    pub texture: wgpu::Texture,
+}
+
+/// The wgpu objects of one plan.
+pub struct Realization {
+    /// One per `plan.physical_textures`, in slot order.
+    pub physical: Vec<RealizedTexture>,
+    /// Imported and history textures, by resource name. The output is created here too,
+    /// with `COPY_SRC` added so it can be read back.
+    pub persistent: Vec<(String, RealizedTexture)>,
+    /// The transient-buffer arena; buffers live at their plan offsets inside it.
+    pub arena: Option<(u64, wgpu::BufferUsages, wgpu::Buffer)>,
+    pub stats: RealizeStats,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RealizeStats {
+    pub textures_created: usize,
+    pub textures_kept: usize,
+    pub buffers_created: usize,
+    /// Bytes of the transient textures and the arena, measured from the created objects.
+    pub transient_bytes: u64,
+    pub persistent_bytes: u64,
+}
+
+fn texture_usages(names: &[&str]) -> wgpu::TextureUsages {
+    names.iter().fold(wgpu::TextureUsages::empty(), |u, n| {
+        u | match *n {
+            "COPY_SRC" => wgpu::TextureUsages::COPY_SRC,
+            "COPY_DST" => wgpu::TextureUsages::COPY_DST,
+            "TEXTURE_BINDING" => wgpu::TextureUsages::TEXTURE_BINDING,
+            "STORAGE_BINDING" => wgpu::TextureUsages::STORAGE_BINDING,
+            "RENDER_ATTACHMENT" => wgpu::TextureUsages::RENDER_ATTACHMENT,
+            _ => wgpu::TextureUsages::empty(),
+        }
+    })
+}
+
+fn buffer_usages(names: &[&str]) -> wgpu::BufferUsages {
+    names.iter().fold(wgpu::BufferUsages::empty(), |u, n| {
+        u | match *n {
+            "COPY_SRC" => wgpu::BufferUsages::COPY_SRC,
+            "COPY_DST" => wgpu::BufferUsages::COPY_DST,
+            "UNIFORM" => wgpu::BufferUsages::UNIFORM,
+            "STORAGE" => wgpu::BufferUsages::STORAGE,
+            "VERTEX" => wgpu::BufferUsages::VERTEX,
+            "INDEX" => wgpu::BufferUsages::INDEX,
+            "INDIRECT" => wgpu::BufferUsages::INDIRECT,
+            _ => wgpu::BufferUsages::empty(),
+        }
+    })
+}
+
+fn format_of(name: &str) -> wgpu::TextureFormat {
+    kiln_graph::formats::parse_format(name).expect("plans name only known formats")
+}
+
+/// Create (or keep from `previous`) every object the plan needs.
+pub fn realize(device: &wgpu::Device, plan: &Plan, previous: Option<Realization>) -> Realization {
+    let mut stats = RealizeStats::default();
+    let (mut old_physical, mut old_persistent, old_arena) = match previous {
+        Some(p) => (p.physical, p.persistent, p.arena),
+        None => (Vec::new(), Vec::new(), None),
+    };
+    let take_or_create = |key: TextureKey,
+                          label: &str,
+                          pool: &mut Vec<RealizedTexture>,
+                          stats: &mut RealizeStats| {
+        if let Some(i) = pool.iter().position(|t| t.key == key) {
+            stats.textures_kept += 1;
+            return pool.swap_remove(i);
+        }
+        stats.textures_created += 1;
+        let texture = device.create_texture(&key.descriptor(label));
+        RealizedTexture { key, texture }
+    };
+    let physical: Vec<RealizedTexture> = plan
+        .physical_textures
+        .iter()
+        .map(|p| {
+            let mut usage = texture_usages(&p.usages.names());
+            if p.transient_attachment {
+                usage |= wgpu::TextureUsages::TRANSIENT_ATTACHMENT;
+            }
+            let key = TextureKey {
+                format: format_of(p.format),
+                width: p.width,
+                height: p.height,
+                depth_or_layers: p.depth_or_layers,
+                is_3d: p.dimension == "D3",
+                mips: p.mips,
+                samples: p.samples,
+                usage,
+            };
+            let label = format!("kiln physical t{} ({})", p.slot, p.resources.join(", "));
+            let t = take_or_create(key, &label, &mut old_physical, &mut stats);
+            stats.transient_bytes += texture_bytes(&t.texture);
+            t
+        })
+        .collect();
+    let mut persistent = Vec::new();
+    for r in plan
+        .resources
+        .iter()
+        .filter(|r| r.origin != Origin::Transient)
+    {
+        let ResourceShape::Texture {
+            format,
+            width,
+            height,
+            depth_or_layers,
+            dimension,
+            mips,
+            samples,
+        } = r.desc
+        else {
+            continue;
+        };
+        let mut usage = texture_usages(&r.usages.names());
+        if r.origin == Origin::Imported {
+            // Imported textures are filled or read outside the graph.
+            usage |= wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST;
+        }
+        let key = TextureKey {
+            format: format_of(format),
+            width,
+            height,
+            depth_or_layers,
+            is_3d: dimension == "D3",
+            mips,
+            samples,
+            usage,
+        };
+        let mut pool: Vec<RealizedTexture> =
+            match old_persistent.iter().position(|(n, _)| **n == *r.name) {
+                Some(i) => vec![old_persistent.swap_remove(i).1],
+                None => Vec::new(),
+            };
+        let t = take_or_create(key, &r.name, &mut pool, &mut stats);
+        stats.persistent_bytes += texture_bytes(&t.texture);
+        persistent.push((r.name.to_string(), t));
+    }
+    let arena_usage = plan
+        .resources
+        .iter()
+        .filter(|r| r.arena_offset.is_some())
+        .fold(wgpu::BufferUsages::empty(), |u, r| {
+            u | buffer_usages(&r.usages.names())
+        });
+    let arena = (plan.buffer_arena_bytes > 0).then(|| match old_arena {
+        Some((size, usage, buffer)) if size == plan.buffer_arena_bytes && usage == arena_usage => {
+            (size, usage, buffer)
+        }
+        _ => {
+            stats.buffers_created += 1;
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("kiln transient buffer arena"),
+                size: plan.buffer_arena_bytes,
+                usage: arena_usage,
+                mapped_at_creation: false,
+            });
+            (plan.buffer_arena_bytes, arena_usage, buffer)
+        }
+    });
+    if let Some((_, _, b)) = &arena {
+        stats.transient_bytes += b.size();
+    }
+    Realization {
+        physical,
+        persistent,
+        arena,
+        stats,
+    }
+}
