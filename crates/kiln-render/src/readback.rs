@@ -1,0 +1,198 @@
+//! Reading textures back to the CPU: raw texels, and conversion to 8-bit RGBA for PNG.
+
+use crate::Gpu;
+
+/// One mip level of one layer, tightly packed (no row padding).
+pub struct TexelImage {
+    pub width: u32,
+    pub height: u32,
+    pub format: wgpu::TextureFormat,
+    pub bytes: Vec<u8>,
+}
+
+#[derive(Debug)]
+pub enum ReadbackError {
+    UnsupportedFormat(wgpu::TextureFormat),
+    Map(String),
+}
+
+impl std::fmt::Display for ReadbackError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ReadbackError::UnsupportedFormat(fmt) => write!(f, "cannot read back {fmt:?} textures"),
+            ReadbackError::Map(e) => write!(f, "reading the texture back failed: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for ReadbackError {}
+
+/// Copy mip 0, layer 0 of a texture (which needs `COPY_SRC`) into CPU memory.
+pub fn read_texture(gpu: &Gpu, texture: &wgpu::Texture) -> Result<TexelImage, ReadbackError> {
+    let format = texture.format();
+    let texel = format
+        .block_copy_size(None)
+        .ok_or(ReadbackError::UnsupportedFormat(format))?;
+    let (width, height) = (texture.width(), texture.height());
+    let row = width * texel;
+    // Buffer rows must be multiples of 256 bytes.
+    let padded =
+        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("kiln readback"),
+        size: u64::from(padded) * u64::from(height),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("kiln readback"),
+        });
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(height),
+            },
+        },
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+    );
+    gpu.queue.submit([encoder.finish()]);
+    let (tx, rx) = std::sync::mpsc::channel();
+    buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+        let _ = tx.send(r);
+    });
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| ReadbackError::Map(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| ReadbackError::Map(e.to_string()))?
+        .map_err(|e| ReadbackError::Map(e.to_string()))?;
+    let mapped = buffer
+        .get_mapped_range(..)
+        .map_err(|e| ReadbackError::Map(e.to_string()))?;
+    let mut bytes = Vec::with_capacity((row * height) as usize);
+    for y in 0..height as usize {
+        let start = y * padded as usize;
+        bytes.extend_from_slice(&mapped[start..start + row as usize]);
+    }
+    drop(mapped);
+    buffer.unmap();
+    Ok(TexelImage {
+        width,
+        height,
+        format,
+        bytes,
+    })
+}
+
+/// IEEE half to single precision.
+pub fn f16_to_f32(h: u16) -> f32 {
+    let sign = u32::from(h >> 15) << 31;
+    let exp = u32::from((h >> 10) & 0x1f);
+    let mant = u32::from(h & 0x3ff);
+    let bits = match (exp, mant) {
+        (0, 0) => sign,
+        (0, m) => {
+            // Subnormal: normalize.
+            let shift = m.leading_zeros() - 21;
+            sign | ((113 - shift) << 23) | ((m << (shift + 1)) & 0x3ff) << 13
+        }
+        (31, 0) => sign | 0x7f80_0000,
+        (31, m) => sign | 0x7f80_0000 | (m << 13),
+        (e, m) => sign | ((e + 112) << 23) | (m << 13),
+    };
+    f32::from_bits(bits)
+}
+
+fn srgb_encode(linear: f32) -> u8 {
+    let c = if linear.is_nan() {
+        0.0
+    } else {
+        linear.clamp(0.0, 1.0)
+    };
+    let s = if c <= 0.003_130_8 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0 + 0.5) as u8
+}
+
+impl TexelImage {
+    /// 8-bit RGBA as stored in a PNG. sRGB formats keep their encoded bytes; float formats
+    /// are clamped to 0..1 and sRGB-encoded; single channels are shown as grey.
+    pub fn to_rgba8(&self) -> Result<Vec<u8>, ReadbackError> {
+        use wgpu::TextureFormat as F;
+        let n = (self.width * self.height) as usize;
+        let mut out = Vec::with_capacity(n * 4);
+        match self.format {
+            F::Rgba8Unorm | F::Rgba8UnormSrgb => out.extend_from_slice(&self.bytes),
+            F::Bgra8Unorm | F::Bgra8UnormSrgb => {
+                for p in self.bytes.chunks_exact(4) {
+                    out.extend_from_slice(&[p[2], p[1], p[0], p[3]]);
+                }
+            }
+            F::R8Unorm => {
+                for &v in &self.bytes {
+                    out.extend_from_slice(&[v, v, v, 255]);
+                }
+            }
+            F::Rgba16Float => {
+                for p in self.bytes.chunks_exact(8) {
+                    let c = |i: usize| f16_to_f32(u16::from_le_bytes([p[2 * i], p[2 * i + 1]]));
+                    out.extend_from_slice(&[
+                        srgb_encode(c(0)),
+                        srgb_encode(c(1)),
+                        srgb_encode(c(2)),
+                        (c(3).clamp(0.0, 1.0) * 255.0 + 0.5) as u8,
+                    ]);
+                }
+            }
+            F::R32Float | F::Depth32Float => {
+                for p in self.bytes.chunks_exact(4) {
+                    let v = srgb_encode(f32::from_le_bytes([p[0], p[1], p[2], p[3]]));
+                    out.extend_from_slice(&[v, v, v, 255]);
+                }
+            }
+            other => return Err(ReadbackError::UnsupportedFormat(other)),
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn half_floats_convert_exactly() {
+        assert_eq!(f16_to_f32(0x3c00), 1.0);
+        assert_eq!(f16_to_f32(0xc000), -2.0);
+        assert_eq!(f16_to_f32(0x7bff), 65504.0);
+        assert_eq!(f16_to_f32(0x0001), 2f32.powi(-24));
+        assert!(f16_to_f32(0x7c00).is_infinite() && f16_to_f32(0x7e00).is_nan());
+        assert_eq!(f16_to_f32(0x3555), 0.333_251_95);
+    }
+
+    #[test]
+    fn srgb_encoding_endpoints() {
+        assert_eq!(srgb_encode(0.0), 0);
+        assert_eq!(srgb_encode(1.0), 255);
+        assert_eq!(srgb_encode(f32::NAN), 0);
+        assert_eq!(srgb_encode(0.214_041_14), 128);
+    }
+}

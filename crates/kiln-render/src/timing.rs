@@ -1,0 +1,99 @@
+//! Per-pass GPU times from timestamp queries: two queries per pass, resolved and read back
+//! once per frame.
+
+use crate::Gpu;
+
+pub struct PassTimer {
+    query_set: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    read: wgpu::Buffer,
+    capacity: u32,
+}
+
+impl PassTimer {
+    /// `None` when the adapter has no timestamp queries.
+    pub fn new(gpu: &Gpu, passes: u32) -> Option<PassTimer> {
+        if !gpu.timestamps || passes == 0 {
+            return None;
+        }
+        let count = passes * 2;
+        let query_set = gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("kiln pass timestamps"),
+            ty: wgpu::QueryType::Timestamp,
+            count,
+        });
+        let bytes = u64::from(count) * 8;
+        let resolve = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("kiln timestamp resolve"),
+            size: bytes,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let read = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("kiln timestamp read"),
+            size: bytes,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Some(PassTimer {
+            query_set,
+            resolve,
+            read,
+            capacity: passes,
+        })
+    }
+
+    pub fn render_writes(&self, pass: u32) -> wgpu::RenderPassTimestampWrites<'_> {
+        wgpu::RenderPassTimestampWrites {
+            query_set: &self.query_set,
+            beginning_of_pass_write_index: Some(pass * 2),
+            end_of_pass_write_index: Some(pass * 2 + 1),
+        }
+    }
+
+    pub fn compute_writes(&self, pass: u32) -> wgpu::ComputePassTimestampWrites<'_> {
+        wgpu::ComputePassTimestampWrites {
+            query_set: &self.query_set,
+            beginning_of_pass_write_index: Some(pass * 2),
+            end_of_pass_write_index: Some(pass * 2 + 1),
+        }
+    }
+
+    /// Record the resolve at the end of the frame's encoder.
+    pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder, passes: u32) {
+        let n = passes.min(self.capacity) * 2;
+        encoder.resolve_query_set(&self.query_set, 0..n, &self.resolve, 0);
+        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, u64::from(n) * 8);
+    }
+
+    /// Milliseconds per pass, after the frame's commands were submitted.
+    pub fn read_ms(&self, gpu: &Gpu, passes: u32) -> Vec<f64> {
+        let n = u64::from(passes.min(self.capacity) * 2);
+        let (tx, rx) = std::sync::mpsc::channel();
+        self.read.map_async(wgpu::MapMode::Read, ..n * 8, move |r| {
+            let _ = tx.send(r);
+        });
+        if gpu
+            .device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .is_err()
+            || !matches!(rx.recv(), Ok(Ok(())))
+        {
+            return Vec::new();
+        }
+        let period_ns = f64::from(gpu.queue.get_timestamp_period());
+        let ms = {
+            let data = self.read.get_mapped_range(..n * 8).expect("just mapped");
+            let stamps: Vec<u64> = data
+                .chunks_exact(8)
+                .map(|c| u64::from_le_bytes(c.try_into().expect("8 bytes")))
+                .collect();
+            stamps
+                .chunks_exact(2)
+                .map(|p| p[1].saturating_sub(p[0]) as f64 * period_ns / 1e6)
+                .collect()
+        };
+        self.read.unmap();
+        ms
+    }
+}
