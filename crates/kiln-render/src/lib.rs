@@ -1,11 +1,21 @@
 //! Kiln's executor on wgpu: it selects a device, realizes a plan's physical resources, and
 //! reads results back. Everything the GPU does is driven by a `kiln_graph::Plan`.
 
+pub mod attachments;
 pub mod device;
+pub mod error;
+pub mod executor;
+pub mod kinds;
+pub mod pass;
 pub mod readback;
 pub mod realize;
+pub mod registry;
+pub mod resources;
 pub mod texture_bytes;
 pub mod timing;
 
 pub use device::{Gpu, GpuError};
+pub use error::RenderError;
+pub use executor::{Executor, FrameTimes};
 pub use realize::{Realization, RealizeStats};
+pub use registry::Registry;

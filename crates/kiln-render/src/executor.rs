@@ -1,0 +1,118 @@
+//! The executor: a plan's realized resources, one implementation per pass, and the frame
+//! loop that records them in schedule order with per-pass GPU timing.
+
+use crate::Gpu;
+use crate::error::RenderError;
+use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::realize::{Realization, realize};
+use crate::registry::Registry;
+use crate::resources::ResourceTable;
+use crate::timing::PassTimer;
+use kiln_graph::plan::{Name, Plan};
+
+pub struct Executor {
+    pub plan: Plan,
+    pub realization: Realization,
+    resources: ResourceTable,
+    passes: Vec<Box<dyn PassImpl>>,
+    timer: Option<PassTimer>,
+}
+
+/// One frame's GPU time per pass, in schedule order.
+#[derive(Clone, Debug, Default)]
+pub struct FrameTimes {
+    pub passes: Vec<(Name, f64)>,
+}
+
+impl FrameTimes {
+    pub fn total_ms(&self) -> f64 {
+        self.passes.iter().map(|(_, ms)| ms).sum()
+    }
+}
+
+impl Executor {
+    /// Realize the plan and create every pass's pipelines. `previous` lends its objects to
+    /// the new realization, so a resize or graph edit re-creates only what changed.
+    pub fn new(
+        gpu: &Gpu,
+        plan: Plan,
+        registry: &Registry,
+        previous: Option<Executor>,
+    ) -> Result<Executor, RenderError> {
+        registry.check(&plan)?;
+        let realization = realize(&gpu.device, &plan, previous.map(|p| p.realization));
+        let resources = ResourceTable::new(&plan, &realization);
+        let ctx = CreateContext {
+            gpu,
+            plan: &plan,
+            realization: &realization,
+            resources: &resources,
+        };
+        let mut passes = Vec::with_capacity(plan.passes.len());
+        for p in &plan.passes {
+            let factory = registry.get(p.kind).expect("checked above");
+            passes.push(factory(&ctx, p).map_err(|message| RenderError::Pass {
+                pass: p.name.to_string(),
+                message,
+            })?);
+        }
+        let timer = PassTimer::new(gpu, plan.passes.len() as u32);
+        Ok(Executor {
+            plan,
+            realization,
+            resources,
+            passes,
+            timer,
+        })
+    }
+
+    /// Record and submit one frame; wait for it and return the pass times (empty when the
+    /// adapter has no timestamp queries).
+    pub fn render(&mut self, gpu: &Gpu) -> FrameTimes {
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("kiln frame"),
+            });
+        for (i, (pass, implementation)) in self.plan.passes.iter().zip(&self.passes).enumerate() {
+            let mut rec = Recorder {
+                encoder: &mut encoder,
+                plan: &self.plan,
+                realization: &self.realization,
+                resources: &self.resources,
+                render_timestamps: self.timer.as_ref().map(|t| t.render_writes(i as u32)),
+                compute_timestamps: self.timer.as_ref().map(|t| t.compute_writes(i as u32)),
+            };
+            implementation.record(pass, &mut rec);
+        }
+        let n = self.plan.passes.len() as u32;
+        if let Some(t) = &self.timer {
+            t.resolve(&mut encoder, n);
+        }
+        gpu.queue.submit([encoder.finish()]);
+        let ms = match &self.timer {
+            Some(t) => t.read_ms(gpu, n),
+            None => {
+                let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+                Vec::new()
+            }
+        };
+        FrameTimes {
+            passes: self
+                .plan
+                .passes
+                .iter()
+                .map(|p| p.name.clone())
+                .zip(ms)
+                .collect(),
+        }
+    }
+
+    /// The texture a resource lives in (for readback, `--dump`, or uploading imports).
+    pub fn texture(&self, name: &str) -> Option<&wgpu::Texture> {
+        match self.resources.get(&self.plan, &self.realization, name)? {
+            crate::resources::Bound::Texture { texture, .. } => Some(texture),
+            crate::resources::Bound::Buffer { .. } => None,
+        }
+    }
+}

@@ -1,0 +1,42 @@
+//! The pass-implementation trait: what each pass kind provides to the executor.
+
+use crate::Gpu;
+use crate::realize::Realization;
+use crate::resources::{Bound, ResourceTable};
+use kiln_graph::plan::{Plan, PlannedPass};
+
+/// What a pass may use while it is created for a plan.
+pub struct CreateContext<'a> {
+    pub gpu: &'a Gpu,
+    pub plan: &'a Plan,
+    pub realization: &'a Realization,
+    pub resources: &'a ResourceTable,
+}
+
+impl<'a> CreateContext<'a> {
+    pub fn resource(&self, name: &str) -> Option<Bound<'a>> {
+        self.resources.get(self.plan, self.realization, name)
+    }
+}
+
+/// What a pass records into when a frame runs.
+pub struct Recorder<'a> {
+    pub encoder: &'a mut wgpu::CommandEncoder,
+    pub plan: &'a Plan,
+    pub realization: &'a Realization,
+    pub resources: &'a ResourceTable,
+    /// Timestamp writes for this pass, when timing is on.
+    pub render_timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
+    pub compute_timestamps: Option<wgpu::ComputePassTimestampWrites<'a>>,
+}
+
+impl<'a> Recorder<'a> {
+    pub fn resource(&self, name: &str) -> Option<Bound<'a>> {
+        self.resources.get(self.plan, self.realization, name)
+    }
+}
+
+pub trait PassImpl {
+    /// Record the pass's commands for one frame.
+    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>);
+}

@@ -1,0 +1,109 @@
+//! The executor end to end on a real adapter, with the built-in kinds.
+
+use kiln_graph::{CompileOptions, compile_text};
+use kiln_render::readback::read_texture;
+use kiln_render::{Executor, Gpu, RenderError, kinds};
+
+fn gpu() -> Gpu {
+    Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"))
+}
+
+fn plan(text: &str) -> kiln_graph::Plan {
+    let (plan, diags, _) = compile_text(
+        "t.graph.ron",
+        text,
+        &CompileOptions {
+            width: 64,
+            height: 32,
+            ..CompileOptions::default()
+        },
+    );
+    plan.unwrap_or_else(|| panic!("{:#?}", diags.items))
+}
+
+const BLIT_COPY: &str = r#"Graph(name: "b", output: "ldr", resources: {
+    "src": Texture(format: Rgba8Unorm, size: Fixed(16, 8), origin: Imported),
+    "mid": Texture(format: Rgba8Unorm, size: Output),
+    "ldr": Texture(format: Rgba8Unorm, size: Output),
+}, passes: [
+    Pass(name: "scale", kind: "blit", reads: {"src": Sampled}, writes: {"mid": Color(DontCare)}, params: {"linear": false}),
+    Pass(name: "present", kind: "copy", reads: {"mid": CopySrc}, writes: {"ldr": CopyDst}),
+])"#;
+
+#[test]
+fn blit_and_copy_produce_the_expected_pixels() {
+    let gpu = gpu();
+    let mut exec = Executor::new(&gpu, plan(BLIT_COPY), &kinds::builtin(), None).unwrap();
+    // A 16x8 source: left half red, right half blue.
+    let mut pixels = Vec::new();
+    for _y in 0..8 {
+        for x in 0..16 {
+            pixels.extend_from_slice(if x < 8 {
+                &[255, 0, 0, 255]
+            } else {
+                &[0, 0, 255, 255]
+            });
+        }
+    }
+    let src = exec.texture("src").unwrap();
+    gpu.queue.write_texture(
+        src.as_image_copy(),
+        &pixels,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(16 * 4),
+            rows_per_image: Some(8),
+        },
+        src.size(),
+    );
+    let times = exec.render(&gpu);
+    let out = read_texture(&gpu, exec.texture("ldr").unwrap()).unwrap();
+    assert_eq!((out.width, out.height), (64, 32));
+    let at = |x: usize, y: usize| &out.bytes[(y * 64 + x) * 4..(y * 64 + x) * 4 + 4];
+    assert_eq!(at(0, 0), [255, 0, 0, 255]);
+    assert_eq!(at(31, 20), [255, 0, 0, 255]);
+    assert_eq!(at(32, 20), [0, 0, 255, 255]);
+    assert_eq!(at(63, 31), [0, 0, 255, 255]);
+    if gpu.timestamps {
+        let names: Vec<&str> = times.passes.iter().map(|(n, _)| &**n).collect();
+        assert_eq!(names, ["scale", "present"]);
+        assert!(
+            times
+                .passes
+                .iter()
+                .all(|(_, ms)| ms.is_finite() && *ms >= 0.0)
+        );
+    }
+    // A second frame reuses everything.
+    exec.render(&gpu);
+}
+
+#[test]
+fn unimplemented_kinds_are_refused_with_the_full_list() {
+    let gpu = gpu();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../graphs/forward_plus.graph.ron"
+    ))
+    .unwrap();
+    let err = Executor::new(&gpu, plan(&text), &kinds::builtin(), None)
+        .err()
+        .expect("refused");
+    let RenderError::Unimplemented(missing) = &err else {
+        panic!("{err}")
+    };
+    let passes: Vec<&str> = missing.iter().map(|(p, _)| p.as_str()).collect();
+    assert!(
+        passes.contains(&"prepass") && passes.contains(&"gtao") && passes.contains(&"tonemap"),
+        "{passes:?}"
+    );
+    assert_eq!(
+        missing.len(),
+        23,
+        "every kept pass of forward_plus is listed"
+    );
+    assert!(
+        err.to_string()
+            .contains("gtao: pass kind `compute` has no implementation yet")
+    );
+}
