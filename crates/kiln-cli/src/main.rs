@@ -1,7 +1,8 @@
-//! `kiln`: validate and compile render graphs, with no GPU.
+//! `kiln`: validate and compile render graphs, and inspect scenes, with no GPU.
 //!
 //! Exit codes: 0 valid (warnings allowed unless `--deny-warnings`), 1 errors in the input,
-//! 2 usage or I/O errors.
+//! 2 usage or I/O errors. For scenes, as for graphs: the named file missing or unreadable is
+//! 2; an error in it, or in a file it refers to (a model, a texture), is 1.
 
 use clap::{Parser, Subcommand, ValueEnum};
 use kiln_graph::compile::{StageTimes, compile_timed};
@@ -17,7 +18,7 @@ use std::process::ExitCode;
 #[command(
     name = "kiln",
     version,
-    about = "Kiln render graphs: validate, compile"
+    about = "Kiln render graphs: validate, compile; scenes: inspect"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -53,12 +54,32 @@ enum Command {
         /// Scene features, comma separated (`local_lights,sun_shadows`), `all` or `none`.
         #[arg(long, default_value = "all", value_parser = parse_features)]
         features: SceneFeatures,
+        /// Take the features from this scene (*.scene.ron, .gltf or .glb) instead of
+        /// `--features`. A scene that cannot be loaded exits 1, or 2 when the file itself
+        /// cannot be read.
+        #[arg(long, conflicts_with = "features")]
+        scene: Option<PathBuf>,
         /// Pass order: as declared, or reordered to lower peak memory.
         #[arg(long, value_enum, default_value = "declaration")]
         schedule: ScheduleArg,
         /// Print the time each compiler stage took to stderr.
         #[arg(long)]
         timings: bool,
+    },
+    /// Load a scene (*.scene.ron, .gltf or .glb) and print what it holds: entities, meshes,
+    /// vertices, triangles, materials, textures, lights, cameras, the world bounding box, the
+    /// scene features and the warnings.
+    ///
+    /// Exit codes: 0 loaded (warnings allowed), 1 an error in the scene or in a file it refers
+    /// to (a model, texture or buffer that is missing or malformed), 2 the named file itself is
+    /// missing or unreadable, or a bad option. Errors name the file, with line and column for
+    /// scene files.
+    Scene {
+        /// A *.scene.ron, .gltf or .glb file.
+        file: PathBuf,
+        /// Summary format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: SummaryFormat,
     },
 }
 
@@ -84,6 +105,12 @@ enum PlanFormat {
     Text,
     Json,
     Dot,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SummaryFormat {
+    Text,
+    Json,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -134,6 +161,9 @@ impl From<LimitsArg> for LimitsProfile {
 }
 
 fn main() -> ExitCode {
+    // A dependency that panics on a malformed model is reported as an error about the file;
+    // its panic message would only repeat that.
+    kiln_scene::guard::silence_caught_panics();
     let cli = Cli::parse();
     match cli.command {
         Command::Validate {
@@ -148,9 +178,17 @@ fn main() -> ExitCode {
             diagnostics,
             size,
             features,
+            scene,
             schedule,
             timings,
         } => {
+            let features = match scene {
+                Some(path) => match kiln_scene::load(&path) {
+                    Ok(scene) => scene.features(),
+                    Err(e) => return scene_error(&e),
+                },
+                None => features,
+            };
             let options = CompileOptions {
                 width: size.0,
                 height: size.1,
@@ -170,6 +208,30 @@ fn main() -> ExitCode {
                 timings,
             )
         }
+        Command::Scene { file, format } => scene_summary(&file, format),
+    }
+}
+
+fn scene_summary(file: &Path, format: SummaryFormat) -> ExitCode {
+    let scene = match kiln_scene::load(file) {
+        Ok(s) => s,
+        Err(e) => return scene_error(&e),
+    };
+    let summary = kiln_scene::SceneSummary::of(&scene);
+    match format {
+        SummaryFormat::Text => print!("{}", summary.to_text()),
+        SummaryFormat::Json => println!("{}", summary.to_json()),
+    }
+    ExitCode::SUCCESS
+}
+
+/// Prints a scene error; 2 when the named file itself cannot be read, 1 otherwise.
+fn scene_error(e: &kiln_scene::SceneError) -> ExitCode {
+    eprintln!("error: {e}");
+    if e.is_unreadable_input() {
+        ExitCode::from(2)
+    } else {
+        ExitCode::from(1)
     }
 }
 

@@ -1,0 +1,114 @@
+//! glTF materials to scene materials, decoding their textures.
+
+use super::GltfFile;
+use super::images::ImageCache;
+use crate::error::SceneError;
+use crate::material::{AlphaMode, Filter, Material, Sampler, TextureSlot, Wrap};
+use crate::scene::Scene;
+use crate::texture::ColorSpace;
+use glam::{Vec3, Vec4};
+
+/// Adds every material of the file; returns their scene indices in file order.
+pub fn import(file: &GltfFile, scene: &mut Scene) -> Result<Vec<usize>, SceneError> {
+    let mut images = ImageCache::default();
+    let mut indices = Vec::new();
+    for m in file.document.materials() {
+        let material = convert(file, &m, &mut images, scene)?;
+        scene.materials.push(material);
+        indices.push(scene.materials.len() - 1);
+    }
+    Ok(indices)
+}
+
+fn convert(
+    file: &GltfFile,
+    m: &gltf::Material,
+    images: &mut ImageCache,
+    scene: &mut Scene,
+) -> Result<Material, SceneError> {
+    let pbr = m.pbr_metallic_roughness();
+    let mut slot = |texture: gltf::Texture, uv_set: u32, color_space: ColorSpace| {
+        let index = images.texture(file, texture.source(), color_space, scene)?;
+        Ok::<_, SceneError>(TextureSlot {
+            texture: index,
+            uv_set,
+            sampler: sampler(&texture.sampler()),
+        })
+    };
+    let base_color_texture = match pbr.base_color_texture() {
+        Some(t) => Some(slot(t.texture(), t.tex_coord(), ColorSpace::Srgb)?),
+        None => None,
+    };
+    let metallic_roughness_texture = match pbr.metallic_roughness_texture() {
+        Some(t) => Some(slot(t.texture(), t.tex_coord(), ColorSpace::Linear)?),
+        None => None,
+    };
+    let normal = m.normal_texture();
+    let normal_texture = match &normal {
+        Some(t) => Some(slot(t.texture(), t.tex_coord(), ColorSpace::Linear)?),
+        None => None,
+    };
+    let occlusion = m.occlusion_texture();
+    let occlusion_texture = match &occlusion {
+        Some(t) => Some(slot(t.texture(), t.tex_coord(), ColorSpace::Linear)?),
+        None => None,
+    };
+    let emissive_texture = match m.emissive_texture() {
+        Some(t) => Some(slot(t.texture(), t.tex_coord(), ColorSpace::Srgb)?),
+        None => None,
+    };
+    let alpha_mode = match m.alpha_mode() {
+        gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+        gltf::material::AlphaMode::Mask => AlphaMode::Mask {
+            cutoff: m.alpha_cutoff().unwrap_or(0.5),
+        },
+        gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+    };
+    Ok(Material {
+        name: m.name().map_or_else(
+            || format!("material {}", m.index().unwrap_or(0)),
+            str::to_string,
+        ),
+        base_color_factor: Vec4::from(pbr.base_color_factor()),
+        base_color_texture,
+        metallic_factor: pbr.metallic_factor(),
+        roughness_factor: pbr.roughness_factor(),
+        metallic_roughness_texture,
+        normal_texture,
+        normal_scale: normal.as_ref().map_or(1.0, |n| n.scale()),
+        occlusion_texture,
+        occlusion_strength: occlusion.as_ref().map_or(1.0, |o| o.strength()),
+        emissive_factor: Vec3::from(m.emissive_factor()),
+        emissive_texture,
+        alpha_mode,
+        double_sided: m.double_sided(),
+    })
+}
+
+fn sampler(s: &gltf::texture::Sampler) -> Sampler {
+    use gltf::texture::{MagFilter, MinFilter, WrappingMode};
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+        WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+        WrappingMode::Repeat => Wrap::Repeat,
+    };
+    let mag_filter = match s.mag_filter() {
+        Some(MagFilter::Nearest) => Filter::Nearest,
+        Some(MagFilter::Linear) | None => Filter::Linear,
+    };
+    let (min_filter, mipmap_filter) = match s.min_filter() {
+        Some(MinFilter::Nearest) => (Filter::Nearest, None),
+        Some(MinFilter::Linear) => (Filter::Linear, None),
+        Some(MinFilter::NearestMipmapNearest) => (Filter::Nearest, Some(Filter::Nearest)),
+        Some(MinFilter::LinearMipmapNearest) => (Filter::Linear, Some(Filter::Nearest)),
+        Some(MinFilter::NearestMipmapLinear) => (Filter::Nearest, Some(Filter::Linear)),
+        Some(MinFilter::LinearMipmapLinear) | None => (Filter::Linear, Some(Filter::Linear)),
+    };
+    Sampler {
+        wrap_u: wrap(s.wrap_s()),
+        wrap_v: wrap(s.wrap_t()),
+        mag_filter,
+        min_filter,
+        mipmap_filter,
+    }
+}

@@ -1,0 +1,116 @@
+//! glTF 2.0 import (`.gltf` with external or embedded buffers, and `.glb`): meshes,
+//! materials and their textures, the node hierarchy, cameras and KHR_lights_punctual
+//! lights. Skins, animations, morph targets and extensions other than KHR_lights_punctual
+//! are skipped with a warning; a file that requires an unsupported extension is refused.
+
+mod bounds;
+mod buffers;
+pub mod document;
+mod images;
+mod materials;
+mod meshes;
+mod nodes;
+
+use crate::error::{SceneError, SceneErrorKind};
+use crate::guard::catch_panic;
+use crate::scene::Scene;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// A parsed, validated file with its buffers loaded.
+pub(crate) struct GltfFile<'a> {
+    pub path: &'a Path,
+    /// The folder relative URIs are resolved against.
+    pub base: &'a Path,
+    pub document: gltf::Document,
+    pub buffers: Vec<gltf::buffer::Data>,
+}
+
+/// Files already imported into one scene. Placing a model a second time adds only its
+/// nodes: the meshes, materials and decoded textures are shared.
+#[derive(Default)]
+pub struct ImportedModels {
+    by_path: HashMap<PathBuf, ImportedModel>,
+}
+
+struct ImportedModel {
+    document: gltf::Document,
+    /// Scene mesh index of each glTF mesh.
+    meshes: Vec<Option<usize>>,
+}
+
+/// Loads a `.gltf` or `.glb` file as a scene of its own.
+pub fn load_gltf(path: &Path) -> Result<Scene, SceneError> {
+    let mut scene = Scene::new(path);
+    import_into(&mut scene, path, None, &mut ImportedModels::default())?;
+    scene.update_world_transforms()?;
+    Ok(scene)
+}
+
+/// Adds the file's scene to `scene`, its root nodes under the entity `parent`. World
+/// transforms are left for the caller to update.
+pub fn import_into(
+    scene: &mut Scene,
+    path: &Path,
+    parent: Option<usize>,
+    imported: &mut ImportedModels,
+) -> Result<(), SceneError> {
+    let key = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    // The checks before each step report what is known to trip the `gltf` readers; the
+    // guard turns any panic left into an error about this file.
+    let panicked = |m| SceneError::new(path, SceneErrorKind::Panicked(m));
+    if let Some(model) = imported.by_path.get(&key) {
+        return catch_panic(|| nodes::import(&model.document, path, &model.meshes, parent, scene))
+            .map_err(panicked)?;
+    }
+    let bytes = std::fs::read(path).map_err(|e| SceneError::new(path, SceneErrorKind::Read(e)))?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    let model =
+        catch_panic(|| import_bytes(scene, &bytes, path, base, parent)).map_err(panicked)??;
+    imported.by_path.insert(key, model);
+    Ok(())
+}
+
+fn import_bytes(
+    scene: &mut Scene,
+    bytes: &[u8],
+    path: &Path,
+    base: &Path,
+    parent: Option<usize>,
+) -> Result<ImportedModel, SceneError> {
+    let (document, blob) = document::open(bytes, path)?;
+    let buffers = buffers::load(&document, blob, base, path)?;
+    bounds::check(&document, &buffers, path)?;
+    let file = GltfFile {
+        path,
+        base,
+        document,
+        buffers,
+    };
+    warn_about_unsupported(&file, scene);
+    let materials = materials::import(&file, scene)?;
+    let meshes = meshes::import(&file, &materials, scene)?;
+    nodes::import(&file.document, path, &meshes, parent, scene)?;
+    Ok(ImportedModel {
+        document: file.document,
+        meshes,
+    })
+}
+
+fn warn_about_unsupported(file: &GltfFile, scene: &mut Scene) {
+    for ext in file.document.extensions_used() {
+        if !document::SUPPORTED_EXTENSIONS.contains(&ext) {
+            scene.warn(
+                file.path,
+                format!("extension `{ext}` is not supported; ignored"),
+            );
+        }
+    }
+    let animations = file.document.animations().count();
+    if animations > 0 {
+        scene.warn(
+            file.path,
+            format!("{animations} animation(s) ignored: scenes are static"),
+        );
+    }
+}

@@ -1,0 +1,131 @@
+//! PBR metallic-roughness materials, as in glTF 2.0.
+
+use glam::{Vec3, Vec4};
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub enum AlphaMode {
+    Opaque,
+    /// Fragments with alpha below `cutoff` are discarded; the rest are opaque.
+    Mask {
+        cutoff: f32,
+    },
+    /// Alpha blended: drawn after opaque geometry, sorted.
+    Blend,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Wrap {
+    Repeat,
+    MirroredRepeat,
+    ClampToEdge,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Filter {
+    Nearest,
+    Linear,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Sampler {
+    pub wrap_u: Wrap,
+    pub wrap_v: Wrap,
+    pub mag_filter: Filter,
+    pub min_filter: Filter,
+    /// `None`: sample the top level only, no mipmaps.
+    pub mipmap_filter: Option<Filter>,
+}
+
+impl Default for Sampler {
+    /// Repeat, trilinear: what glTF leaves to the implementation when a sampler is absent.
+    fn default() -> Self {
+        Sampler {
+            wrap_u: Wrap::Repeat,
+            wrap_v: Wrap::Repeat,
+            mag_filter: Filter::Linear,
+            min_filter: Filter::Linear,
+            mipmap_filter: Some(Filter::Linear),
+        }
+    }
+}
+
+/// A texture used by a material: which texture, which UV set, how to sample it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TextureSlot {
+    /// Index into `Scene::textures`.
+    pub texture: usize,
+    pub uv_set: u32,
+    pub sampler: Sampler,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Material {
+    pub name: String,
+    /// Linear RGBA, multiplied with the base color texture.
+    pub base_color_factor: Vec4,
+    /// sRGB.
+    pub base_color_texture: Option<TextureSlot>,
+    pub metallic_factor: f32,
+    pub roughness_factor: f32,
+    /// Linear; roughness in G, metallic in B (glTF packing).
+    pub metallic_roughness_texture: Option<TextureSlot>,
+    /// Linear, tangent space.
+    pub normal_texture: Option<TextureSlot>,
+    pub normal_scale: f32,
+    /// Linear; occlusion in R.
+    pub occlusion_texture: Option<TextureSlot>,
+    pub occlusion_strength: f32,
+    /// Linear RGB, multiplied with the emissive texture.
+    pub emissive_factor: Vec3,
+    /// sRGB.
+    pub emissive_texture: Option<TextureSlot>,
+    pub alpha_mode: AlphaMode,
+    pub double_sided: bool,
+}
+
+impl Material {
+    /// The glTF default material (specification section 3.9.6): white, fully metallic,
+    /// fully rough. Used for glTF primitives that name no material.
+    pub fn gltf_default() -> Material {
+        Material {
+            name: "glTF default".to_string(),
+            base_color_factor: Vec4::ONE,
+            base_color_texture: None,
+            metallic_factor: 1.0,
+            roughness_factor: 1.0,
+            metallic_roughness_texture: None,
+            normal_texture: None,
+            normal_scale: 1.0,
+            occlusion_texture: None,
+            occlusion_strength: 1.0,
+            emissive_factor: Vec3::ZERO,
+            emissive_texture: None,
+            alpha_mode: AlphaMode::Opaque,
+            double_sided: false,
+        }
+    }
+
+    /// The material of scene-file meshes that name none: a light grey dielectric.
+    pub fn scene_default() -> Material {
+        Material {
+            name: "default".to_string(),
+            base_color_factor: Vec4::new(0.8, 0.8, 0.8, 1.0),
+            metallic_factor: 0.0,
+            roughness_factor: 0.5,
+            ..Material::gltf_default()
+        }
+    }
+
+    pub fn textures(&self) -> impl Iterator<Item = &TextureSlot> {
+        [
+            &self.base_color_texture,
+            &self.metallic_roughness_texture,
+            &self.normal_texture,
+            &self.occlusion_texture,
+            &self.emissive_texture,
+        ]
+        .into_iter()
+        .flatten()
+    }
+}

@@ -1,0 +1,163 @@
+//! The scene: entities in a transform hierarchy, and the meshes, materials, textures,
+//! lights, cameras, environment and volumes they use.
+
+use crate::aabb::Aabb;
+use crate::camera::Camera;
+use crate::environment::Environment;
+use crate::error::{SceneError, SceneErrorKind, Warning};
+use crate::light::Light;
+use crate::material::Material;
+use crate::mesh::Mesh;
+use crate::texture::Texture;
+use crate::volumes::{CloudLayer, Fog};
+use glam::{Mat4, Vec3};
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Entity {
+    pub name: String,
+    pub parent: Option<usize>,
+    pub children: Vec<usize>,
+    /// Parent from entity.
+    pub local: Mat4,
+    /// World from entity; filled in by [`Scene::update_world_transforms`].
+    pub world: Mat4,
+    /// Index into `Scene::meshes`.
+    pub mesh: Option<usize>,
+    /// Index into `Scene::lights`.
+    pub light: Option<usize>,
+    /// Index into `Scene::cameras`.
+    pub camera: Option<usize>,
+}
+
+impl Entity {
+    pub fn new(name: impl Into<String>, local: Mat4) -> Entity {
+        Entity {
+            name: name.into(),
+            parent: None,
+            children: Vec::new(),
+            local,
+            world: local,
+            mesh: None,
+            light: None,
+            camera: None,
+        }
+    }
+}
+
+#[derive(Debug, Default)]
+pub struct Scene {
+    /// The file the scene was loaded from.
+    pub source: PathBuf,
+    /// Parents come before their children.
+    pub entities: Vec<Entity>,
+    pub meshes: Vec<Mesh>,
+    pub materials: Vec<Material>,
+    pub textures: Vec<Texture>,
+    pub lights: Vec<Light>,
+    /// The first is the one to render from.
+    pub cameras: Vec<Camera>,
+    pub environment: Option<Environment>,
+    pub clouds: Option<CloudLayer>,
+    pub fog: Option<Fog>,
+    /// What the loaders skipped, in the order they met it.
+    pub warnings: Vec<Warning>,
+}
+
+impl Scene {
+    pub fn new(source: &Path) -> Scene {
+        Scene {
+            source: source.to_path_buf(),
+            ..Default::default()
+        }
+    }
+
+    /// Adds an entity under `parent` and returns its index.
+    pub fn add_entity(&mut self, mut entity: Entity, parent: Option<usize>) -> usize {
+        let index = self.entities.len();
+        entity.parent = parent;
+        if let Some(p) = parent {
+            self.entities[p].children.push(index);
+        }
+        self.entities.push(entity);
+        index
+    }
+
+    pub fn warn(&mut self, file: &Path, message: impl Into<String>) {
+        self.warnings.push(Warning {
+            file: file.to_path_buf(),
+            message: message.into(),
+        });
+    }
+
+    /// Computes every entity's world matrix from its parent's, then places the lights and
+    /// cameras on their entities. A matrix that overflows to infinity or NaN is an error.
+    pub fn update_world_transforms(&mut self) -> Result<(), SceneError> {
+        for i in 0..self.entities.len() {
+            let parent_world = match self.entities[i].parent {
+                Some(p) => self.entities[p].world,
+                None => Mat4::IDENTITY,
+            };
+            let e = &mut self.entities[i];
+            e.world = parent_world * e.local;
+            if !e.world.is_finite() {
+                return Err(SceneError::new(
+                    &self.source,
+                    SceneErrorKind::NonFinite(format!(
+                        "the world transform of entity `{}` is not finite",
+                        e.name
+                    )),
+                ));
+            }
+        }
+        for light in &mut self.lights {
+            let world = self.entities[light.entity].world;
+            light.position = world.w_axis.truncate();
+            // Directions ignore scale: only the orientation is inherited.
+            light.direction = world
+                .transform_vector3(Vec3::NEG_Z)
+                .try_normalize()
+                .unwrap_or(Vec3::NEG_Z);
+        }
+        for camera in &mut self.cameras {
+            camera.world_from_view = self.entities[camera.entity].world;
+        }
+        Ok(())
+    }
+
+    /// The box around every mesh instance, in world space; `None` when nothing is drawn.
+    pub fn world_bounds(&self) -> Option<Aabb> {
+        self.entities
+            .iter()
+            .filter_map(|e| {
+                let mesh = &self.meshes[e.mesh?];
+                Some(mesh.bounds()?.transformed(&e.world))
+            })
+            .reduce(Aabb::union)
+    }
+
+    /// Entities that draw a mesh.
+    pub fn mesh_instances(&self) -> usize {
+        self.entities.iter().filter(|e| e.mesh.is_some()).count()
+    }
+
+    pub fn entity_named(&self, name: &str) -> Option<&Entity> {
+        self.entities.iter().find(|e| e.name == name)
+    }
+
+    /// The materials some drawn primitive uses.
+    pub fn used_materials(&self) -> impl Iterator<Item = &Material> {
+        let mut used = vec![false; self.materials.len()];
+        for e in &self.entities {
+            if let Some(m) = e.mesh {
+                for p in &self.meshes[m].primitives {
+                    used[p.material] = true;
+                }
+            }
+        }
+        self.materials
+            .iter()
+            .zip(used)
+            .filter_map(|(m, u)| u.then_some(m))
+    }
+}
