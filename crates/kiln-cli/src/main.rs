@@ -4,6 +4,8 @@
 //! 2 usage or I/O errors. For scenes, as for graphs: the named file missing or unreadable is
 //! 2; an error in it, or in a file it refers to (a model, a texture), is 1.
 
+mod render;
+
 use clap::{Parser, Subcommand, ValueEnum};
 use kiln_graph::compile::{StageTimes, compile_timed};
 use kiln_graph::report::{DiagnosticFormat, plan_to_dot, plan_to_text, render_diagnostics};
@@ -74,6 +76,27 @@ enum Command {
     /// to (a model, texture or buffer that is missing or malformed), 2 the named file itself is
     /// missing or unreadable, or a bad option. Errors name the file, with line and column for
     /// scene files.
+    /// Render a graph on a scene with the GPU: writes the frame and prints per-pass GPU ms.
+    Render {
+        graph: PathBuf,
+        /// A *.scene.ron, .gltf or .glb file.
+        scene: PathBuf,
+        /// The PNG to write.
+        #[arg(short, long, default_value = "frame.png")]
+        output: PathBuf,
+        /// Output resolution, WIDTHxHEIGHT.
+        #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+        size: (u32, u32),
+        /// Frames to render; the times printed are the last frame's.
+        #[arg(long, default_value = "1")]
+        frames: u32,
+        /// Also write this resource as `<output>.<NAME>.png` (repeatable).
+        #[arg(long)]
+        dump: Vec<String>,
+        /// Where generic passes' shaders are.
+        #[arg(long, default_value = "shaders")]
+        shaders: PathBuf,
+    },
     Scene {
         /// A *.scene.ron, .gltf or .glb file.
         file: PathBuf,
@@ -198,6 +221,7 @@ fn main() -> ExitCode {
                     ScheduleArg::Declaration => ScheduleStrategy::Declaration,
                     ScheduleArg::MinMemory => ScheduleStrategy::MinMemory,
                 },
+                read_back: Vec::new(),
             };
             compile_one(
                 &graph,
@@ -209,6 +233,23 @@ fn main() -> ExitCode {
             )
         }
         Command::Scene { file, format } => scene_summary(&file, format),
+        Command::Render {
+            graph,
+            scene,
+            output,
+            size,
+            frames,
+            dump,
+            shaders,
+        } => render::render(&render::RenderArgs {
+            graph,
+            scene,
+            output,
+            size,
+            frames,
+            dump,
+            shaders,
+        }),
     }
 }
 

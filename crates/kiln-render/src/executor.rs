@@ -18,6 +18,13 @@ pub struct Executor {
     timer: Option<PassTimer>,
 }
 
+/// What passes draw from besides the plan: the scene, and the generic passes' shaders.
+#[derive(Default)]
+pub struct ExecutorInputs {
+    pub scene: Option<std::sync::Arc<crate::scene_gpu::GpuScene>>,
+    pub shaders: crate::generic::GenericShaders,
+}
+
 /// One frame's GPU time per pass, in schedule order.
 #[derive(Clone, Debug, Default)]
 pub struct FrameTimes {
@@ -37,9 +44,13 @@ impl Executor {
         gpu: &Gpu,
         plan: Plan,
         registry: &Registry,
+        inputs: &ExecutorInputs,
         previous: Option<Executor>,
     ) -> Result<Executor, RenderError> {
-        registry.check(&plan)?;
+        registry.check(&plan, &inputs.shaders)?;
+        if let Some(scene) = &inputs.scene {
+            scene.set_view(&gpu.queue, plan.width, plan.height);
+        }
         let realization = realize(&gpu.device, &plan, previous.map(|p| p.realization));
         let resources = ResourceTable::new(&plan, &realization);
         let ctx = CreateContext {
@@ -47,6 +58,8 @@ impl Executor {
             plan: &plan,
             realization: &realization,
             resources: &resources,
+            scene: inputs.scene.as_ref(),
+            shaders: &inputs.shaders,
         };
         let mut passes = Vec::with_capacity(plan.passes.len());
         for p in &plan.passes {

@@ -11,6 +11,10 @@ pub struct CreateContext<'a> {
     pub plan: &'a Plan,
     pub realization: &'a Realization,
     pub resources: &'a ResourceTable,
+    /// The scene, for scene pass kinds.
+    pub scene: Option<&'a std::sync::Arc<crate::scene_gpu::GpuScene>>,
+    /// Interfaces of generic passes, from checking their shaders against the graph.
+    pub shaders: &'a crate::generic::GenericShaders,
 }
 
 impl<'a> CreateContext<'a> {

@@ -33,7 +33,14 @@ const BLIT_COPY: &str = r#"Graph(name: "b", output: "ldr", resources: {
 #[test]
 fn blit_and_copy_produce_the_expected_pixels() {
     let gpu = gpu();
-    let mut exec = Executor::new(&gpu, plan(BLIT_COPY), &kinds::builtin(), None).unwrap();
+    let mut exec = Executor::new(
+        &gpu,
+        plan(BLIT_COPY),
+        &kinds::builtin(),
+        &Default::default(),
+        None,
+    )
+    .unwrap();
     // A 16x8 source: left half red, right half blue.
     let mut pixels = Vec::new();
     for _y in 0..8 {
@@ -86,9 +93,15 @@ fn unimplemented_kinds_are_refused_with_the_full_list() {
         "/../../graphs/forward_plus.graph.ron"
     ))
     .unwrap();
-    let err = Executor::new(&gpu, plan(&text), &kinds::builtin(), None)
-        .err()
-        .expect("refused");
+    let err = Executor::new(
+        &gpu,
+        plan(&text),
+        &kinds::builtin(),
+        &Default::default(),
+        None,
+    )
+    .err()
+    .expect("refused");
     let RenderError::Unimplemented(missing) = &err else {
         panic!("{err}")
     };

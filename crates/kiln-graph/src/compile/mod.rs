@@ -51,13 +51,16 @@ impl LimitsProfile {
     }
 }
 
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct CompileOptions {
     pub width: u32,
     pub height: u32,
     pub features: SceneFeatures,
     pub limits: LimitsProfile,
     pub schedule: ScheduleStrategy,
+    /// Resources the caller reads back after the frame (`kiln render --dump`): they live to
+    /// the end of the frame, keep their contents and can be copied from.
+    pub read_back: Vec<String>,
 }
 
 impl Default for CompileOptions {
@@ -68,6 +71,7 @@ impl Default for CompileOptions {
             features: SceneFeatures::all(),
             limits: LimitsProfile::Default,
             schedule: ScheduleStrategy::Declaration,
+            read_back: Vec::new(),
         }
     }
 }
@@ -153,12 +157,16 @@ pub fn compile_timed(
     let order = times.run("schedule", || {
         schedule::schedule(&g, &dg, &culled.alive, options.schedule, &aligned)
     });
-    let lifetimes = times.run("lifetimes", || {
+    let mut lifetimes = times.run("lifetimes", || {
         lifetimes::lifetimes(&g, &order, &culled.dropped)
     });
     let mut usage = times.run("usages", || {
         usage::derive(&g, &order, &culled.dropped, &lifetimes)
     });
+    keep_for_read_back(&g, options, order.len(), &mut lifetimes, &mut usage, diags);
+    if diags.has_errors() {
+        return None;
+    }
     for (r, size) in sizes.iter().enumerate() {
         if let ResourceSize::Texture(t) = size
             && (t.mips > 1 || t.depth_or_layers > 1)
@@ -387,6 +395,55 @@ fn assemble(
     }
 }
 
+/// Extend each read-back resource to the end of the frame and let it be copied from.
+fn keep_for_read_back(
+    g: &resolve::ResolvedGraph,
+    options: &CompileOptions,
+    steps: usize,
+    lifetimes: &mut [Option<lifetimes::Lifetime>],
+    usage: &mut usage::UsageResult,
+    diags: &mut Diagnostics,
+) {
+    for name in &options.read_back {
+        let Some(r) = g
+            .desc
+            .resources
+            .iter()
+            .position(|x| *x.name.value == **name)
+        else {
+            let names = g.desc.resources.iter().map(|x| x.name.value.as_ref());
+            let hint = crate::diagnostic::did_you_mean(name, names)
+                .map(|h| format!("; {h}"))
+                .unwrap_or_default();
+            diags.push(Diagnostic::global(
+                "read-back",
+                format!("cannot read back `{name}`: the graph has no such resource{hint}"),
+            ));
+            continue;
+        };
+        let Some(life) = lifetimes[r].as_mut() else {
+            diags.push(Diagnostic::global(
+                "read-back",
+                format!("cannot read back `{name}`: no pass kept for this scene uses it"),
+            ));
+            continue;
+        };
+        life.last = steps.saturating_sub(1) as u32;
+        usage.usages[r] |= usage::COPY_SRC;
+        usage.transient_attachment[r] = false;
+        for access in usage
+            .accesses
+            .iter_mut()
+            .flatten()
+            .filter(|a| *a.resource == **name)
+        {
+            if access.store == Some(usage::Store::Discard) {
+                access.store = Some(usage::Store::Store);
+            }
+        }
+    }
+}
+
 /// Check a graph for every scene it could meet: compile it with every feature on (which
 /// checks every pass), then once for each combination of scene features, so that a frame
 /// that breaks only for some scenes (its output culled, say) is reported too. Each distinct
@@ -409,7 +466,14 @@ pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &
             .map(|(_, f)| f)
             .collect();
         let mut scene_diags = Diagnostics::default();
-        compile(desc, &CompileOptions { features, ..all }, &mut scene_diags);
+        compile(
+            desc,
+            &CompileOptions {
+                features,
+                ..all.clone()
+            },
+            &mut scene_diags,
+        );
         for mut d in scene_diags.items.into_iter().filter(|d| d.is_error()) {
             let key = (d.code, d.message.clone());
             if seen.contains(&key) {

@@ -2,6 +2,10 @@
 
 pub mod blit;
 pub mod copy;
+pub mod depth_prepass;
+pub mod forward_pbr;
+pub mod fullscreen;
+mod scene_common;
 
 use crate::registry::Registry;
 
@@ -10,5 +14,8 @@ pub fn builtin() -> Registry {
     let mut r = Registry::default();
     r.register("copy", copy::create);
     r.register("blit", blit::create);
+    r.register("depth_prepass", depth_prepass::create);
+    r.register("forward_pbr", forward_pbr::create);
+    r.register("fullscreen", fullscreen::create);
     r
 }

@@ -1,0 +1,134 @@
+//! `kiln render`: compile a graph for a scene, run it on the GPU, write the frame as a PNG and
+//! print each pass's GPU time.
+
+use kiln_graph::report::{DiagnosticFormat, render_diagnostics};
+use kiln_graph::{CompileOptions, Diagnostics, FsLoader, Sources, compile, load_graph};
+use kiln_render::generic::GenericShaders;
+use kiln_render::readback::read_texture;
+use kiln_render::scene_gpu::GpuScene;
+use kiln_render::{Executor, ExecutorInputs, Gpu, kinds};
+use kiln_shader::ShaderLibrary;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+
+pub struct RenderArgs {
+    pub graph: PathBuf,
+    pub scene: PathBuf,
+    pub output: PathBuf,
+    pub size: (u32, u32),
+    pub frames: u32,
+    pub dump: Vec<String>,
+    pub shaders: PathBuf,
+}
+
+fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::from(code)
+}
+
+pub fn render(args: &RenderArgs) -> ExitCode {
+    let scene = match kiln_scene::load(&args.scene) {
+        Ok(s) => s,
+        Err(e) => return fail(if e.is_unreadable_input() { 2 } else { 1 }, e),
+    };
+    let mut sources = Sources::new();
+    let mut diags = Diagnostics::default();
+    let Some(desc) = load_graph(&args.graph, &mut FsLoader, &mut sources, &mut diags) else {
+        eprint!(
+            "{}",
+            render_diagnostics(&diags.items, &sources, DiagnosticFormat::Human)
+        );
+        return ExitCode::from(if diags.items.iter().any(|d| d.code == "io") {
+            2
+        } else {
+            1
+        });
+    };
+    let options = CompileOptions {
+        width: args.size.0,
+        height: args.size.1,
+        features: scene.features(),
+        read_back: args.dump.clone(),
+        ..CompileOptions::default()
+    };
+    let plan = compile(&desc, &options, &mut diags);
+    let mut library = ShaderLibrary::new(&args.shaders);
+    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
+    diags.sort();
+    let errors: Vec<_> = diags
+        .items
+        .iter()
+        .filter(|d| d.is_error())
+        .cloned()
+        .collect();
+    if !errors.is_empty() {
+        eprint!(
+            "{}",
+            render_diagnostics(&errors, &sources, DiagnosticFormat::Human)
+        );
+        return ExitCode::from(1);
+    }
+    let plan = plan.expect("no errors");
+    let gpu = match Gpu::headless() {
+        Ok(g) => g,
+        Err(e) => return fail(2, e),
+    };
+    eprintln!("adapter: {}", gpu.describe());
+    let gpu_scene = Arc::new(GpuScene::new(&gpu.device, &gpu.queue, &scene));
+    let inputs = ExecutorInputs {
+        scene: Some(gpu_scene),
+        shaders,
+    };
+    let mut exec = match Executor::new(&gpu, plan, &kinds::builtin(), &inputs, None) {
+        Ok(e) => e,
+        Err(e) => return fail(1, e),
+    };
+    let mut times = Default::default();
+    for _ in 0..args.frames.max(1) {
+        times = exec.render(&gpu);
+    }
+    if times.passes.is_empty() {
+        println!("(this adapter has no timestamp queries: no per-pass times)");
+    }
+    for (pass, ms) in &times.passes {
+        println!("{pass:<24} {ms:>8.3} ms");
+    }
+    println!("{:<24} {:>8.3} ms", "total", times.total_ms());
+    let output = desc.output.value.clone();
+    if let Err(e) = save_png(&gpu, &exec, &output, &args.output) {
+        return fail(2, e);
+    }
+    for name in &args.dump {
+        let path = dump_path(&args.output, name);
+        if let Err(e) = save_png(&gpu, &exec, name, &path) {
+            return fail(2, e);
+        }
+        println!("dumped `{name}` to {}", path.display());
+    }
+    ExitCode::SUCCESS
+}
+
+fn dump_path(output: &Path, name: &str) -> PathBuf {
+    let stem = output
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "frame".into());
+    output.with_file_name(format!("{stem}.{name}.png"))
+}
+
+fn save_png(gpu: &Gpu, exec: &Executor, name: &str, path: &Path) -> Result<(), String> {
+    let texture = exec
+        .texture(name)
+        .ok_or_else(|| format!("`{name}` is not a texture of this plan"))?;
+    let image = read_texture(gpu, texture).map_err(|e| e.to_string())?;
+    let rgba = image.to_rgba8().map_err(|e| e.to_string())?;
+    image::save_buffer(
+        path,
+        &rgba,
+        image.width,
+        image.height,
+        image::ExtendedColorType::Rgba8,
+    )
+    .map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+}

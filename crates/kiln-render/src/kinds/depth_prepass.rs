@@ -1,0 +1,91 @@
+//! `depth_prepass`: opaque and masked meshes into depth, front to back order being left to
+//! the depth test. Masked materials run a fragment shader that discards below the cutoff.
+
+use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, draw_set, pipeline, reversed_z};
+use crate::attachments::attachments;
+use crate::frustum::Frustum;
+use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::scene_gpu::GpuScene;
+use kiln_graph::plan::PlannedPass;
+use std::sync::Arc;
+
+struct DepthPrepass {
+    scene: Arc<GpuScene>,
+    sets: Vec<SetPipelines>,
+    frustum: Frustum,
+}
+
+pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
+    let scene = ctx.scene.ok_or("a depth prepass needs a scene")?.clone();
+    let device = &ctx.gpu.device;
+    let module = crate::scene_shaders::scene_module(device, "scene/prepass.wgsl")?;
+    let targets = attachments(pass, |n| ctx.resource(n));
+    let depth_format = targets
+        .depth_format
+        .ok_or("a depth prepass writes a depth attachment")?;
+    let reversed = reversed_z(&scene);
+    let compare = if reversed {
+        wgpu::CompareFunction::Greater
+    } else {
+        wgpu::CompareFunction::Less
+    };
+    let layouts = [Some(&scene.frame_layout), Some(&scene.material_layout)];
+    let make = |set: DrawSet, cull: Option<wgpu::Face>| {
+        pipeline(
+            device,
+            &PipelineSpec {
+                label: &pass.name,
+                module: &module,
+                fragment_entry: (set == DrawSet::Masked).then_some("fs_masked"),
+                layouts: &layouts,
+                color_formats: &targets.color_formats,
+                blend: None,
+                depth_format: Some(depth_format),
+                depth_write: true,
+                depth_compare: compare,
+                cull,
+                depth_bias: Default::default(),
+                unclipped_depth: false,
+            },
+        )
+    };
+    if !targets.color_formats.is_empty() {
+        return Err("this depth prepass writes depth only; drop the color attachment".into());
+    }
+    let sets = [DrawSet::Opaque, DrawSet::Masked]
+        .into_iter()
+        .map(|set| SetPipelines {
+            set,
+            culled: make(set, Some(wgpu::Face::Back)),
+            double_sided: make(set, None),
+        })
+        .collect();
+    let frustum = Frustum::from_clip(
+        scene.clip_from_world(ctx.plan.width, ctx.plan.height),
+        reversed,
+    );
+    Ok(Box::new(DepthPrepass {
+        scene,
+        sets,
+        frustum,
+    }))
+}
+
+impl PassImpl for DepthPrepass {
+    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
+        let targets = attachments(pass, |n| rec.resource(n));
+        let mut rp = rec.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(&pass.name),
+            color_attachments: &targets.colors,
+            depth_stencil_attachment: targets.depth,
+            timestamp_writes: rec.render_timestamps.take(),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        rp.set_bind_group(0, &self.scene.frame, &[]);
+        let order: Vec<usize> = (0..self.scene.draws.len()).collect();
+        for set in &self.sets {
+            draw_set(&mut rp, &self.scene, set, &self.frustum, &order);
+        }
+    }
+}

@@ -1,0 +1,272 @@
+//! `forward_pbr`: shades the scene's opaque and masked meshes (or, with `transparent`, its
+//! blended ones, back to front) with the lights, the optional AO input and the sun shadows.
+//! After a depth prepass it tests depth for equality, so each pixel is shaded once.
+
+use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, draw_set, pipeline, reversed_z};
+use crate::attachments::attachments;
+use crate::frustum::Frustum;
+use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::resources::Bound;
+use crate::scene_gpu::bytes::Bytes;
+use crate::scene_gpu::{GpuScene, textures};
+use kiln_graph::compile::validate::ParamValue;
+use kiln_graph::plan::PlannedPass;
+use std::sync::Arc;
+use wgpu::util::DeviceExt;
+
+struct ForwardPbr {
+    scene: Arc<GpuScene>,
+    sets: Vec<SetPipelines>,
+    inputs: wgpu::BindGroup,
+    frustum: Frustum,
+    transparent: bool,
+}
+
+fn param(pass: &PlannedPass, name: &str) -> Option<ParamValue> {
+    pass.params
+        .iter()
+        .find(|(n, _)| n == name)
+        .map(|(_, v)| v.clone())
+}
+
+fn f32_param(pass: &PlannedPass, name: &str, default: f32) -> f32 {
+    match param(pass, name) {
+        Some(ParamValue::F32(x)) => x,
+        _ => default,
+    }
+}
+
+fn slot<'a>(ctx: &CreateContext<'a>, pass: &PlannedPass, name: &str) -> Option<Bound<'a>> {
+    let (_, resource) = pass.slots.iter().find(|(s, _)| s == name)?;
+    ctx.resource(resource)
+}
+
+fn inputs_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty,
+        count: None,
+    };
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("forward inputs"),
+        entries: &[
+            entry(
+                0,
+                wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+            ),
+            entry(
+                1,
+                wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Depth,
+                    view_dimension: wgpu::TextureViewDimension::D2Array,
+                    multisampled: false,
+                },
+            ),
+            entry(
+                2,
+                wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+            ),
+            entry(
+                3,
+                wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+            ),
+        ],
+    })
+}
+
+/// The shadow uniform with no cascades: the shader then treats every point as lit.
+fn no_shadows(pass: &PlannedPass, scene: &GpuScene) -> Vec<u8> {
+    let mut b = Bytes::default();
+    for _ in 0..8 {
+        b.mat4(glam::Mat4::IDENTITY);
+    }
+    b.f32s(&[0.0; 8]);
+    b.f32s(&[0.0, 0.0, f32_param(pass, "pcf_radius", 1.5), 1.0]);
+    b.f32s(&[
+        scene.camera_forward.x,
+        scene.camera_forward.y,
+        scene.camera_forward.z,
+        0.0,
+    ]);
+    b.f32s(&[f32_param(pass, "min_roughness", 0.045), 0.0, 0.0, 0.0]);
+    b.0
+}
+
+pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
+    let scene = ctx.scene.ok_or("forward shading needs a scene")?.clone();
+    let device = &ctx.gpu.device;
+    let queue = &ctx.gpu.queue;
+    let module = crate::scene_shaders::scene_module(device, "scene/forward.wgsl")?;
+    let targets = attachments(pass, |n| ctx.resource(n));
+    if targets.color_formats.len() != 1 {
+        return Err("forward shading writes exactly one color attachment here".into());
+    }
+    if slot(ctx, pass, "shadows").is_some() {
+        return Err(
+            "sun shadows need the `shadow_cascades` pass, which has no implementation yet".into(),
+        );
+    }
+    let transparent = param(pass, "transparent") == Some(ParamValue::Bool(true));
+    let reversed = reversed_z(&scene);
+    let (nearer, nearer_or_equal) = if reversed {
+        (
+            wgpu::CompareFunction::Greater,
+            wgpu::CompareFunction::GreaterEqual,
+        )
+    } else {
+        (
+            wgpu::CompareFunction::Less,
+            wgpu::CompareFunction::LessEqual,
+        )
+    };
+    let (depth_write, depth_compare) = match (targets.depth_read_only, transparent) {
+        (_, true) => (false, nearer_or_equal),
+        // The prepass laid down exactly these depths: shade only the visible surface.
+        (true, false) => (false, wgpu::CompareFunction::Equal),
+        (false, false) => (true, nearer),
+    };
+    let ao = match slot(ctx, pass, "ao") {
+        Some(Bound::Texture { view, .. }) => view.clone(),
+        _ => textures::solid(device, queue, "no ao", wgpu::TextureFormat::R8Unorm, &[255]),
+    };
+    let shadow_default = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("no shadows"),
+        size: wgpu::Extent3d {
+            width: 1,
+            height: 1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Depth32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
+    let shadow_view = shadow_default.create_view(&wgpu::TextureViewDescriptor {
+        dimension: Some(wgpu::TextureViewDimension::D2Array),
+        ..Default::default()
+    });
+    let compare_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("shadow compare"),
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        compare: Some(wgpu::CompareFunction::LessEqual),
+        ..Default::default()
+    });
+    let shadows = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("shadows"),
+        contents: &no_shadows(pass, &scene),
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let layout = inputs_layout(device);
+    let inputs = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("forward inputs"),
+        layout: &layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&ao),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&shadow_view),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: wgpu::BindingResource::Sampler(&compare_sampler),
+            },
+            wgpu::BindGroupEntry {
+                binding: 3,
+                resource: shadows.as_entire_binding(),
+            },
+        ],
+    });
+    let layouts = [
+        Some(&scene.frame_layout),
+        Some(&scene.material_layout),
+        Some(&layout),
+    ];
+    let blend = transparent.then_some(wgpu::BlendState::ALPHA_BLENDING);
+    let make = |cull: Option<wgpu::Face>| {
+        pipeline(
+            device,
+            &PipelineSpec {
+                label: &pass.name,
+                module: &module,
+                fragment_entry: Some("fs_main"),
+                layouts: &layouts,
+                color_formats: &targets.color_formats,
+                blend,
+                depth_format: targets.depth_format,
+                depth_write,
+                depth_compare,
+                cull,
+                depth_bias: Default::default(),
+                unclipped_depth: false,
+            },
+        )
+    };
+    let sets_to_draw: &[DrawSet] = if transparent {
+        &[DrawSet::Blended]
+    } else {
+        &[DrawSet::Opaque, DrawSet::Masked]
+    };
+    let sets = sets_to_draw
+        .iter()
+        .map(|&set| SetPipelines {
+            set,
+            culled: make(Some(wgpu::Face::Back)),
+            double_sided: make(None),
+        })
+        .collect();
+    let frustum = Frustum::from_clip(
+        scene.clip_from_world(ctx.plan.width, ctx.plan.height),
+        reversed,
+    );
+    Ok(Box::new(ForwardPbr {
+        scene,
+        sets,
+        inputs,
+        frustum,
+        transparent,
+    }))
+}
+
+impl PassImpl for ForwardPbr {
+    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
+        let targets = attachments(pass, |n| rec.resource(n));
+        let mut rp = rec.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(&pass.name),
+            color_attachments: &targets.colors,
+            depth_stencil_attachment: targets.depth,
+            timestamp_writes: rec.render_timestamps.take(),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        rp.set_bind_group(0, &self.scene.frame, &[]);
+        rp.set_bind_group(2, &self.inputs, &[]);
+        let mut order: Vec<usize> = (0..self.scene.draws.len()).collect();
+        if self.transparent {
+            // Back to front by the distance of each box's center.
+            let eye = self.scene.camera_position;
+            let dist = |i: usize| {
+                ((self.scene.draws[i].bounds_min + self.scene.draws[i].bounds_max) * 0.5 - eye)
+                    .length_squared()
+            };
+            order.sort_by(|a, b| dist(*b).total_cmp(&dist(*a)));
+        }
+        for set in &self.sets {
+            draw_set(&mut rp, &self.scene, set, &self.frustum, &order);
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! What the scene pass kinds share: drawing the scene's primitives with per-view frustum
+//! culling, and building their pipelines.
+
+use crate::frustum::Frustum;
+use crate::scene_gpu::{GpuScene, vertex_layout};
+use kiln_scene::material::AlphaMode;
+
+/// Which primitives a pipeline draws.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum DrawSet {
+    Opaque,
+    Masked,
+    Blended,
+}
+
+pub fn in_set(alpha: AlphaMode, set: DrawSet) -> bool {
+    matches!(
+        (alpha, set),
+        (AlphaMode::Opaque, DrawSet::Opaque)
+            | (AlphaMode::Mask { .. }, DrawSet::Masked)
+            | (AlphaMode::Blend, DrawSet::Blended)
+    )
+}
+
+pub struct PipelineSpec<'a> {
+    pub label: &'a str,
+    pub module: &'a wgpu::ShaderModule,
+    pub fragment_entry: Option<&'a str>,
+    pub layouts: &'a [Option<&'a wgpu::BindGroupLayout>],
+    pub color_formats: &'a [wgpu::TextureFormat],
+    pub blend: Option<wgpu::BlendState>,
+    pub depth_format: Option<wgpu::TextureFormat>,
+    pub depth_write: bool,
+    pub depth_compare: wgpu::CompareFunction,
+    pub cull: Option<wgpu::Face>,
+    pub depth_bias: wgpu::DepthBiasState,
+    pub unclipped_depth: bool,
+}
+
+pub fn pipeline(device: &wgpu::Device, spec: &PipelineSpec<'_>) -> wgpu::RenderPipeline {
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(spec.label),
+        bind_group_layouts: spec.layouts,
+        immediate_size: 0,
+    });
+    let targets: Vec<Option<wgpu::ColorTargetState>> = spec
+        .color_formats
+        .iter()
+        .map(|f| {
+            Some(wgpu::ColorTargetState {
+                format: *f,
+                blend: spec.blend,
+                write_mask: wgpu::ColorWrites::ALL,
+            })
+        })
+        .collect();
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(spec.label),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: spec.module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(vertex_layout())],
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: spec.cull,
+            unclipped_depth: spec.unclipped_depth,
+            ..Default::default()
+        },
+        depth_stencil: spec.depth_format.map(|format| wgpu::DepthStencilState {
+            format,
+            depth_write_enabled: Some(spec.depth_write),
+            depth_compare: Some(spec.depth_compare),
+            stencil: Default::default(),
+            bias: spec.depth_bias,
+        }),
+        multisample: wgpu::MultisampleState::default(),
+        fragment: spec.fragment_entry.map(|entry| wgpu::FragmentState {
+            module: spec.module,
+            entry_point: Some(entry),
+            compilation_options: Default::default(),
+            targets: &targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// Pipelines for one draw set, with and without back-face culling (double-sided materials).
+pub struct SetPipelines {
+    pub set: DrawSet,
+    pub culled: wgpu::RenderPipeline,
+    pub double_sided: wgpu::RenderPipeline,
+}
+
+/// Draw every primitive of `set` that the frustum of `clip_from_world` can see.
+pub fn draw_set(
+    rp: &mut wgpu::RenderPass<'_>,
+    scene: &GpuScene,
+    pipelines: &SetPipelines,
+    frustum: &Frustum,
+    order: &[usize],
+) {
+    let mut bound: Option<bool> = None;
+    for &i in order {
+        let d = &scene.draws[i];
+        let m = &scene.materials[d.material];
+        if !in_set(m.alpha, pipelines.set) || !frustum.intersects_box(d.bounds_min, d.bounds_max) {
+            continue;
+        }
+        if bound != Some(m.double_sided) {
+            rp.set_pipeline(if m.double_sided {
+                &pipelines.double_sided
+            } else {
+                &pipelines.culled
+            });
+            bound = Some(m.double_sided);
+        }
+        rp.set_bind_group(1, &m.bind_group, &[]);
+        rp.set_vertex_buffer(0, d.vertices.slice(..));
+        rp.set_index_buffer(d.indices.slice(..), wgpu::IndexFormat::Uint32);
+        rp.draw_indexed(0..d.index_count, 0, d.instance..d.instance + 1);
+    }
+}
+
+pub fn reversed_z(scene: &GpuScene) -> bool {
+    match scene.projection {
+        kiln_scene::camera::Projection::Perspective { reversed_z, .. }
+        | kiln_scene::camera::Projection::Orthographic { reversed_z, .. } => reversed_z,
+    }
+}

@@ -1,0 +1,152 @@
+//! Material textures on the GPU: sRGB or linear RGBA8 with a full mip chain built on the
+//! CPU (averaged in linear light for sRGB textures), and the 1x1 defaults for missing maps.
+
+use kiln_scene::texture::{ColorSpace, Texture};
+use wgpu::util::DeviceExt;
+
+fn to_linear(c: u8) -> f32 {
+    let s = f32::from(c) / 255.0;
+    if s <= 0.04045 {
+        s / 12.92
+    } else {
+        ((s + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn to_srgb(l: f32) -> u8 {
+    let l = l.clamp(0.0, 1.0);
+    let s = if l <= 0.003_130_8 {
+        l * 12.92
+    } else {
+        1.055 * l.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0 + 0.5) as u8
+}
+
+/// The next mip level: each texel the average of up to 2x2 texels of the level above.
+pub fn downsample(rgba: &[u8], width: u32, height: u32, srgb: bool) -> (Vec<u8>, u32, u32) {
+    let (w, h) = ((width / 2).max(1), (height / 2).max(1));
+    let mut out = Vec::with_capacity((w * h * 4) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            for c in 0..4 {
+                let mut sum = 0.0;
+                let mut n = 0.0;
+                for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                    let sx = (2 * x + dx).min(width - 1);
+                    let sy = (2 * y + dy).min(height - 1);
+                    let v = rgba[((sy * width + sx) * 4 + c) as usize];
+                    sum += if srgb && c < 3 {
+                        to_linear(v)
+                    } else {
+                        f32::from(v) / 255.0
+                    };
+                    n += 1.0;
+                }
+                let avg = sum / n;
+                out.push(if srgb && c < 3 {
+                    to_srgb(avg)
+                } else {
+                    (avg * 255.0 + 0.5) as u8
+                });
+            }
+        }
+    }
+    (out, w, h)
+}
+
+pub fn upload(device: &wgpu::Device, queue: &wgpu::Queue, t: &Texture) -> wgpu::TextureView {
+    let srgb = t.color_space == ColorSpace::Srgb;
+    let format = if srgb {
+        wgpu::TextureFormat::Rgba8UnormSrgb
+    } else {
+        wgpu::TextureFormat::Rgba8Unorm
+    };
+    let mips = 32 - t.width.max(t.height).max(1).leading_zeros();
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(&t.name),
+        size: wgpu::Extent3d {
+            width: t.width,
+            height: t.height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: mips,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    let (mut data, mut w, mut h) = (t.rgba8.clone(), t.width, t.height);
+    for level in 0..mips {
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: level,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            &data,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * w),
+                rows_per_image: Some(h),
+            },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+        );
+        if level + 1 < mips {
+            (data, w, h) = downsample(&data, w, h, srgb);
+        }
+    }
+    texture.create_view(&Default::default())
+}
+
+/// A 1x1 texture of one value, for material maps and pass inputs that are absent.
+pub fn solid(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    format: wgpu::TextureFormat,
+    texel: &[u8],
+) -> wgpu::TextureView {
+    device
+        .create_texture_with_data(
+            queue,
+            &wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width: 1,
+                    height: 1,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            texel,
+        )
+        .create_view(&Default::default())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn srgb_mips_average_in_linear_light() {
+        // Black and white average to linear 0.5, which is sRGB 188, not 128.
+        let (m, w, h) = downsample(&[0, 0, 0, 255, 255, 255, 255, 255], 2, 1, true);
+        assert_eq!((w, h), (1, 1));
+        assert_eq!(m, [188, 188, 188, 255]);
+        let (m, _, _) = downsample(&[0, 0, 0, 0, 255, 255, 255, 255], 2, 1, false);
+        assert_eq!(m, [128, 128, 128, 128]);
+    }
+}

@@ -1,0 +1,44 @@
+//! The scene passes' WGSL, built into the binary and composed with kiln-shader, so scene
+//! passes share their vertex transform through the same import mechanism as user shaders.
+
+use kiln_shader::files::MemoryShaderFiles;
+use kiln_shader::library::{ShaderLibrary, ShaderStatus};
+
+const FILES: &[(&str, &str)] = &[
+    (
+        "scene/frame.wgsl",
+        include_str!("../../../shaders/scene/frame.wgsl"),
+    ),
+    (
+        "scene/material.wgsl",
+        include_str!("../../../shaders/scene/material.wgsl"),
+    ),
+    (
+        "scene/prepass.wgsl",
+        include_str!("../../../shaders/scene/prepass.wgsl"),
+    ),
+    (
+        "scene/forward.wgsl",
+        include_str!("../../../shaders/scene/forward.wgsl"),
+    ),
+];
+
+/// A wgpu module for one of the scene shaders. They are tested to compose and validate, so
+/// a failure here is a bug in the shipped shaders.
+pub fn scene_module(device: &wgpu::Device, path: &str) -> Result<wgpu::ShaderModule, String> {
+    let mut files = MemoryShaderFiles::new();
+    for (p, text) in FILES {
+        files.insert(p, text);
+    }
+    let mut library = ShaderLibrary::with_files(files);
+    match library.load(path) {
+        ShaderStatus::Ready(shader) => {
+            Ok(device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(path),
+                source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(shader.module.clone())),
+            }))
+        }
+        ShaderStatus::Missing => Err(format!("built-in shader `{path}` is missing")),
+        ShaderStatus::Failed(d) => Err(format!("built-in shader `{path}` does not compile: {d:?}")),
+    }
+}
