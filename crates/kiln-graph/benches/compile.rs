@@ -215,7 +215,7 @@ fn report() {
             name,
             &CompileOptions {
                 schedule: ScheduleStrategy::MinMemory,
-                ..options
+                ..options.clone()
             },
         )
         .memory;

@@ -2,6 +2,7 @@
 //! reads results back. Everything the GPU does is driven by a `kiln_graph::Plan`.
 
 pub mod attachments;
+pub mod cascades;
 pub mod device;
 pub mod error;
 pub mod executor;

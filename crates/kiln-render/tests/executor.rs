@@ -106,17 +106,23 @@ fn unimplemented_kinds_are_refused_with_the_full_list() {
         panic!("{err}")
     };
     let passes: Vec<&str> = missing.iter().map(|(p, _)| p.as_str()).collect();
+    // The scene kinds run; the rest are listed, every one of them.
+    for implemented in ["prepass", "shadows", "forward", "transparent"] {
+        assert!(
+            !passes.contains(&implemented),
+            "{implemented} is implemented: {passes:?}"
+        );
+    }
+    assert_eq!(missing.len(), 19, "{passes:?}");
+    let text = err.to_string();
     assert!(
-        passes.contains(&"prepass") && passes.contains(&"gtao") && passes.contains(&"tonemap"),
-        "{passes:?}"
+        text.contains("sky: pass kind `sky` has no implementation yet"),
+        "{text}"
     );
-    assert_eq!(
-        missing.len(),
-        23,
-        "every kept pass of forward_plus is listed"
-    );
+    // No shaders were loaded here, so every generic pass is listed with its shader.
+    assert!(text.contains("gtao_upsample: shader `bilateral_upsample.wgsl` is missing or does not check against the graph"), "{text}");
     assert!(
-        err.to_string()
-            .contains("gtao: pass kind `compute` has no implementation yet")
+        text.contains("gtao: pass kind `compute` has no implementation yet"),
+        "{text}"
     );
 }

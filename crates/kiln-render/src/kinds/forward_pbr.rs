@@ -101,6 +101,43 @@ fn no_shadows(pass: &PlannedPass, scene: &GpuScene) -> Vec<u8> {
     b.0
 }
 
+/// The shadow uniform for fitted cascades.
+fn shadow_uniform(
+    pass: &PlannedPass,
+    scene: &GpuScene,
+    c: &crate::cascades::Cascades,
+    layers: u32,
+) -> Vec<u8> {
+    let count = c.light_from_world.len().min(layers as usize).min(8);
+    let mut b = Bytes::default();
+    for i in 0..8 {
+        b.mat4(
+            c.light_from_world
+                .get(i)
+                .copied()
+                .unwrap_or(glam::Mat4::IDENTITY),
+        );
+    }
+    let mut splits = [0.0f32; 8];
+    splits[..count].copy_from_slice(&c.splits[..count]);
+    b.f32s(&splits);
+    // The normal offset is measured in the first cascade's texels; the shader scales it.
+    b.f32s(&[
+        count as f32,
+        c.texel_size[0],
+        f32_param(pass, "pcf_radius", 1.5),
+        1.5,
+    ]);
+    b.f32s(&[
+        scene.camera_forward.x,
+        scene.camera_forward.y,
+        scene.camera_forward.z,
+        0.0,
+    ]);
+    b.f32s(&[f32_param(pass, "min_roughness", 0.045), 0.0, 0.0, 0.0]);
+    b.0
+}
+
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
     let scene = ctx.scene.ok_or("forward shading needs a scene")?.clone();
     let device = &ctx.gpu.device;
@@ -109,11 +146,6 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let targets = attachments(pass, |n| ctx.resource(n));
     if targets.color_formats.len() != 1 {
         return Err("forward shading writes exactly one color attachment here".into());
-    }
-    if slot(ctx, pass, "shadows").is_some() {
-        return Err(
-            "sun shadows need the `shadow_cascades` pass, which has no implementation yet".into(),
-        );
     }
     let transparent = param(pass, "transparent") == Some(ParamValue::Bool(true));
     let reversed = reversed_z(&scene);
@@ -138,24 +170,51 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         Some(Bound::Texture { view, .. }) => view.clone(),
         _ => textures::solid(device, queue, "no ao", wgpu::TextureFormat::R8Unorm, &[255]),
     };
-    let shadow_default = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("no shadows"),
-        size: wgpu::Extent3d {
-            width: 1,
-            height: 1,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Depth32Float,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING,
-        view_formats: &[],
-    });
-    let shadow_view = shadow_default.create_view(&wgpu::TextureViewDescriptor {
-        dimension: Some(wgpu::TextureViewDimension::D2Array),
-        ..Default::default()
-    });
+    // Sun shadows: the cascades of the shadow pass that wrote the bound map, fitted the same
+    // way that pass fitted them.
+    let shadow_input = pass
+        .slots
+        .iter()
+        .find(|(s, _)| s == "shadows")
+        .and_then(|(_, r)| {
+            let Bound::Texture { texture, .. } = ctx.resource(r)? else {
+                return None;
+            };
+            let writer = super::shadow_cascades::writer(ctx.plan, r)?;
+            let settings = super::shadow_cascades::settings(writer, texture.width());
+            let cascades = crate::cascades::fit(
+                &scene,
+                &settings,
+                ctx.plan.width as f32 / ctx.plan.height.max(1) as f32,
+            )?;
+            let view = texture.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2Array),
+                ..Default::default()
+            });
+            Some((view, cascades, texture.depth_or_array_layers()))
+        });
+    let shadow_view = match &shadow_input {
+        Some((view, _, _)) => view.clone(),
+        None => device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("no shadows"),
+                size: wgpu::Extent3d {
+                    width: 1,
+                    height: 1,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Depth32Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+            .create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2Array),
+                ..Default::default()
+            }),
+    };
     let compare_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("shadow compare"),
         mag_filter: wgpu::FilterMode::Linear,
@@ -163,9 +222,13 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         compare: Some(wgpu::CompareFunction::LessEqual),
         ..Default::default()
     });
+    let contents = match &shadow_input {
+        Some((_, cascades, layers)) => shadow_uniform(pass, &scene, cascades, *layers),
+        None => no_shadows(pass, &scene),
+    };
     let shadows = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("shadows"),
-        contents: &no_shadows(pass, &scene),
+        contents: &contents,
         usage: wgpu::BufferUsages::UNIFORM,
     });
     let layout = inputs_layout(device);

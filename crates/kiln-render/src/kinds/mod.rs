@@ -6,6 +6,7 @@ pub mod depth_prepass;
 pub mod forward_pbr;
 pub mod fullscreen;
 mod scene_common;
+pub mod shadow_cascades;
 
 use crate::registry::Registry;
 
@@ -17,5 +18,6 @@ pub fn builtin() -> Registry {
     r.register("depth_prepass", depth_prepass::create);
     r.register("forward_pbr", forward_pbr::create);
     r.register("fullscreen", fullscreen::create);
+    r.register("shadow_cascades", shadow_cascades::create);
     r
 }

@@ -61,6 +61,11 @@ pub struct GpuScene {
     pub material_layout: wgpu::BindGroupLayout,
     pub frame: wgpu::BindGroup,
     view_buffer: wgpu::Buffer,
+    instances: wgpu::Buffer,
+    lights: wgpu::Buffer,
+    /// The scene's world-space box, for fitting shadow cascades around its casters.
+    pub bounds_min: Vec3,
+    pub bounds_max: Vec3,
     pub light_count: u32,
     pub sun: Option<Sun>,
     /// Scene-linear radiance times this gives the pre-exposed values written to HDR targets.
@@ -486,6 +491,10 @@ impl GpuScene {
                     )
                 }
             };
+        let bounds = scene.world_bounds().unwrap_or(kiln_scene::aabb::Aabb {
+            min: Vec3::ZERO,
+            max: Vec3::ZERO,
+        });
         GpuScene {
             draws,
             materials,
@@ -493,6 +502,10 @@ impl GpuScene {
             material_layout,
             frame,
             view_buffer,
+            instances,
+            lights,
+            bounds_min: bounds.min,
+            bounds_max: bounds.max,
             light_count,
             sun,
             exposure,
@@ -506,6 +519,38 @@ impl GpuScene {
 
     pub fn clip_from_world(&self, width: u32, height: u32) -> Mat4 {
         self.projection.matrix(width as f32 / height.max(1) as f32) * self.camera_from_world
+    }
+
+    /// A frame bind group that views the scene through another transform (a shadow
+    /// cascade), sharing the instance and light buffers.
+    pub fn frame_for(&self, device: &wgpu::Device, clip_from_world: Mat4) -> wgpu::BindGroup {
+        let mut b = Bytes::default();
+        b.mat4(clip_from_world)
+            .mat4(clip_from_world.inverse())
+            .f32s(&[0.0; 4 * 5]);
+        let view = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("cascade view"),
+            contents: &b.0,
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("cascade frame"),
+            layout: &self.frame_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: view.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: self.instances.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: self.lights.as_entire_binding(),
+                },
+            ],
+        })
     }
 
     /// Write the view uniform for a viewport.

@@ -1,0 +1,194 @@
+//! `shadow_cascades`: the sun's depth from each cascade's view into one layer of a depth
+//! array, with slope-scaled bias (clamped) from the rasterizer and unclipped depth where the
+//! adapter allows, so casters in front of a cascade's near plane still cast.
+
+use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, draw_set, pipeline};
+use crate::cascades::{CascadeSettings, fit};
+use crate::frustum::Frustum;
+use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::resources::Bound;
+use crate::scene_gpu::GpuScene;
+use kiln_graph::compile::validate::ParamValue;
+use kiln_graph::desc::{Access, LoadOp};
+use kiln_graph::plan::{Plan, PlannedPass};
+use std::sync::Arc;
+
+struct ShadowCascades {
+    scene: Arc<GpuScene>,
+    sets: Vec<SetPipelines>,
+    /// Per cascade: its frame bind group, its layer's view and its frustum.
+    cascades: Vec<(wgpu::BindGroup, wgpu::TextureView, Frustum)>,
+    clear: f32,
+}
+
+fn number(pass: &PlannedPass, name: &str) -> Option<f32> {
+    pass.params
+        .iter()
+        .find(|(n, _)| n == name)
+        .and_then(|(_, v)| match v {
+            ParamValue::F32(x) => Some(*x),
+            ParamValue::U32(x) => Some(*x as f32),
+            _ => None,
+        })
+}
+
+/// The cascade settings of a shadow pass, as both it and the passes sampling its output use.
+pub fn settings(pass: &PlannedPass, resolution: u32) -> CascadeSettings {
+    CascadeSettings {
+        count: number(pass, "cascades").unwrap_or(4.0) as u32,
+        split_lambda: number(pass, "split_lambda").unwrap_or(0.75),
+        max_distance: number(pass, "max_distance").unwrap_or(150.0),
+        resolution,
+        stabilize: !pass
+            .params
+            .iter()
+            .any(|(n, v)| n == "stabilize" && *v == ParamValue::Bool(false)),
+    }
+}
+
+/// The shadow pass that writes `resource`.
+pub fn writer<'p>(plan: &'p Plan, resource: &str) -> Option<&'p PlannedPass> {
+    plan.passes.iter().find(|p| {
+        p.kind == "shadow_cascades"
+            && p.accesses
+                .iter()
+                .any(|a| &*a.resource == resource && a.access.writes())
+    })
+}
+
+pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
+    let scene = ctx.scene.ok_or("shadows need a scene")?.clone();
+    let device = &ctx.gpu.device;
+    let target = pass
+        .accesses
+        .iter()
+        .find(|a| matches!(a.access, Access::Depth(_)))
+        .ok_or("shadow cascades write a depth array")?;
+    let clear = match target.access {
+        Access::Depth(LoadOp::Clear(c)) => c[0] as f32,
+        _ => 1.0,
+    };
+    let Some(Bound::Texture { texture, .. }) = ctx.resource(&target.resource) else {
+        return Err("the shadow target is not a texture".into());
+    };
+    let s = settings(pass, texture.width());
+    let aspect = ctx.plan.width as f32 / ctx.plan.height.max(1) as f32;
+    let fitted = fit(&scene, &s, aspect);
+    let module = crate::scene_shaders::scene_module(device, "scene/prepass.wgsl")?;
+    let layouts = [Some(&scene.frame_layout), Some(&scene.material_layout)];
+    let bias = wgpu::DepthBiasState {
+        constant: number(pass, "depth_bias").unwrap_or(1.0).round() as i32,
+        slope_scale: number(pass, "slope_bias").unwrap_or(2.0),
+        clamp: number(pass, "bias_clamp").unwrap_or(0.01),
+    };
+    let unclipped = device
+        .features()
+        .contains(wgpu::Features::DEPTH_CLIP_CONTROL);
+    let make = |set: DrawSet| {
+        pipeline(
+            device,
+            &PipelineSpec {
+                label: &pass.name,
+                module: &module,
+                fragment_entry: (set == DrawSet::Masked).then_some("fs_masked"),
+                layouts: &layouts,
+                color_formats: &[],
+                blend: None,
+                depth_format: Some(texture.format()),
+                depth_write: true,
+                depth_compare: wgpu::CompareFunction::Less,
+                // Both faces cast: closed meshes and open ones alike.
+                cull: None,
+                depth_bias: bias,
+                unclipped_depth: unclipped,
+            },
+        )
+    };
+    let sets = [DrawSet::Opaque, DrawSet::Masked]
+        .into_iter()
+        .map(|set| SetPipelines {
+            set,
+            culled: make(set),
+            double_sided: make(set),
+        })
+        .collect();
+    let layers = texture.depth_or_array_layers();
+    let cascades = match fitted {
+        Some(c) => c
+            .light_from_world
+            .iter()
+            .take(layers as usize)
+            .enumerate()
+            .map(|(i, m)| {
+                let view = texture.create_view(&wgpu::TextureViewDescriptor {
+                    label: Some("cascade layer"),
+                    dimension: Some(wgpu::TextureViewDimension::D2),
+                    base_array_layer: i as u32,
+                    array_layer_count: Some(1),
+                    ..Default::default()
+                });
+                (
+                    scene.frame_for(device, *m),
+                    view,
+                    Frustum::from_clip(*m, false),
+                )
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    Ok(Box::new(ShadowCascades {
+        scene,
+        sets,
+        cascades,
+        clear,
+    }))
+}
+
+impl PassImpl for ShadowCascades {
+    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
+        let order: Vec<usize> = (0..self.scene.draws.len()).collect();
+        let mut timestamps = rec.render_timestamps.take();
+        for (i, (frame, view, frustum)) in self.cascades.iter().enumerate() {
+            // The pass's time spans every cascade: start in the first, end in the last.
+            let first = i == 0;
+            let last = i + 1 == self.cascades.len();
+            let writes = timestamps.as_ref().filter(|_| first || last).map(|t| {
+                wgpu::RenderPassTimestampWrites {
+                    query_set: t.query_set,
+                    beginning_of_pass_write_index: if first {
+                        t.beginning_of_pass_write_index
+                    } else {
+                        None
+                    },
+                    end_of_pass_write_index: if last {
+                        t.end_of_pass_write_index
+                    } else {
+                        None
+                    },
+                }
+            });
+            let mut rp = rec.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some(&pass.name),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(self.clear),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: writes,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            rp.set_bind_group(0, frame, &[]);
+            for set in &self.sets {
+                draw_set(&mut rp, &self.scene, set, frustum, &order);
+            }
+        }
+        if self.cascades.is_empty() {
+            timestamps.take();
+        }
+    }
+}
