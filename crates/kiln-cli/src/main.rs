@@ -38,6 +38,9 @@ enum Command {
         /// Diagnostics format.
         #[arg(long, value_enum, default_value = "human")]
         format: DiagFormatArg,
+        /// Where generic passes' shaders are; each is checked against its graph entry.
+        #[arg(long, default_value = "shaders")]
+        shaders: PathBuf,
     },
     /// Compile one graph into a plan and print it.
     Compile {
@@ -193,7 +196,8 @@ fn main() -> ExitCode {
             paths,
             common,
             format,
-        } => validate(&paths, &common, format.into()),
+            shaders,
+        } => validate(&paths, &common, format.into(), &shaders),
         Command::Compile {
             graph,
             common,
@@ -304,7 +308,12 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
     Ok(())
 }
 
-fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> ExitCode {
+fn validate(
+    paths: &[PathBuf],
+    common: &Common,
+    format: DiagnosticFormat,
+    shaders: &Path,
+) -> ExitCode {
     let files = match collect(paths) {
         Ok(f) => f,
         Err(e) => {
@@ -315,10 +324,12 @@ fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> Exi
     let mut sources = Sources::new();
     let mut all = Diagnostics::default();
     let mut io_error = false;
+    let mut library = kiln_shader::ShaderLibrary::new(shaders);
     for file in &files {
         let mut diags = Diagnostics::default();
         if let Some(desc) = load_graph(file, &mut FsLoader, &mut sources, &mut diags) {
             validate_for_all_scenes(&desc, common.limits.into(), &mut diags);
+            kiln_shader::check_graph(&desc, &mut library, &mut sources, &mut diags);
         }
         io_error |= diags.items.iter().any(|d| d.code == "io");
         diags.sort();

@@ -31,16 +31,25 @@ fn code(o: &Output) -> i32 {
 fn validate_shipped_graphs_succeeds() {
     let o = kiln(&["validate", "graphs/"]);
     assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        String::from_utf8_lossy(&o.stderr)
-            .contains("validated 5 graph file(s): 0 error(s), 0 warning(s)")
+        err.contains("validated 5 graph file(s): 0 error(s)"),
+        "{err}"
     );
+    // The only warnings are shaders whose passes are implemented in a later step.
+    assert!(
+        err.lines()
+            .filter(|l| l.starts_with("warning"))
+            .all(|l| l.starts_with("warning[missing-shader]")),
+        "{err}"
+    );
+    // minimal has every shader it names.
     let o = kiln(&[
         "validate",
         "--limits",
         "downlevel",
         "--deny-warnings",
-        "graphs/",
+        "graphs/minimal.graph.ron",
     ]);
     assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
 }
@@ -268,5 +277,62 @@ fn validate_checks_every_scene() {
             "sun"
         ])),
         0
+    );
+}
+
+#[test]
+fn render_writes_a_frame_and_prints_pass_times() {
+    let out = std::env::temp_dir().join(format!("kiln-render-{}.png", std::process::id()));
+    let o = kiln(&[
+        "render",
+        "graphs/minimal.graph.ron",
+        "assets/scenes/courtyard.scene.ron",
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "160x90",
+        "--dump",
+        "hdr",
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        code(&o),
+        0,
+        "{stdout}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for pass in ["prepass", "shadows", "forward", "tonemap", "total"] {
+        assert!(
+            stdout
+                .lines()
+                .any(|l| l.starts_with(pass) && l.ends_with(" ms")),
+            "no time for {pass}: {stdout}"
+        );
+    }
+    let png = std::fs::read(&out).expect("frame written");
+    assert_eq!(&png[1..4], b"PNG");
+    assert!(
+        out.with_file_name(format!("kiln-render-{}.hdr.png", std::process::id()))
+            .exists()
+    );
+}
+
+#[test]
+fn render_refuses_graphs_with_unimplemented_passes() {
+    let o = kiln(&[
+        "render",
+        "graphs/forward_plus.graph.ron",
+        "assets/scenes/courtyard.scene.ron",
+        "-o",
+        "/dev/null",
+        "--size",
+        "64x36",
+    ]);
+    assert_eq!(code(&o), 1);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("this graph cannot run yet")
+            && err.contains("sky: pass kind `sky` has no implementation yet"),
+        "{err}"
     );
 }

@@ -693,7 +693,7 @@ fn check_slots(g: &ResolvedGraph, i: usize, kind: &KindSchema, diags: &mut Diagn
                 desc.slots[0].0.span,
                 format!("`{}` passes have no slots", kind.name),
             )
-            .with_hint("generic passes bind resources by name through their shader"),
+            .with_hint("generic passes bind their resources by position (docs/shader-bindings.md)"),
         );
         return;
     }
