@@ -332,7 +332,7 @@ fn render_refuses_graphs_with_unimplemented_passes() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         err.contains("this graph cannot run yet")
-            && err.contains("sky: pass kind `sky` has no implementation yet"),
+            && err.contains("gtao: pass kind `compute` has no implementation yet"),
         "{err}"
     );
 }

@@ -109,7 +109,7 @@ pub fn f16_to_f32(h: u16) -> f32 {
         (0, m) => {
             // Subnormal: normalize.
             let shift = m.leading_zeros() - 21;
-            sign | ((113 - shift) << 23) | ((m << (shift + 1)) & 0x3ff) << 13
+            sign | ((113 - shift) << 23) | ((m << shift) & 0x3ff) << 13
         }
         (31, 0) => sign | 0x7f80_0000,
         (31, m) => sign | 0x7f80_0000 | (m << 13),
@@ -184,6 +184,8 @@ mod tests {
         assert_eq!(f16_to_f32(0xc000), -2.0);
         assert_eq!(f16_to_f32(0x7bff), 65504.0);
         assert_eq!(f16_to_f32(0x0001), 2f32.powi(-24));
+        // A subnormal with several mantissa bits: 168 * 2^-24.
+        assert_eq!(f16_to_f32(0x00a8), 168.0 * 2f32.powi(-24));
         assert!(f16_to_f32(0x7c00).is_infinite() && f16_to_f32(0x7e00).is_nan());
         assert_eq!(f16_to_f32(0x3555), 0.333_251_95);
     }

@@ -21,6 +21,10 @@ const FILES: &[(&str, &str)] = &[
         "scene/forward.wgsl",
         include_str!("../../../shaders/scene/forward.wgsl"),
     ),
+    (
+        "scene/sky.wgsl",
+        include_str!("../../../shaders/scene/sky.wgsl"),
+    ),
 ];
 
 /// A wgpu module for one of the scene shaders. They are tested to compose and validate, so

@@ -107,18 +107,14 @@ fn unimplemented_kinds_are_refused_with_the_full_list() {
     };
     let passes: Vec<&str> = missing.iter().map(|(p, _)| p.as_str()).collect();
     // The scene kinds run; the rest are listed, every one of them.
-    for implemented in ["prepass", "shadows", "forward", "transparent"] {
+    for implemented in ["prepass", "shadows", "forward", "transparent", "sky"] {
         assert!(
             !passes.contains(&implemented),
             "{implemented} is implemented: {passes:?}"
         );
     }
-    assert_eq!(missing.len(), 19, "{passes:?}");
+    assert_eq!(missing.len(), 18, "{passes:?}");
     let text = err.to_string();
-    assert!(
-        text.contains("sky: pass kind `sky` has no implementation yet"),
-        "{text}"
-    );
     // No shaders were loaded here, so every generic pass is listed with its shader.
     assert!(text.contains("gtao_upsample: shader `bilateral_upsample.wgsl` is missing or does not check against the graph"), "{text}");
     assert!(

@@ -7,6 +7,7 @@ pub mod forward_pbr;
 pub mod fullscreen;
 mod scene_common;
 pub mod shadow_cascades;
+pub mod sky;
 
 use crate::registry::Registry;
 
@@ -19,5 +20,6 @@ pub fn builtin() -> Registry {
     r.register("forward_pbr", forward_pbr::create);
     r.register("fullscreen", fullscreen::create);
     r.register("shadow_cascades", shadow_cascades::create);
+    r.register("sky", sky::create);
     r
 }

@@ -63,6 +63,10 @@ pub struct GpuScene {
     view_buffer: wgpu::Buffer,
     instances: wgpu::Buffer,
     lights: wgpu::Buffer,
+    /// The equirectangular environment (Rgba16Float), its intensity and its rotation.
+    pub environment: Option<(wgpu::TextureView, f32, f32)>,
+    /// Analytic sky settings: turbidity, ground albedo and intensity.
+    pub sky: kiln_scene::environment::Sky,
     /// The scene's world-space box, for fitting shadow cascades around its casters.
     pub bounds_min: Vec3,
     pub bounds_max: Vec3,
@@ -491,6 +495,18 @@ impl GpuScene {
                     )
                 }
             };
+        let (environment, sky) = match &scene.environment {
+            Some(kiln_scene::environment::Environment::Map(m)) => (
+                Some((
+                    textures::environment(device, queue, m),
+                    m.intensity,
+                    m.rotation,
+                )),
+                Default::default(),
+            ),
+            Some(kiln_scene::environment::Environment::Sky(s)) => (None, *s),
+            None => (None, Default::default()),
+        };
         let bounds = scene.world_bounds().unwrap_or(kiln_scene::aabb::Aabb {
             min: Vec3::ZERO,
             max: Vec3::ZERO,
@@ -504,6 +520,8 @@ impl GpuScene {
             view_buffer,
             instances,
             lights,
+            environment,
+            sky,
             bounds_min: bounds.min,
             bounds_max: bounds.max,
             light_count,

@@ -136,9 +136,80 @@ pub fn solid(
         .create_view(&Default::default())
 }
 
+/// IEEE single to half precision, rounding to nearest; out-of-range values become infinity.
+pub fn f32_to_f16(v: f32) -> u16 {
+    let bits = v.to_bits();
+    let sign = ((bits >> 16) & 0x8000) as u16;
+    let exp = ((bits >> 23) & 0xff) as i32;
+    let mant = bits & 0x7f_ffff;
+    if exp == 0xff {
+        return sign | 0x7c00 | if mant != 0 { 0x200 } else { 0 };
+    }
+    let e = exp - 127 + 15;
+    if e >= 31 {
+        return sign | 0x7c00;
+    }
+    if e <= 0 {
+        if e < -10 {
+            return sign;
+        }
+        let m = (mant | 0x80_0000) >> (1 - e);
+        return sign | ((m + 0x1000) >> 13) as u16;
+    }
+    let rounded = ((e as u32) << 10 | (mant >> 13)) + ((mant >> 12) & 1);
+    sign | rounded as u16
+}
+
+/// The environment map as a filterable Rgba16Float texture.
+pub fn environment(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    map: &kiln_scene::environment::EnvironmentMap,
+) -> wgpu::TextureView {
+    let mut bytes = Vec::with_capacity(map.rgb.len() * 8);
+    for t in &map.rgb {
+        for c in [t[0], t[1], t[2], 1.0] {
+            bytes.extend_from_slice(&f32_to_f16(c).to_le_bytes());
+        }
+    }
+    device
+        .create_texture_with_data(
+            queue,
+            &wgpu::TextureDescriptor {
+                label: Some("environment"),
+                size: wgpu::Extent3d {
+                    width: map.width,
+                    height: map.height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba16Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            &bytes,
+        )
+        .create_view(&Default::default())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn halves_round_trip() {
+        for v in [0.0f32, 1.0, -2.0, 0.5, 65504.0, 1e-5, 7.1e4, 0.333_251_95] {
+            let back = crate::readback::f16_to_f32(f32_to_f16(v));
+            let expected = if v > 65504.0 { f32::INFINITY } else { v };
+            assert!(
+                (back - expected).abs() <= expected.abs() * 1e-3 + 1e-7 || back == expected,
+                "{v} -> {back}"
+            );
+        }
+    }
 
     #[test]
     fn srgb_mips_average_in_linear_light() {

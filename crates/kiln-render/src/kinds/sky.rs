@@ -1,0 +1,184 @@
+//! `sky`: the analytic sky lit by the scene's sun, or the scene's HDR environment, drawn
+//! behind everything already in the color target.
+
+use super::scene_common::reversed_z;
+use crate::attachments::attachments;
+use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::scene_gpu::bytes::Bytes;
+use crate::scene_gpu::{GpuScene, textures};
+use kiln_graph::compile::validate::ParamValue;
+use kiln_graph::plan::PlannedPass;
+use std::sync::Arc;
+use wgpu::util::DeviceExt;
+
+struct Sky {
+    scene: Arc<GpuScene>,
+    pipeline: wgpu::RenderPipeline,
+    group: wgpu::BindGroup,
+}
+
+fn f32_param(pass: &PlannedPass, name: &str, default: f32) -> f32 {
+    match pass.params.iter().find(|(n, _)| n == name) {
+        Some((_, ParamValue::F32(x))) => *x,
+        _ => default,
+    }
+}
+
+pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
+    let scene = ctx.scene.ok_or("the sky needs a scene")?.clone();
+    let device = &ctx.gpu.device;
+    let queue = &ctx.gpu.queue;
+    let module = crate::scene_shaders::scene_module(device, "scene/sky.wgsl")?;
+    let targets = attachments(pass, |n| ctx.resource(n));
+    let reversed = reversed_z(&scene);
+    let black = textures::solid(
+        device,
+        queue,
+        "no environment",
+        wgpu::TextureFormat::Rgba8Unorm,
+        &[0, 0, 0, 255],
+    );
+    let (env_view, intensity, rotation, use_map) = match &scene.environment {
+        Some((view, intensity, rotation)) => (view.clone(), *intensity, *rotation, 1.0),
+        None => (black, 0.0, 0.0, 0.0),
+    };
+    let mut b = Bytes::default();
+    let turbidity = f32_param(pass, "turbidity", scene.sky.turbidity);
+    b.f32s(&[
+        turbidity,
+        f32_param(pass, "sun_disk_scale", 1.0),
+        use_map,
+        intensity,
+    ]);
+    let g = scene.sky.ground_albedo;
+    b.f32s(&[g.x, g.y, g.z, rotation]);
+    b.f32s(&[if reversed { 0.0 } else { 1.0 }, 0.0, 0.0, 0.0]);
+    let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("sky"),
+        contents: &b.0,
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("environment"),
+        address_mode_u: wgpu::AddressMode::Repeat,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        ..Default::default()
+    });
+    let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty,
+        count: None,
+    };
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("sky"),
+        entries: &[
+            entry(
+                0,
+                wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+            ),
+            entry(
+                1,
+                wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+            ),
+            entry(
+                2,
+                wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+            ),
+        ],
+    });
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("sky"),
+        layout: &layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniform.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&env_view),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: wgpu::BindingResource::Sampler(&sampler),
+            },
+        ],
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("sky"),
+        bind_group_layouts: &[Some(&scene.frame_layout), Some(&layout)],
+        immediate_size: 0,
+    });
+    let color_targets: Vec<Option<wgpu::ColorTargetState>> = targets
+        .color_formats
+        .iter()
+        .map(|f| {
+            Some(wgpu::ColorTargetState {
+                format: *f,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })
+        })
+        .collect();
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(&pass.name),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        // Only where nothing was drawn: the depth buffer still holds the far plane.
+        depth_stencil: targets.depth_format.map(|format| wgpu::DepthStencilState {
+            format,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::Equal),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &color_targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    Ok(Box::new(Sky {
+        scene,
+        pipeline,
+        group,
+    }))
+}
+
+impl PassImpl for Sky {
+    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
+        let targets = attachments(pass, |n| rec.resource(n));
+        let mut rp = rec.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(&pass.name),
+            color_attachments: &targets.colors,
+            depth_stencil_attachment: targets.depth,
+            timestamp_writes: rec.render_timestamps.take(),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        rp.set_pipeline(&self.pipeline);
+        rp.set_bind_group(0, &self.scene.frame, &[]);
+        rp.set_bind_group(1, &self.group, &[]);
+        rp.draw(0..3, 0..1);
+    }
+}
