@@ -38,6 +38,21 @@ impl<'a> Recorder<'a> {
     pub fn resource(&self, name: &str) -> Option<Bound<'a>> {
         self.resources.get(self.plan, self.realization, name)
     }
+
+    /// Begin the pass's render pass on its planned attachments, timed when timing is on.
+    pub fn begin_raster(&mut self, pass: &PlannedPass) -> wgpu::RenderPass<'_> {
+        let targets = crate::attachments::attachments(pass, |n| {
+            self.resources.get(self.plan, self.realization, n)
+        });
+        self.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(&pass.name),
+            color_attachments: &targets.colors,
+            depth_stencil_attachment: targets.depth,
+            timestamp_writes: self.render_timestamps.take(),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
 }
 
 pub trait PassImpl {

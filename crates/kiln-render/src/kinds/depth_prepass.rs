@@ -73,15 +73,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
 
 impl PassImpl for DepthPrepass {
     fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
-        let targets = attachments(pass, |n| rec.resource(n));
-        let mut rp = rec.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some(&pass.name),
-            color_attachments: &targets.colors,
-            depth_stencil_attachment: targets.depth,
-            timestamp_writes: rec.render_timestamps.take(),
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut rp = rec.begin_raster(pass);
         rp.set_bind_group(0, &self.scene.frame, &[]);
         let order: Vec<usize> = (0..self.scene.draws.len()).collect();
         for set in &self.sets {
