@@ -1,5 +1,6 @@
 //! `blit`: draw one sampled texture into a color attachment, scaling and converting format.
 
+use super::triangle::{Stage, triangle_pipeline};
 use crate::attachments::attachments;
 use crate::pass::{CreateContext, PassImpl, Recorder};
 use crate::resources::Bound;
@@ -108,43 +109,21 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         source: wgpu::ShaderSource::Wgsl(SHADER.into()),
     });
     let targets = attachments(pass, |n| ctx.resource(n));
-    let target_states: Vec<Option<wgpu::ColorTargetState>> = targets
-        .color_formats
-        .iter()
-        .map(|f| {
-            Some(wgpu::ColorTargetState {
-                format: *f,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })
-        })
-        .collect();
-    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("kiln blit"),
-        bind_group_layouts: &[Some(&layout)],
-        immediate_size: 0,
-    });
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(&pass.name),
-        layout: Some(&pipeline_layout),
-        vertex: wgpu::VertexState {
+    let pipeline = triangle_pipeline(
+        device,
+        &pass.name,
+        &[Some(&layout)],
+        Stage {
             module: &module,
-            entry_point: Some("vs"),
-            compilation_options: Default::default(),
-            buffers: &[],
+            entry: "vs",
         },
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
-        multisample: wgpu::MultisampleState::default(),
-        fragment: Some(wgpu::FragmentState {
+        Stage {
             module: &module,
-            entry_point: Some("fs"),
-            compilation_options: Default::default(),
-            targets: &target_states,
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
+            entry: "fs",
+        },
+        &targets.color_formats,
+        None,
+    );
     Ok(Box::new(Blit {
         pipeline,
         bind_group,

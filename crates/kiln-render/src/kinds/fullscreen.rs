@@ -2,6 +2,7 @@
 //! entry alone. Bindings follow docs/shader-bindings.md: group 0 holds the pass's resources
 //! by position, group 1 its parameter block, group 2 the shared samplers it uses.
 
+use super::triangle::{Stage, triangle_pipeline};
 use crate::attachments::attachments;
 use crate::pass::{CreateContext, PassImpl, Recorder};
 use crate::resources::Bound;
@@ -306,44 +307,22 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     }
     let layout_refs: Vec<Option<&wgpu::BindGroupLayout>> =
         layouts.iter().map(|l| l.as_ref()).collect();
-    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(&pass.name),
-        bind_group_layouts: &layout_refs,
-        immediate_size: 0,
-    });
     let targets = attachments(pass, |n| ctx.resource(n));
-    let target_states: Vec<Option<wgpu::ColorTargetState>> = targets
-        .color_formats
-        .iter()
-        .map(|f| {
-            Some(wgpu::ColorTargetState {
-                format: *f,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })
-        })
-        .collect();
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(&pass.name),
-        layout: Some(&pipeline_layout),
-        vertex: wgpu::VertexState {
+    let pipeline = triangle_pipeline(
+        device,
+        &pass.name,
+        &layout_refs,
+        Stage {
             module: &vertex,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[],
+            entry: "vs_main",
         },
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
-        multisample: wgpu::MultisampleState::default(),
-        fragment: Some(wgpu::FragmentState {
+        Stage {
             module: &fragment,
-            entry_point: Some(&interface.entry),
-            compilation_options: Default::default(),
-            targets: &target_states,
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
+            entry: &interface.entry,
+        },
+        &targets.color_formats,
+        None,
+    );
     Ok(Box::new(Fullscreen { pipeline, groups }))
 }
 

@@ -8,6 +8,7 @@ pub mod fullscreen;
 mod scene_common;
 pub mod shadow_cascades;
 pub mod sky;
+mod triangle;
 
 use crate::registry::Registry;
 

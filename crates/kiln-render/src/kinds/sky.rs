@@ -2,6 +2,7 @@
 //! behind everything already in the color target.
 
 use super::scene_common::reversed_z;
+use super::triangle::{Stage, triangle_pipeline};
 use crate::attachments::attachments;
 use crate::pass::{CreateContext, PassImpl, Recorder};
 use crate::scene_gpu::bytes::Bytes;
@@ -114,50 +115,29 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             },
         ],
     });
-    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("sky"),
-        bind_group_layouts: &[Some(&scene.frame_layout), Some(&layout)],
-        immediate_size: 0,
+    // Only where nothing was drawn: the depth buffer still holds the far plane.
+    let depth = targets.depth_format.map(|format| wgpu::DepthStencilState {
+        format,
+        depth_write_enabled: Some(false),
+        depth_compare: Some(wgpu::CompareFunction::Equal),
+        stencil: Default::default(),
+        bias: Default::default(),
     });
-    let color_targets: Vec<Option<wgpu::ColorTargetState>> = targets
-        .color_formats
-        .iter()
-        .map(|f| {
-            Some(wgpu::ColorTargetState {
-                format: *f,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })
-        })
-        .collect();
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(&pass.name),
-        layout: Some(&pipeline_layout),
-        vertex: wgpu::VertexState {
+    let pipeline = triangle_pipeline(
+        device,
+        &pass.name,
+        &[Some(&scene.frame_layout), Some(&layout)],
+        Stage {
             module: &module,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[],
+            entry: "vs_main",
         },
-        primitive: wgpu::PrimitiveState::default(),
-        // Only where nothing was drawn: the depth buffer still holds the far plane.
-        depth_stencil: targets.depth_format.map(|format| wgpu::DepthStencilState {
-            format,
-            depth_write_enabled: Some(false),
-            depth_compare: Some(wgpu::CompareFunction::Equal),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample: wgpu::MultisampleState::default(),
-        fragment: Some(wgpu::FragmentState {
+        Stage {
             module: &module,
-            entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
-            targets: &color_targets,
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
+            entry: "fs_main",
+        },
+        &targets.color_formats,
+        depth,
+    );
     Ok(Box::new(Sky {
         scene,
         pipeline,
