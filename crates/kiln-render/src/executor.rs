@@ -79,9 +79,9 @@ impl Executor {
         })
     }
 
-    /// Record and submit one frame; wait for it and return the pass times (empty when the
-    /// adapter has no timestamp queries).
-    pub fn render(&mut self, gpu: &Gpu) -> FrameTimes {
+    /// Record one frame's commands without submitting them: the executor's CPU work per
+    /// frame (benchmarked in `benches/executor.rs`).
+    pub fn record(&self, gpu: &Gpu) -> wgpu::CommandBuffer {
         let mut encoder = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -98,11 +98,18 @@ impl Executor {
             };
             implementation.record(pass, &mut rec);
         }
-        let n = self.plan.passes.len() as u32;
         if let Some(t) = &self.timer {
-            t.resolve(&mut encoder, n);
+            t.resolve(&mut encoder, self.plan.passes.len() as u32);
         }
-        gpu.queue.submit([encoder.finish()]);
+        encoder.finish()
+    }
+
+    /// Record and submit one frame; wait for it and return the pass times (empty when the
+    /// adapter has no timestamp queries).
+    pub fn render(&mut self, gpu: &Gpu) -> FrameTimes {
+        let commands = self.record(gpu);
+        let n = self.plan.passes.len() as u32;
+        gpu.queue.submit([commands]);
         let ms = match &self.timer {
             Some(t) => t.read_ms(gpu, n),
             None => {
