@@ -332,7 +332,9 @@ fn render_refuses_graphs_with_unimplemented_passes() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         err.contains("this graph cannot run yet")
-            && err.contains("gtao: pass kind `compute` has no implementation yet"),
+            && err.contains(
+                "gtao: shader `gtao.wgsl` is missing or does not check against the graph"
+            ),
         "{err}"
     );
 }

@@ -118,7 +118,55 @@ fn unimplemented_kinds_are_refused_with_the_full_list() {
     // No shaders were loaded here, so every generic pass is listed with its shader.
     assert!(text.contains("gtao_upsample: shader `bilateral_upsample.wgsl` is missing or does not check against the graph"), "{text}");
     assert!(
-        text.contains("gtao: pass kind `compute` has no implementation yet"),
+        text.contains("gtao: shader `gtao.wgsl` is missing or does not check against the graph"),
         "{text}"
     );
+}
+
+#[test]
+fn compute_passes_run_from_their_shader_and_params() {
+    const SHADER: &str = r#"
+@group(0) @binding(0) var grid: texture_storage_2d<rgba8unorm, write>;
+struct FillParams { offset: u32 }
+@group(1) @binding(0) var<uniform> params: FillParams;
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = textureDimensions(grid);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    textureStore(grid, id.xy, vec4<f32>(f32(id.x + params.offset) / 255.0, f32(id.y) / 255.0, 0.5, 1.0));
+}
+"#;
+    let text = r#"Graph(name: "c", output: "ldr", resources: {
+        "grid": Texture(format: Rgba8Unorm, size: Output),
+        "ldr": Texture(format: Rgba8Unorm, size: Output),
+    }, passes: [
+        Pass(name: "fill", kind: "compute", shader: "fill.wgsl", entry: "main", writes: {"grid": StorageWrite}, params: {"offset": U32(3)}),
+        Pass(name: "present", kind: "copy", reads: {"grid": CopySrc}, writes: {"ldr": CopyDst}),
+    ])"#;
+    let gpu = gpu();
+    let mut sources = kiln_graph::Sources::new();
+    let mut diags = kiln_graph::Diagnostics::default();
+    let desc = kiln_graph::parse_graph_text("c.graph.ron", text, &mut sources, &mut diags).unwrap();
+    let mut library = kiln_shader::ShaderLibrary::with_files(
+        kiln_shader::MemoryShaderFiles::new().with("fill.wgsl", SHADER),
+    );
+    let shaders =
+        kiln_render::generic::GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
+    assert!(!diags.has_errors(), "{:#?}", diags.items);
+    let inputs = kiln_render::ExecutorInputs {
+        scene: None,
+        shaders,
+    };
+    let mut exec = Executor::new(&gpu, plan(text), &kinds::builtin(), &inputs, None)
+        .unwrap_or_else(|e| panic!("{e}"));
+    exec.render(&gpu);
+    let out = read_texture(&gpu, exec.texture("ldr").unwrap()).unwrap();
+    // 64x32 target: 8x4 workgroups of 8x8; every texel written, with the parameter applied.
+    for (x, y) in [(0usize, 0usize), (63, 31), (17, 9)] {
+        let p = &out.bytes[(y * 64 + x) * 4..(y * 64 + x) * 4 + 4];
+        assert_eq!(p, [x as u8 + 3, y as u8, 128, 255], "texel ({x}, {y})");
+    }
 }

@@ -1,10 +1,12 @@
 //! Built-in pass kinds.
 
 pub mod blit;
+pub mod compute;
 pub mod copy;
 pub mod depth_prepass;
 pub mod forward_pbr;
 pub mod fullscreen;
+mod generic_bindings;
 mod scene_common;
 pub mod shadow_cascades;
 pub mod sky;
@@ -20,6 +22,7 @@ pub fn builtin() -> Registry {
     r.register("depth_prepass", depth_prepass::create);
     r.register("forward_pbr", forward_pbr::create);
     r.register("fullscreen", fullscreen::create);
+    r.register("compute", compute::create);
     r.register("shadow_cascades", shadow_cascades::create);
     r.register("sky", sky::create);
     r

@@ -1,0 +1,111 @@
+//! `compute`: a generic dispatch defined by its WGSL and the graph entry alone. It runs one
+//! invocation per texel of the first texture the pass writes (one per element of the first
+//! written buffer, counted in 4-byte words, when it writes no texture), at the shader's
+//! workgroup size.
+
+use super::generic_bindings::{GenericBindings, bindings};
+use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::resources::Bound;
+use kiln_graph::plan::PlannedPass;
+
+struct Compute {
+    pipeline: wgpu::ComputePipeline,
+    groups: Vec<(u32, wgpu::BindGroup)>,
+    workgroups: [u32; 3],
+}
+
+/// Workgroups to cover `extent` invocations with groups of `size`.
+pub fn workgroups(extent: [u32; 3], size: [u32; 3]) -> [u32; 3] {
+    [0, 1, 2].map(|i| extent[i].div_ceil(size[i].max(1)).max(1))
+}
+
+pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
+    let device = &ctx.gpu.device;
+    let (interface, shader) = ctx
+        .shaders
+        .interface(&pass.name)
+        .ok_or("its shader did not check against the graph")?;
+    let size = interface
+        .workgroup_size
+        .ok_or("the entry point's workgroup size is not a constant")?;
+    let written = pass
+        .accesses
+        .iter()
+        .filter(|a| a.access.writes())
+        .filter_map(|a| ctx.resource(&a.resource));
+    let mut extent = None;
+    let mut words = None;
+    for b in written {
+        match b {
+            Bound::Texture { texture, .. } if extent.is_none() => {
+                extent = Some([
+                    texture.width(),
+                    texture.height(),
+                    texture.depth_or_array_layers(),
+                ])
+            }
+            Bound::Buffer { size, .. } if words.is_none() => {
+                words = Some([(size / 4) as u32, 1, 1])
+            }
+            _ => {}
+        }
+    }
+    let extent = extent
+        .or(words)
+        .ok_or("a compute pass must write a texture or a buffer to size its dispatch")?;
+    let GenericBindings { layouts, groups } =
+        bindings(ctx, pass, interface, wgpu::ShaderStages::COMPUTE)?;
+    let layout_refs: Vec<Option<&wgpu::BindGroupLayout>> =
+        layouts.iter().map(|l| l.as_ref()).collect();
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(&pass.name),
+        bind_group_layouts: &layout_refs,
+        immediate_size: 0,
+    });
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(&interface.shader),
+        source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(shader.module.clone())),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(&pass.name),
+        layout: Some(&layout),
+        module: &module,
+        entry_point: Some(&interface.entry),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    Ok(Box::new(Compute {
+        pipeline,
+        groups,
+        workgroups: workgroups(extent, size),
+    }))
+}
+
+impl PassImpl for Compute {
+    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
+        let mut cp = rec
+            .encoder
+            .begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(&pass.name),
+                timestamp_writes: rec.compute_timestamps.take(),
+            });
+        cp.set_pipeline(&self.pipeline);
+        for (index, group) in &self.groups {
+            cp.set_bind_group(*index, group, &[]);
+        }
+        let [x, y, z] = self.workgroups;
+        cp.dispatch_workgroups(x, y, z);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn workgroups_cover_every_texel() {
+        assert_eq!(workgroups([320, 180, 1], [8, 8, 1]), [40, 23, 1]);
+        assert_eq!(workgroups([1, 1, 1], [64, 1, 1]), [1, 1, 1]);
+        assert_eq!(workgroups([160, 90, 64], [4, 4, 4]), [40, 23, 16]);
+    }
+}
