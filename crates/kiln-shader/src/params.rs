@@ -3,7 +3,7 @@
 //! `params` uniform struct. This module holds the literal typing and the uniform's layout,
 //! which the executor packs into a buffer.
 
-use kiln_graph::desc::{ParamLiteral, ParamType};
+use kiln_graph::desc::ParamLiteral;
 use serde::{Deserialize, Serialize};
 
 /// A parameter value, typed by its literal.
@@ -34,28 +34,14 @@ impl ParamValue {
 /// The typed value of a generic pass's parameter literal, or `None` for a literal the graph
 /// compiler already rejects (names, strings, out-of-range numbers).
 pub fn typed_literal(literal: &ParamLiteral) -> Option<ParamValue> {
-    Some(match literal {
-        ParamLiteral::Bool(b) => ParamValue::Bool(*b),
-        ParamLiteral::Int(x) => match u32::try_from(*x) {
-            Ok(v) => ParamValue::U32(v),
-            Err(_) => ParamValue::I32(i32::try_from(*x).ok()?),
-        },
-        ParamLiteral::Float(x) => ParamValue::F32(*x as f32),
-        ParamLiteral::Vector(v) if (2..=4).contains(&v.len()) => {
-            ParamValue::Vec(v.iter().map(|x| *x as f32).collect())
-        }
-        ParamLiteral::Typed(ParamType::U32, x)
-            if x.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(x) =>
-        {
-            ParamValue::U32(*x as u32)
-        }
-        ParamLiteral::Typed(ParamType::I32, x)
-            if x.fract() == 0.0 && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(x) =>
-        {
-            ParamValue::I32(*x as i32)
-        }
-        ParamLiteral::Typed(ParamType::F32, x) => ParamValue::F32(*x as f32),
-        _ => return None,
+    use kiln_graph::compile::validate::{ParamValue as Graph, generic_literal_value};
+    Some(match generic_literal_value(literal)? {
+        Graph::Bool(b) => ParamValue::Bool(b),
+        Graph::U32(x) => ParamValue::U32(x),
+        Graph::I32(x) => ParamValue::I32(x),
+        Graph::F32(x) => ParamValue::F32(x),
+        Graph::Vec(v) => ParamValue::Vec(v),
+        Graph::Enum(_) => return None,
     })
 }
 
@@ -186,6 +172,7 @@ impl ParamsLayout {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use kiln_graph::desc::ParamType;
 
     #[test]
     fn literals_type_as_the_graph_format_says() {

@@ -649,12 +649,39 @@ fn generic_param(
     diags: &mut Diagnostics,
 ) -> Option<(String, ParamValue)> {
     let span = p.value.span;
-    let v = match &p.value.value {
+    if let Some(v) = generic_literal_value(&p.value.value) {
+        return Some((p.name.value.clone(), v));
+    }
+    match &p.value.value {
+        ParamLiteral::Name(n) | ParamLiteral::Text(n) => {
+            diags.push(Diagnostic::error("param-type", span, format!("parameter `{}` is the name `{n}`", p.name.value))
+                .with_hint("generic passes take numbers, booleans and vectors; select options with a `U32` index"));
+            None
+        }
+        _ => {
+            diags.push(Diagnostic::error(
+                "param-range",
+                span,
+                format!("parameter `{}` does not fit its type", p.name.value),
+            ));
+            None
+        }
+    }
+}
+
+/// The type and value a generic pass's parameter literal gives it: a non-negative integer is
+/// u32, a negative one i32, a float f32, a 2- to 4-tuple a vector, and `U32(n)`, `I32(n)`,
+/// `F32(x)` say the type outright. `None` for names, strings and numbers that do not fit.
+/// Shaders are checked against the same rule (kiln-shader).
+pub fn generic_literal_value(literal: &ParamLiteral) -> Option<ParamValue> {
+    Some(match literal {
         ParamLiteral::Bool(b) => ParamValue::Bool(*b),
         ParamLiteral::Int(x) if *x >= 0 && *x <= i64::from(u32::MAX) => ParamValue::U32(*x as u32),
         ParamLiteral::Int(x) if *x < 0 && *x >= i64::from(i32::MIN) => ParamValue::I32(*x as i32),
         ParamLiteral::Float(x) => ParamValue::F32(*x as f32),
-        ParamLiteral::Vector(v) => ParamValue::Vec(v.iter().map(|x| *x as f32).collect()),
+        ParamLiteral::Vector(v) if (2..=4).contains(&v.len()) => {
+            ParamValue::Vec(v.iter().map(|x| *x as f32).collect())
+        }
         ParamLiteral::Typed(ParamType::U32, x)
             if x.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(x) =>
         {
@@ -666,21 +693,8 @@ fn generic_param(
             ParamValue::I32(*x as i32)
         }
         ParamLiteral::Typed(ParamType::F32, x) => ParamValue::F32(*x as f32),
-        ParamLiteral::Name(n) | ParamLiteral::Text(n) => {
-            diags.push(Diagnostic::error("param-type", span, format!("parameter `{}` is the name `{n}`", p.name.value))
-                .with_hint("generic passes take numbers, booleans and vectors; select options with a `U32` index"));
-            return None;
-        }
-        _ => {
-            diags.push(Diagnostic::error(
-                "param-range",
-                span,
-                format!("parameter `{}` does not fit its type", p.name.value),
-            ));
-            return None;
-        }
-    };
-    Some((p.name.value.clone(), v))
+        _ => return None,
+    })
 }
 
 fn check_slots(g: &ResolvedGraph, i: usize, kind: &KindSchema, diags: &mut Diagnostics) {

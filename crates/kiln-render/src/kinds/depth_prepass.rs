@@ -75,9 +75,14 @@ impl PassImpl for DepthPrepass {
     fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
         let mut rp = rec.begin_raster(pass);
         rp.set_bind_group(0, &self.scene.frame, &[]);
-        let order: Vec<usize> = (0..self.scene.draws.len()).collect();
         for set in &self.sets {
-            draw_set(&mut rp, &self.scene, set, &self.frustum, &order);
+            draw_set(
+                &mut rp,
+                &self.scene,
+                set,
+                &self.frustum,
+                0..self.scene.draws.len(),
+            );
         }
     }
 }

@@ -19,7 +19,8 @@ struct ForwardPbr {
     sets: Vec<SetPipelines>,
     inputs: wgpu::BindGroup,
     frustum: Frustum,
-    transparent: bool,
+    /// Draw order, fixed for the plan's view: back to front for blended meshes.
+    order: Vec<usize>,
 }
 
 fn param(pass: &PlannedPass, name: &str) -> Option<ParamValue> {
@@ -296,13 +297,28 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         scene.clip_from_world(ctx.plan.width, ctx.plan.height),
         reversed,
     );
+    let order = draw_order(&scene, transparent);
     Ok(Box::new(ForwardPbr {
         scene,
         sets,
         inputs,
         frustum,
-        transparent,
+        order,
     }))
+}
+
+/// The order to draw in: as stored, or back to front by each box's center for blended
+/// meshes. The view is fixed for a plan, so this is computed once.
+fn draw_order(scene: &GpuScene, back_to_front: bool) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..scene.draws.len()).collect();
+    if back_to_front {
+        let eye = scene.camera_position;
+        let dist = |i: usize| {
+            ((scene.draws[i].bounds_min + scene.draws[i].bounds_max) * 0.5 - eye).length_squared()
+        };
+        order.sort_by(|a, b| dist(*b).total_cmp(&dist(*a)));
+    }
+    order
 }
 
 impl PassImpl for ForwardPbr {
@@ -310,18 +326,14 @@ impl PassImpl for ForwardPbr {
         let mut rp = rec.begin_raster(pass);
         rp.set_bind_group(0, &self.scene.frame, &[]);
         rp.set_bind_group(2, &self.inputs, &[]);
-        let mut order: Vec<usize> = (0..self.scene.draws.len()).collect();
-        if self.transparent {
-            // Back to front by the distance of each box's center.
-            let eye = self.scene.camera_position;
-            let dist = |i: usize| {
-                ((self.scene.draws[i].bounds_min + self.scene.draws[i].bounds_max) * 0.5 - eye)
-                    .length_squared()
-            };
-            order.sort_by(|a, b| dist(*b).total_cmp(&dist(*a)));
-        }
         for set in &self.sets {
-            draw_set(&mut rp, &self.scene, set, &self.frustum, &order);
+            draw_set(
+                &mut rp,
+                &self.scene,
+                set,
+                &self.frustum,
+                self.order.iter().copied(),
+            );
         }
     }
 }

@@ -100,10 +100,10 @@ pub fn draw_set(
     scene: &GpuScene,
     pipelines: &SetPipelines,
     frustum: &Frustum,
-    order: &[usize],
+    order: impl IntoIterator<Item = usize>,
 ) {
     let mut bound: Option<bool> = None;
-    for &i in order {
+    for i in order {
         let d = &scene.draws[i];
         let m = &scene.materials[d.material];
         if !in_set(m.alpha, pipelines.set) || !frustum.intersects_box(d.bounds_min, d.bounds_max) {

@@ -146,7 +146,6 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
 
 impl PassImpl for ShadowCascades {
     fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
-        let order: Vec<usize> = (0..self.scene.draws.len()).collect();
         let mut timestamps = rec.render_timestamps.take();
         for (i, (frame, view, frustum)) in self.cascades.iter().enumerate() {
             // The pass's time spans every cascade: start in the first, end in the last.
@@ -184,7 +183,13 @@ impl PassImpl for ShadowCascades {
             });
             rp.set_bind_group(0, frame, &[]);
             for set in &self.sets {
-                draw_set(&mut rp, &self.scene, set, frustum, &order);
+                draw_set(
+                    &mut rp,
+                    &self.scene,
+                    set,
+                    frustum,
+                    0..self.scene.draws.len(),
+                );
             }
         }
         if self.cascades.is_empty() {
