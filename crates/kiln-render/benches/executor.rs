@@ -1,9 +1,15 @@
-//! The executor's CPU cost: recording one frame (every pass's commands, without waiting for
-//! the GPU), and realizing a plan. Runs on whatever adapter wgpu finds (lavapipe here).
-//! `cargo bench -p kiln-render --bench executor`.
+//! The executor's CPU cost per frame, split in two (`cargo bench -p kiln-render --bench
+//! executor`), and the time to realize a plan. Runs on whatever adapter wgpu finds.
+//!
+//! - `prepare`: the executor's own work, with no wgpu call: walking the schedule, culling
+//!   meshes per view, choosing pipelines and draws, placing timestamps.
+//! - `encode`: the wgpu calls those commands make, one per command, measured in the same
+//!   process as the baseline the executor adds to.
+//! - `record`: both, as a frame pays them.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kiln_graph::{CompileOptions, Diagnostics, FsLoader, Sources, compile, load_graph};
+use kiln_render::commands::Commands;
 use kiln_render::generic::GenericShaders;
 use kiln_render::realize::realize;
 use kiln_render::scene_gpu::GpuScene;
@@ -16,17 +22,11 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-fn executor(gpu: &Gpu, graph: &str, scene: &str) -> Executor {
+fn executor(gpu: &Gpu, graph: &Path, scene: &str) -> Executor {
     let scene = kiln_scene::load(&root().join(scene)).expect("scene");
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
-    let desc = load_graph(
-        &root().join("graphs").join(graph),
-        &mut FsLoader,
-        &mut sources,
-        &mut diags,
-    )
-    .expect("graph");
+    let desc = load_graph(graph, &mut FsLoader, &mut sources, &mut diags).expect("graph");
     let options = CompileOptions {
         width: 320,
         height: 180,
@@ -43,19 +43,43 @@ fn executor(gpu: &Gpu, graph: &str, scene: &str) -> Executor {
     Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).expect("executor")
 }
 
-fn benches(c: &mut Criterion) {
-    let gpu = Gpu::headless().expect("a GPU adapter");
-    let exec = executor(
-        &gpu,
-        "minimal.graph.ron",
-        "assets/scenes/courtyard.scene.ron",
+fn frame(c: &mut Criterion, gpu: &Gpu, label: &str, exec: &Executor) {
+    let mut commands = Commands::default();
+    exec.prepare(&mut commands);
+    println!(
+        "{label}: {} passes, {} commands per frame",
+        exec.plan.passes.len(),
+        commands.len()
     );
-    c.bench_function("record frame: minimal on courtyard", |b| {
-        b.iter(|| black_box(exec.record(&gpu)))
+    c.bench_function(&format!("prepare: {label}"), |b| {
+        b.iter(|| {
+            exec.prepare(&mut commands);
+            black_box(commands.len())
+        })
+    });
+    exec.prepare(&mut commands);
+    c.bench_function(&format!("encode: {label}"), |b| {
+        b.iter(|| black_box(exec.encode(gpu, &commands)))
+    });
+    c.bench_function(&format!("record: {label}"), |b| {
+        b.iter(|| black_box(exec.record(gpu)))
     });
     // Let the recorded buffers go without running them.
     let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
-    let plan = exec.plan.clone();
+}
+
+fn benches(c: &mut Criterion) {
+    let gpu = Gpu::headless().expect("a GPU adapter");
+    let minimal = root().join("graphs/minimal.graph.ron");
+    let twenty = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/twenty_passes.graph.ron");
+    let courtyard = executor(&gpu, &minimal, "assets/scenes/courtyard.scene.ron");
+    frame(c, &gpu, "minimal on courtyard", &courtyard);
+    let helmets = executor(&gpu, &minimal, "assets/scenes/helmets.scene.ron");
+    frame(c, &gpu, "minimal on helmets", &helmets);
+    let twenty = executor(&gpu, &twenty, "assets/scenes/courtyard.scene.ron");
+    frame(c, &gpu, "20 passes on courtyard", &twenty);
+
+    let plan = courtyard.plan.clone();
     c.bench_function("realize: minimal, new", |b| {
         b.iter(|| black_box(realize(&gpu.device, &plan, None)))
     });

@@ -1,14 +1,28 @@
 //! Render-pass attachments from a planned pass: which targets, with the load and store
-//! operations the compiler derived.
+//! operations the compiler derived. Built once per plan and kept by the pass, so a frame
+//! only points at them.
 
 use crate::resources::Bound;
 use kiln_graph::compile::usage::{Load, Store};
 use kiln_graph::desc::{Access, LoadOp};
 use kiln_graph::plan::PlannedPass;
 
-pub struct Attachments<'a> {
-    pub colors: Vec<Option<wgpu::RenderPassColorAttachment<'a>>>,
-    pub depth: Option<wgpu::RenderPassDepthStencilAttachment<'a>>,
+pub struct ColorTarget {
+    pub view: wgpu::TextureView,
+    pub resolve: Option<wgpu::TextureView>,
+    pub ops: wgpu::Operations<wgpu::Color>,
+}
+
+pub struct DepthTarget {
+    pub view: wgpu::TextureView,
+    /// `None` for a read-only depth attachment.
+    pub ops: Option<wgpu::Operations<f32>>,
+}
+
+#[derive(Default)]
+pub struct RenderTarget {
+    pub colors: Vec<ColorTarget>,
+    pub depth: Option<DepthTarget>,
     pub color_formats: Vec<wgpu::TextureFormat>,
     pub depth_format: Option<wgpu::TextureFormat>,
     pub depth_read_only: bool,
@@ -21,25 +35,37 @@ fn store(s: Option<Store>) -> wgpu::StoreOp {
     }
 }
 
-/// `lookup` finds a resource by name. DontCare loads become clears: wgpu's DontCare is an
-/// unsafe promise to overwrite every pixel, which a generic pass cannot make for its shader.
-pub fn attachments<'a>(
+impl RenderTarget {
+    /// One cleared and stored depth layer, as a shadow cascade draws into.
+    pub fn depth_only(view: wgpu::TextureView, format: wgpu::TextureFormat, clear: f32) -> Self {
+        RenderTarget {
+            depth: Some(DepthTarget {
+                view,
+                ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                }),
+            }),
+            depth_format: Some(format),
+            ..RenderTarget::default()
+        }
+    }
+}
+
+/// The attachments of a raster pass; `lookup` finds a resource by name. DontCare loads
+/// become clears: wgpu's DontCare is an unsafe promise to overwrite every pixel, which a
+/// generic pass cannot make for its shader.
+pub fn render_target<'a>(
     pass: &PlannedPass,
     lookup: impl Fn(&str) -> Option<Bound<'a>>,
-) -> Attachments<'a> {
-    let mut out = Attachments {
-        colors: Vec::new(),
-        depth: None,
-        color_formats: Vec::new(),
-        depth_format: None,
-        depth_read_only: false,
-    };
+) -> RenderTarget {
+    let mut out = RenderTarget::default();
     let resolve = pass
         .accesses
         .iter()
         .find(|a| a.access == Access::Resolve)
         .and_then(|a| match lookup(&a.resource) {
-            Some(Bound::Texture { view, .. }) => Some(view),
+            Some(Bound::Texture { view, .. }) => Some(view.clone()),
             _ => None,
         });
     for a in &pass.accesses {
@@ -59,15 +85,14 @@ pub fn attachments<'a>(
                     _ => wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
                 };
                 let multisampled = texture.sample_count() > 1;
-                out.colors.push(Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target: if multisampled { resolve } else { None },
+                out.colors.push(ColorTarget {
+                    view: view.clone(),
+                    resolve: if multisampled { resolve.clone() } else { None },
                     ops: wgpu::Operations {
                         load,
                         store: store(a.store),
                     },
-                }));
+                });
                 out.color_formats.push(texture.format());
             }
             Access::Depth(op) => {
@@ -76,21 +101,19 @@ pub fn attachments<'a>(
                     LoadOp::Load => wgpu::LoadOp::Load,
                     LoadOp::DontCare => wgpu::LoadOp::Clear(0.0),
                 };
-                out.depth = Some(wgpu::RenderPassDepthStencilAttachment {
-                    view,
-                    depth_ops: Some(wgpu::Operations {
+                out.depth = Some(DepthTarget {
+                    view: view.clone(),
+                    ops: Some(wgpu::Operations {
                         load,
                         store: store(a.store),
                     }),
-                    stencil_ops: None,
                 });
                 out.depth_format = Some(texture.format());
             }
             Access::DepthReadOnly => {
-                out.depth = Some(wgpu::RenderPassDepthStencilAttachment {
-                    view,
-                    depth_ops: None,
-                    stencil_ops: None,
+                out.depth = Some(DepthTarget {
+                    view: view.clone(),
+                    ops: None,
                 });
                 out.depth_format = Some(texture.format());
                 out.depth_read_only = true;

@@ -2,8 +2,9 @@
 //! loop that records them in schedule order with per-pass GPU timing.
 
 use crate::Gpu;
+use crate::commands::{Commands, encode};
 use crate::error::RenderError;
-use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::pass::{CreateContext, PassImpl};
 use crate::realize::{Realization, realize};
 use crate::registry::Registry;
 use crate::resources::ResourceTable;
@@ -79,29 +80,42 @@ impl Executor {
         })
     }
 
-    /// Record one frame's commands without submitting them: the executor's CPU work per
-    /// frame (benchmarked in `benches/executor.rs`).
-    pub fn record(&self, gpu: &Gpu) -> wgpu::CommandBuffer {
+    /// The executor's CPU work for one frame: every pass's commands, in schedule order,
+    /// into `out` (cleared first, its memory kept). No wgpu call is made here.
+    pub fn prepare<'a>(&'a self, out: &mut Commands<'a>) {
+        out.clear();
+        for (i, (pass, implementation)) in self.plan.passes.iter().zip(&self.passes).enumerate() {
+            let from = out.len();
+            implementation.record(pass, out);
+            if self.timer.is_some() {
+                out.stamp(from, i as u32);
+            }
+        }
+    }
+
+    /// Turn prepared commands into a command buffer: the wgpu side of recording a frame.
+    pub fn encode(&self, gpu: &Gpu, commands: &Commands<'_>) -> wgpu::CommandBuffer {
         let mut encoder = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("kiln frame"),
             });
-        for (i, (pass, implementation)) in self.plan.passes.iter().zip(&self.passes).enumerate() {
-            let mut rec = Recorder {
-                encoder: &mut encoder,
-                plan: &self.plan,
-                realization: &self.realization,
-                resources: &self.resources,
-                render_timestamps: self.timer.as_ref().map(|t| t.render_writes(i as u32)),
-                compute_timestamps: self.timer.as_ref().map(|t| t.compute_writes(i as u32)),
-            };
-            implementation.record(pass, &mut rec);
-        }
+        encode(
+            &mut encoder,
+            commands.as_slice(),
+            self.timer.as_ref().map(|t| t.query_set()),
+        );
         if let Some(t) = &self.timer {
             t.resolve(&mut encoder, self.plan.passes.len() as u32);
         }
         encoder.finish()
+    }
+
+    /// Record one frame's commands without submitting them.
+    pub fn record(&self, gpu: &Gpu) -> wgpu::CommandBuffer {
+        let mut commands = Commands::default();
+        self.prepare(&mut commands);
+        self.encode(gpu, &commands)
     }
 
     /// Record and submit one frame; wait for it and return the pass times (empty when the

@@ -3,6 +3,7 @@
 
 pub mod attachments;
 pub mod cascades;
+pub mod commands;
 pub mod device;
 pub mod error;
 pub mod executor;

@@ -43,20 +43,8 @@ impl PassTimer {
         })
     }
 
-    pub fn render_writes(&self, pass: u32) -> wgpu::RenderPassTimestampWrites<'_> {
-        wgpu::RenderPassTimestampWrites {
-            query_set: &self.query_set,
-            beginning_of_pass_write_index: Some(pass * 2),
-            end_of_pass_write_index: Some(pass * 2 + 1),
-        }
-    }
-
-    pub fn compute_writes(&self, pass: u32) -> wgpu::ComputePassTimestampWrites<'_> {
-        wgpu::ComputePassTimestampWrites {
-            query_set: &self.query_set,
-            beginning_of_pass_write_index: Some(pass * 2),
-            end_of_pass_write_index: Some(pass * 2 + 1),
-        }
+    pub fn query_set(&self) -> &wgpu::QuerySet {
+        &self.query_set
     }
 
     /// Record the resolve at the end of the frame's encoder.

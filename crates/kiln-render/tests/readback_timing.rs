@@ -43,7 +43,11 @@ fn cleared(
                 },
             })],
             depth_stencil_attachment: None,
-            timestamp_writes: timer.map(|t| t.render_writes(0)),
+            timestamp_writes: timer.map(|t| wgpu::RenderPassTimestampWrites {
+                query_set: t.query_set(),
+                beginning_of_pass_write_index: Some(0),
+                end_of_pass_write_index: Some(1),
+            }),
             occlusion_query_set: None,
             multiview_mask: None,
         });

@@ -1,8 +1,9 @@
 //! `blit`: draw one sampled texture into a color attachment, scaling and converting format.
 
 use super::triangle::{Stage, triangle_pipeline};
-use crate::attachments::attachments;
-use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::attachments::RenderTarget;
+use crate::commands::{Command, Commands};
+use crate::pass::{CreateContext, PassImpl};
 use crate::resources::Bound;
 use kiln_graph::compile::validate::ParamValue;
 use kiln_graph::desc::Access;
@@ -28,6 +29,7 @@ struct Out { @builtin(position) position: vec4<f32>, @location(0) uv: vec2<f32> 
 struct Blit {
     pipeline: wgpu::RenderPipeline,
     bind_group: wgpu::BindGroup,
+    target: RenderTarget,
 }
 
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
@@ -108,7 +110,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         label: Some("kiln blit"),
         source: wgpu::ShaderSource::Wgsl(SHADER.into()),
     });
-    let targets = attachments(pass, |n| ctx.resource(n));
+    let targets = ctx.render_target(pass);
     let pipeline = triangle_pipeline(
         device,
         &pass.name,
@@ -127,14 +129,22 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     Ok(Box::new(Blit {
         pipeline,
         bind_group,
+        target: targets,
     }))
 }
 
 impl PassImpl for Blit {
-    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
-        let mut rp = rec.begin_raster(pass);
-        rp.set_pipeline(&self.pipeline);
-        rp.set_bind_group(0, &self.bind_group, &[]);
-        rp.draw(0..3, 0..1);
+    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+        out.push(Command::BeginRender {
+            label: &pass.name,
+            target: &self.target,
+            stamps: Default::default(),
+        });
+        out.push(Command::RenderPipeline(&self.pipeline));
+        out.push(Command::BindGroup(0, &self.bind_group));
+        out.push(Command::Draw {
+            vertices: 0..3,
+            instances: 0..1,
+        });
     }
 }

@@ -4,7 +4,8 @@
 //! workgroup size.
 
 use super::generic_bindings::{GenericBindings, bindings};
-use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::commands::{Command, Commands};
+use crate::pass::{CreateContext, PassImpl};
 use crate::resources::Bound;
 use kiln_graph::plan::PlannedPass;
 
@@ -82,19 +83,16 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
 }
 
 impl PassImpl for Compute {
-    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
-        let mut cp = rec
-            .encoder
-            .begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some(&pass.name),
-                timestamp_writes: rec.compute_timestamps.take(),
-            });
-        cp.set_pipeline(&self.pipeline);
+    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+        out.push(Command::BeginCompute {
+            label: &pass.name,
+            stamps: Default::default(),
+        });
+        out.push(Command::ComputePipeline(&self.pipeline));
         for (index, group) in &self.groups {
-            cp.set_bind_group(*index, group, &[]);
+            out.push(Command::BindGroup(*index, group));
         }
-        let [x, y, z] = self.workgroups;
-        cp.dispatch_workgroups(x, y, z);
+        out.push(Command::Dispatch(self.workgroups));
     }
 }
 

@@ -1,50 +1,78 @@
 //! `copy`: one texture or buffer into another of the same size and format.
 
-use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::commands::{Command, Commands};
+use crate::pass::{CreateContext, PassImpl};
 use crate::resources::Bound;
 use kiln_graph::desc::Access;
 use kiln_graph::plan::PlannedPass;
 
-struct Copy {
-    src: String,
-    dst: String,
+enum Copy {
+    Texture {
+        src: wgpu::Texture,
+        dst: wgpu::Texture,
+    },
+    Buffer {
+        src: wgpu::Buffer,
+        src_offset: u64,
+        dst: wgpu::Buffer,
+        dst_offset: u64,
+        size: u64,
+    },
 }
 
-pub fn create(_: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
+pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
     let find = |access| {
         pass.accesses
             .iter()
             .find(|a| a.access == access)
-            .map(|a| a.resource.to_string())
+            .and_then(|a| ctx.resource(&a.resource))
     };
     match (find(Access::CopySrc), find(Access::CopyDst)) {
-        (Some(src), Some(dst)) => Ok(Box::new(Copy { src, dst })),
-        _ => Err("a copy pass needs a CopySrc read and a CopyDst write".into()),
+        (Some(Bound::Texture { texture: s, .. }), Some(Bound::Texture { texture: d, .. })) => {
+            Ok(Box::new(Copy::Texture {
+                src: s.clone(),
+                dst: d.clone(),
+            }))
+        }
+        (
+            Some(Bound::Buffer {
+                buffer: src,
+                offset: src_offset,
+                size,
+            }),
+            Some(Bound::Buffer {
+                buffer: dst,
+                offset: dst_offset,
+                ..
+            }),
+        ) => Ok(Box::new(Copy::Buffer {
+            src: src.clone(),
+            src_offset,
+            dst: dst.clone(),
+            dst_offset,
+            size,
+        })),
+        _ => Err("a copy pass needs a CopySrc read and a CopyDst write of the same type".into()),
     }
 }
 
 impl PassImpl for Copy {
-    fn record(&self, _: &PlannedPass, rec: &mut Recorder<'_>) {
-        match (rec.resource(&self.src), rec.resource(&self.dst)) {
-            (Some(Bound::Texture { texture: s, .. }), Some(Bound::Texture { texture: d, .. })) => {
-                rec.encoder
-                    .copy_texture_to_texture(s.as_image_copy(), d.as_image_copy(), s.size());
-            }
-            (
-                Some(Bound::Buffer {
-                    buffer: s,
-                    offset: so,
-                    size,
-                }),
-                Some(Bound::Buffer {
-                    buffer: d,
-                    offset: doff,
-                    ..
-                }),
-            ) => {
-                rec.encoder.copy_buffer_to_buffer(s, so, d, doff, size);
-            }
-            _ => unreachable!("the compiler checked that copy endpoints match"),
-        }
+    fn record<'a>(&'a self, _: &'a PlannedPass, out: &mut Commands<'a>) {
+        out.push(match self {
+            Copy::Texture { src, dst } => Command::CopyTexture { src, dst },
+            Copy::Buffer {
+                src,
+                src_offset,
+                dst,
+                dst_offset,
+                size,
+            } => Command::CopyBuffer {
+                src,
+                src_offset: *src_offset,
+                dst,
+                dst_offset: *dst_offset,
+                size: *size,
+            },
+        });
     }
 }

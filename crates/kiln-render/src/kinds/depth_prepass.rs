@@ -2,9 +2,10 @@
 //! the depth test. Masked materials run a fragment shader that discards below the cutoff.
 
 use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, draw_set, pipeline, reversed_z};
-use crate::attachments::attachments;
+use crate::attachments::RenderTarget;
+use crate::commands::{Command, Commands};
 use crate::frustum::Frustum;
-use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::pass::{CreateContext, PassImpl};
 use crate::scene_gpu::GpuScene;
 use kiln_graph::plan::PlannedPass;
 use std::sync::Arc;
@@ -13,13 +14,14 @@ struct DepthPrepass {
     scene: Arc<GpuScene>,
     sets: Vec<SetPipelines>,
     frustum: Frustum,
+    target: RenderTarget,
 }
 
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
     let scene = ctx.scene.ok_or("a depth prepass needs a scene")?.clone();
     let device = &ctx.gpu.device;
     let module = crate::scene_shaders::scene_module(device, "scene/prepass.wgsl")?;
-    let targets = attachments(pass, |n| ctx.resource(n));
+    let targets = ctx.render_target(pass);
     let depth_format = targets
         .depth_format
         .ok_or("a depth prepass writes a depth attachment")?;
@@ -68,16 +70,21 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         scene,
         sets,
         frustum,
+        target: targets,
     }))
 }
 
 impl PassImpl for DepthPrepass {
-    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
-        let mut rp = rec.begin_raster(pass);
-        rp.set_bind_group(0, &self.scene.frame, &[]);
+    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+        out.push(Command::BeginRender {
+            label: &pass.name,
+            target: &self.target,
+            stamps: Default::default(),
+        });
+        out.push(Command::BindGroup(0, &self.scene.frame));
         for set in &self.sets {
             draw_set(
-                &mut rp,
+                out,
                 &self.scene,
                 set,
                 &self.frustum,

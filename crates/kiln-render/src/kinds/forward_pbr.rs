@@ -3,9 +3,10 @@
 //! After a depth prepass it tests depth for equality, so each pixel is shaded once.
 
 use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, draw_set, pipeline, reversed_z};
-use crate::attachments::attachments;
+use crate::attachments::RenderTarget;
+use crate::commands::{Command, Commands};
 use crate::frustum::Frustum;
-use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::pass::{CreateContext, PassImpl};
 use crate::resources::Bound;
 use crate::scene_gpu::bytes::Bytes;
 use crate::scene_gpu::{GpuScene, textures};
@@ -21,6 +22,7 @@ struct ForwardPbr {
     frustum: Frustum,
     /// Draw order, fixed for the plan's view: back to front for blended meshes.
     order: Vec<usize>,
+    target: RenderTarget,
 }
 
 fn param(pass: &PlannedPass, name: &str) -> Option<ParamValue> {
@@ -144,7 +146,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let device = &ctx.gpu.device;
     let queue = &ctx.gpu.queue;
     let module = crate::scene_shaders::scene_module(device, "scene/forward.wgsl")?;
-    let targets = attachments(pass, |n| ctx.resource(n));
+    let targets = ctx.render_target(pass);
     if targets.color_formats.len() != 1 {
         return Err("forward shading writes exactly one color attachment here".into());
     }
@@ -304,6 +306,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         inputs,
         frustum,
         order,
+        target: targets,
     }))
 }
 
@@ -322,13 +325,17 @@ fn draw_order(scene: &GpuScene, back_to_front: bool) -> Vec<usize> {
 }
 
 impl PassImpl for ForwardPbr {
-    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
-        let mut rp = rec.begin_raster(pass);
-        rp.set_bind_group(0, &self.scene.frame, &[]);
-        rp.set_bind_group(2, &self.inputs, &[]);
+    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+        out.push(Command::BeginRender {
+            label: &pass.name,
+            target: &self.target,
+            stamps: Default::default(),
+        });
+        out.push(Command::BindGroup(0, &self.scene.frame));
+        out.push(Command::BindGroup(2, &self.inputs));
         for set in &self.sets {
             draw_set(
-                &mut rp,
+                out,
                 &self.scene,
                 set,
                 &self.frustum,

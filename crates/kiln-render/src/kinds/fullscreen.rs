@@ -4,13 +4,15 @@
 
 use super::generic_bindings::{GenericBindings, bindings};
 use super::triangle::{Stage, triangle_pipeline};
-use crate::attachments::attachments;
-use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::attachments::RenderTarget;
+use crate::commands::{Command, Commands};
+use crate::pass::{CreateContext, PassImpl};
 use kiln_graph::plan::PlannedPass;
 
 struct Fullscreen {
     pipeline: wgpu::RenderPipeline,
     groups: Vec<(u32, wgpu::BindGroup)>,
+    target: RenderTarget,
 }
 
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
@@ -37,7 +39,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         bindings(ctx, pass, interface, wgpu::ShaderStages::FRAGMENT)?;
     let layout_refs: Vec<Option<&wgpu::BindGroupLayout>> =
         layouts.iter().map(|l| l.as_ref()).collect();
-    let targets = attachments(pass, |n| ctx.resource(n));
+    let targets = ctx.render_target(pass);
     let pipeline = triangle_pipeline(
         device,
         &pass.name,
@@ -53,16 +55,27 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         &targets.color_formats,
         None,
     );
-    Ok(Box::new(Fullscreen { pipeline, groups }))
+    Ok(Box::new(Fullscreen {
+        pipeline,
+        groups,
+        target: targets,
+    }))
 }
 
 impl PassImpl for Fullscreen {
-    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
-        let mut rp = rec.begin_raster(pass);
-        rp.set_pipeline(&self.pipeline);
+    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+        out.push(Command::BeginRender {
+            label: &pass.name,
+            target: &self.target,
+            stamps: Default::default(),
+        });
+        out.push(Command::RenderPipeline(&self.pipeline));
         for (index, group) in &self.groups {
-            rp.set_bind_group(*index, group, &[]);
+            out.push(Command::BindGroup(*index, group));
         }
-        rp.draw(0..3, 0..1);
+        out.push(Command::Draw {
+            vertices: 0..3,
+            instances: 0..1,
+        });
     }
 }

@@ -1,6 +1,7 @@
 //! What the scene pass kinds share: drawing the scene's primitives with per-view frustum
 //! culling, and building their pipelines.
 
+use crate::commands::{Command, Commands};
 use crate::frustum::Frustum;
 use crate::scene_gpu::{GpuScene, vertex_layout};
 use kiln_scene::material::AlphaMode;
@@ -95,10 +96,10 @@ pub struct SetPipelines {
 }
 
 /// Draw every primitive of `set` that the frustum of `clip_from_world` can see.
-pub fn draw_set(
-    rp: &mut wgpu::RenderPass<'_>,
-    scene: &GpuScene,
-    pipelines: &SetPipelines,
+pub fn draw_set<'a>(
+    out: &mut Commands<'a>,
+    scene: &'a GpuScene,
+    pipelines: &'a SetPipelines,
     frustum: &Frustum,
     order: impl IntoIterator<Item = usize>,
 ) {
@@ -110,17 +111,20 @@ pub fn draw_set(
             continue;
         }
         if bound != Some(m.double_sided) {
-            rp.set_pipeline(if m.double_sided {
+            out.push(Command::RenderPipeline(if m.double_sided {
                 &pipelines.double_sided
             } else {
                 &pipelines.culled
-            });
+            }));
             bound = Some(m.double_sided);
         }
-        rp.set_bind_group(1, &m.bind_group, &[]);
-        rp.set_vertex_buffer(0, d.vertices.slice(..));
-        rp.set_index_buffer(d.indices.slice(..), wgpu::IndexFormat::Uint32);
-        rp.draw_indexed(0..d.index_count, 0, d.instance..d.instance + 1);
+        out.push(Command::BindGroup(1, &m.bind_group));
+        out.push(Command::VertexBuffer(0, &d.vertices));
+        out.push(Command::IndexBuffer(&d.indices, wgpu::IndexFormat::Uint32));
+        out.push(Command::DrawIndexed {
+            indices: 0..d.index_count,
+            instances: d.instance..d.instance + 1,
+        });
     }
 }
 

@@ -3,9 +3,11 @@
 //! adapter allows, so casters in front of a cascade's near plane still cast.
 
 use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, draw_set, pipeline};
+use crate::attachments::RenderTarget;
 use crate::cascades::{CascadeSettings, fit};
+use crate::commands::{Command, Commands};
 use crate::frustum::Frustum;
-use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::pass::{CreateContext, PassImpl};
 use crate::resources::Bound;
 use crate::scene_gpu::GpuScene;
 use kiln_graph::compile::validate::ParamValue;
@@ -16,9 +18,8 @@ use std::sync::Arc;
 struct ShadowCascades {
     scene: Arc<GpuScene>,
     sets: Vec<SetPipelines>,
-    /// Per cascade: its frame bind group, its layer's view and its frustum.
-    cascades: Vec<(wgpu::BindGroup, wgpu::TextureView, Frustum)>,
-    clear: f32,
+    /// Per cascade: its frame bind group, its layer as a target and its frustum.
+    cascades: Vec<(wgpu::BindGroup, RenderTarget, Frustum)>,
 }
 
 fn number(pass: &PlannedPass, name: &str) -> Option<f32> {
@@ -129,7 +130,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
                 });
                 (
                     scene.frame_for(device, *m),
-                    view,
+                    RenderTarget::depth_only(view, texture.format(), clear),
                     Frustum::from_clip(*m, false),
                 )
             })
@@ -140,60 +141,21 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         scene,
         sets,
         cascades,
-        clear,
     }))
 }
 
 impl PassImpl for ShadowCascades {
-    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
-        let mut timestamps = rec.render_timestamps.take();
-        for (i, (frame, view, frustum)) in self.cascades.iter().enumerate() {
-            // The pass's time spans every cascade: start in the first, end in the last.
-            let first = i == 0;
-            let last = i + 1 == self.cascades.len();
-            let writes = timestamps.as_ref().filter(|_| first || last).map(|t| {
-                wgpu::RenderPassTimestampWrites {
-                    query_set: t.query_set,
-                    beginning_of_pass_write_index: if first {
-                        t.beginning_of_pass_write_index
-                    } else {
-                        None
-                    },
-                    end_of_pass_write_index: if last {
-                        t.end_of_pass_write_index
-                    } else {
-                        None
-                    },
-                }
+    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+        for (frame, target, frustum) in &self.cascades {
+            out.push(Command::BeginRender {
+                label: &pass.name,
+                target,
+                stamps: Default::default(),
             });
-            let mut rp = rec.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some(&pass.name),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(self.clear),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: writes,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            rp.set_bind_group(0, frame, &[]);
+            out.push(Command::BindGroup(0, frame));
             for set in &self.sets {
-                draw_set(
-                    &mut rp,
-                    &self.scene,
-                    set,
-                    frustum,
-                    0..self.scene.draws.len(),
-                );
+                draw_set(out, &self.scene, set, frustum, 0..self.scene.draws.len());
             }
-        }
-        if self.cascades.is_empty() {
-            timestamps.take();
         }
     }
 }

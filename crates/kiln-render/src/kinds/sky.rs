@@ -3,8 +3,9 @@
 
 use super::scene_common::reversed_z;
 use super::triangle::{Stage, triangle_pipeline};
-use crate::attachments::attachments;
-use crate::pass::{CreateContext, PassImpl, Recorder};
+use crate::attachments::RenderTarget;
+use crate::commands::{Command, Commands};
+use crate::pass::{CreateContext, PassImpl};
 use crate::scene_gpu::bytes::Bytes;
 use crate::scene_gpu::{GpuScene, textures};
 use kiln_graph::compile::validate::ParamValue;
@@ -16,6 +17,7 @@ struct Sky {
     scene: Arc<GpuScene>,
     pipeline: wgpu::RenderPipeline,
     group: wgpu::BindGroup,
+    target: RenderTarget,
 }
 
 fn f32_param(pass: &PlannedPass, name: &str, default: f32) -> f32 {
@@ -30,7 +32,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let device = &ctx.gpu.device;
     let queue = &ctx.gpu.queue;
     let module = crate::scene_shaders::scene_module(device, "scene/sky.wgsl")?;
-    let targets = attachments(pass, |n| ctx.resource(n));
+    let targets = ctx.render_target(pass);
     let reversed = reversed_z(&scene);
     let black = textures::solid(
         device,
@@ -142,15 +144,23 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         scene,
         pipeline,
         group,
+        target: targets,
     }))
 }
 
 impl PassImpl for Sky {
-    fn record(&self, pass: &PlannedPass, rec: &mut Recorder<'_>) {
-        let mut rp = rec.begin_raster(pass);
-        rp.set_pipeline(&self.pipeline);
-        rp.set_bind_group(0, &self.scene.frame, &[]);
-        rp.set_bind_group(1, &self.group, &[]);
-        rp.draw(0..3, 0..1);
+    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+        out.push(Command::BeginRender {
+            label: &pass.name,
+            target: &self.target,
+            stamps: Default::default(),
+        });
+        out.push(Command::RenderPipeline(&self.pipeline));
+        out.push(Command::BindGroup(0, &self.scene.frame));
+        out.push(Command::BindGroup(1, &self.group));
+        out.push(Command::Draw {
+            vertices: 0..3,
+            instances: 0..1,
+        });
     }
 }
