@@ -93,7 +93,8 @@ enum Command {
         /// Frames to render; the times printed are the last frame's.
         #[arg(long, default_value = "1")]
         frames: u32,
-        /// Also write this resource as `<output>.<NAME>.png` (repeatable).
+        /// Also write this resource as `<output>.<NAME>.png`; `NAME.exr` writes
+        /// `<output>.<NAME>.exr` with linear float values at full precision (repeatable).
         #[arg(long)]
         dump: Vec<String>,
         /// Where generic passes' shaders are.

@@ -49,7 +49,11 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         width: args.size.0,
         height: args.size.1,
         features: scene.features(),
-        read_back: args.dump.clone(),
+        read_back: args
+            .dump
+            .iter()
+            .map(|d| dump_request(d).0.to_string())
+            .collect(),
         ..CompileOptions::default()
     };
     let plan = compile(&desc, &options, &mut diags);
@@ -99,9 +103,14 @@ pub fn render(args: &RenderArgs) -> ExitCode {
     if let Err(e) = save_png(&gpu, &exec, &output, &args.output) {
         return fail(2, e);
     }
-    for name in &args.dump {
-        let path = dump_path(&args.output, name);
-        if let Err(e) = save_png(&gpu, &exec, name, &path) {
+    for request in &args.dump {
+        let (name, format) = dump_request(request);
+        let path = dump_path(&args.output, name, format);
+        let saved = match format {
+            DumpFormat::Png => save_png(&gpu, &exec, name, &path),
+            DumpFormat::Exr => save_exr(&gpu, &exec, name, &path),
+        };
+        if let Err(e) = saved {
             return fail(2, e);
         }
         println!("dumped `{name}` to {}", path.display());
@@ -109,19 +118,64 @@ pub fn render(args: &RenderArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-fn dump_path(output: &Path, name: &str) -> PathBuf {
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum DumpFormat {
+    Png,
+    Exr,
+}
+
+/// `NAME`, `NAME.png` or `NAME.exr`.
+fn dump_request(request: &str) -> (&str, DumpFormat) {
+    if let Some(name) = request.strip_suffix(".exr") {
+        (name, DumpFormat::Exr)
+    } else {
+        (
+            request.strip_suffix(".png").unwrap_or(request),
+            DumpFormat::Png,
+        )
+    }
+}
+
+fn dump_path(output: &Path, name: &str, format: DumpFormat) -> PathBuf {
     let stem = output
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "frame".into());
-    output.with_file_name(format!("{stem}.{name}.png"))
+    let extension = match format {
+        DumpFormat::Png => "png",
+        DumpFormat::Exr => "exr",
+    };
+    output.with_file_name(format!("{stem}.{name}.{extension}"))
+}
+
+fn texture<'e>(exec: &'e Executor, name: &str) -> Result<&'e kiln_render::wgpu::Texture, String> {
+    exec.texture(name).ok_or_else(|| {
+        let names: Vec<&str> = exec
+            .plan
+            .resources
+            .iter()
+            .filter(|r| exec.texture(&r.name).is_some())
+            .map(|r| &*r.name)
+            .collect();
+        format!(
+            "`{name}` is not a texture of this plan; its textures are: {}",
+            names.join(", ")
+        )
+    })
+}
+
+fn save_exr(gpu: &Gpu, exec: &Executor, name: &str, path: &Path) -> Result<(), String> {
+    let image = read_texture(gpu, texture(exec, name)?).map_err(|e| e.to_string())?;
+    let rgba = image.to_rgba_f32().map_err(|e| e.to_string())?;
+    let buffer = image::Rgba32FImage::from_raw(image.width, image.height, rgba)
+        .ok_or("the texture's size and its texels disagree")?;
+    image::DynamicImage::ImageRgba32F(buffer)
+        .save_with_format(path, image::ImageFormat::OpenExr)
+        .map_err(|e| format!("cannot write `{}`: {e}", path.display()))
 }
 
 fn save_png(gpu: &Gpu, exec: &Executor, name: &str, path: &Path) -> Result<(), String> {
-    let texture = exec
-        .texture(name)
-        .ok_or_else(|| format!("`{name}` is not a texture of this plan"))?;
-    let image = read_texture(gpu, texture).map_err(|e| e.to_string())?;
+    let image = read_texture(gpu, texture(exec, name)?).map_err(|e| e.to_string())?;
     let rgba = image.to_rgba8().map_err(|e| e.to_string())?;
     image::save_buffer(
         path,

@@ -293,6 +293,10 @@ fn render_writes_a_frame_and_prints_pass_times() {
         "160x90",
         "--dump",
         "hdr",
+        "--dump",
+        "hdr.exr",
+        "--dump",
+        "depth.exr",
     ]);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert_eq!(
@@ -311,10 +315,26 @@ fn render_writes_a_frame_and_prints_pass_times() {
     }
     let png = std::fs::read(&out).expect("frame written");
     assert_eq!(&png[1..4], b"PNG");
+    let dumped =
+        |name: &str| out.with_file_name(format!("kiln-render-{}.{name}", std::process::id()));
+    assert!(dumped("hdr.png").exists());
+    // The EXR keeps what the PNG clamps: the sun-lit HDR target goes above 1.
+    let hdr = image::open(dumped("hdr.exr"))
+        .expect("hdr.exr")
+        .to_rgba32f();
+    assert_eq!(hdr.dimensions(), (160, 90));
+    assert!(hdr.pixels().all(|p| p.0.iter().all(|c| c.is_finite())));
+    assert!(hdr.pixels().any(|p| p.0[..3].iter().any(|&c| c > 1.0)));
+    // Reversed-Z depth: everything in 0..=1, the sky at 0, geometry nearer than it.
+    let depth = image::open(dumped("depth.exr"))
+        .expect("depth.exr")
+        .to_rgba32f();
     assert!(
-        out.with_file_name(format!("kiln-render-{}.hdr.png", std::process::id()))
-            .exists()
+        depth
+            .pixels()
+            .all(|p| (0.0..=1.0).contains(&p.0[0]) && p.0[0] == p.0[1])
     );
+    assert!(depth.pixels().any(|p| p.0[0] == 0.0) && depth.pixels().any(|p| p.0[0] > 0.0));
 }
 
 #[test]

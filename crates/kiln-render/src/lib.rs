@@ -17,10 +17,13 @@ pub mod registry;
 pub mod resources;
 pub mod scene_gpu;
 pub mod scene_shaders;
+pub mod texel_decode;
 pub mod texture_bytes;
 pub mod timing;
 
 pub use device::{Gpu, GpuError};
+/// The wgpu this crate is built on, for callers that name its types.
+pub use wgpu;
 pub use error::RenderError;
 pub use executor::{Executor, ExecutorInputs, FrameTimes};
 pub use realize::{Realization, RealizeStats};

@@ -133,8 +133,15 @@ fn srgb_encode(linear: f32) -> u8 {
 }
 
 impl TexelImage {
-    /// 8-bit RGBA as stored in a PNG. sRGB formats keep their encoded bytes; float formats
-    /// are clamped to 0..1 and sRGB-encoded; single channels are shown as grey.
+    /// Linear RGBA floats at full precision, as written to EXR.
+    pub fn to_rgba_f32(&self) -> Result<Vec<f32>, ReadbackError> {
+        let texels = crate::texel_decode::decode_texels(self.format, &self.bytes)
+            .ok_or(ReadbackError::UnsupportedFormat(self.format))?;
+        Ok(texels.into_iter().flatten().collect())
+    }
+
+    /// 8-bit RGBA as stored in a PNG. 8-bit RGBA formats keep their bytes; every other
+    /// format is decoded (`texel_decode`), clamped to 0..1 and sRGB-encoded.
     pub fn to_rgba8(&self) -> Result<Vec<u8>, ReadbackError> {
         use wgpu::TextureFormat as F;
         let n = (self.width * self.height) as usize;
@@ -146,29 +153,18 @@ impl TexelImage {
                     out.extend_from_slice(&[p[2], p[1], p[0], p[3]]);
                 }
             }
-            F::R8Unorm => {
-                for &v in &self.bytes {
-                    out.extend_from_slice(&[v, v, v, 255]);
-                }
-            }
-            F::Rgba16Float => {
-                for p in self.bytes.chunks_exact(8) {
-                    let c = |i: usize| f16_to_f32(u16::from_le_bytes([p[2 * i], p[2 * i + 1]]));
+            other => {
+                let texels = crate::texel_decode::decode_texels(other, &self.bytes)
+                    .ok_or(ReadbackError::UnsupportedFormat(other))?;
+                for [r, g, b, a] in texels {
                     out.extend_from_slice(&[
-                        srgb_encode(c(0)),
-                        srgb_encode(c(1)),
-                        srgb_encode(c(2)),
-                        (c(3).clamp(0.0, 1.0) * 255.0 + 0.5) as u8,
+                        srgb_encode(r),
+                        srgb_encode(g),
+                        srgb_encode(b),
+                        (a.clamp(0.0, 1.0) * 255.0 + 0.5) as u8,
                     ]);
                 }
             }
-            F::R32Float | F::Depth32Float => {
-                for p in self.bytes.chunks_exact(4) {
-                    let v = srgb_encode(f32::from_le_bytes([p[0], p[1], p[2], p[3]]));
-                    out.extend_from_slice(&[v, v, v, 255]);
-                }
-            }
-            other => return Err(ReadbackError::UnsupportedFormat(other)),
         }
         Ok(out)
     }
