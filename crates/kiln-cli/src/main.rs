@@ -334,6 +334,16 @@ fn validate(
         }
         io_error |= diags.items.iter().any(|d| d.code == "io");
         diags.sort();
+        // A file that several graphs extend is checked with each of them: report each of
+        // its problems once.
+        let place = |d: &kiln_graph::Diagnostic| {
+            let span = d
+                .span
+                .map(|s| (sources.get(s.file).name.clone(), s.start, s.end));
+            (d.severity, d.code, d.message.clone(), span)
+        };
+        let seen: std::collections::HashSet<_> = all.items.iter().map(place).collect();
+        diags.items.retain(|d| !seen.contains(&place(d)));
         all.extend(diags);
     }
     print_diagnostics(&all, &sources, format, true);

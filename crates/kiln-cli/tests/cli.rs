@@ -358,3 +358,39 @@ fn render_refuses_graphs_with_unimplemented_passes() {
         "{err}"
     );
 }
+
+#[test]
+fn a_problem_in_a_file_several_graphs_extend_is_reported_once() {
+    let dir = std::env::temp_dir().join(format!("kiln-extends-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("base.graph.ron"),
+        r#"Graph(name: "base", output: "ldr", resources: {"ldr": Texture(format: Rgba8UnormSrgb)},
+    passes: [Pass(name: "post", kind: "fullscreen", shader: "not_yet.wgsl", entry: "fs_main", writes: {"ldr": Color(DontCare)})])"#,
+    )
+    .unwrap();
+    for child in ["a", "b"] {
+        std::fs::write(
+            dir.join(format!("{child}.graph.ron")),
+            format!(r#"Graph(name: "{child}", extends: "base.graph.ron")"#),
+        )
+        .unwrap();
+    }
+    let o = kiln(&["validate", "--format", "json", dir.to_str().unwrap()]);
+    let all: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON diagnostics");
+    let missing: Vec<&serde_json::Value> = all
+        .as_array()
+        .expect("an array")
+        .iter()
+        .filter(|d| d["code"] == "missing-shader")
+        .collect();
+    // Three graphs load base.graph.ron; its one missing shader is one warning.
+    assert_eq!(missing.len(), 1, "{all:#}");
+    assert!(
+        missing[0]["file"]
+            .as_str()
+            .unwrap()
+            .ends_with("base.graph.ron")
+    );
+    assert_eq!(missing[0]["line"], 2);
+}

@@ -22,9 +22,9 @@ pub mod texture_bytes;
 pub mod timing;
 
 pub use device::{Gpu, GpuError};
-/// The wgpu this crate is built on, for callers that name its types.
-pub use wgpu;
 pub use error::RenderError;
 pub use executor::{Executor, ExecutorInputs, FrameTimes};
 pub use realize::{Realization, RealizeStats};
 pub use registry::Registry;
+/// The wgpu this crate is built on, for callers that name its types.
+pub use wgpu;
