@@ -1,0 +1,15 @@
+//! CPU ground truth for Kiln's GPU techniques: everything in f64, from the published
+//! formulas, so a GPU result can be measured against it.
+//!
+//! - [`tonemap`]: the display tone curves and the color helpers around them, as the
+//!   tonemap pass applies them.
+//! - [`brdf`]: the forward pass's Cook-Torrance + Lambert BRDF, and its directional albedo
+//!   by quadrature.
+//! - [`irradiance`]: diffuse irradiance of an equirectangular radiance map, exactly and by
+//!   nine spherical-harmonic coefficients.
+//! - [`quadrature`]: the deterministic integration rules the others use.
+
+pub mod brdf;
+pub mod irradiance;
+pub mod quadrature;
+pub mod tonemap;
