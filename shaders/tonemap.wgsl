@@ -30,7 +30,11 @@ struct TonemapParams {
 
 @fragment
 fn fs_main(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {
-    var hdr = textureSampleLevel(scene, samplers::linear_clamp, uv, 0.0).rgb;
+    // The texel under the pixel, loaded rather than filtered: a filter weighs an inf or NaN
+    // neighbor by 0, and 0 * inf is NaN, so one bad texel would blacken those around it.
+    let size = textureDimensions(scene);
+    let texel = min(vec2<u32>(uv * vec2<f32>(size)), size - 1u);
+    var hdr = textureLoad(scene, texel, 0).rgb;
     if params.has_bloom != 0u {
         let glow = textureSampleLevel(bloom, samplers::linear_clamp, uv, 0.0).rgb;
         hdr = mix(hdr, glow, params.bloom_strength);

@@ -1,0 +1,143 @@
+//! The tonemap pass on the GPU against the f64 curves of kiln-reference, on the inputs that
+//! break tone curves: zero, subnormal halves, the half-float maximum, inf, NaN and negative
+//! values, each next to ordinary ones so that a bad texel cannot leak into its neighbors.
+
+use kiln_graph::{CompileOptions, Diagnostics, Sources, compile, parse_graph_text};
+use kiln_reference::tonemap::{Operator, sanitize_hdr, srgb_encode, tonemap};
+use kiln_render::generic::GenericShaders;
+use kiln_render::readback::read_texture;
+use kiln_render::{Executor, ExecutorInputs, Gpu, kinds};
+use std::path::Path;
+
+fn gpu() -> Gpu {
+    Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"))
+}
+
+/// Inputs, all exactly representable as halves (or special), in the order written.
+const INPUTS: &[[f32; 3]] = &[
+    [0.0, 0.0, 0.0],
+    [5.960_464_5e-8, 1.0e-3, 0.18],
+    [0.18, 0.18, 0.18],
+    [1.0, 0.5, 0.25],
+    [f32::INFINITY, 1.0, 0.0],
+    [0.5, 0.5, 0.5],
+    [f32::NAN, 0.25, 2.0],
+    [4.0, 4.0, 4.0],
+    [-1.0, -0.5, 0.75],
+    [f32::NEG_INFINITY, 16.0, 0.1],
+    [65504.0, 65504.0, 65504.0],
+    [0.02, 0.08, 0.3],
+    [100.0, 10.0, 1.0],
+    [0.75, 0.76, 0.77],
+    [8.0, 0.0, 0.0],
+    [0.0, 0.0, 1000.0],
+];
+
+fn f32_to_f16(v: f32) -> u16 {
+    // The inputs are halves already (or inf/NaN), so truncating the mantissa is exact.
+    let bits = v.to_bits();
+    let sign = ((bits >> 16) & 0x8000) as u16;
+    if v.is_nan() {
+        return 0x7e00;
+    }
+    if v.is_infinite() {
+        return sign | 0x7c00;
+    }
+    let a = v.abs();
+    if a == 0.0 {
+        return sign;
+    }
+    if a < 6.103_515_6e-5 {
+        return sign | (a / 5.960_464_5e-8).round() as u16;
+    }
+    let exp = ((bits >> 23) & 0xff) as i32 - 127 + 15;
+    sign | ((exp as u16) << 10) | ((bits >> 13) & 0x3ff) as u16
+}
+
+fn run(operator: u32, exposure_ev: f32) -> Vec<u8> {
+    let text = format!(
+        r#"Graph(name: "t", output: "ldr", resources: {{
+        "hdr": Texture(format: Rgba16Float, size: Output, origin: Imported),
+        "ldr": Texture(format: Rgba8UnormSrgb, size: Output),
+    }}, passes: [
+        Pass(name: "tonemap", kind: "fullscreen", shader: "tonemap.wgsl", entry: "fs_main",
+            reads: {{"hdr": Sampled}}, writes: {{"ldr": Color(DontCare)}},
+            params: {{"operator": U32({operator}), "exposure_ev": {exposure_ev:?}}}),
+    ])"#
+    );
+    let mut sources = Sources::new();
+    let mut diags = Diagnostics::default();
+    let desc = parse_graph_text("t.graph.ron", &text, &mut sources, &mut diags).unwrap();
+    let options = CompileOptions {
+        width: INPUTS.len() as u32,
+        height: 1,
+        ..CompileOptions::default()
+    };
+    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{:#?}", diags));
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders");
+    let mut library = kiln_shader::ShaderLibrary::new(root);
+    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
+    assert!(!diags.has_errors(), "{:#?}", diags.items);
+    let gpu = gpu();
+    let inputs = ExecutorInputs {
+        scene: None,
+        shaders,
+    };
+    let mut exec = Executor::new(&gpu, plan, &kinds::builtin(), &inputs, None)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut texels = Vec::new();
+    for rgb in INPUTS {
+        for c in [rgb[0], rgb[1], rgb[2], 1.0] {
+            texels.extend_from_slice(&f32_to_f16(c).to_le_bytes());
+        }
+    }
+    gpu.queue.write_texture(
+        exec.texture("hdr").unwrap().as_image_copy(),
+        &texels,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(INPUTS.len() as u32 * 8),
+            rows_per_image: Some(1),
+        },
+        wgpu::Extent3d {
+            width: INPUTS.len() as u32,
+            height: 1,
+            depth_or_array_layers: 1,
+        },
+    );
+    exec.render(&gpu);
+    read_texture(&gpu, exec.texture("ldr").unwrap())
+        .unwrap()
+        .bytes
+}
+
+#[test]
+fn every_operator_matches_its_f64_curve_within_one_step() {
+    for (operator, op) in [
+        (0, Operator::Aces),
+        (1, Operator::Agx),
+        (2, Operator::PbrNeutral),
+    ] {
+        for exposure_ev in [0.0f32, -3.0, 4.0] {
+            let out = run(operator, exposure_ev);
+            let scale = 2f64.powf(f64::from(exposure_ev));
+            let mut worst = 0i32;
+            for (i, rgb) in INPUTS.iter().enumerate() {
+                let exposed = rgb.map(|c| f64::from(c) * scale);
+                let want = tonemap(op, sanitize_hdr(exposed));
+                for c in 0..3 {
+                    let expected = (srgb_encode(want[c]) * 255.0).round() as i32;
+                    let got = i32::from(out[i * 4 + c]);
+                    let d = (got - expected).abs();
+                    worst = worst.max(d);
+                    assert!(
+                        d <= 1,
+                        "{op:?} at {exposure_ev} EV, input {rgb:?} channel {c}: GPU {got}, reference {expected}"
+                    );
+                }
+                assert_eq!(out[i * 4 + 3], 255);
+            }
+            println!("{op:?} at {exposure_ev:+} EV: worst difference {worst} steps of 255");
+        }
+    }
+}
