@@ -4,6 +4,7 @@
 // least 1e-4, and normalizations guarded against zero vectors.
 
 #import scene::frame::{view, instances, VertexIn, world_position, clip_position}
+#import scene::environment::equirect_uv
 #import scene::material::{material, base_color_at, pick_uv, metallic_roughness_texture, normal_texture, occlusion_texture, emissive_texture, material_sampler}
 
 const PI: f32 = 3.14159265359;
@@ -36,6 +37,18 @@ struct Shadows {
 @group(2) @binding(1) var shadow_map: texture_depth_2d_array;
 @group(2) @binding(2) var shadow_sampler: sampler_comparison;
 @group(2) @binding(3) var<uniform> shadows: Shadows;
+
+// Image-based lighting from the scene's environment map.
+struct Ibl {
+    // x: 1 when a map is bound; y: its intensity; z: its rotation; w: its highest mip level.
+    map: vec4<f32>,
+};
+
+@group(2) @binding(4) var environment: texture_2d<f32>;
+@group(2) @binding(5) var environment_sampler: sampler;
+@group(2) @binding(6) var<uniform> ibl: Ibl;
+// E(n) / π for each normal n, in map space: the map summed against the clamped cosine.
+@group(2) @binding(7) var irradiance_map: texture_2d<f32>;
 
 struct ForwardOut {
     @invariant @builtin(position) clip: vec4<f32>,
@@ -103,6 +116,20 @@ fn env_brdf_approx(f0: vec3<f32>, roughness: f32, nov: f32) -> vec3<f32> {
     let a004 = min(r.x * r.x, exp2(-9.28 * nov)) * r.x + r.y;
     let ab = vec2<f32>(-1.04, 1.04) * a004 + r.zw;
     return f0 * ab.x + vec3<f32>(ab.y);
+}
+
+// The radiance a white Lambertian surface with normal `n` reflects: E(n) / π.
+fn diffuse_radiance(n: vec3<f32>) -> vec3<f32> {
+    let uv = equirect_uv(n, ibl.map.z);
+    return textureSampleLevel(irradiance_map, environment_sampler, uv, 0.0).rgb * ibl.map.y;
+}
+
+// The map's radiance around reflection direction `r`, weighted by the GGX lobe: level k of
+// the map's mips was prefiltered for perceptual roughness k / (levels - 1).
+fn prefiltered_radiance(r: vec3<f32>, perceptual: f32) -> vec3<f32> {
+    let lod = perceptual * ibl.map.w;
+    let uv = equirect_uv(r, ibl.map.z);
+    return textureSampleLevel(environment, environment_sampler, uv, lod).rgb * ibl.map.y;
 }
 
 fn distance_attenuation(d2: f32, range: f32) -> f32 {
@@ -198,7 +225,15 @@ fn shade(in: ForwardOut, front: bool) -> vec4<f32> {
     let ssao = textureSampleLevel(ao_texture, material_sampler, screen_uv, 0.0).r;
     let occlusion = mix(1.0, textureSample(occlusion_texture, material_sampler, pick_uv(material.uv_sets.w, in.uv_a, in.uv_b)).r, mrno.w);
     let ao = occlusion * ssao;
-    let ambient = view.ambient.rgb * (albedo + env_brdf_approx(f0, perceptual, nov)) * ao;
+    // Light from everything around: the environment map's when there is one, otherwise a
+    // uniform surround of the scene's ambient radiance.
+    var diffuse_light = view.ambient.rgb;
+    var specular_light = view.ambient.rgb;
+    if ibl.map.x > 0.5 {
+        diffuse_light = diffuse_radiance(n);
+        specular_light = prefiltered_radiance(reflect(-v, n), perceptual);
+    }
+    let ambient = (diffuse_light * albedo + specular_light * env_brdf_approx(f0, perceptual, nov)) * ao;
 
     let emissive = material.emissive_cutoff.rgb
         * textureSample(emissive_texture, material_sampler, pick_uv(material.emissive_uv_set.x, in.uv_a, in.uv_b)).rgb;

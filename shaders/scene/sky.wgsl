@@ -9,6 +9,7 @@
 // turbidity and sun elevation, for a sun of 100,000 lux.
 
 #import scene::frame::view
+#import scene::environment::equirect_uv
 
 struct SkyParams {
     // x: turbidity (scales the Mie density); y: sun disk scale; z: 1 to sample the
@@ -119,10 +120,8 @@ fn zenith_calibration(to_sun: vec3<f32>) -> f32 {
 }
 
 fn environment_radiance(dir: vec3<f32>) -> vec3<f32> {
-    let angle = atan2(dir.x, -dir.z) + sky.ground_rotation.a;
-    let u = fract(angle / (2.0 * PI) + 0.5);
-    let v = acos(clamp(dir.y, -1.0, 1.0)) / PI;
-    return textureSampleLevel(environment, environment_sampler, vec2<f32>(u, v), 0.0).rgb * sky.settings.w;
+    let uv = equirect_uv(dir, sky.ground_rotation.a);
+    return textureSampleLevel(environment, environment_sampler, uv, 0.0).rgb * sky.settings.w;
 }
 
 @fragment

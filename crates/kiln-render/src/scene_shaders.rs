@@ -22,6 +22,10 @@ const FILES: &[(&str, &str)] = &[
         include_str!("../../../shaders/scene/forward.wgsl"),
     ),
     (
+        "scene/environment.wgsl",
+        include_str!("../../../shaders/scene/environment.wgsl"),
+    ),
+    (
         "scene/sky.wgsl",
         include_str!("../../../shaders/scene/sky.wgsl"),
     ),

@@ -1,9 +1,11 @@
 //! `forward_pbr`: shades the scene's opaque and masked meshes (or, with `transparent`, its
-//! blended ones, back to front) with the lights, the optional AO input and the sun shadows.
+//! blended ones, back to front) with the lights, the optional AO input, the sun shadows and
+//! the environment map's image-based lighting.
 //! After a depth prepass it tests depth for equality, so each pixel is shaded once.
 
 use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, draw_set, pipeline, reversed_z};
 use crate::attachments::RenderTarget;
+use crate::binding_types::{FILTERING_SAMPLER, FLOAT_TEXTURE_2D, UNIFORM_BUFFER};
 use crate::commands::{Command, Commands};
 use crate::frustum::Frustum;
 use crate::pass::{CreateContext, PassImpl};
@@ -54,14 +56,7 @@ fn inputs_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("forward inputs"),
         entries: &[
-            entry(
-                0,
-                wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-            ),
+            entry(0, FLOAT_TEXTURE_2D),
             entry(
                 1,
                 wgpu::BindingType::Texture {
@@ -74,16 +69,28 @@ fn inputs_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
                 2,
                 wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
             ),
-            entry(
-                3,
-                wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-            ),
+            entry(3, UNIFORM_BUFFER),
+            entry(4, FLOAT_TEXTURE_2D),
+            entry(5, FILTERING_SAMPLER),
+            entry(6, UNIFORM_BUFFER),
+            entry(7, FLOAT_TEXTURE_2D),
         ],
     })
+}
+
+/// The image-based-lighting uniform (`Ibl` in forward.wgsl); all zero without a map.
+fn ibl_uniform(scene: &GpuScene) -> Vec<u8> {
+    let mut b = Bytes::default();
+    match &scene.environment {
+        Some(e) => b.f32s(&[
+            1.0,
+            e.intensity,
+            e.rotation,
+            e.mip_levels.saturating_sub(1) as f32,
+        ]),
+        None => b.f32s(&[0.0; 4]),
+    };
+    b.0
 }
 
 /// The shadow uniform with no cascades: the shader then treats every point as lit.
@@ -234,6 +241,32 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         contents: &contents,
         usage: wgpu::BufferUsages::UNIFORM,
     });
+    let (environment, irradiance) = match &scene.environment {
+        Some(e) => (e.view.clone(), e.irradiance.clone()),
+        None => {
+            let black = textures::solid(
+                device,
+                queue,
+                "no environment",
+                wgpu::TextureFormat::Rgba8Unorm,
+                &[0, 0, 0, 255],
+            );
+            (black.clone(), black)
+        }
+    };
+    let environment_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("environment"),
+        address_mode_u: wgpu::AddressMode::Repeat,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        mipmap_filter: wgpu::MipmapFilterMode::Linear,
+        ..Default::default()
+    });
+    let ibl = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("ibl"),
+        contents: &ibl_uniform(&scene),
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
     let layout = inputs_layout(device);
     let inputs = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("forward inputs"),
@@ -254,6 +287,22 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             wgpu::BindGroupEntry {
                 binding: 3,
                 resource: shadows.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 4,
+                resource: wgpu::BindingResource::TextureView(&environment),
+            },
+            wgpu::BindGroupEntry {
+                binding: 5,
+                resource: wgpu::BindingResource::Sampler(&environment_sampler),
+            },
+            wgpu::BindGroupEntry {
+                binding: 6,
+                resource: ibl.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 7,
+                resource: wgpu::BindingResource::TextureView(&irradiance),
             },
         ],
     });

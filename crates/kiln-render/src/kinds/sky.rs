@@ -4,6 +4,7 @@
 use super::scene_common::reversed_z;
 use super::triangle::{Stage, triangle_pipeline};
 use crate::attachments::RenderTarget;
+use crate::binding_types::{FILTERING_SAMPLER, FLOAT_TEXTURE_2D, UNIFORM_BUFFER};
 use crate::commands::{Command, Commands};
 use crate::pass::{CreateContext, PassImpl};
 use crate::scene_gpu::bytes::Bytes;
@@ -42,7 +43,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         &[0, 0, 0, 255],
     );
     let (env_view, intensity, rotation, use_map) = match &scene.environment {
-        Some((view, intensity, rotation)) => (view.clone(), *intensity, *rotation, 1.0),
+        Some(e) => (e.view.clone(), e.intensity, e.rotation, 1.0),
         None => (black, 0.0, 0.0, 0.0),
     };
     let mut b = Bytes::default();
@@ -77,26 +78,9 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("sky"),
         entries: &[
-            entry(
-                0,
-                wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-            ),
-            entry(
-                1,
-                wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-            ),
-            entry(
-                2,
-                wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-            ),
+            entry(0, UNIFORM_BUFFER),
+            entry(1, FLOAT_TEXTURE_2D),
+            entry(2, FILTERING_SAMPLER),
         ],
     });
     let group = device.create_bind_group(&wgpu::BindGroupDescriptor {

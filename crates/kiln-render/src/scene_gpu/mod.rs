@@ -3,6 +3,7 @@
 //! Created once per scene; `set_view` updates the camera for a viewport.
 
 pub mod bytes;
+pub mod ibl;
 pub mod textures;
 
 use bytes::Bytes;
@@ -54,6 +55,19 @@ pub struct Sun {
     pub shadows: Option<kiln_scene::light::ShadowSettings>,
 }
 
+/// The environment map on the GPU, with what image-based lighting needs from it.
+pub struct GpuEnvironment {
+    /// Rgba16Float: the map at level 0, then its GGX-prefiltered levels
+    /// (`ibl::specular_chain`).
+    pub view: wgpu::TextureView,
+    pub intensity: f32,
+    /// About +Y, radians.
+    pub rotation: f32,
+    /// E / π per normal, before the intensity (`ibl::irradiance_map`), Rgba16Float.
+    pub irradiance: wgpu::TextureView,
+    pub mip_levels: u32,
+}
+
 pub struct GpuScene {
     pub draws: Vec<Draw>,
     pub materials: Vec<GpuMaterial>,
@@ -63,8 +77,8 @@ pub struct GpuScene {
     view_buffer: wgpu::Buffer,
     instances: wgpu::Buffer,
     lights: wgpu::Buffer,
-    /// The equirectangular environment (Rgba16Float), its intensity and its rotation.
-    pub environment: Option<(wgpu::TextureView, f32, f32)>,
+    /// The equirectangular environment map, when the scene has one.
+    pub environment: Option<GpuEnvironment>,
     /// Analytic sky settings: turbidity, ground albedo and intensity.
     pub sky: kiln_scene::environment::Sky,
     /// The scene's world-space box, for fitting shadow cascades around its casters.
@@ -246,12 +260,19 @@ impl GpuScene {
                 _ => -1.0,
             };
             let uv = |s: Option<kiln_scene::material::TextureSlot>| s.map_or(0, |s| s.uv_set);
+            // The stand-in flat normal texel, 128/255, is not exactly 0.5: without a normal
+            // map the scale is 0, so the shader keeps the geometric normal exactly.
+            let normal_scale = if m.normal_texture.is_some() {
+                m.normal_scale
+            } else {
+                0.0
+            };
             let mut b = Bytes::default();
             b.vec4(m.base_color_factor)
                 .f32s(&[
                     m.metallic_factor,
                     m.roughness_factor,
-                    m.normal_scale,
+                    normal_scale,
                     m.occlusion_strength,
                 ])
                 .f32s(&[
@@ -435,8 +456,9 @@ impl GpuScene {
             usage: wgpu::BufferUsages::STORAGE,
         });
         let exposure = exposure_for(sun.map(|s| s.illuminance.max_element()), brightest);
-        // Without image-based lighting, the sky's light on surfaces is approximated by a
-        // constant: a clear sky gives about a fifth of the sun's illuminance as diffuse light.
+        // The light of an analytic sky on surfaces is approximated by a constant: a clear sky
+        // gives about a fifth of the sun's illuminance as diffuse light. With a map, forward
+        // shading uses its image-based lighting instead, and this is its mean radiance.
         let ambient = match (sun, &scene.environment) {
             (_, Some(kiln_scene::environment::Environment::Map(m))) => {
                 let sum = m
@@ -496,14 +518,19 @@ impl GpuScene {
                 }
             };
         let (environment, sky) = match &scene.environment {
-            Some(kiln_scene::environment::Environment::Map(m)) => (
-                Some((
-                    textures::environment(device, queue, m),
-                    m.intensity,
-                    m.rotation,
-                )),
-                Default::default(),
-            ),
+            Some(kiln_scene::environment::Environment::Map(m)) => {
+                let levels = ibl::specular_chain(m);
+                (
+                    Some(GpuEnvironment {
+                        view: textures::environment(device, queue, &levels),
+                        intensity: m.intensity,
+                        rotation: m.rotation,
+                        irradiance: textures::environment(device, queue, &[ibl::irradiance_map(m)]),
+                        mip_levels: levels.len() as u32,
+                    }),
+                    Default::default(),
+                )
+            }
             Some(kiln_scene::environment::Environment::Sky(s)) => (None, *s),
             None => (None, Default::default()),
         };

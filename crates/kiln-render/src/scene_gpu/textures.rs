@@ -160,16 +160,19 @@ pub fn f32_to_f16(v: f32) -> u16 {
     sign | rounded as u16
 }
 
-/// The environment map as a filterable Rgba16Float texture.
+/// The environment map and its mips (`ibl::mip_chain`) as a filterable Rgba16Float
+/// texture.
 pub fn environment(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
-    map: &kiln_scene::environment::EnvironmentMap,
+    levels: &[super::ibl::MipLevel],
 ) -> wgpu::TextureView {
-    let mut bytes = Vec::with_capacity(map.rgb.len() * 8);
-    for t in &map.rgb {
-        for c in [t[0], t[1], t[2], 1.0] {
-            bytes.extend_from_slice(&f32_to_f16(c).to_le_bytes());
+    let mut bytes = Vec::new();
+    for level in levels {
+        for t in &level.rgb {
+            for c in [t[0], t[1], t[2], 1.0] {
+                bytes.extend_from_slice(&f32_to_f16(c).to_le_bytes());
+            }
         }
     }
     device
@@ -178,11 +181,11 @@ pub fn environment(
             &wgpu::TextureDescriptor {
                 label: Some("environment"),
                 size: wgpu::Extent3d {
-                    width: map.width,
-                    height: map.height,
+                    width: levels[0].width,
+                    height: levels[0].height,
                     depth_or_array_layers: 1,
                 },
-                mip_level_count: 1,
+                mip_level_count: levels.len() as u32,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
                 format: wgpu::TextureFormat::Rgba16Float,
