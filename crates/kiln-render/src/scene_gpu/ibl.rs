@@ -155,10 +155,11 @@ pub const SPECULAR_LEVELS: usize = 6;
 /// 20° wide) then still has 5.6° texels.
 const CHAIN_MIN_WIDTH: u32 = 256;
 
-/// GGX samples per texel of a prefiltered level. Filtered importance sampling (Křivánek and
-/// Colbert 2008) reads each from the box mip whose texels match the sample's share of the
-/// lobe, so few samples give a smooth result.
-const SAMPLES: u32 = 48;
+/// GGX samples per texel of prefiltered level k (index k - 1). Filtered importance
+/// sampling (Křivánek and Colbert 2008) reads each from the box mip whose texels match the
+/// sample's share of the lobe, so few samples give a smooth result; the narrow lobes of the
+/// large first levels need fewest, and those levels hold most of the texels.
+const SAMPLES: [u32; SPECULAR_LEVELS - 1] = [16, 32, 48, 48, 48];
 
 fn radical_inverse(mut bits: u32) -> f32 {
     bits = bits.reverse_bits();
@@ -197,7 +198,7 @@ fn trilinear(boxes: &[MipLevel], dir: Vec3, lod: f32) -> Vec3 {
 }
 
 /// Radiance around `r` weighted by the GGX lobe of roughness `alpha` (n = v = r).
-fn prefilter(boxes: &[MipLevel], r: Vec3, alpha: f32) -> Vec3 {
+fn prefilter(boxes: &[MipLevel], r: Vec3, alpha: f32, samples: u32) -> Vec3 {
     let up = if r.y.abs() < 0.999 { Vec3::Y } else { Vec3::X };
     let tx = up.cross(r).normalize();
     let ty = r.cross(tx);
@@ -206,8 +207,8 @@ fn prefilter(boxes: &[MipLevel], r: Vec3, alpha: f32) -> Vec3 {
         4.0 * std::f32::consts::PI / (boxes[0].width as f32 * boxes[0].height as f32);
     let mut sum = Vec3::ZERO;
     let mut weight = 0.0;
-    for i in 0..SAMPLES {
-        let (e1, e2) = ((i as f32 + 0.5) / SAMPLES as f32, radical_inverse(i));
+    for i in 0..samples {
+        let (e1, e2) = ((i as f32 + 0.5) / samples as f32, radical_inverse(i));
         // GGX half vector (Walter et al. 2007), around r.
         let cos_t = ((1.0 - e1) / (1.0 + (a2 - 1.0) * e1)).sqrt();
         let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
@@ -221,7 +222,7 @@ fn prefilter(boxes: &[MipLevel], r: Vec3, alpha: f32) -> Vec3 {
         // With n = v, the density of l is D(h) / 4.
         let f = (cos_t * a2 - cos_t) * cos_t + 1.0;
         let pdf = a2 / (std::f32::consts::PI * f * f) / 4.0;
-        let sample_solid_angle = 1.0 / (SAMPLES as f32 * pdf.max(1e-8));
+        let sample_solid_angle = 1.0 / (samples as f32 * pdf.max(1e-8));
         let lod = 0.5 * (sample_solid_angle / texel_solid_angle).log2() + 1.0;
         sum += trilinear(boxes, l, lod) * nol;
         weight += nol;
@@ -284,7 +285,7 @@ pub fn specular_chain(map: &EnvironmentMap) -> Vec<MipLevel> {
                         *texel = if k == 0 {
                             bilinear(&boxes[0], r)
                         } else {
-                            prefilter(boxes, r, alpha)
+                            prefilter(boxes, r, alpha, SAMPLES[k - 1])
                         }
                         .to_array();
                     }

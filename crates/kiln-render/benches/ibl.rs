@@ -1,0 +1,31 @@
+//! The CPU cost of preparing image-based lighting when a scene with an environment map is
+//! uploaded: `cargo bench -p kiln-render --bench ibl`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use kiln_render::scene_gpu::ibl::{irradiance_map, mip_chain, specular_chain};
+use std::hint::black_box;
+use std::path::Path;
+
+fn benches(c: &mut Criterion) {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/helmets.scene.ron");
+    let scene = kiln_scene::load(&scene).expect("the helmets scene");
+    let Some(kiln_scene::environment::Environment::Map(map)) = &scene.environment else {
+        panic!("the helmets scene has an environment map");
+    };
+    let label = format!("{}x{}", map.width, map.height);
+    let mut group = c.benchmark_group("ibl");
+    group.sample_size(10);
+    group.bench_function(format!("box mips {label}"), |b| {
+        b.iter(|| black_box(mip_chain(map)))
+    });
+    group.bench_function(format!("irradiance map {label}"), |b| {
+        b.iter(|| black_box(irradiance_map(map)))
+    });
+    group.bench_function(format!("specular chain {label}"), |b| {
+        b.iter(|| black_box(specular_chain(map)))
+    });
+    group.finish();
+}
+
+criterion_group!(ibl_benches, benches);
+criterion_main!(ibl_benches);
