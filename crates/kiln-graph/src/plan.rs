@@ -115,6 +115,30 @@ pub struct Stats {
     pub persistent_bytes: u64,
 }
 
+impl PlannedPass {
+    /// A parameter's value. The compiler fills in the schema's default for every parameter
+    /// the file leaves out, so a kind's own parameters are always present.
+    pub fn param(&self, name: &str) -> Option<&ParamValue> {
+        self.params.iter().find(|(n, _)| n == name).map(|(_, v)| v)
+    }
+
+    /// A numeric parameter (`F32` or `U32`) as f32.
+    pub fn number(&self, name: &str) -> Option<f32> {
+        match self.param(name)? {
+            ParamValue::F32(x) => Some(*x),
+            ParamValue::U32(x) => Some(*x as f32),
+            _ => None,
+        }
+    }
+
+    pub fn flag(&self, name: &str) -> Option<bool> {
+        match self.param(name)? {
+            ParamValue::Bool(b) => Some(*b),
+            _ => None,
+        }
+    }
+}
+
 impl Plan {
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("plans are plain data")

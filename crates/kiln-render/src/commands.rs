@@ -69,6 +69,15 @@ impl<'a> Commands<'a> {
         self.list.push(command);
     }
 
+    /// Begin a render pass on `target`; `stamp` places its timestamps later.
+    pub fn begin_render(&mut self, label: &'a str, target: &'a RenderTarget) {
+        self.push(Command::BeginRender {
+            label,
+            target,
+            stamps: Stamps::default(),
+        });
+    }
+
     pub fn len(&self) -> usize {
         self.list.len()
     }

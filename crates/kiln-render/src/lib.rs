@@ -2,7 +2,7 @@
 //! reads results back. Everything the GPU does is driven by a `kiln_graph::Plan`.
 
 pub mod attachments;
-pub mod binding_types;
+pub mod bind_groups;
 pub mod cascades;
 pub mod commands;
 pub mod device;

@@ -1,11 +1,9 @@
 //! `blit`: draw one sampled texture into a color attachment, scaling and converting format.
 
-use super::triangle::{Stage, triangle_pipeline};
-use crate::attachments::RenderTarget;
-use crate::commands::{Command, Commands};
+use super::triangle::{ScreenTriangle, Stage, triangle_pipeline};
+use crate::bind_groups::layout_and_group;
 use crate::pass::{CreateContext, PassImpl};
 use crate::resources::Bound;
-use kiln_graph::compile::validate::ParamValue;
 use kiln_graph::desc::Access;
 use kiln_graph::plan::PlannedPass;
 
@@ -26,12 +24,6 @@ struct Out { @builtin(position) position: vec4<f32>, @location(0) uv: vec2<f32> 
 }
 "#;
 
-struct Blit {
-    pipeline: wgpu::RenderPipeline,
-    bind_group: wgpu::BindGroup,
-    target: RenderTarget,
-}
-
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
     let device = &ctx.gpu.device;
     let src = pass
@@ -51,11 +43,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         .guaranteed_format_features(device.features())
         .flags
         .contains(wgpu::TextureFormatFeatureFlags::FILTERABLE);
-    let linear = pass
-        .params
-        .iter()
-        .any(|(n, v)| n == "linear" && *v == ParamValue::Bool(true))
-        && filterable;
+    let linear = pass.flag("linear").unwrap_or(false) && filterable;
     let filter = if linear {
         wgpu::FilterMode::Linear
     } else {
@@ -67,45 +55,29 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         min_filter: filter,
         ..Default::default()
     });
-    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("kiln blit"),
-        entries: &[
-            wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
+    let (layout, bind_group) = layout_and_group(
+        device,
+        "kiln blit",
+        wgpu::ShaderStages::FRAGMENT,
+        [
+            (
+                wgpu::BindingType::Texture {
                     sample_type: wgpu::TextureSampleType::Float { filterable: linear },
                     view_dimension: wgpu::TextureViewDimension::D2,
                     multisampled: false,
                 },
-                count: None,
-            },
-            wgpu::BindGroupLayoutEntry {
-                binding: 1,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Sampler(if linear {
+                wgpu::BindingResource::TextureView(src_view),
+            ),
+            (
+                wgpu::BindingType::Sampler(if linear {
                     wgpu::SamplerBindingType::Filtering
                 } else {
                     wgpu::SamplerBindingType::NonFiltering
                 }),
-                count: None,
-            },
+                wgpu::BindingResource::Sampler(&sampler),
+            ),
         ],
-    });
-    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("kiln blit"),
-        layout: &layout,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(src_view),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: wgpu::BindingResource::Sampler(&sampler),
-            },
-        ],
-    });
+    );
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("kiln blit"),
         source: wgpu::ShaderSource::Wgsl(SHADER.into()),
@@ -126,25 +98,9 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         &targets.color_formats,
         None,
     );
-    Ok(Box::new(Blit {
+    Ok(Box::new(ScreenTriangle {
         pipeline,
-        bind_group,
+        groups: vec![(0, bind_group)],
         target: targets,
     }))
-}
-
-impl PassImpl for Blit {
-    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
-        out.push(Command::BeginRender {
-            label: &pass.name,
-            target: &self.target,
-            stamps: Default::default(),
-        });
-        out.push(Command::RenderPipeline(&self.pipeline));
-        out.push(Command::BindGroup(0, &self.bind_group));
-        out.push(Command::Draw {
-            vertices: 0..3,
-            instances: 0..1,
-        });
-    }
 }

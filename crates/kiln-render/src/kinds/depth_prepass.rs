@@ -76,11 +76,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
 
 impl PassImpl for DepthPrepass {
     fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
-        out.push(Command::BeginRender {
-            label: &pass.name,
-            target: &self.target,
-            stamps: Default::default(),
-        });
+        out.begin_render(&pass.name, &self.target);
         out.push(Command::BindGroup(0, &self.scene.frame));
         for set in &self.sets {
             draw_set(

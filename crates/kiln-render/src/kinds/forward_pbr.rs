@@ -5,14 +5,13 @@
 
 use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, draw_set, pipeline, reversed_z};
 use crate::attachments::RenderTarget;
-use crate::binding_types::{FILTERING_SAMPLER, FLOAT_TEXTURE_2D, UNIFORM_BUFFER};
+use crate::bind_groups::{FILTERING_SAMPLER, FLOAT_TEXTURE_2D, UNIFORM_BUFFER, layout_and_group};
 use crate::commands::{Command, Commands};
 use crate::frustum::Frustum;
 use crate::pass::{CreateContext, PassImpl};
 use crate::resources::Bound;
 use crate::scene_gpu::bytes::Bytes;
 use crate::scene_gpu::{GpuScene, textures};
-use kiln_graph::compile::validate::ParamValue;
 use kiln_graph::plan::PlannedPass;
 use std::sync::Arc;
 use wgpu::util::DeviceExt;
@@ -27,55 +26,9 @@ struct ForwardPbr {
     target: RenderTarget,
 }
 
-fn param(pass: &PlannedPass, name: &str) -> Option<ParamValue> {
-    pass.params
-        .iter()
-        .find(|(n, _)| n == name)
-        .map(|(_, v)| v.clone())
-}
-
-fn f32_param(pass: &PlannedPass, name: &str, default: f32) -> f32 {
-    match param(pass, name) {
-        Some(ParamValue::F32(x)) => x,
-        _ => default,
-    }
-}
-
 fn slot<'a>(ctx: &CreateContext<'a>, pass: &PlannedPass, name: &str) -> Option<Bound<'a>> {
     let (_, resource) = pass.slots.iter().find(|(s, _)| s == name)?;
     ctx.resource(resource)
-}
-
-fn inputs_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
-    let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty,
-        count: None,
-    };
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("forward inputs"),
-        entries: &[
-            entry(0, FLOAT_TEXTURE_2D),
-            entry(
-                1,
-                wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Depth,
-                    view_dimension: wgpu::TextureViewDimension::D2Array,
-                    multisampled: false,
-                },
-            ),
-            entry(
-                2,
-                wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-            ),
-            entry(3, UNIFORM_BUFFER),
-            entry(4, FLOAT_TEXTURE_2D),
-            entry(5, FILTERING_SAMPLER),
-            entry(6, UNIFORM_BUFFER),
-            entry(7, FLOAT_TEXTURE_2D),
-        ],
-    })
 }
 
 /// The image-based-lighting uniform (`Ibl` in forward.wgsl); all zero without a map.
@@ -93,49 +46,36 @@ fn ibl_uniform(scene: &GpuScene) -> Vec<u8> {
     b.0
 }
 
-/// The shadow uniform with no cascades: the shader then treats every point as lit.
-fn no_shadows(pass: &PlannedPass, scene: &GpuScene) -> Vec<u8> {
-    let mut b = Bytes::default();
-    for _ in 0..8 {
-        b.mat4(glam::Mat4::IDENTITY);
-    }
-    b.f32s(&[0.0; 8]);
-    b.f32s(&[0.0, 0.0, f32_param(pass, "pcf_radius", 1.5), 1.0]);
-    b.f32s(&[
-        scene.camera_forward.x,
-        scene.camera_forward.y,
-        scene.camera_forward.z,
-        0.0,
-    ]);
-    b.f32s(&[f32_param(pass, "min_roughness", 0.045), 0.0, 0.0, 0.0]);
-    b.0
-}
-
-/// The shadow uniform for fitted cascades.
+/// The shadow uniform (`Shadows` in forward.wgsl) for fitted cascades, or with no cascades,
+/// which the shader then treats as everywhere lit.
 fn shadow_uniform(
     pass: &PlannedPass,
     scene: &GpuScene,
-    c: &crate::cascades::Cascades,
-    layers: u32,
+    cascades: Option<(&crate::cascades::Cascades, u32)>,
 ) -> Vec<u8> {
-    let count = c.light_from_world.len().min(layers as usize).min(8);
+    let (matrices, splits, texel): (&[glam::Mat4], &[f32], f32) = match cascades {
+        Some((c, layers)) => {
+            let count = c.light_from_world.len().min(layers as usize).min(8);
+            (
+                &c.light_from_world[..count],
+                &c.splits[..count],
+                c.texel_size[0],
+            )
+        }
+        None => (&[], &[], 0.0),
+    };
     let mut b = Bytes::default();
     for i in 0..8 {
-        b.mat4(
-            c.light_from_world
-                .get(i)
-                .copied()
-                .unwrap_or(glam::Mat4::IDENTITY),
-        );
+        b.mat4(matrices.get(i).copied().unwrap_or(glam::Mat4::IDENTITY));
     }
-    let mut splits = [0.0f32; 8];
-    splits[..count].copy_from_slice(&c.splits[..count]);
-    b.f32s(&splits);
+    let mut padded = [0.0f32; 8];
+    padded[..splits.len()].copy_from_slice(splits);
+    b.f32s(&padded);
     // The normal offset is measured in the first cascade's texels; the shader scales it.
     b.f32s(&[
-        count as f32,
-        c.texel_size[0],
-        f32_param(pass, "pcf_radius", 1.5),
+        matrices.len() as f32,
+        texel,
+        pass.number("pcf_radius").unwrap_or(1.5),
         1.5,
     ]);
     b.f32s(&[
@@ -144,7 +84,7 @@ fn shadow_uniform(
         scene.camera_forward.z,
         0.0,
     ]);
-    b.f32s(&[f32_param(pass, "min_roughness", 0.045), 0.0, 0.0, 0.0]);
+    b.f32s(&[pass.number("min_roughness").unwrap_or(0.045), 0.0, 0.0, 0.0]);
     b.0
 }
 
@@ -157,7 +97,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     if targets.color_formats.len() != 1 {
         return Err("forward shading writes exactly one color attachment here".into());
     }
-    let transparent = param(pass, "transparent") == Some(ParamValue::Bool(true));
+    let transparent = pass.flag("transparent").unwrap_or(false);
     let reversed = reversed_z(&scene);
     let (nearer, nearer_or_equal) = if reversed {
         (
@@ -232,80 +172,47 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         compare: Some(wgpu::CompareFunction::LessEqual),
         ..Default::default()
     });
-    let contents = match &shadow_input {
-        Some((_, cascades, layers)) => shadow_uniform(pass, &scene, cascades, *layers),
-        None => no_shadows(pass, &scene),
-    };
+    let contents = shadow_uniform(
+        pass,
+        &scene,
+        shadow_input.as_ref().map(|(_, c, layers)| (c, *layers)),
+    );
     let shadows = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("shadows"),
         contents: &contents,
         usage: wgpu::BufferUsages::UNIFORM,
     });
     let (environment, irradiance) = match &scene.environment {
-        Some(e) => (e.view.clone(), e.irradiance.clone()),
-        None => {
-            let black = textures::solid(
-                device,
-                queue,
-                "no environment",
-                wgpu::TextureFormat::Rgba8Unorm,
-                &[0, 0, 0, 255],
-            );
-            (black.clone(), black)
-        }
+        Some(e) => (&e.view, &e.irradiance),
+        None => (&scene.black, &scene.black),
     };
-    let environment_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-        label: Some("environment"),
-        address_mode_u: wgpu::AddressMode::Repeat,
-        mag_filter: wgpu::FilterMode::Linear,
-        min_filter: wgpu::FilterMode::Linear,
-        mipmap_filter: wgpu::MipmapFilterMode::Linear,
-        ..Default::default()
-    });
     let ibl = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("ibl"),
         contents: &ibl_uniform(&scene),
         usage: wgpu::BufferUsages::UNIFORM,
     });
-    let layout = inputs_layout(device);
-    let inputs = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("forward inputs"),
-        layout: &layout,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(&ao),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: wgpu::BindingResource::TextureView(&shadow_view),
-            },
-            wgpu::BindGroupEntry {
-                binding: 2,
-                resource: wgpu::BindingResource::Sampler(&compare_sampler),
-            },
-            wgpu::BindGroupEntry {
-                binding: 3,
-                resource: shadows.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 4,
-                resource: wgpu::BindingResource::TextureView(&environment),
-            },
-            wgpu::BindGroupEntry {
-                binding: 5,
-                resource: wgpu::BindingResource::Sampler(&environment_sampler),
-            },
-            wgpu::BindGroupEntry {
-                binding: 6,
-                resource: ibl.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 7,
-                resource: wgpu::BindingResource::TextureView(&irradiance),
-            },
+    let depth_array = wgpu::BindingType::Texture {
+        sample_type: wgpu::TextureSampleType::Depth,
+        view_dimension: wgpu::TextureViewDimension::D2Array,
+        multisampled: false,
+    };
+    let comparison = wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison);
+    use wgpu::BindingResource::{Sampler, TextureView};
+    let (layout, inputs) = layout_and_group(
+        device,
+        "forward inputs",
+        wgpu::ShaderStages::FRAGMENT,
+        [
+            (FLOAT_TEXTURE_2D, TextureView(&ao)),
+            (depth_array, TextureView(&shadow_view)),
+            (comparison, Sampler(&compare_sampler)),
+            (UNIFORM_BUFFER, shadows.as_entire_binding()),
+            (FLOAT_TEXTURE_2D, TextureView(environment)),
+            (FILTERING_SAMPLER, Sampler(&scene.environment_sampler)),
+            (UNIFORM_BUFFER, ibl.as_entire_binding()),
+            (FLOAT_TEXTURE_2D, TextureView(irradiance)),
         ],
-    });
+    );
     let layouts = [
         Some(&scene.frame_layout),
         Some(&scene.material_layout),
@@ -375,11 +282,7 @@ fn draw_order(scene: &GpuScene, back_to_front: bool) -> Vec<usize> {
 
 impl PassImpl for ForwardPbr {
     fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
-        out.push(Command::BeginRender {
-            label: &pass.name,
-            target: &self.target,
-            stamps: Default::default(),
-        });
+        out.begin_render(&pass.name, &self.target);
         out.push(Command::BindGroup(0, &self.scene.frame));
         out.push(Command::BindGroup(2, &self.inputs));
         for set in &self.sets {

@@ -3,17 +3,9 @@
 //! by position, group 1 its parameter block, group 2 the shared samplers it uses.
 
 use super::generic_bindings::{GenericBindings, bindings};
-use super::triangle::{Stage, triangle_pipeline};
-use crate::attachments::RenderTarget;
-use crate::commands::{Command, Commands};
+use super::triangle::{ScreenTriangle, Stage, triangle_pipeline};
 use crate::pass::{CreateContext, PassImpl};
 use kiln_graph::plan::PlannedPass;
-
-struct Fullscreen {
-    pipeline: wgpu::RenderPipeline,
-    groups: Vec<(u32, wgpu::BindGroup)>,
-    target: RenderTarget,
-}
 
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
     let device = &ctx.gpu.device;
@@ -55,27 +47,9 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         &targets.color_formats,
         None,
     );
-    Ok(Box::new(Fullscreen {
+    Ok(Box::new(ScreenTriangle {
         pipeline,
         groups,
         target: targets,
     }))
-}
-
-impl PassImpl for Fullscreen {
-    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
-        out.push(Command::BeginRender {
-            label: &pass.name,
-            target: &self.target,
-            stamps: Default::default(),
-        });
-        out.push(Command::RenderPipeline(&self.pipeline));
-        for (index, group) in &self.groups {
-            out.push(Command::BindGroup(*index, group));
-        }
-        out.push(Command::Draw {
-            vertices: 0..3,
-            instances: 0..1,
-        });
-    }
 }

@@ -10,7 +10,6 @@ use crate::frustum::Frustum;
 use crate::pass::{CreateContext, PassImpl};
 use crate::resources::Bound;
 use crate::scene_gpu::GpuScene;
-use kiln_graph::compile::validate::ParamValue;
 use kiln_graph::desc::{Access, LoadOp};
 use kiln_graph::plan::{Plan, PlannedPass};
 use std::sync::Arc;
@@ -22,28 +21,14 @@ struct ShadowCascades {
     cascades: Vec<(wgpu::BindGroup, RenderTarget, Frustum)>,
 }
 
-fn number(pass: &PlannedPass, name: &str) -> Option<f32> {
-    pass.params
-        .iter()
-        .find(|(n, _)| n == name)
-        .and_then(|(_, v)| match v {
-            ParamValue::F32(x) => Some(*x),
-            ParamValue::U32(x) => Some(*x as f32),
-            _ => None,
-        })
-}
-
 /// The cascade settings of a shadow pass, as both it and the passes sampling its output use.
 pub fn settings(pass: &PlannedPass, resolution: u32) -> CascadeSettings {
     CascadeSettings {
-        count: number(pass, "cascades").unwrap_or(4.0) as u32,
-        split_lambda: number(pass, "split_lambda").unwrap_or(0.75),
-        max_distance: number(pass, "max_distance").unwrap_or(150.0),
+        count: pass.number("cascades").unwrap_or(4.0) as u32,
+        split_lambda: pass.number("split_lambda").unwrap_or(0.75),
+        max_distance: pass.number("max_distance").unwrap_or(150.0),
         resolution,
-        stabilize: !pass
-            .params
-            .iter()
-            .any(|(n, v)| n == "stabilize" && *v == ParamValue::Bool(false)),
+        stabilize: pass.flag("stabilize").unwrap_or(true),
     }
 }
 
@@ -78,9 +63,9 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let module = crate::scene_shaders::scene_module(device, "scene/prepass.wgsl")?;
     let layouts = [Some(&scene.frame_layout), Some(&scene.material_layout)];
     let bias = wgpu::DepthBiasState {
-        constant: number(pass, "depth_bias").unwrap_or(1.0).round() as i32,
-        slope_scale: number(pass, "slope_bias").unwrap_or(2.0),
-        clamp: number(pass, "bias_clamp").unwrap_or(0.01),
+        constant: pass.number("depth_bias").unwrap_or(1.0).round() as i32,
+        slope_scale: pass.number("slope_bias").unwrap_or(2.0),
+        clamp: pass.number("bias_clamp").unwrap_or(0.01),
     };
     let unclipped = device
         .features()
@@ -147,11 +132,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
 impl PassImpl for ShadowCascades {
     fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
         for (frame, target, frustum) in &self.cascades {
-            out.push(Command::BeginRender {
-                label: &pass.name,
-                target,
-                stamps: Default::default(),
-            });
+            out.begin_render(&pass.name, target);
             out.push(Command::BindGroup(0, frame));
             for set in &self.sets {
                 draw_set(out, &self.scene, set, frustum, 0..self.scene.draws.len());

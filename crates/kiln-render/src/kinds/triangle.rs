@@ -1,5 +1,31 @@
-//! The pipeline of a pass that draws one screen-covering triangle (blit, fullscreen, sky):
-//! no vertex buffers, one unblended target per color attachment.
+//! A pass that draws one screen-covering triangle (blit, fullscreen, sky): its pipeline,
+//! with no vertex buffers and one unblended target per color attachment, and its frame.
+
+use crate::attachments::RenderTarget;
+use crate::commands::{Command, Commands};
+use crate::pass::PassImpl;
+use kiln_graph::plan::PlannedPass;
+
+/// The pipeline, its bind groups by index, and the planned attachments.
+pub struct ScreenTriangle {
+    pub pipeline: wgpu::RenderPipeline,
+    pub groups: Vec<(u32, wgpu::BindGroup)>,
+    pub target: RenderTarget,
+}
+
+impl PassImpl for ScreenTriangle {
+    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+        out.begin_render(&pass.name, &self.target);
+        out.push(Command::RenderPipeline(&self.pipeline));
+        for (index, group) in &self.groups {
+            out.push(Command::BindGroup(*index, group));
+        }
+        out.push(Command::Draw {
+            vertices: 0..3,
+            instances: 0..1,
+        });
+    }
+}
 
 pub struct Stage<'a> {
     pub module: &'a wgpu::ShaderModule,

@@ -79,6 +79,10 @@ pub struct GpuScene {
     lights: wgpu::Buffer,
     /// The equirectangular environment map, when the scene has one.
     pub environment: Option<GpuEnvironment>,
+    /// Samples the environment and its irradiance: linear, with mips, wrapping around u.
+    pub environment_sampler: wgpu::Sampler,
+    /// A black 1x1 texture, bound where the scene has no environment map.
+    pub black: wgpu::TextureView,
     /// Analytic sky settings: turbidity, ground albedo and intensity.
     pub sky: kiln_scene::environment::Sky,
     /// The scene's world-space box, for fitting shadow cascades around its casters.
@@ -548,6 +552,21 @@ impl GpuScene {
             instances,
             lights,
             environment,
+            environment_sampler: device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("environment"),
+                address_mode_u: wgpu::AddressMode::Repeat,
+                mag_filter: wgpu::FilterMode::Linear,
+                min_filter: wgpu::FilterMode::Linear,
+                mipmap_filter: wgpu::MipmapFilterMode::Linear,
+                ..Default::default()
+            }),
+            black: textures::solid(
+                device,
+                queue,
+                "black",
+                wgpu::TextureFormat::Rgba8Unorm,
+                &[0, 0, 0, 255],
+            ),
             sky,
             bounds_min: bounds.min,
             bounds_max: bounds.max,

@@ -1,0 +1,54 @@
+//! Fixed bind groups of the built-in passes: the layout and the group come from one list,
+//! so an entry's binding is its position and the two cannot disagree.
+
+pub const UNIFORM_BUFFER: wgpu::BindingType = wgpu::BindingType::Buffer {
+    ty: wgpu::BufferBindingType::Uniform,
+    has_dynamic_offset: false,
+    min_binding_size: None,
+};
+
+/// A filterable float 2D texture.
+pub const FLOAT_TEXTURE_2D: wgpu::BindingType = wgpu::BindingType::Texture {
+    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+    view_dimension: wgpu::TextureViewDimension::D2,
+    multisampled: false,
+};
+
+pub const FILTERING_SAMPLER: wgpu::BindingType =
+    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering);
+
+/// A layout and a group for `entries`, binding i being the i-th entry.
+pub fn layout_and_group<'a>(
+    device: &wgpu::Device,
+    label: &str,
+    visibility: wgpu::ShaderStages,
+    entries: impl IntoIterator<Item = (wgpu::BindingType, wgpu::BindingResource<'a>)>,
+) -> (wgpu::BindGroupLayout, wgpu::BindGroup) {
+    let (types, resources): (Vec<_>, Vec<_>) = entries.into_iter().unzip();
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &types
+            .into_iter()
+            .enumerate()
+            .map(|(i, ty)| wgpu::BindGroupLayoutEntry {
+                binding: i as u32,
+                visibility,
+                ty,
+                count: None,
+            })
+            .collect::<Vec<_>>(),
+    });
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout: &layout,
+        entries: &resources
+            .into_iter()
+            .enumerate()
+            .map(|(i, resource)| wgpu::BindGroupEntry {
+                binding: i as u32,
+                resource,
+            })
+            .collect::<Vec<_>>(),
+    });
+    (layout, group)
+}
