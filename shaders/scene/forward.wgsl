@@ -28,7 +28,7 @@ struct Shadows {
     // w: normal offset in texels.
     params: vec4<f32>,
     camera_forward: vec4<f32>,
-    // x: minimum perceptual roughness.
+    // x: minimum perceptual roughness; y: the pass's exposure compensation, 2^exposure_ev.
     shading: vec4<f32>,
 };
 
@@ -238,7 +238,7 @@ fn shade(in: ForwardOut, front: bool) -> vec4<f32> {
     let emissive = material.emissive_cutoff.rgb
         * textureSample(emissive_texture, material_sampler, pick_uv(material.emissive_uv_set.x, in.uv_a, in.uv_b)).rgb;
     // Lights are in physical units and scaled by the exposure; emission is display-referred.
-    let color = (radiance + ambient) * view.viewport_exposure_lights.z + emissive;
+    let color = (radiance + ambient) * view.viewport_exposure_lights.z * shadows.shading.y + emissive;
     return vec4<f32>(color, base.a);
 }
 

@@ -123,6 +123,8 @@ struct Case {
     sun: bool,
     shape: Shape,
     surround: Surround,
+    /// The forward pass's `exposure_ev` parameter.
+    exposure_ev: f32,
 }
 
 struct Frame {
@@ -179,7 +181,19 @@ fn render(case: &Case) -> Frame {
 
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
-    let graph = root().join("graphs/minimal.graph.ron");
+    let minimal = root().join("graphs/minimal.graph.ron");
+    let graph = if case.exposure_ev == 0.0 {
+        minimal
+    } else {
+        let path = dir.join("exposed.graph.ron");
+        let text = format!(
+            r#"Graph(extends: {:?}, overrides: {{"forward": Patch(params: {{"exposure_ev": {:?}}})}})"#,
+            minimal.display().to_string(),
+            case.exposure_ev
+        );
+        std::fs::write(&path, text).unwrap();
+        path
+    };
     let desc = load_graph(&graph, &mut FsLoader, &mut sources, &mut diags).unwrap();
     let options = CompileOptions {
         width: WIDTH,
@@ -306,7 +320,7 @@ struct Errors {
 
 fn measure(case: &Case) -> (Errors, Option<f64>) {
     let frame = render(case);
-    let exposure = f64::from(frame.gpu_scene.exposure);
+    let exposure = f64::from(frame.gpu_scene.exposure) * f64::from(case.exposure_ev).exp2();
     let mut errors = Vec::new();
     for y in (0..HEIGHT).step_by(STRIDE as usize) {
         for x in (0..WIDTH).step_by(STRIDE as usize) {
@@ -363,6 +377,7 @@ fn direct_sunlight_matches_the_f64_brdf() {
         sun: true,
         shape,
         surround: Surround::Black,
+        exposure_ev: 0.0,
     };
     // (case, bound on the mean, bound on the 95th percentile): measured 0.0004-0.0005 and
     // 0.0006-0.0009, the rounding of half floats.
@@ -419,6 +434,24 @@ fn direct_sunlight_matches_the_f64_brdf() {
 }
 
 #[test]
+fn the_forward_exposure_parameter_scales_lit_radiance() {
+    // One stop up and two down: the frame must match the reference times 2 and 1/4 as
+    // closely as it matches it at 0 EV.
+    for (name, exposure_ev) in [("sun, plane, +1 EV", 1.0), ("sun, plane, -2 EV", -2.0)] {
+        let case = Case {
+            name,
+            material: material([0.8, 0.3, 0.2], 0.0, 0.7),
+            sun: true,
+            shape: Shape::Plane,
+            surround: Surround::Black,
+            exposure_ev,
+        };
+        let (e, _) = measure(&case);
+        assert!(e.mean < 0.001 && e.p95 < 0.002, "{}", case.name);
+    }
+}
+
+#[test]
 fn image_based_light_is_within_its_measured_error() {
     let rough = material([0.8, 0.8, 0.8], 0.0, 0.8);
     let metal = material([0.95, 0.93, 0.88], 1.0, 0.35);
@@ -445,6 +478,7 @@ fn image_based_light_is_within_its_measured_error() {
             sun: false,
             shape: Shape::Sphere,
             surround,
+            exposure_ev: 0.0,
         };
         let (e, _) = measure(&case);
         assert!(e.mean < bound, "{}", case.name);

@@ -84,7 +84,12 @@ fn shadow_uniform(
         scene.camera_forward.z,
         0.0,
     ]);
-    b.f32s(&[pass.number("min_roughness").unwrap_or(0.045), 0.0, 0.0, 0.0]);
+    b.f32s(&[
+        pass.number("min_roughness").unwrap_or(0.045),
+        pass.number("exposure_ev").unwrap_or(0.0).exp2(),
+        0.0,
+        0.0,
+    ]);
     b.0
 }
 
