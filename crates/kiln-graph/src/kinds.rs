@@ -136,14 +136,8 @@ pub const KINDS: &[KindSchema] = &[
         },
         compute: false,
         slots: &[],
-        params: Some(&[num(
-            "alpha_cutoff",
-            F32,
-            0.5,
-            0.0,
-            1.0,
-            "mask materials discard below this alpha",
-        )]),
+        // Masked materials are cut at their own cutoff, the one forward shading uses too.
+        params: Some(&[]),
         doc: "Draws opaque and masked meshes into depth (and optionally a velocity or normal target).",
     },
     KindSchema {
@@ -260,14 +254,8 @@ pub const KINDS: &[KindSchema] = &[
         },
         compute: false,
         slots: &[],
-        params: Some(&[num(
-            "alpha_cutoff",
-            F32,
-            0.5,
-            0.0,
-            1.0,
-            "mask materials discard below this alpha",
-        )]),
+        // Masked materials are cut at their own cutoff, the one forward shading uses too.
+        params: Some(&[]),
         doc: "Writes material attributes of opaque meshes for deferred lighting.",
     },
     KindSchema {
