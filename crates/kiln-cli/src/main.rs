@@ -71,6 +71,12 @@ enum Command {
         #[arg(long)]
         timings: bool,
     },
+    /// Render a graph on a scene with the GPU: writes the frame and prints per-pass GPU ms.
+    ///
+    /// Exit codes: 0 rendered, 1 an error in the graph, the scene or a shader, or a pass kind
+    /// with no implementation (all of them listed), 2 an unreadable file, no GPU adapter, or
+    /// an image that cannot be read back or written.
+    Render(render::RenderArgs),
     /// Load a scene (*.scene.ron, .gltf or .glb) and print what it holds: entities, meshes,
     /// vertices, triangles, materials, textures, lights, cameras, the world bounding box, the
     /// scene features and the warnings.
@@ -79,28 +85,6 @@ enum Command {
     /// to (a model, texture or buffer that is missing or malformed), 2 the named file itself is
     /// missing or unreadable, or a bad option. Errors name the file, with line and column for
     /// scene files.
-    /// Render a graph on a scene with the GPU: writes the frame and prints per-pass GPU ms.
-    Render {
-        graph: PathBuf,
-        /// A *.scene.ron, .gltf or .glb file.
-        scene: PathBuf,
-        /// The PNG to write.
-        #[arg(short, long, default_value = "frame.png")]
-        output: PathBuf,
-        /// Output resolution, WIDTHxHEIGHT.
-        #[arg(long, default_value = "1280x720", value_parser = parse_size)]
-        size: (u32, u32),
-        /// Frames to render; the times printed are the last frame's.
-        #[arg(long, default_value = "1")]
-        frames: u32,
-        /// Also write this resource as `<output>.<NAME>.png`; `NAME.exr` writes
-        /// `<output>.<NAME>.exr` with linear float values at full precision (repeatable).
-        #[arg(long)]
-        dump: Vec<String>,
-        /// Where generic passes' shaders are.
-        #[arg(long, default_value = "shaders")]
-        shaders: PathBuf,
-    },
     Scene {
         /// A *.scene.ron, .gltf or .glb file.
         file: PathBuf,
@@ -238,23 +222,7 @@ fn main() -> ExitCode {
             )
         }
         Command::Scene { file, format } => scene_summary(&file, format),
-        Command::Render {
-            graph,
-            scene,
-            output,
-            size,
-            frames,
-            dump,
-            shaders,
-        } => render::render(&render::RenderArgs {
-            graph,
-            scene,
-            output,
-            size,
-            frames,
-            dump,
-            shaders,
-        }),
+        Command::Render(args) => render::render(&args),
     }
 }
 

@@ -12,13 +12,27 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
+#[derive(clap::Args)]
 pub struct RenderArgs {
+    /// The *.graph.ron to render.
     pub graph: PathBuf,
+    /// A *.scene.ron, .gltf or .glb file.
     pub scene: PathBuf,
+    /// The PNG to write.
+    #[arg(short, long, default_value = "frame.png")]
     pub output: PathBuf,
+    /// Output resolution, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720", value_parser = crate::parse_size)]
     pub size: (u32, u32),
+    /// Frames to render; the times printed are the last frame's.
+    #[arg(long, default_value = "1")]
     pub frames: u32,
+    /// Also write this resource as `<output>.<NAME>.png`; `NAME.exr` writes
+    /// `<output>.<NAME>.exr` with linear float values at full precision (repeatable).
+    #[arg(long)]
     pub dump: Vec<String>,
+    /// Where generic passes' shaders are.
+    #[arg(long, default_value = "shaders")]
     pub shaders: PathBuf,
 }
 
