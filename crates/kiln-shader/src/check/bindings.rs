@@ -198,6 +198,16 @@ fn check_binding(
             format!("pass `{}` declares `{name}: {written_as}`", ctx.pass_name()),
         )
     };
+    let wrong_dimension = |t: &TextureDesc| {
+        mismatch(
+            "texture-dimension",
+            format!(
+                "`{name}` is {}, but the shader declares {}",
+                shape(t),
+                b.kind.describe()
+            ),
+        )
+    };
     let wrong_kind = |wanted: &str| {
         mismatch(
             "binding-kind",
@@ -285,15 +295,7 @@ fn check_binding(
                 t,
                 *dimension,
                 |dims| {
-                    mismatch(
-                        "texture-dimension",
-                        format!(
-                            "`{name}` is {}, but the shader declares {}",
-                            shape(t),
-                            b.kind.describe()
-                        ),
-                    )
-                    .with_hint(format!(
+                    wrong_dimension(t).with_hint(format!(
                         "declare it `{}`",
                         sampled_texture(*sample_type, dims, multi)
                     ))
@@ -367,15 +369,7 @@ fn check_binding(
                 t,
                 *dimension,
                 |dims| {
-                    mismatch(
-                        "texture-dimension",
-                        format!(
-                            "`{name}` is {}, but the shader declares {}",
-                            shape(t),
-                            b.kind.describe()
-                        ),
-                    )
-                    .with_hint(format!(
+                    wrong_dimension(t).with_hint(format!(
                         "declare it `{}`",
                         storage_texture(storage_name, wanted_access, dims)
                     ))
