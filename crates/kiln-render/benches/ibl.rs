@@ -18,11 +18,13 @@ fn benches(c: &mut Criterion) {
     group.bench_function(format!("box mips {label}"), |b| {
         b.iter(|| black_box(mip_chain(map)))
     });
+    // The two below start from the box mips, which the scene upload computes once for both.
+    let boxes = mip_chain(map);
     group.bench_function(format!("irradiance map {label}"), |b| {
-        b.iter(|| black_box(irradiance_map(map)))
+        b.iter(|| black_box(irradiance_map(&boxes)))
     });
     group.bench_function(format!("specular chain {label}"), |b| {
-        b.iter(|| black_box(specular_chain(map)))
+        b.iter(|| black_box(specular_chain(&boxes)))
     });
     group.finish();
 }

@@ -7,6 +7,18 @@ use std::sync::Arc;
 
 pub const FULLSCREEN_VERTEX: &str = "common/fullscreen.wgsl";
 
+/// A wgpu module from a composed shader's naga IR, so wgpu does not parse the WGSL again.
+pub fn shader_module(
+    device: &wgpu::Device,
+    shader: &ComposedShader,
+    label: &str,
+) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(shader.module.clone())),
+    })
+}
+
 #[derive(Default)]
 pub struct GenericShaders {
     passes: Vec<(PassInterface, Arc<ComposedShader>)>,

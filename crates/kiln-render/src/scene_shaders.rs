@@ -40,12 +40,7 @@ pub fn scene_module(device: &wgpu::Device, path: &str) -> Result<wgpu::ShaderMod
     }
     let mut library = ShaderLibrary::with_files(files);
     match library.load(path) {
-        ShaderStatus::Ready(shader) => {
-            Ok(device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(path),
-                source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(shader.module.clone())),
-            }))
-        }
+        ShaderStatus::Ready(shader) => Ok(crate::generic::shader_module(device, &shader, path)),
         ShaderStatus::Missing => Err(format!("built-in shader `{path}` is missing")),
         ShaderStatus::Failed(d) => Err(format!("built-in shader `{path}` does not compile: {d:?}")),
     }

@@ -6,6 +6,7 @@ use kiln_graph::{CompileOptions, Diagnostics, Sources, compile, parse_graph_text
 use kiln_reference::tonemap::{Operator, sanitize_hdr, srgb_encode, tonemap};
 use kiln_render::generic::GenericShaders;
 use kiln_render::readback::read_texture;
+use kiln_render::scene_gpu::textures::f32_to_f16;
 use kiln_render::{Executor, ExecutorInputs, Gpu, kinds};
 use std::path::Path;
 
@@ -32,27 +33,6 @@ const INPUTS: &[[f32; 3]] = &[
     [8.0, 0.0, 0.0],
     [0.0, 0.0, 1000.0],
 ];
-
-fn f32_to_f16(v: f32) -> u16 {
-    // The inputs are halves already (or inf/NaN), so truncating the mantissa is exact.
-    let bits = v.to_bits();
-    let sign = ((bits >> 16) & 0x8000) as u16;
-    if v.is_nan() {
-        return 0x7e00;
-    }
-    if v.is_infinite() {
-        return sign | 0x7c00;
-    }
-    let a = v.abs();
-    if a == 0.0 {
-        return sign;
-    }
-    if a < 6.103_515_6e-5 {
-        return sign | (a / 5.960_464_5e-8).round() as u16;
-    }
-    let exp = ((bits >> 23) & 0xff) as i32 - 127 + 15;
-    sign | ((exp as u16) << 10) | ((bits >> 13) & 0x3ff) as u16
-}
 
 fn run(operator: u32, exposure_ev: f32) -> Vec<u8> {
     let text = format!(

@@ -5,6 +5,7 @@
 
 use super::generic_bindings::{GenericBindings, bindings};
 use crate::commands::{Command, Commands};
+use crate::generic::shader_module;
 use crate::pass::{CreateContext, PassImpl};
 use crate::resources::Bound;
 use kiln_graph::plan::PlannedPass;
@@ -63,10 +64,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         bind_group_layouts: &layout_refs,
         immediate_size: 0,
     });
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some(&interface.shader),
-        source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(shader.module.clone())),
-    });
+    let module = shader_module(device, shader, &interface.shader);
     let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
         label: Some(&pass.name),
         layout: Some(&layout),

@@ -31,21 +31,6 @@ fn slot<'a>(ctx: &CreateContext<'a>, pass: &PlannedPass, name: &str) -> Option<B
     ctx.resource(resource)
 }
 
-/// The image-based-lighting uniform (`Ibl` in forward.wgsl); all zero without a map.
-fn ibl_uniform(scene: &GpuScene) -> Vec<u8> {
-    let mut b = Bytes::default();
-    match &scene.environment {
-        Some(e) => b.f32s(&[
-            1.0,
-            e.intensity,
-            e.rotation,
-            e.mip_levels.saturating_sub(1) as f32,
-        ]),
-        None => b.f32s(&[0.0; 4]),
-    };
-    b.0
-}
-
 /// The shadow uniform (`Shadows` in forward.wgsl) for fitted cascades, or with no cascades,
 /// which the shader then treats as everywhere lit.
 fn shadow_uniform(
@@ -191,11 +176,6 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         Some(e) => (&e.view, &e.irradiance),
         None => (&scene.black, &scene.black),
     };
-    let ibl = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("ibl"),
-        contents: &ibl_uniform(&scene),
-        usage: wgpu::BufferUsages::UNIFORM,
-    });
     let depth_array = wgpu::BindingType::Texture {
         sample_type: wgpu::TextureSampleType::Depth,
         view_dimension: wgpu::TextureViewDimension::D2Array,
@@ -214,7 +194,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             (UNIFORM_BUFFER, shadows.as_entire_binding()),
             (FLOAT_TEXTURE_2D, TextureView(environment)),
             (FILTERING_SAMPLER, Sampler(&scene.environment_sampler)),
-            (UNIFORM_BUFFER, ibl.as_entire_binding()),
+            (UNIFORM_BUFFER, scene.ibl.as_entire_binding()),
             (FLOAT_TEXTURE_2D, TextureView(irradiance)),
         ],
     );

@@ -4,6 +4,7 @@
 
 use super::generic_bindings::{GenericBindings, bindings};
 use super::triangle::{ScreenTriangle, Stage, triangle_pipeline};
+use crate::generic::shader_module;
 use crate::pass::{CreateContext, PassImpl};
 use kiln_graph::plan::PlannedPass;
 
@@ -18,14 +19,8 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         .fullscreen_vertex
         .as_ref()
         .ok_or("the shared fullscreen vertex stage `common/fullscreen.wgsl` is missing")?;
-    let module = |m: &kiln_shader::ComposedShader, label: &str| {
-        device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(label),
-            source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(m.module.clone())),
-        })
-    };
-    let fragment = module(shader, &interface.shader);
-    let vertex = module(vertex, "fullscreen vertex");
+    let fragment = shader_module(device, shader, &interface.shader);
+    let vertex = shader_module(device, vertex, "fullscreen vertex");
 
     let GenericBindings { layouts, groups } =
         bindings(ctx, pass, interface, wgpu::ShaderStages::FRAGMENT)?;

@@ -47,9 +47,9 @@ const IRRADIANCE_SOURCE_WIDTH: u32 = 64;
 /// Diffuse light as an equirectangular map: each texel holds E(n) / π for the normal n
 /// through its center, E(n) = ∫ L(l) max(0, n·l) dl summed over every texel of the source
 /// with its exact solid angle. A Lambertian surface of albedo ρ then reflects ρ times the
-/// texel. In map space (rotation 0), like the specular chain.
-pub fn irradiance_map(map: &EnvironmentMap) -> MipLevel {
-    let boxes = mip_chain(map);
+/// texel. In map space (rotation 0), like the specular chain. `boxes` is `mip_chain` of
+/// the map.
+pub fn irradiance_map(boxes: &[MipLevel]) -> MipLevel {
     let source = boxes
         .iter()
         .find(|l| l.width <= IRRADIANCE_SOURCE_WIDTH)
@@ -74,8 +74,8 @@ pub fn irradiance_map(map: &EnvironmentMap) -> MipLevel {
         }
     }
     let (w, h) = (
-        IRRADIANCE_WIDTH.min(map.width.max(1)),
-        (IRRADIANCE_WIDTH / 2).min(map.height.max(1)),
+        IRRADIANCE_WIDTH.min(boxes[0].width.max(1)),
+        (IRRADIANCE_WIDTH / 2).min(boxes[0].height.max(1)),
     );
     let mut rgb = Vec::with_capacity((w * h) as usize);
     for y in 0..h {
@@ -235,10 +235,9 @@ fn prefilter(boxes: &[MipLevel], r: Vec3, alpha: f32, samples: u32) -> Vec3 {
 }
 
 /// The specular chain: level 0 is the map itself, level k the map prefiltered for
-/// perceptual roughness k / (levels - 1), each half the size of the one before. Rows are
-/// shared between the available threads.
-pub fn specular_chain(map: &EnvironmentMap) -> Vec<MipLevel> {
-    let boxes = mip_chain(map);
+/// perceptual roughness k / (levels - 1), each half the size of the one before, read from
+/// `boxes`, the map's `mip_chain`. Rows are shared between the available threads.
+pub fn specular_chain(boxes: &[MipLevel]) -> Vec<MipLevel> {
     let count = SPECULAR_LEVELS.min(boxes.len());
     // Level k is 2^k times coarser than the map: below CHAIN_MIN_WIDTH, the rough levels
     // would have texels wider than their lobes, so a small map is enlarged first.
@@ -271,7 +270,6 @@ pub fn specular_chain(map: &EnvironmentMap) -> Vec<MipLevel> {
         let rows_per_thread = (h as usize).div_ceil(threads).max(1);
         std::thread::scope(|scope| {
             for (chunk, rows) in rgb.chunks_mut(rows_per_thread * w as usize).enumerate() {
-                let boxes = &boxes;
                 scope.spawn(move || {
                     for (i, texel) in rows.iter_mut().enumerate() {
                         let y = chunk * rows_per_thread + i / w as usize;
@@ -342,7 +340,7 @@ mod tests {
     #[test]
     fn uniform_radiance_gives_pi_times_it_everywhere() {
         let m = map(256, 128, |_| [2.0, 1.0, 0.5]);
-        let e = irradiance_map(&m);
+        let e = irradiance_map(&mip_chain(&m));
         assert_eq!((e.width, e.height), (64, 32));
         for n in [
             Vec3::Y,
@@ -363,7 +361,7 @@ mod tests {
     fn a_linear_sky_is_reproduced() {
         // Radiance 1 + y: E(n) = π + (2π/3) n.y.
         let m = map(128, 64, |d| [1.0 + d.y; 3]);
-        let e = irradiance_map(&m);
+        let e = irradiance_map(&mip_chain(&m));
         for n in [
             Vec3::Y,
             Vec3::NEG_Y,
@@ -389,7 +387,7 @@ mod tests {
                 [0.0; 3]
             }
         });
-        let e = irradiance_map(&m);
+        let e = irradiance_map(&mip_chain(&m));
         let omega = std::f32::consts::TAU * (1.0 - 10f32.to_radians().cos());
         let facing = irradiance_at(&e, Vec3::X).x;
         assert!(
@@ -415,7 +413,7 @@ mod tests {
         let chain = mip_chain(&m);
         assert_eq!(chain[0].rgb[0], [HALF_MAX, 0.0, 0.0]);
         assert!(
-            irradiance_map(&m)
+            irradiance_map(&mip_chain(&m))
                 .rgb
                 .iter()
                 .flatten()
@@ -426,7 +424,7 @@ mod tests {
     #[test]
     fn prefiltering_keeps_a_uniform_map_uniform_and_spreads_a_spot() {
         let m = map(64, 32, |_| [1.5, 1.0, 0.5]);
-        let chain = specular_chain(&m);
+        let chain = specular_chain(&mip_chain(&m));
         assert_eq!(chain.len(), SPECULAR_LEVELS);
         // A 64-wide map is enlarged to 256 first.
         assert_eq!(
@@ -444,7 +442,7 @@ mod tests {
         // A bright spot around +Y: rougher levels hold less of it at its center and more
         // of it away from it.
         let m = map(64, 32, |d| if d.y > 0.98 { [100.0; 3] } else { [0.0; 3] });
-        let chain = specular_chain(&m);
+        let chain = specular_chain(&mip_chain(&m));
         let at = |k: usize, d: Vec3| bilinear(&chain[k], d).x;
         let side = Vec3::new(0.5, 0.5, 0.0).normalize();
         assert!(at(1, Vec3::Y) > at(4, Vec3::Y));

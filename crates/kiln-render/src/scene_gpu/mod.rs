@@ -83,6 +83,9 @@ pub struct GpuScene {
     pub environment_sampler: wgpu::Sampler,
     /// A black 1x1 texture, bound where the scene has no environment map.
     pub black: wgpu::TextureView,
+    /// The `Ibl` uniform of forward.wgsl: whether a map is bound, its intensity, rotation
+    /// and highest specular level.
+    pub ibl: wgpu::Buffer,
     /// Analytic sky settings: turbidity, ground albedo and intensity.
     pub sky: kiln_scene::environment::Sky,
     /// The scene's world-space box, for fitting shadow cascades around its casters.
@@ -523,13 +526,18 @@ impl GpuScene {
             };
         let (environment, sky) = match &scene.environment {
             Some(kiln_scene::environment::Environment::Map(m)) => {
-                let levels = ibl::specular_chain(m);
+                let boxes = ibl::mip_chain(m);
+                let levels = ibl::specular_chain(&boxes);
                 (
                     Some(GpuEnvironment {
                         view: textures::environment(device, queue, &levels),
                         intensity: m.intensity,
                         rotation: m.rotation,
-                        irradiance: textures::environment(device, queue, &[ibl::irradiance_map(m)]),
+                        irradiance: textures::environment(
+                            device,
+                            queue,
+                            &[ibl::irradiance_map(&boxes)],
+                        ),
                         mip_levels: levels.len() as u32,
                     }),
                     Default::default(),
@@ -542,6 +550,23 @@ impl GpuScene {
             min: Vec3::ZERO,
             max: Vec3::ZERO,
         });
+        let ibl = {
+            let mut b = Bytes::default();
+            match &environment {
+                Some(e) => b.f32s(&[
+                    1.0,
+                    e.intensity,
+                    e.rotation,
+                    e.mip_levels.saturating_sub(1) as f32,
+                ]),
+                None => b.f32s(&[0.0; 4]),
+            };
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("ibl"),
+                contents: &b.0,
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
+        };
         GpuScene {
             draws,
             materials,
@@ -552,6 +577,7 @@ impl GpuScene {
             instances,
             lights,
             environment,
+            ibl,
             environment_sampler: device.create_sampler(&wgpu::SamplerDescriptor {
                 label: Some("environment"),
                 address_mode_u: wgpu::AddressMode::Repeat,

@@ -160,8 +160,8 @@ pub fn f32_to_f16(v: f32) -> u16 {
     sign | rounded as u16
 }
 
-/// The environment map and its mips (`ibl::mip_chain`) as a filterable Rgba16Float
-/// texture.
+/// Equirectangular levels (the specular chain, or the one-level irradiance map) as a
+/// filterable Rgba16Float texture with one mip per level.
 pub fn environment(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
