@@ -1,7 +1,7 @@
 //! `depth_prepass`: opaque and masked meshes into depth, front to back order being left to
 //! the depth test. Masked materials run a fragment shader that discards below the cutoff.
 
-use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, draw_set, pipeline, reversed_z};
+use super::scene_common::{DepthOnly, SetPipelines, depth_only_sets, draw_set, reversed_z};
 use crate::attachments::RenderTarget;
 use crate::commands::{Command, Commands};
 use crate::frustum::Frustum;
@@ -31,37 +31,22 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     } else {
         wgpu::CompareFunction::Less
     };
-    let layouts = [Some(&scene.frame_layout), Some(&scene.material_layout)];
-    let make = |set: DrawSet, cull: Option<wgpu::Face>| {
-        pipeline(
-            device,
-            &PipelineSpec {
-                label: &pass.name,
-                module: &module,
-                fragment_entry: (set == DrawSet::Masked).then_some("fs_masked"),
-                layouts: &layouts,
-                color_formats: &targets.color_formats,
-                blend: None,
-                depth_format: Some(depth_format),
-                depth_write: true,
-                depth_compare: compare,
-                cull,
-                depth_bias: Default::default(),
-                unclipped_depth: false,
-            },
-        )
-    };
     if !targets.color_formats.is_empty() {
         return Err("this depth prepass writes depth only; drop the color attachment".into());
     }
-    let sets = [DrawSet::Opaque, DrawSet::Masked]
-        .into_iter()
-        .map(|set| SetPipelines {
-            set,
-            culled: make(set, Some(wgpu::Face::Back)),
-            double_sided: make(set, None),
-        })
-        .collect();
+    let sets = depth_only_sets(
+        device,
+        &scene,
+        &module,
+        &DepthOnly {
+            label: &pass.name,
+            depth_format,
+            compare,
+            cull_back: true,
+            bias: Default::default(),
+            unclipped: false,
+        },
+    );
     let frustum = Frustum::from_clip(
         scene.clip_from_world(ctx.plan.width, ctx.plan.height),
         reversed,

@@ -95,6 +95,65 @@ pub struct SetPipelines {
     pub double_sided: wgpu::RenderPipeline,
 }
 
+/// How a depth-only pass (the prepass, a shadow cascade) draws into its depth target.
+pub struct DepthOnly<'a> {
+    pub label: &'a str,
+    pub depth_format: wgpu::TextureFormat,
+    pub compare: wgpu::CompareFunction,
+    /// Cull back faces of single-sided materials. Off for shadow casters, where both faces
+    /// cast.
+    pub cull_back: bool,
+    pub bias: wgpu::DepthBiasState,
+    pub unclipped: bool,
+}
+
+/// The opaque and masked pipelines of `scene/prepass.wgsl` for a depth-only pass. Masked
+/// sets run the fragment stage that discards at the material's cutoff.
+pub fn depth_only_sets(
+    device: &wgpu::Device,
+    scene: &GpuScene,
+    module: &wgpu::ShaderModule,
+    spec: &DepthOnly<'_>,
+) -> Vec<SetPipelines> {
+    let layouts = [Some(&scene.frame_layout), Some(&scene.material_layout)];
+    let make = |set: DrawSet, cull: Option<wgpu::Face>| {
+        pipeline(
+            device,
+            &PipelineSpec {
+                label: spec.label,
+                module,
+                fragment_entry: (set == DrawSet::Masked).then_some("fs_masked"),
+                layouts: &layouts,
+                color_formats: &[],
+                blend: None,
+                depth_format: Some(spec.depth_format),
+                depth_write: true,
+                depth_compare: spec.compare,
+                cull,
+                depth_bias: spec.bias,
+                unclipped_depth: spec.unclipped,
+            },
+        )
+    };
+    [DrawSet::Opaque, DrawSet::Masked]
+        .into_iter()
+        .map(|set| {
+            let double_sided = make(set, None);
+            // Without culling, single- and double-sided materials share one pipeline.
+            let culled = if spec.cull_back {
+                make(set, Some(wgpu::Face::Back))
+            } else {
+                double_sided.clone()
+            };
+            SetPipelines {
+                set,
+                culled,
+                double_sided,
+            }
+        })
+        .collect()
+}
+
 /// Draw every primitive of `set` that the frustum of `clip_from_world` can see.
 pub fn draw_set<'a>(
     out: &mut Commands<'a>,

@@ -2,7 +2,7 @@
 //! array, with slope-scaled bias (clamped) from the rasterizer and unclipped depth where the
 //! adapter allows, so casters in front of a cascade's near plane still cast.
 
-use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, draw_set, pipeline};
+use super::scene_common::{DepthOnly, SetPipelines, depth_only_sets, draw_set};
 use crate::attachments::RenderTarget;
 use crate::cascades::{CascadeSettings, fit};
 use crate::commands::{Command, Commands};
@@ -61,43 +61,27 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let aspect = ctx.plan.width as f32 / ctx.plan.height.max(1) as f32;
     let fitted = fit(&scene, &s, aspect);
     let module = crate::scene_shaders::scene_module(device, "scene/prepass.wgsl")?;
-    let layouts = [Some(&scene.frame_layout), Some(&scene.material_layout)];
     let bias = wgpu::DepthBiasState {
         constant: pass.number("depth_bias").unwrap_or(1.0).round() as i32,
         slope_scale: pass.number("slope_bias").unwrap_or(2.0),
         clamp: pass.number("bias_clamp").unwrap_or(0.01),
     };
-    let unclipped = device
-        .features()
-        .contains(wgpu::Features::DEPTH_CLIP_CONTROL);
-    let make = |set: DrawSet| {
-        pipeline(
-            device,
-            &PipelineSpec {
-                label: &pass.name,
-                module: &module,
-                fragment_entry: (set == DrawSet::Masked).then_some("fs_masked"),
-                layouts: &layouts,
-                color_formats: &[],
-                blend: None,
-                depth_format: Some(texture.format()),
-                depth_write: true,
-                depth_compare: wgpu::CompareFunction::Less,
-                // Both faces cast: closed meshes and open ones alike.
-                cull: None,
-                depth_bias: bias,
-                unclipped_depth: unclipped,
-            },
-        )
-    };
-    let sets = [DrawSet::Opaque, DrawSet::Masked]
-        .into_iter()
-        .map(|set| SetPipelines {
-            set,
-            culled: make(set),
-            double_sided: make(set),
-        })
-        .collect();
+    let sets = depth_only_sets(
+        device,
+        &scene,
+        &module,
+        &DepthOnly {
+            label: &pass.name,
+            depth_format: texture.format(),
+            compare: wgpu::CompareFunction::Less,
+            // Both faces cast: closed meshes and open ones alike.
+            cull_back: false,
+            bias,
+            unclipped: device
+                .features()
+                .contains(wgpu::Features::DEPTH_CLIP_CONTROL),
+        },
+    );
     let layers = texture.depth_or_array_layers();
     let cascades = match fitted {
         Some(c) => c
