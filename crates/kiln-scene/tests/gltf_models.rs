@@ -38,6 +38,13 @@ fn expectations() -> HashMap<&'static str, Expected> {
             plain(9, 9),
         ),
         ("Box/glTF-Binary/Box.glb", plain(1, 1)),
+        (
+            "BoxAnimated/glTF-Binary/BoxAnimated.glb",
+            Expected {
+                warnings: &["1 animation(s) ignored"],
+                ..plain(2, 2)
+            },
+        ),
         ("Box/glTF-Embedded/Box.gltf", plain(1, 1)),
         (
             "Cameras/glTF/Cameras.gltf",
@@ -100,12 +107,29 @@ fn expectations() -> HashMap<&'static str, Expected> {
             },
         ),
         (
+            "SimpleMorph/glTF/SimpleMorph.gltf",
+            Expected {
+                warnings: &[
+                    "mesh 0 primitive 0: morph targets are not supported",
+                    "1 animation(s) ignored",
+                ],
+                ..plain(1, 1)
+            },
+        ),
+        (
             "TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb",
             plain(5, 5),
         ),
         (
             "TextureSettingsTest/glTF-Binary/TextureSettingsTest.glb",
             plain(10, 10),
+        ),
+        (
+            "TextureTransformTest/glTF/TextureTransformTest.gltf",
+            Expected {
+                warnings: &["extension `KHR_texture_transform` is not supported"],
+                ..plain(9, 9)
+            },
         ),
         (
             "VertexColorTest/glTF-Binary/VertexColorTest.glb",
