@@ -6,11 +6,10 @@ use kiln_graph::{CompileOptions, Diagnostics, FsLoader, Sources, compile, load_g
 use kiln_render::generic::GenericShaders;
 use kiln_render::readback::read_texture;
 use kiln_render::scene_gpu::GpuScene;
-use kiln_render::{Executor, ExecutorInputs, Gpu, kinds};
+use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
 use kiln_shader::ShaderLibrary;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::Arc;
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
@@ -93,18 +92,25 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         Err(e) => return fail(2, e),
     };
     eprintln!("adapter: {}", gpu.describe());
-    let gpu_scene = Arc::new(GpuScene::new(&gpu.device, &gpu.queue, &scene));
+    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
     let inputs = ExecutorInputs {
-        scene: Some(gpu_scene),
+        scene: Some(&gpu_scene),
         shaders,
     };
     let mut exec = match Executor::new(&gpu, plan, &kinds::builtin(), &inputs, None) {
         Ok(e) => e,
         Err(e) => return fail(1, e),
     };
+    let mut view = FrameView::of_scene(&gpu_scene, exec.plan.width, exec.plan.height);
     let mut times = Default::default();
-    for _ in 0..args.frames.max(1) {
-        times = exec.render(&gpu);
+    for frame in 0..args.frames.max(1) {
+        if frame > 0 {
+            view.advance(1.0 / 60.0);
+        }
+        times = match exec.render(&gpu, Some(&gpu_scene), &view) {
+            Ok(t) => t,
+            Err(e) => return fail(1, e),
+        };
     }
     if times.passes.is_empty() {
         println!("(this adapter has no timestamp queries: no per-pass times)");

@@ -7,9 +7,13 @@
 //!   by quadrature.
 //! - [`irradiance`]: diffuse irradiance of an equirectangular radiance map, exactly and by
 //!   nine spherical-harmonic coefficients.
+//! - [`camera`]: primary rays of a pinhole camera, without projection matrices.
+//! - [`exposure`]: exposure from an incident-light meter reading.
 //! - [`quadrature`]: the deterministic integration rules the others use.
 
 pub mod brdf;
+pub mod camera;
+pub mod exposure;
 pub mod irradiance;
 pub mod quadrature;
 pub mod tonemap;

@@ -17,15 +17,14 @@ pub const FLOAT_TEXTURE_2D: wgpu::BindingType = wgpu::BindingType::Texture {
 pub const FILTERING_SAMPLER: wgpu::BindingType =
     wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering);
 
-/// A layout and a group for `entries`, binding i being the i-th entry.
-pub fn layout_and_group<'a>(
+/// A layout whose binding i is the i-th type.
+pub fn layout_for(
     device: &wgpu::Device,
     label: &str,
     visibility: wgpu::ShaderStages,
-    entries: impl IntoIterator<Item = (wgpu::BindingType, wgpu::BindingResource<'a>)>,
-) -> (wgpu::BindGroupLayout, wgpu::BindGroup) {
-    let (types, resources): (Vec<_>, Vec<_>) = entries.into_iter().unzip();
-    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+    types: impl IntoIterator<Item = wgpu::BindingType>,
+) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some(label),
         entries: &types
             .into_iter()
@@ -37,10 +36,19 @@ pub fn layout_and_group<'a>(
                 count: None,
             })
             .collect::<Vec<_>>(),
-    });
-    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+    })
+}
+
+/// A group for a layout from `layout_for`, binding i being the i-th resource.
+pub fn group_for<'a>(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    resources: impl IntoIterator<Item = wgpu::BindingResource<'a>>,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some(label),
-        layout: &layout,
+        layout,
         entries: &resources
             .into_iter()
             .enumerate()
@@ -49,6 +57,18 @@ pub fn layout_and_group<'a>(
                 resource,
             })
             .collect::<Vec<_>>(),
-    });
+    })
+}
+
+/// A layout and a group for `entries`, binding i being the i-th entry.
+pub fn layout_and_group<'a>(
+    device: &wgpu::Device,
+    label: &str,
+    visibility: wgpu::ShaderStages,
+    entries: impl IntoIterator<Item = (wgpu::BindingType, wgpu::BindingResource<'a>)>,
+) -> (wgpu::BindGroupLayout, wgpu::BindGroup) {
+    let (types, resources): (Vec<_>, Vec<_>) = entries.into_iter().unzip();
+    let layout = layout_for(device, label, visibility, types);
+    let group = group_for(device, label, &layout, resources);
     (layout, group)
 }

@@ -3,6 +3,7 @@
 //! snapped to whole shadow texels so the cascades do not shimmer as the camera moves.
 
 use crate::scene_gpu::GpuScene;
+use crate::view::ViewState;
 use glam::{Mat4, Vec3, Vec4};
 use kiln_scene::camera::Projection;
 
@@ -48,19 +49,20 @@ fn orthographic(half: f32, near: f32, far: f32) -> Mat4 {
     )
 }
 
-/// `None` when the scene has no sun or the camera is not a perspective one.
-pub fn fit(scene: &GpuScene, settings: &CascadeSettings, aspect: f32) -> Option<Cascades> {
+/// The cascades for one frame's view. `None` when the scene has no sun or the camera is
+/// not a perspective one.
+pub fn fit(scene: &GpuScene, settings: &CascadeSettings, view: &ViewState) -> Option<Cascades> {
     let sun = scene.sun?;
     let Projection::Perspective {
         fov_y,
         aspect_ratio,
         near,
         ..
-    } = scene.projection
+    } = view.view.projection
     else {
         return None;
     };
-    let aspect = aspect_ratio.unwrap_or(aspect);
+    let aspect = aspect_ratio.unwrap_or(view.view.aspect());
     let count = settings.count.clamp(1, 8);
     let splits = split_distances(
         near,
@@ -68,7 +70,7 @@ pub fn fit(scene: &GpuScene, settings: &CascadeSettings, aspect: f32) -> Option<
         count,
         settings.split_lambda,
     );
-    let view_from_world = scene.camera_from_world;
+    let view_from_world = view.matrices.view_from_world;
     let world_from_view = view_from_world.inverse();
     let (ty, tx) = ((fov_y * 0.5).tan(), (fov_y * 0.5).tan() * aspect);
     let to_sun = sun.to_sun.normalize_or(Vec3::Y);
@@ -124,9 +126,9 @@ pub fn fit(scene: &GpuScene, settings: &CascadeSettings, aspect: f32) -> Option<
         // Depth covers every caster of the scene between the sun and the slice.
         let extent = radius + (scene_center - center).length() + scene_radius;
         let eye = center + to_sun * extent;
-        let view = glam::camera::rh::view::look_to_mat4(eye, -to_sun, up);
+        let sun_view = glam::camera::rh::view::look_to_mat4(eye, -to_sun, up);
         out.light_from_world
-            .push(orthographic(radius, 0.0, 2.0 * extent) * view);
+            .push(orthographic(radius, 0.0, 2.0 * extent) * sun_view);
         out.texel_size.push(texel);
         start = end;
     }

@@ -60,6 +60,13 @@ pub struct Commands<'a> {
 }
 
 impl<'a> Commands<'a> {
+    /// An empty list with room for `n` commands.
+    pub fn with_capacity(n: usize) -> Commands<'a> {
+        Commands {
+            list: Vec::with_capacity(n),
+        }
+    }
+
     /// Empty the list, keeping its memory for the next frame.
     pub fn clear(&mut self) {
         self.list.clear();

@@ -8,6 +8,8 @@ pub enum RenderError {
     Unimplemented(Vec<(String, String)>),
     /// A pass implementation could not be created for this plan.
     Pass { pass: String, message: String },
+    /// A frame was asked for at another size than the plan's.
+    Viewport { plan: (u32, u32), view: (u32, u32) },
 }
 
 impl fmt::Display for RenderError {
@@ -28,6 +30,11 @@ impl fmt::Display for RenderError {
                 )
             }
             RenderError::Pass { pass, message } => write!(f, "pass `{pass}`: {message}"),
+            RenderError::Viewport { plan, view } => write!(
+                f,
+                "the view is {}x{} but the plan was compiled for {}x{}; re-plan at the view's size",
+                view.0, view.1, plan.0, plan.1
+            ),
         }
     }
 }

@@ -1,14 +1,18 @@
 //! The executor: a plan's realized resources, one implementation per pass, and the frame
-//! loop that records them in schedule order with per-pass GPU timing.
+//! loop that follows a view and records the passes in schedule order with per-pass GPU
+//! timing.
 
 use crate::Gpu;
 use crate::commands::{Commands, encode};
 use crate::error::RenderError;
-use crate::pass::{CreateContext, PassImpl};
+use crate::pass::{CreateContext, Derived, FrameContext, PassImpl, RecordContext};
 use crate::realize::{Realization, realize};
 use crate::registry::Registry;
 use crate::resources::ResourceTable;
+use crate::scene_gpu::GpuScene;
 use crate::timing::PassTimer;
+use crate::view::{FrameView, ViewState};
+use crate::view_slot::ViewSlot;
 use kiln_graph::plan::{Name, Plan};
 
 pub struct Executor {
@@ -17,12 +21,19 @@ pub struct Executor {
     resources: ResourceTable,
     passes: Vec<Box<dyn PassImpl>>,
     timer: Option<PassTimer>,
+    /// The camera's uniform and frame bind group: this executor's own, so another view of
+    /// the same scene does not overwrite it.
+    view_slot: ViewSlot,
+    /// The view of the frame last updated, and what its passes derived.
+    state: Option<ViewState>,
+    derived: Derived,
 }
 
-/// What passes draw from besides the plan: the scene, and the generic passes' shaders.
+/// What passes are created against besides the plan: the scene (its layouts), and the
+/// generic passes' shaders.
 #[derive(Default)]
-pub struct ExecutorInputs {
-    pub scene: Option<std::sync::Arc<crate::scene_gpu::GpuScene>>,
+pub struct ExecutorInputs<'s> {
+    pub scene: Option<&'s GpuScene>,
     pub shaders: crate::generic::GenericShaders,
 }
 
@@ -45,13 +56,10 @@ impl Executor {
         gpu: &Gpu,
         plan: Plan,
         registry: &Registry,
-        inputs: &ExecutorInputs,
+        inputs: &ExecutorInputs<'_>,
         previous: Option<Executor>,
     ) -> Result<Executor, RenderError> {
         registry.check(&plan, &inputs.shaders)?;
-        if let Some(scene) = &inputs.scene {
-            scene.set_view(&gpu.queue, plan.width, plan.height);
-        }
         let realization = realize(&gpu.device, &plan, previous.map(|p| p.realization));
         let resources = ResourceTable::new(&plan, &realization);
         let ctx = CreateContext {
@@ -59,7 +67,7 @@ impl Executor {
             plan: &plan,
             realization: &realization,
             resources: &resources,
-            scene: inputs.scene.as_ref(),
+            scene: inputs.scene,
             shaders: &inputs.shaders,
         };
         let mut passes = Vec::with_capacity(plan.passes.len());
@@ -77,16 +85,66 @@ impl Executor {
             resources,
             passes,
             timer,
+            view_slot: ViewSlot::new(&gpu.device, "view"),
+            state: None,
+            derived: Derived::default(),
         })
     }
 
-    /// The executor's CPU work for one frame: every pass's commands, in schedule order,
-    /// into `out` (cleared first, its memory kept). No wgpu call is made here.
-    pub fn prepare<'a>(&'a self, out: &mut Commands<'a>) {
+    /// Follow a view for the next frame: derive the view state, write the camera's
+    /// uniform, and let every pass derive what depends on the view and the scene, in
+    /// schedule order.
+    pub fn update(
+        &mut self,
+        gpu: &Gpu,
+        scene: Option<&GpuScene>,
+        view: &FrameView,
+    ) -> Result<(), RenderError> {
+        let size = (view.viewport.x, view.viewport.y);
+        if size != (self.plan.width, self.plan.height) {
+            return Err(RenderError::Viewport {
+                plan: (self.plan.width, self.plan.height),
+                view: size,
+            });
+        }
+        let state = ViewState::new(view);
+        if let Some(scene) = scene {
+            self.view_slot
+                .write(gpu, scene, &scene.view_uniform(&state).0);
+        }
+        self.derived.clear();
+        let mut frame = FrameContext {
+            gpu,
+            scene,
+            view: &state,
+            derived: &mut self.derived,
+        };
+        for (pass, implementation) in self.plan.passes.iter().zip(&mut self.passes) {
+            implementation
+                .update(pass, &mut frame)
+                .map_err(|message| RenderError::Pass {
+                    pass: pass.name.to_string(),
+                    message,
+                })?;
+        }
+        self.state = Some(state);
+        Ok(())
+    }
+
+    /// The executor's CPU work for recording the frame last updated: every pass's commands,
+    /// in schedule order, into `out` (cleared first, its memory kept). No wgpu call is made
+    /// here. `scene` must be the one given to `update`.
+    pub fn prepare<'a>(&'a self, scene: Option<&'a GpuScene>, out: &mut Commands<'a>) {
         out.clear();
+        let Some(view) = &self.state else { return };
+        let frame = RecordContext {
+            scene,
+            view_group: scene.and(self.view_slot.group()),
+            view,
+        };
         for (i, (pass, implementation)) in self.plan.passes.iter().zip(&self.passes).enumerate() {
             let from = out.len();
-            implementation.record(pass, out);
+            implementation.record(pass, &frame, out);
             if self.timer.is_some() {
                 out.stamp(from, i as u32);
             }
@@ -111,17 +169,28 @@ impl Executor {
         encoder.finish()
     }
 
-    /// Record one frame's commands without submitting them.
-    pub fn record(&self, gpu: &Gpu) -> wgpu::CommandBuffer {
+    /// Follow the view and record one frame's commands without submitting them.
+    pub fn record(
+        &mut self,
+        gpu: &Gpu,
+        scene: Option<&GpuScene>,
+        view: &FrameView,
+    ) -> Result<wgpu::CommandBuffer, RenderError> {
+        self.update(gpu, scene, view)?;
         let mut commands = Commands::default();
-        self.prepare(&mut commands);
-        self.encode(gpu, &commands)
+        self.prepare(scene, &mut commands);
+        Ok(self.encode(gpu, &commands))
     }
 
-    /// Record and submit one frame; wait for it and return the pass times (empty when the
-    /// adapter has no timestamp queries).
-    pub fn render(&mut self, gpu: &Gpu) -> FrameTimes {
-        let commands = self.record(gpu);
+    /// Record and submit one frame of `scene` seen from `view`; wait for it and return the
+    /// pass times (empty when the adapter has no timestamp queries).
+    pub fn render(
+        &mut self,
+        gpu: &Gpu,
+        scene: Option<&GpuScene>,
+        view: &FrameView,
+    ) -> Result<FrameTimes, RenderError> {
+        let commands = self.record(gpu, scene, view)?;
         let n = self.plan.passes.len() as u32;
         gpu.queue.submit([commands]);
         let ms = match &self.timer {
@@ -131,7 +200,7 @@ impl Executor {
                 Vec::new()
             }
         };
-        FrameTimes {
+        Ok(FrameTimes {
             passes: self
                 .plan
                 .passes
@@ -139,7 +208,14 @@ impl Executor {
                 .map(|p| p.name.clone())
                 .zip(ms)
                 .collect(),
-        }
+        })
+    }
+
+    /// Render one frame of a plan that draws no scene (post effects, generic passes) at
+    /// the plan's size.
+    pub fn render_without_scene(&mut self, gpu: &Gpu) -> Result<FrameTimes, RenderError> {
+        let view = FrameView::without_scene(self.plan.width, self.plan.height);
+        self.render(gpu, None, &view)
     }
 
     /// The texture a resource lives in (for readback, `--dump`, or uploading imports).

@@ -4,6 +4,7 @@ use glam::{Mat4, Vec3, Vec4};
 
 /// The side planes and the near plane of a view (the far plane may be at infinity), each
 /// as (normal, distance) with the inside where `dot(n, p) + d >= 0`.
+#[derive(Clone, Debug)]
 pub struct Frustum {
     planes: [Vec4; 5],
 }

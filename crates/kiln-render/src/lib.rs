@@ -21,11 +21,14 @@ pub mod scene_shaders;
 pub mod texel_decode;
 pub mod texture_bytes;
 pub mod timing;
+pub mod view;
+pub mod view_slot;
 
 pub use device::{Gpu, GpuError};
 pub use error::RenderError;
 pub use executor::{Executor, ExecutorInputs, FrameTimes};
 pub use realize::{Realization, RealizeStats};
 pub use registry::Registry;
+pub use view::FrameView;
 /// The wgpu this crate is built on, for callers that name its types.
 pub use wgpu;

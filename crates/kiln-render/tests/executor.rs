@@ -63,7 +63,7 @@ fn blit_and_copy_produce_the_expected_pixels() {
         },
         src.size(),
     );
-    let times = exec.render(&gpu);
+    let times = exec.render_without_scene(&gpu).unwrap();
     let out = read_texture(&gpu, exec.texture("ldr").unwrap()).unwrap();
     assert_eq!((out.width, out.height), (64, 32));
     let at = |x: usize, y: usize| &out.bytes[(y * 64 + x) * 4..(y * 64 + x) * 4 + 4];
@@ -82,7 +82,7 @@ fn blit_and_copy_produce_the_expected_pixels() {
         );
     }
     // A second frame reuses everything.
-    exec.render(&gpu);
+    exec.render_without_scene(&gpu).unwrap();
 }
 
 #[test]
@@ -162,7 +162,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     };
     let mut exec = Executor::new(&gpu, plan(text), &kinds::builtin(), &inputs, None)
         .unwrap_or_else(|e| panic!("{e}"));
-    exec.render(&gpu);
+    exec.render_without_scene(&gpu).unwrap();
     let out = read_texture(&gpu, exec.texture("ldr").unwrap()).unwrap();
     // 64x32 target: 8x4 workgroups of 8x8; every texel written, with the parameter applied.
     for (x, y) in [(0usize, 0usize), (63, 31), (17, 9)] {

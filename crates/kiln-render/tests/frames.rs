@@ -10,9 +10,8 @@ use kiln_graph::{
 use kiln_render::generic::GenericShaders;
 use kiln_render::readback::{f16_to_f32, read_texture};
 use kiln_render::scene_gpu::GpuScene;
-use kiln_render::{Executor, ExecutorInputs, Gpu, kinds};
+use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 180;
@@ -41,13 +40,16 @@ fn run(gpu: &Gpu, desc: &kiln_graph::desc::GraphDesc, scene: &str, read_back: &[
     let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
     let shaders = GenericShaders::load(desc, &mut library, &mut sources, &mut diags);
     assert!(!diags.has_errors(), "{:#?}", diags.items);
+    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
     let inputs = ExecutorInputs {
-        scene: Some(Arc::new(GpuScene::new(&gpu.device, &gpu.queue, &scene))),
+        scene: Some(&gpu_scene),
         shaders,
     };
     let mut exec = Executor::new(gpu, plan, &kinds::builtin(), &inputs, None)
         .unwrap_or_else(|e| panic!("{e}"));
-    exec.render(gpu);
+    let view = FrameView::of_scene(&gpu_scene, WIDTH, HEIGHT);
+    exec.render(gpu, Some(&gpu_scene), &view)
+        .unwrap_or_else(|e| panic!("{e}"));
     exec
 }
 

@@ -15,16 +15,17 @@
 //!
 //! Run with `--nocapture` to see the figures.
 
-use glam::{DVec3, Vec4};
+use glam::DVec3;
 use kiln_graph::{CompileOptions, Diagnostics, FsLoader, Sources, compile, load_graph};
 use kiln_reference::brdf::{MIN_PERCEPTUAL_ROUGHNESS, Material, brdf_cos};
+use kiln_reference::camera::Pinhole;
+use kiln_reference::exposure::{ev100_incident, exposure_from_ev100};
 use kiln_reference::irradiance::{Equirect, equirect_direction};
 use kiln_render::generic::GenericShaders;
 use kiln_render::readback::{f16_to_f32, read_texture};
 use kiln_render::scene_gpu::GpuScene;
-use kiln_render::{Executor, ExecutorInputs, Gpu, kinds};
+use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 const WIDTH: u32 = 240;
 const HEIGHT: u32 = 160;
@@ -129,8 +130,9 @@ struct Case {
 
 struct Frame {
     hdr: Vec<[f32; 4]>,
+    /// The scene as loaded: the reference reads its camera, sun and environment here,
+    /// never from what the executor uploaded.
     scene: kiln_scene::scene::Scene,
-    gpu_scene: Arc<GpuScene>,
     forward_ms: Option<f64>,
 }
 
@@ -206,15 +208,16 @@ fn render(case: &Case) -> Frame {
     let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
     let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
     let gpu = gpu();
-    let gpu_scene = Arc::new(GpuScene::new(&gpu.device, &gpu.queue, &scene));
+    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
     let inputs = ExecutorInputs {
-        scene: Some(gpu_scene.clone()),
+        scene: Some(&gpu_scene),
         shaders,
     };
     let mut exec = Executor::new(&gpu, plan, &kinds::builtin(), &inputs, None)
         .unwrap_or_else(|e| panic!("{e}"));
-    exec.render(&gpu);
-    let times = exec.render(&gpu);
+    let view = FrameView::of_scene(&gpu_scene, WIDTH, HEIGHT);
+    exec.render(&gpu, Some(&gpu_scene), &view).unwrap();
+    let times = exec.render(&gpu, Some(&gpu_scene), &view).unwrap();
     let image = read_texture(&gpu, exec.texture("hdr").unwrap()).unwrap();
     let hdr = image
         .bytes
@@ -229,21 +232,47 @@ fn render(case: &Case) -> Frame {
     Frame {
         hdr,
         scene,
-        gpu_scene,
         forward_ms,
     }
 }
 
+/// The scene's camera as a pinhole, from the scene file's own description.
+fn pinhole(scene: &kiln_scene::scene::Scene) -> Pinhole {
+    let camera = &scene.cameras[0];
+    let kiln_scene::camera::Projection::Perspective { fov_y, .. } = camera.projection else {
+        panic!("the test scenes use a perspective camera");
+    };
+    Pinhole {
+        world_from_view: camera.world_from_view.as_dmat4(),
+        fov_y: f64::from(fov_y),
+        aspect: f64::from(WIDTH) / f64::from(HEIGHT),
+    }
+}
+
+/// The scene's sun: the direction towards it and its illuminance times its color, read from
+/// the scene's first directional light.
+fn scene_sun(scene: &kiln_scene::scene::Scene) -> Option<(DVec3, DVec3)> {
+    scene.lights.iter().find_map(|l| match l.kind {
+        kiln_scene::light::LightKind::Directional { .. } => Some((
+            -l.direction.as_dvec3().normalize(),
+            (l.color * l.intensity).as_dvec3(),
+        )),
+        _ => None,
+    })
+}
+
+/// The exposure an incident meter gives for the light the scene is lit by: its sun, or
+/// 1000 lux when it has none (`docs/scene-format.md`, "Exposure").
+fn metered_exposure(scene: &kiln_scene::scene::Scene) -> f64 {
+    let lux = scene_sun(scene).map_or(1000.0, |(_, e)| e.max_element());
+    exposure_from_ev100(ev100_incident(lux))
+}
+
 /// The normal where the ray through pixel (x, y) meets the surface, with the direction to
 /// the eye; `None` off the surface and near its edge, where a pixel is part sky.
-fn hit(scene: &GpuScene, shape: Shape, x: u32, y: u32) -> Option<(DVec3, DVec3)> {
-    let world_from_clip = scene.clip_from_world(WIDTH, HEIGHT).inverse();
-    let ndc_x = (x as f32 + 0.5) / WIDTH as f32 * 2.0 - 1.0;
-    let ndc_y = 1.0 - (y as f32 + 0.5) / HEIGHT as f32 * 2.0;
-    // Reversed-Z: the near plane is at depth 1.
-    let p = world_from_clip * Vec4::new(ndc_x, ndc_y, 1.0, 1.0);
-    let eye = scene.camera_position.as_dvec3();
-    let d = ((p.truncate() / p.w).as_dvec3() - eye).normalize();
+fn hit(camera: &Pinhole, shape: Shape, x: u32, y: u32) -> Option<(DVec3, DVec3)> {
+    let eye = camera.eye();
+    let d = camera.ray(x, y, WIDTH, HEIGHT);
     if shape == Shape::Plane {
         let t = -eye.y / d.y;
         let at = eye + d * t;
@@ -268,11 +297,10 @@ fn hit(scene: &GpuScene, shape: Shape, x: u32, y: u32) -> Option<(DVec3, DVec3)>
 fn reference(frame: &Frame, case: &Case, n: DVec3, v: DVec3) -> [f64; 3] {
     let mut out = [0.0; 3];
     let m = &case.material;
-    if let Some(sun) = frame.gpu_scene.sun {
-        let l = sun.to_sun.as_dvec3().normalize();
+    if let Some((l, illuminance)) = scene_sun(&frame.scene) {
         let f = brdf_cos(n, v, l, m, MIN_PERCEPTUAL_ROUGHNESS);
         for c in 0..3 {
-            out[c] += f[c] * f64::from(sun.illuminance[c]);
+            out[c] += f[c] * illuminance[c];
         }
     }
     if let Some(kiln_scene::environment::Environment::Map(env)) = &frame.scene.environment {
@@ -320,11 +348,12 @@ struct Errors {
 
 fn measure(case: &Case) -> (Errors, Option<f64>) {
     let frame = render(case);
-    let exposure = f64::from(frame.gpu_scene.exposure) * f64::from(case.exposure_ev).exp2();
+    let exposure = metered_exposure(&frame.scene) * f64::from(case.exposure_ev).exp2();
+    let camera = pinhole(&frame.scene);
     let mut errors = Vec::new();
     for y in (0..HEIGHT).step_by(STRIDE as usize) {
         for x in (0..WIDTH).step_by(STRIDE as usize) {
-            let Some((n, v)) = hit(&frame.gpu_scene, case.shape, x, y) else {
+            let Some((n, v)) = hit(&camera, case.shape, x, y) else {
                 continue;
             };
             let want = reference(&frame, case, n, v);

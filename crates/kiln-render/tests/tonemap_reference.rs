@@ -85,7 +85,7 @@ fn run(operator: u32, exposure_ev: f32) -> Vec<u8> {
             depth_or_array_layers: 1,
         },
     );
-    exec.render(&gpu);
+    exec.render_without_scene(&gpu).unwrap();
     read_texture(&gpu, exec.texture("ldr").unwrap())
         .unwrap()
         .bytes

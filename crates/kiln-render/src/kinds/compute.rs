@@ -6,7 +6,7 @@
 use super::generic_bindings::{GenericBindings, bindings};
 use crate::commands::{Command, Commands};
 use crate::generic::shader_module;
-use crate::pass::{CreateContext, PassImpl};
+use crate::pass::{CreateContext, PassImpl, RecordContext};
 use crate::resources::Bound;
 use kiln_graph::plan::PlannedPass;
 
@@ -81,7 +81,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
 }
 
 impl PassImpl for Compute {
-    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+    fn record<'a>(&'a self, pass: &'a PlannedPass, _: &RecordContext<'a>, out: &mut Commands<'a>) {
         out.push(Command::BeginCompute {
             label: &pass.name,
             stamps: Default::default(),

@@ -1,7 +1,7 @@
 //! `copy`: one texture or buffer into another of the same size and format.
 
 use crate::commands::{Command, Commands};
-use crate::pass::{CreateContext, PassImpl};
+use crate::pass::{CreateContext, PassImpl, RecordContext};
 use crate::resources::Bound;
 use kiln_graph::desc::Access;
 use kiln_graph::plan::PlannedPass;
@@ -57,7 +57,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
 }
 
 impl PassImpl for Copy {
-    fn record<'a>(&'a self, _: &'a PlannedPass, out: &mut Commands<'a>) {
+    fn record<'a>(&'a self, _: &'a PlannedPass, _: &RecordContext<'a>, out: &mut Commands<'a>) {
         out.push(match self {
             Copy::Texture { src, dst } => Command::CopyTexture { src, dst },
             Copy::Buffer {

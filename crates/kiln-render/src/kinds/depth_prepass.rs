@@ -1,31 +1,30 @@
 //! `depth_prepass`: opaque and masked meshes into depth, front to back order being left to
 //! the depth test. Masked materials run a fragment shader that discards below the cutoff.
 
-use super::scene_common::{DepthOnly, SetPipelines, depth_only_sets, draw_set, reversed_z};
+use super::scene_common::{
+    DepthOnly, SetPipelines, check_depth_direction, depth_only_sets, draw_set, reversed_z,
+    scene_and_view,
+};
 use crate::attachments::RenderTarget;
 use crate::commands::{Command, Commands};
-use crate::frustum::Frustum;
-use crate::pass::{CreateContext, PassImpl};
-use crate::scene_gpu::GpuScene;
+use crate::pass::{CreateContext, FrameContext, PassImpl, RecordContext};
 use kiln_graph::plan::PlannedPass;
-use std::sync::Arc;
 
 struct DepthPrepass {
-    scene: Arc<GpuScene>,
     sets: Vec<SetPipelines>,
-    frustum: Frustum,
+    reversed_z: bool,
     target: RenderTarget,
 }
 
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
-    let scene = ctx.scene.ok_or("a depth prepass needs a scene")?.clone();
+    let scene = ctx.scene.ok_or("a depth prepass needs a scene")?;
     let device = &ctx.gpu.device;
     let module = crate::scene_shaders::scene_module(device, "scene/prepass.wgsl")?;
     let targets = ctx.render_target(pass);
     let depth_format = targets
         .depth_format
         .ok_or("a depth prepass writes a depth attachment")?;
-    let reversed = reversed_z(&scene);
+    let reversed = reversed_z(scene);
     let compare = if reversed {
         wgpu::CompareFunction::Greater
     } else {
@@ -36,7 +35,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     }
     let sets = depth_only_sets(
         device,
-        &scene,
+        scene,
         &module,
         &DepthOnly {
             label: &pass.name,
@@ -47,30 +46,32 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             unclipped: false,
         },
     );
-    let frustum = Frustum::from_clip(
-        scene.clip_from_world(ctx.plan.width, ctx.plan.height),
-        reversed,
-    );
     Ok(Box::new(DepthPrepass {
-        scene,
         sets,
-        frustum,
+        reversed_z: reversed,
         target: targets,
     }))
 }
 
 impl PassImpl for DepthPrepass {
-    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+    fn update(&mut self, _: &PlannedPass, frame: &mut FrameContext<'_>) -> Result<(), String> {
+        frame.scene()?;
+        check_depth_direction(self.reversed_z, frame.view)
+    }
+
+    fn record<'a>(
+        &'a self,
+        pass: &'a PlannedPass,
+        frame: &RecordContext<'a>,
+        out: &mut Commands<'a>,
+    ) {
+        let Some((scene, view_group)) = scene_and_view(frame) else {
+            return;
+        };
         out.begin_render(&pass.name, &self.target);
-        out.push(Command::BindGroup(0, &self.scene.frame));
+        out.push(Command::BindGroup(0, view_group));
         for set in &self.sets {
-            draw_set(
-                out,
-                &self.scene,
-                set,
-                &self.frustum,
-                0..self.scene.draws.len(),
-            );
+            draw_set(out, scene, set, &frame.view.frustum, 0..scene.draws.len());
         }
     }
 }

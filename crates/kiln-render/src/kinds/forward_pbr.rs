@@ -3,28 +3,46 @@
 //! the environment map's image-based lighting.
 //! After a depth prepass it tests depth for equality, so each pixel is shaded once.
 
-use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, draw_set, pipeline, reversed_z};
+use super::scene_common::{
+    DrawSet, PipelineSpec, SetPipelines, check_depth_direction, draw_set, pipeline, reversed_z,
+    scene_and_view,
+};
 use crate::attachments::RenderTarget;
-use crate::bind_groups::{FILTERING_SAMPLER, FLOAT_TEXTURE_2D, UNIFORM_BUFFER, layout_and_group};
+use crate::bind_groups::{
+    FILTERING_SAMPLER, FLOAT_TEXTURE_2D, UNIFORM_BUFFER, group_for, layout_for,
+};
+use crate::cascades::Cascades;
 use crate::commands::{Command, Commands};
-use crate::frustum::Frustum;
-use crate::pass::{CreateContext, PassImpl};
+use crate::pass::{CreateContext, FrameContext, PassImpl, RecordContext};
 use crate::resources::Bound;
 use crate::scene_gpu::bytes::Bytes;
 use crate::scene_gpu::{GpuScene, textures};
-use kiln_graph::plan::PlannedPass;
-use std::sync::Arc;
-use wgpu::util::DeviceExt;
+use crate::view::ViewState;
+use kiln_graph::plan::{Name, PlannedPass};
 
 struct ForwardPbr {
-    scene: Arc<GpuScene>,
     sets: Vec<SetPipelines>,
-    inputs: wgpu::BindGroup,
-    frustum: Frustum,
-    /// Draw order, fixed for the plan's view: back to front for blended meshes.
+    transparent: bool,
+    reversed_z: bool,
+    /// Group 2: the pass's own inputs and the scene's environment. Rebuilt when the
+    /// scene's environment changes (`GpuScene::environment_id`).
+    inputs_layout: wgpu::BindGroupLayout,
+    inputs: Option<(u64, wgpu::BindGroup)>,
+    ao: wgpu::TextureView,
+    /// The shadow map this pass samples, as a layer array, and its layer count.
+    shadow_map: Option<(Name, u32)>,
+    shadow_view: wgpu::TextureView,
+    compare_sampler: wgpu::Sampler,
+    /// The `Shadows` uniform, written each frame from the cascades the shadow pass
+    /// published for the map.
+    shadows: wgpu::Buffer,
+    /// This frame's draw order: back to front for blended meshes.
     order: Vec<usize>,
     target: RenderTarget,
 }
+
+/// `Shadows` in forward.wgsl: eight matrices, eight split distances, three vec4s.
+const SHADOW_UNIFORM_BYTES: u64 = 8 * 64 + 8 * 4 + 3 * 16;
 
 fn slot<'a>(ctx: &CreateContext<'a>, pass: &PlannedPass, name: &str) -> Option<Bound<'a>> {
     let (_, resource) = pass.slots.iter().find(|(s, _)| s == name)?;
@@ -35,8 +53,8 @@ fn slot<'a>(ctx: &CreateContext<'a>, pass: &PlannedPass, name: &str) -> Option<B
 /// which the shader then treats as everywhere lit.
 fn shadow_uniform(
     pass: &PlannedPass,
-    scene: &GpuScene,
-    cascades: Option<(&crate::cascades::Cascades, u32)>,
+    view: &ViewState,
+    cascades: Option<(&Cascades, u32)>,
 ) -> Vec<u8> {
     let (matrices, splits, texel): (&[glam::Mat4], &[f32], f32) = match cascades {
         Some((c, layers)) => {
@@ -63,23 +81,19 @@ fn shadow_uniform(
         pass.number("pcf_radius").unwrap_or(1.5),
         1.5,
     ]);
-    b.f32s(&[
-        scene.camera_forward.x,
-        scene.camera_forward.y,
-        scene.camera_forward.z,
-        0.0,
-    ]);
+    b.f32s(&[view.forward.x, view.forward.y, view.forward.z, 0.0]);
     b.f32s(&[
         pass.number("min_roughness").unwrap_or(0.045),
         pass.number("exposure_ev").unwrap_or(0.0).exp2(),
         0.0,
         0.0,
     ]);
+    debug_assert_eq!(b.0.len() as u64, SHADOW_UNIFORM_BYTES);
     b.0
 }
 
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
-    let scene = ctx.scene.ok_or("forward shading needs a scene")?.clone();
+    let scene = ctx.scene.ok_or("forward shading needs a scene")?;
     let device = &ctx.gpu.device;
     let queue = &ctx.gpu.queue;
     let module = crate::scene_shaders::scene_module(device, "scene/forward.wgsl")?;
@@ -88,7 +102,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         return Err("forward shading writes exactly one color attachment here".into());
     }
     let transparent = pass.flag("transparent").unwrap_or(false);
-    let reversed = reversed_z(&scene);
+    let reversed = reversed_z(scene);
     let (nearer, nearer_or_equal) = if reversed {
         (
             wgpu::CompareFunction::Greater,
@@ -110,8 +124,8 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         Some(Bound::Texture { view, .. }) => view.clone(),
         _ => textures::solid(device, queue, "no ao", wgpu::TextureFormat::R8Unorm, &[255]),
     };
-    // Sun shadows: the cascades of the shadow pass that wrote the bound map, fitted the same
-    // way that pass fitted them.
+    // Sun shadows: the map bound to the `shadows` slot, whose cascades its writer
+    // publishes each frame.
     let shadow_input = pass
         .slots
         .iter()
@@ -120,18 +134,11 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             let Bound::Texture { texture, .. } = ctx.resource(r)? else {
                 return None;
             };
-            let writer = super::shadow_cascades::writer(ctx.plan, r)?;
-            let settings = super::shadow_cascades::settings(writer, texture.width());
-            let cascades = crate::cascades::fit(
-                &scene,
-                &settings,
-                ctx.plan.width as f32 / ctx.plan.height.max(1) as f32,
-            )?;
             let view = texture.create_view(&wgpu::TextureViewDescriptor {
                 dimension: Some(wgpu::TextureViewDimension::D2Array),
                 ..Default::default()
             });
-            Some((view, cascades, texture.depth_or_array_layers()))
+            Some((view, r.clone(), texture.depth_or_array_layers()))
         });
     let shadow_view = match &shadow_input {
         Some((view, _, _)) => view.clone(),
@@ -162,40 +169,31 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         compare: Some(wgpu::CompareFunction::LessEqual),
         ..Default::default()
     });
-    let contents = shadow_uniform(
-        pass,
-        &scene,
-        shadow_input.as_ref().map(|(_, c, layers)| (c, *layers)),
-    );
-    let shadows = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+    let shadows = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("shadows"),
-        contents: &contents,
-        usage: wgpu::BufferUsages::UNIFORM,
+        size: SHADOW_UNIFORM_BYTES,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
     });
-    let (environment, irradiance) = match &scene.environment {
-        Some(e) => (&e.view, &e.irradiance),
-        None => (&scene.black, &scene.black),
-    };
     let depth_array = wgpu::BindingType::Texture {
         sample_type: wgpu::TextureSampleType::Depth,
         view_dimension: wgpu::TextureViewDimension::D2Array,
         multisampled: false,
     };
     let comparison = wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison);
-    use wgpu::BindingResource::{Sampler, TextureView};
-    let (layout, inputs) = layout_and_group(
+    let layout = layout_for(
         device,
         "forward inputs",
         wgpu::ShaderStages::FRAGMENT,
         [
-            (FLOAT_TEXTURE_2D, TextureView(&ao)),
-            (depth_array, TextureView(&shadow_view)),
-            (comparison, Sampler(&compare_sampler)),
-            (UNIFORM_BUFFER, shadows.as_entire_binding()),
-            (FLOAT_TEXTURE_2D, TextureView(environment)),
-            (FILTERING_SAMPLER, Sampler(&scene.environment_sampler)),
-            (UNIFORM_BUFFER, scene.ibl.as_entire_binding()),
-            (FLOAT_TEXTURE_2D, TextureView(irradiance)),
+            FLOAT_TEXTURE_2D,
+            depth_array,
+            comparison,
+            UNIFORM_BUFFER,
+            FLOAT_TEXTURE_2D,
+            FILTERING_SAMPLER,
+            UNIFORM_BUFFER,
+            FLOAT_TEXTURE_2D,
         ],
     );
     let layouts = [
@@ -236,46 +234,107 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             double_sided: make(None),
         })
         .collect();
-    let frustum = Frustum::from_clip(
-        scene.clip_from_world(ctx.plan.width, ctx.plan.height),
-        reversed,
-    );
-    let order = draw_order(&scene, transparent);
     Ok(Box::new(ForwardPbr {
-        scene,
         sets,
-        inputs,
-        frustum,
-        order,
+        transparent,
+        reversed_z: reversed,
+        inputs_layout: layout,
+        inputs: None,
+        ao,
+        shadow_map: shadow_input
+            .as_ref()
+            .map(|(_, r, layers)| (r.clone(), *layers)),
+        shadow_view,
+        compare_sampler,
+        shadows,
+        order: Vec::new(),
         target: targets,
     }))
 }
 
-/// The order to draw in: as stored, or back to front by each box's center for blended
-/// meshes. The view is fixed for a plan, so this is computed once.
-fn draw_order(scene: &GpuScene, back_to_front: bool) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..scene.draws.len()).collect();
+/// The order to draw in: as stored, or back to front from the eye by each box's center
+/// for blended meshes, into `order` (its memory kept from frame to frame).
+fn draw_order(order: &mut Vec<usize>, scene: &GpuScene, eye: glam::Vec3, back_to_front: bool) {
+    order.clear();
+    order.extend(0..scene.draws.len());
     if back_to_front {
-        let eye = scene.camera_position;
         let dist = |i: usize| {
             ((scene.draws[i].bounds_min + scene.draws[i].bounds_max) * 0.5 - eye).length_squared()
         };
         order.sort_by(|a, b| dist(*b).total_cmp(&dist(*a)));
     }
-    order
+}
+
+impl ForwardPbr {
+    fn inputs_for(&self, device: &wgpu::Device, scene: &GpuScene) -> wgpu::BindGroup {
+        let (environment, irradiance) = match &scene.environment {
+            Some(e) => (&e.view, &e.irradiance),
+            None => (&scene.black, &scene.black),
+        };
+        use wgpu::BindingResource::{Sampler, TextureView};
+        group_for(
+            device,
+            "forward inputs",
+            &self.inputs_layout,
+            [
+                TextureView(&self.ao),
+                TextureView(&self.shadow_view),
+                Sampler(&self.compare_sampler),
+                self.shadows.as_entire_binding(),
+                TextureView(environment),
+                Sampler(&scene.environment_sampler),
+                scene.ibl.as_entire_binding(),
+                TextureView(irradiance),
+            ],
+        )
+    }
 }
 
 impl PassImpl for ForwardPbr {
-    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+    fn update(&mut self, pass: &PlannedPass, frame: &mut FrameContext<'_>) -> Result<(), String> {
+        let scene = frame.scene()?;
+        check_depth_direction(self.reversed_z, frame.view)?;
+        if self.inputs.as_ref().map(|(id, _)| *id) != Some(scene.environment_id) {
+            let group = self.inputs_for(&frame.gpu.device, scene);
+            self.inputs = Some((scene.environment_id, group));
+        }
+        let cascades = self
+            .shadow_map
+            .as_ref()
+            .and_then(|(map, layers)| Some((frame.derived.cascades(map)?, *layers)));
+        frame.gpu.queue.write_buffer(
+            &self.shadows,
+            0,
+            &shadow_uniform(pass, frame.view, cascades),
+        );
+        draw_order(
+            &mut self.order,
+            scene,
+            frame.view.position,
+            self.transparent,
+        );
+        Ok(())
+    }
+
+    fn record<'a>(
+        &'a self,
+        pass: &'a PlannedPass,
+        frame: &RecordContext<'a>,
+        out: &mut Commands<'a>,
+    ) {
+        let (Some((scene, view_group)), Some((_, inputs))) = (scene_and_view(frame), &self.inputs)
+        else {
+            return;
+        };
         out.begin_render(&pass.name, &self.target);
-        out.push(Command::BindGroup(0, &self.scene.frame));
-        out.push(Command::BindGroup(2, &self.inputs));
+        out.push(Command::BindGroup(0, view_group));
+        out.push(Command::BindGroup(2, inputs));
         for set in &self.sets {
             draw_set(
                 out,
-                &self.scene,
+                scene,
                 set,
-                &self.frustum,
+                &frame.view.frustum,
                 self.order.iter().copied(),
             );
         }

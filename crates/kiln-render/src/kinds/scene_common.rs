@@ -3,7 +3,9 @@
 
 use crate::commands::{Command, Commands};
 use crate::frustum::Frustum;
+use crate::pass::RecordContext;
 use crate::scene_gpu::{GpuScene, vertex_layout};
+use crate::view::ViewState;
 use kiln_scene::material::AlphaMode;
 
 /// Which primitives a pipeline draws.
@@ -187,9 +189,44 @@ pub fn draw_set<'a>(
     }
 }
 
+/// Whether the scene's camera uses reversed-Z. Pipelines fix their depth test when they are
+/// created, so a frame's view must keep this (`check_depth_direction`).
 pub fn reversed_z(scene: &GpuScene) -> bool {
-    match scene.projection {
+    projection_reversed_z(&scene.camera.projection)
+}
+
+fn projection_reversed_z(p: &kiln_scene::camera::Projection) -> bool {
+    match *p {
         kiln_scene::camera::Projection::Perspective { reversed_z, .. }
         | kiln_scene::camera::Projection::Orthographic { reversed_z, .. } => reversed_z,
     }
+}
+
+/// A frame's view may move the camera and change its projection, but not flip the depth
+/// direction the pipelines were made for.
+pub fn check_depth_direction(created_reversed: bool, view: &ViewState) -> Result<(), String> {
+    if view.reversed_z == created_reversed {
+        Ok(())
+    } else {
+        Err(format!(
+            "the pipelines were made for {} depth and the view uses {}; re-create the executor",
+            if created_reversed {
+                "reversed"
+            } else {
+                "forward"
+            },
+            if view.reversed_z {
+                "reversed"
+            } else {
+                "forward"
+            },
+        ))
+    }
+}
+
+/// The camera's frame bind group and the scene, which every scene pass records with.
+pub fn scene_and_view<'a>(
+    frame: &RecordContext<'a>,
+) -> Option<(&'a GpuScene, &'a wgpu::BindGroup)> {
+    Some((frame.scene?, frame.view_group?))
 }

@@ -7,21 +7,25 @@ use crate::attachments::RenderTarget;
 use crate::cascades::{CascadeSettings, fit};
 use crate::commands::{Command, Commands};
 use crate::frustum::Frustum;
-use crate::pass::{CreateContext, PassImpl};
+use crate::pass::{CreateContext, FrameContext, PassImpl, RecordContext};
 use crate::resources::Bound;
-use crate::scene_gpu::GpuScene;
+use crate::scene_gpu::transform_uniform;
+use crate::view_slot::ViewSlot;
 use kiln_graph::desc::{Access, LoadOp};
-use kiln_graph::plan::{Plan, PlannedPass};
-use std::sync::Arc;
+use kiln_graph::plan::{Name, PlannedPass};
 
 struct ShadowCascades {
-    scene: Arc<GpuScene>,
     sets: Vec<SetPipelines>,
-    /// Per cascade: its frame bind group, its layer as a target and its frustum.
-    cascades: Vec<(wgpu::BindGroup, RenderTarget, Frustum)>,
+    settings: CascadeSettings,
+    /// The map this pass writes: the fitted cascades are published under its name.
+    map: Name,
+    /// Per layer of the map: its view (one per cascade) and its layer as a target.
+    layers: Vec<(ViewSlot, RenderTarget)>,
+    /// This frame's frustum per cascade; fewer than `layers` when the scene has no sun.
+    frustums: Vec<Frustum>,
 }
 
-/// The cascade settings of a shadow pass, as both it and the passes sampling its output use.
+/// The cascade settings of a shadow pass.
 pub fn settings(pass: &PlannedPass, resolution: u32) -> CascadeSettings {
     CascadeSettings {
         count: pass.number("cascades").unwrap_or(4.0) as u32,
@@ -32,18 +36,8 @@ pub fn settings(pass: &PlannedPass, resolution: u32) -> CascadeSettings {
     }
 }
 
-/// The shadow pass that writes `resource`.
-pub fn writer<'p>(plan: &'p Plan, resource: &str) -> Option<&'p PlannedPass> {
-    plan.passes.iter().find(|p| {
-        p.kind == "shadow_cascades"
-            && p.accesses
-                .iter()
-                .any(|a| &*a.resource == resource && a.access.writes())
-    })
-}
-
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
-    let scene = ctx.scene.ok_or("shadows need a scene")?.clone();
+    let scene = ctx.scene.ok_or("shadows need a scene")?;
     let device = &ctx.gpu.device;
     let target = pass
         .accesses
@@ -57,9 +51,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let Some(Bound::Texture { texture, .. }) = ctx.resource(&target.resource) else {
         return Err("the shadow target is not a texture".into());
     };
-    let s = settings(pass, texture.width());
-    let aspect = ctx.plan.width as f32 / ctx.plan.height.max(1) as f32;
-    let fitted = fit(&scene, &s, aspect);
+    let settings = settings(pass, texture.width());
     let module = crate::scene_shaders::scene_module(device, "scene/prepass.wgsl")?;
     let bias = wgpu::DepthBiasState {
         constant: pass.number("depth_bias").unwrap_or(1.0).round() as i32,
@@ -68,7 +60,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     };
     let sets = depth_only_sets(
         device,
-        &scene,
+        scene,
         &module,
         &DepthOnly {
             label: &pass.name,
@@ -82,44 +74,67 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
                 .contains(wgpu::Features::DEPTH_CLIP_CONTROL),
         },
     );
-    let layers = texture.depth_or_array_layers();
-    let cascades = match fitted {
-        Some(c) => c
-            .light_from_world
-            .iter()
-            .take(layers as usize)
-            .enumerate()
-            .map(|(i, m)| {
-                let view = texture.create_view(&wgpu::TextureViewDescriptor {
-                    label: Some("cascade layer"),
-                    dimension: Some(wgpu::TextureViewDimension::D2),
-                    base_array_layer: i as u32,
-                    array_layer_count: Some(1),
-                    ..Default::default()
-                });
-                (
-                    scene.frame_for(device, *m),
-                    RenderTarget::depth_only(view, texture.format(), clear),
-                    Frustum::from_clip(*m, false),
-                )
-            })
-            .collect(),
-        None => Vec::new(),
-    };
+    let count = texture
+        .depth_or_array_layers()
+        .min(settings.count.clamp(1, 8));
+    let layers = (0..count)
+        .map(|i| {
+            let view = texture.create_view(&wgpu::TextureViewDescriptor {
+                label: Some("cascade layer"),
+                dimension: Some(wgpu::TextureViewDimension::D2),
+                base_array_layer: i,
+                array_layer_count: Some(1),
+                ..Default::default()
+            });
+            (
+                ViewSlot::new(device, "cascade view"),
+                RenderTarget::depth_only(view, texture.format(), clear),
+            )
+        })
+        .collect();
     Ok(Box::new(ShadowCascades {
-        scene,
         sets,
-        cascades,
+        settings,
+        map: target.resource.clone(),
+        layers,
+        frustums: Vec::new(),
     }))
 }
 
 impl PassImpl for ShadowCascades {
-    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
-        for (frame, target, frustum) in &self.cascades {
+    /// Fit the cascades around this frame's view, write their views, and publish them
+    /// for the passes that sample the map.
+    fn update(&mut self, _: &PlannedPass, frame: &mut FrameContext<'_>) -> Result<(), String> {
+        let scene = frame.scene()?;
+        self.frustums.clear();
+        let Some(mut cascades) = fit(scene, &self.settings, frame.view) else {
+            return Ok(());
+        };
+        let drawn = cascades.light_from_world.len().min(self.layers.len());
+        cascades.light_from_world.truncate(drawn);
+        cascades.splits.truncate(drawn);
+        cascades.texel_size.truncate(drawn);
+        for (m, (slot, _)) in cascades.light_from_world.iter().zip(&mut self.layers) {
+            slot.write(frame.gpu, scene, &transform_uniform(*m).0);
+            self.frustums.push(Frustum::from_clip(*m, false));
+        }
+        frame.derived.publish_cascades(&self.map, cascades);
+        Ok(())
+    }
+
+    fn record<'a>(
+        &'a self,
+        pass: &'a PlannedPass,
+        frame: &RecordContext<'a>,
+        out: &mut Commands<'a>,
+    ) {
+        let Some(scene) = frame.scene else { return };
+        for ((slot, target), frustum) in self.layers.iter().zip(&self.frustums) {
+            let Some(group) = slot.group() else { continue };
             out.begin_render(&pass.name, target);
-            out.push(Command::BindGroup(0, frame));
+            out.push(Command::BindGroup(0, group));
             for set in &self.sets {
-                draw_set(out, &self.scene, set, frustum, 0..self.scene.draws.len());
+                draw_set(out, scene, set, frustum, 0..scene.draws.len());
             }
         }
     }

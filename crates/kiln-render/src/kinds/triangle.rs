@@ -3,7 +3,7 @@
 
 use crate::attachments::RenderTarget;
 use crate::commands::{Command, Commands};
-use crate::pass::PassImpl;
+use crate::pass::{PassImpl, RecordContext};
 use kiln_graph::plan::PlannedPass;
 
 /// The pipeline, its bind groups by index, and the planned attachments.
@@ -14,7 +14,7 @@ pub struct ScreenTriangle {
 }
 
 impl PassImpl for ScreenTriangle {
-    fn record<'a>(&'a self, pass: &'a PlannedPass, out: &mut Commands<'a>) {
+    fn record<'a>(&'a self, pass: &'a PlannedPass, _: &RecordContext<'a>, out: &mut Commands<'a>) {
         out.begin_render(&pass.name, &self.target);
         out.push(Command::RenderPipeline(&self.pipeline));
         for (index, group) in &self.groups {
