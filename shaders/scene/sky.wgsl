@@ -17,7 +17,8 @@ struct SkyParams {
     settings: vec4<f32>,
     // rgb: ground albedo; a: environment rotation about +Y, radians.
     ground_rotation: vec4<f32>,
-    // x: depth of the far plane (0 with reversed-Z, 1 otherwise).
+    // x: depth of the far plane (0 with reversed-Z, 1 otherwise); y: the scene's
+    // `Sky(intensity)`, scaling the analytic sky's radiance.
     far: vec4<f32>,
 };
 
@@ -135,11 +136,12 @@ fn fs_main(in: SkyOut) -> @location(0) vec4<f32> {
         let to_sun = normalize(view.sun_direction.xyz);
         let e = view.sun_illuminance.rgb;
         if dir.y >= 0.0 {
-            radiance = scattered(dir, to_sun) * e * zenith_calibration(to_sun);
+            radiance = scattered(dir, to_sun) * e * zenith_calibration(to_sun) * sky.far.y;
         } else {
-            // Below the horizon: the ground, lit by the sun and the sky.
+            // Below the horizon: the ground, lit by the sun and the sky (a fifth of the
+            // sun's illuminance at the sky's own intensity).
             let cos_sun = max(to_sun.y, 0.0);
-            radiance = sky.ground_rotation.rgb * e * (cos_sun + 0.2) / PI;
+            radiance = sky.ground_rotation.rgb * e * (cos_sun + 0.2 * sky.far.y) / PI;
         }
     }
     return vec4<f32>(radiance * view.viewport_exposure_lights.z, 1.0);

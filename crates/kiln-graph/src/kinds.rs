@@ -309,17 +309,14 @@ pub const KINDS: &[KindSchema] = &[
         },
         compute: false,
         slots: &[slot("environment", SampledTexture, false)],
-        params: Some(&[
-            num("turbidity", F32, 2.5, 1.0, 10.0, "haze of the analytic sky"),
-            num(
-                "sun_disk_scale",
-                F32,
-                1.0,
-                0.0,
-                20.0,
-                "apparent size of the sun disk",
-            ),
-        ]),
+        params: Some(&[num(
+            "sun_disk_scale",
+            F32,
+            1.0,
+            0.0,
+            20.0,
+            "apparent size of the sun disk",
+        )]),
         doc: "An analytic sky, or the scene's HDR environment, behind everything else.",
     },
     KindSchema {

@@ -10,6 +10,7 @@ pub mod error;
 pub mod executor;
 pub mod frustum;
 pub mod generic;
+pub mod golden;
 pub mod kinds;
 pub mod pass;
 pub mod readback;

@@ -10,7 +10,7 @@ use kiln_graph::{
 use kiln_render::generic::GenericShaders;
 use kiln_render::readback::{f16_to_f32, read_texture};
 use kiln_render::scene_gpu::GpuScene;
-use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
+use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, golden, kinds};
 use std::path::{Path, PathBuf};
 
 const WIDTH: u32 = 320;
@@ -72,23 +72,8 @@ fn rgba(gpu: &Gpu, exec: &Executor, name: &str) -> Vec<u8> {
         .unwrap()
 }
 
-/// Root-mean-square difference over all channels, in 8-bit steps.
-fn rmse(a: &[u8], b: &[u8]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    let sum: f64 = a
-        .iter()
-        .zip(b)
-        .map(|(x, y)| (f64::from(*x) - f64::from(*y)).powi(2))
-        .sum();
-    (sum / a.len() as f64).sqrt()
-}
-
-/// Lavapipe renders the same frame to the same bytes: the run-to-run noise measured on it is
-/// an RMSE of exactly 0 (checked below on every golden). The threshold of 1.5 steps leaves
-/// room for a different LLVM or Mesa build rounding a few pixels differently, while any real
-/// change (a light, a material, a shadow moving) moves it by far more.
-const GOLDEN_RMSE: f64 = 1.5;
-
+/// Compares with the golden under `kiln_render::golden`'s criterion: bit-exact on
+/// lavapipe, whose frames do not vary from run to run.
 fn golden(gpu: &Gpu, exec: &Executor, name: &str) {
     let pixels = rgba(gpu, exec, "ldr");
     let path = root().join("tests/golden").join(format!("{name}.png"));
@@ -106,8 +91,9 @@ fn golden(gpu: &Gpu, exec: &Executor, name: &str) {
     let expected = image::open(&path)
         .unwrap_or_else(|e| panic!("{}: {e}; run with UPDATE_GOLDEN=1", path.display()))
         .to_rgba8();
-    let e = rmse(expected.as_raw(), &pixels);
-    if e > GOLDEN_RMSE {
+    let d = golden::diff(expected.as_raw(), &pixels);
+    let tolerance = golden::Tolerance::for_adapter(&gpu.info);
+    if !tolerance.accepts(&d) {
         let actual = path.with_extension("actual.png");
         image::save_buffer(
             &actual,
@@ -118,7 +104,11 @@ fn golden(gpu: &Gpu, exec: &Executor, name: &str) {
         )
         .unwrap();
         panic!(
-            "{name}: RMSE {e:.3} against the golden (limit {GOLDEN_RMSE}); this frame is at {}",
+            "{name}: {} of {} pixels differ from the golden, by up to {} steps ({tolerance:?} on {}); this frame is at {}",
+            d.differing_pixels,
+            d.pixels,
+            d.max_channel,
+            gpu.info.name,
             actual.display()
         );
     }
@@ -140,11 +130,8 @@ fn minimal_on_courtyard_matches_its_golden_and_is_repeatable() {
         "assets/scenes/courtyard.scene.ron",
         &[],
     );
-    assert_eq!(
-        rmse(&rgba(&gpu, &exec, "ldr"), &rgba(&gpu, &again, "ldr")),
-        0.0,
-        "run-to-run noise"
-    );
+    let noise = golden::diff(&rgba(&gpu, &exec, "ldr"), &rgba(&gpu, &again, "ldr"));
+    assert_eq!(noise.differing_pixels, 0, "run-to-run noise: {noise:?}");
 }
 
 #[test]

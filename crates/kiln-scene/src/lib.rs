@@ -16,6 +16,7 @@ pub mod material;
 pub mod mesh;
 pub mod procedural;
 pub mod scene;
+pub mod scene_edit;
 pub mod scene_file;
 pub mod summary;
 pub mod texture;

@@ -82,16 +82,22 @@ impl Sky {
             None => (0.0, 0.0, 0.0),
         };
         let mut b = Bytes::default();
-        let turbidity = pass.number("turbidity").unwrap_or(scene.sky.turbidity);
+        // The atmosphere is the scene's: its turbidity and intensity come from `Sky(..)`
+        // in the scene file. The graph chooses only how the sun's disk is drawn.
         b.f32s(&[
-            turbidity,
+            scene.sky.turbidity,
             pass.number("sun_disk_scale").unwrap_or(1.0),
             use_map,
             intensity,
         ]);
         let g = scene.sky.ground_albedo;
         b.f32s(&[g.x, g.y, g.z, rotation]);
-        b.f32s(&[if self.reversed_z { 0.0 } else { 1.0 }, 0.0, 0.0, 0.0]);
+        b.f32s(&[
+            if self.reversed_z { 0.0 } else { 1.0 },
+            scene.sky.intensity,
+            0.0,
+            0.0,
+        ]);
         debug_assert_eq!(b.0.len() as u64, SKY_UNIFORM_BYTES);
         b
     }

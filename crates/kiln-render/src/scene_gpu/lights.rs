@@ -114,9 +114,14 @@ pub fn metered_exposure(table: &LightTable) -> f32 {
 }
 
 /// The light of an analytic sky on surfaces is approximated by a constant: a clear sky
-/// gives about a fifth of the sun's illuminance as diffuse light. With a map, forward
-/// shading uses its image-based lighting instead, and this is its mean radiance.
+/// gives about a fifth of the sun's illuminance as diffuse light, at the sky's intensity.
+/// With a map, forward shading uses its image-based lighting instead, and this is its mean
+/// radiance.
 pub fn ambient(sun: Option<Sun>, environment: Option<&Environment>, exposure: f32) -> Vec3 {
+    let sky_intensity = match environment {
+        Some(Environment::Sky(s)) => s.intensity,
+        _ => 1.0,
+    };
     match (sun, environment) {
         (_, Some(Environment::Map(m))) => {
             let sum = m
@@ -126,7 +131,8 @@ pub fn ambient(sun: Option<Sun>, environment: Option<&Environment>, exposure: f3
             sum / m.rgb.len().max(1) as f32 * m.intensity
         }
         (Some(s), _) => {
-            Vec3::new(0.55, 0.7, 1.0) * s.illuminance.max_element() * 0.2 / std::f32::consts::PI
+            Vec3::new(0.55, 0.7, 1.0) * s.illuminance.max_element() * 0.2 * sky_intensity
+                / std::f32::consts::PI
         }
         (None, _) => Vec3::splat(0.03) / exposure,
     }
