@@ -11,6 +11,8 @@ pub struct Gpu {
     pub info: wgpu::AdapterInfo,
     /// Whether passes can be timed with timestamp queries.
     pub timestamps: bool,
+    /// Shader modules made on this device, by source.
+    pub modules: crate::module_cache::ModuleCache,
 }
 
 #[derive(Debug)]
@@ -89,6 +91,7 @@ impl Gpu {
             queue,
             info,
             timestamps,
+            modules: Default::default(),
         })
     }
 

@@ -6,6 +6,7 @@ use crate::Gpu;
 use crate::commands::{Commands, encode};
 use crate::error::RenderError;
 use crate::pass::{CreateContext, Derived, FrameContext, PassImpl, RecordContext};
+use crate::pass_key::PassKey;
 use crate::realize::{Realization, realize};
 use crate::registry::Registry;
 use crate::resources::ResourceTable;
@@ -20,6 +21,10 @@ pub struct Executor {
     pub realization: Realization,
     resources: ResourceTable,
     passes: Vec<Box<dyn PassImpl>>,
+    /// What each pass was made from, so the next re-plan can keep it.
+    keys: Vec<PassKey>,
+    /// How the last `new` came by its passes.
+    pub reuse: PassReuse,
     timer: Option<PassTimer>,
     /// The camera's uniform and frame bind group: this executor's own, so another view of
     /// the same scene does not overwrite it.
@@ -37,6 +42,17 @@ pub struct ExecutorInputs<'s> {
     pub shaders: crate::generic::GenericShaders,
 }
 
+/// How a re-plan came by each pass implementation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PassReuse {
+    /// Kept as they were.
+    pub kept: usize,
+    /// Kept, with new parameter values written in place.
+    pub params_in_place: usize,
+    /// Made anew: new passes, and passes whose inputs changed.
+    pub created: usize,
+}
+
 /// One frame's GPU time per pass, in schedule order.
 #[derive(Clone, Debug, Default)]
 pub struct FrameTimes {
@@ -51,7 +67,10 @@ impl FrameTimes {
 
 impl Executor {
     /// Realize the plan and create every pass's pipelines. `previous` lends its objects to
-    /// the new realization, so a resize or graph edit re-creates only what changed.
+    /// the new executor, so a resize or graph edit re-creates only what changed: textures
+    /// whose descriptors are unchanged, and pass implementations made from the same kind,
+    /// accesses, shader source and bound objects. A pass whose parameters alone changed
+    /// takes them in place where its kind allows.
     pub fn new(
         gpu: &Gpu,
         plan: Plan,
@@ -60,7 +79,21 @@ impl Executor {
         previous: Option<Executor>,
     ) -> Result<Executor, RenderError> {
         registry.check(&plan, &inputs.shaders)?;
-        let realization = realize(&gpu.device, &plan, previous.map(|p| p.realization));
+        let (old_realization, mut old_passes, view_slot) = match previous {
+            Some(p) => {
+                let old: Vec<_> = p
+                    .plan
+                    .passes
+                    .into_iter()
+                    .zip(p.keys)
+                    .zip(p.passes)
+                    .map(|((pass, key), implementation)| Some((pass.name, key, implementation)))
+                    .collect();
+                (Some(p.realization), old, Some(p.view_slot))
+            }
+            None => (None, Vec::new(), None),
+        };
+        let realization = realize(&gpu.device, &plan, old_realization);
         let resources = ResourceTable::new(&plan, &realization);
         let ctx = CreateContext {
             gpu,
@@ -71,12 +104,44 @@ impl Executor {
             shaders: &inputs.shaders,
         };
         let mut passes = Vec::with_capacity(plan.passes.len());
+        let mut keys = Vec::with_capacity(plan.passes.len());
+        let mut reuse = PassReuse::default();
         for p in &plan.passes {
-            let factory = registry.get(p.kind).expect("checked above");
-            passes.push(factory(&ctx, p).map_err(|message| RenderError::Pass {
-                pass: p.name.to_string(),
-                message,
-            })?);
+            let key = PassKey::of(&ctx, p, &inputs.shaders);
+            let old = old_passes
+                .iter()
+                .position(|o| o.as_ref().is_some_and(|(name, _, _)| *name == p.name))
+                .and_then(|i| old_passes[i].take());
+            let kept = match old {
+                Some((_, old_key, implementation)) if old_key.same_shape(&key) => {
+                    if old_key.same_params(&key) {
+                        reuse.kept += 1;
+                        Some(implementation)
+                    } else {
+                        let mut implementation = implementation;
+                        if implementation.params_changed(&ctx, p) {
+                            reuse.params_in_place += 1;
+                            Some(implementation)
+                        } else {
+                            None
+                        }
+                    }
+                }
+                _ => None,
+            };
+            let implementation = match kept {
+                Some(i) => i,
+                None => {
+                    reuse.created += 1;
+                    let factory = registry.get(p.kind).expect("checked above");
+                    factory(&ctx, p).map_err(|message| RenderError::Pass {
+                        pass: p.name.to_string(),
+                        message,
+                    })?
+                }
+            };
+            passes.push(implementation);
+            keys.push(key);
         }
         let timer = PassTimer::new(gpu, plan.passes.len() as u32);
         Ok(Executor {
@@ -84,8 +149,10 @@ impl Executor {
             realization,
             resources,
             passes,
+            keys,
+            reuse,
             timer,
-            view_slot: ViewSlot::new(&gpu.device, "view"),
+            view_slot: view_slot.unwrap_or_else(|| ViewSlot::new(&gpu.device, "view")),
             state: None,
             derived: Derived::default(),
         })

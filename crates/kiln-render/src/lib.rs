@@ -12,7 +12,9 @@ pub mod frustum;
 pub mod generic;
 pub mod golden;
 pub mod kinds;
+pub mod module_cache;
 pub mod pass;
+pub mod pass_key;
 pub mod readback;
 pub mod realize;
 pub mod registry;
@@ -27,7 +29,7 @@ pub mod view_slot;
 
 pub use device::{Gpu, GpuError};
 pub use error::RenderError;
-pub use executor::{Executor, ExecutorInputs, FrameTimes};
+pub use executor::{Executor, ExecutorInputs, FrameTimes, PassReuse};
 pub use realize::{Realization, RealizeStats};
 pub use registry::Registry;
 pub use view::FrameView;

@@ -94,6 +94,13 @@ pub trait PassImpl {
         Ok(())
     }
 
+    /// Take new parameters in place after a re-plan that changed nothing else about the
+    /// pass. Returns false when a parameter shapes what was created (a pipeline state, a
+    /// sampler, a layer count): the pass is then made anew.
+    fn params_changed(&mut self, _ctx: &CreateContext<'_>, _pass: &PlannedPass) -> bool {
+        false
+    }
+
     /// Append the pass's commands for one frame. Everything it points at was created with
     /// the pass or in `update`, so this only chooses what to draw.
     fn record<'a>(

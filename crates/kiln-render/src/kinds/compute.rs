@@ -3,9 +3,8 @@
 //! written buffer, counted in 4-byte words, when it writes no texture), at the shader's
 //! workgroup size.
 
-use super::generic_bindings::{GenericBindings, bindings};
+use super::generic_bindings::{GenericBindings, ParamsBlock, bindings, rewrite_params};
 use crate::commands::{Command, Commands};
-use crate::generic::shader_module;
 use crate::pass::{CreateContext, PassImpl, RecordContext};
 use crate::resources::Bound;
 use kiln_graph::plan::PlannedPass;
@@ -13,6 +12,7 @@ use kiln_graph::plan::PlannedPass;
 struct Compute {
     pipeline: wgpu::ComputePipeline,
     groups: Vec<(u32, wgpu::BindGroup)>,
+    params: Option<ParamsBlock>,
     workgroups: [u32; 3],
 }
 
@@ -55,8 +55,11 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let extent = extent
         .or(words)
         .ok_or("a compute pass must write a texture or a buffer to size its dispatch")?;
-    let GenericBindings { layouts, groups } =
-        bindings(ctx, pass, interface, wgpu::ShaderStages::COMPUTE)?;
+    let GenericBindings {
+        layouts,
+        groups,
+        params,
+    } = bindings(ctx, pass, interface, wgpu::ShaderStages::COMPUTE)?;
     let layout_refs: Vec<Option<&wgpu::BindGroupLayout>> =
         layouts.iter().map(|l| l.as_ref()).collect();
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -64,7 +67,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         bind_group_layouts: &layout_refs,
         immediate_size: 0,
     });
-    let module = shader_module(device, shader, &interface.shader);
+    let module = ctx.gpu.modules.composed(device, shader, &interface.shader);
     let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
         label: Some(&pass.name),
         layout: Some(&layout),
@@ -76,11 +79,16 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     Ok(Box::new(Compute {
         pipeline,
         groups,
+        params,
         workgroups: workgroups(extent, size),
     }))
 }
 
 impl PassImpl for Compute {
+    fn params_changed(&mut self, ctx: &CreateContext<'_>, pass: &PlannedPass) -> bool {
+        rewrite_params(&self.params, ctx, pass)
+    }
+
     fn record<'a>(&'a self, pass: &'a PlannedPass, _: &RecordContext<'a>, out: &mut Commands<'a>) {
         out.push(Command::BeginCompute {
             label: &pass.name,

@@ -19,7 +19,7 @@ struct DepthPrepass {
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
     let scene = ctx.scene.ok_or("a depth prepass needs a scene")?;
     let device = &ctx.gpu.device;
-    let module = crate::scene_shaders::scene_module(device, "scene/prepass.wgsl")?;
+    let module = ctx.gpu.modules.scene(device, "scene/prepass.wgsl")?;
     let targets = ctx.render_target(pass);
     let depth_format = targets
         .depth_format
@@ -57,6 +57,11 @@ impl PassImpl for DepthPrepass {
     fn update(&mut self, _: &PlannedPass, frame: &mut FrameContext<'_>) -> Result<(), String> {
         frame.scene()?;
         check_depth_direction(self.reversed_z, frame.view)
+    }
+
+    fn params_changed(&mut self, _: &CreateContext<'_>, _: &PlannedPass) -> bool {
+        // A prepass has no parameters.
+        true
     }
 
     fn record<'a>(

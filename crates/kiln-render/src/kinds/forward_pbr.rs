@@ -96,7 +96,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let scene = ctx.scene.ok_or("forward shading needs a scene")?;
     let device = &ctx.gpu.device;
     let queue = &ctx.gpu.queue;
-    let module = crate::scene_shaders::scene_module(device, "scene/forward.wgsl")?;
+    let module = ctx.gpu.modules.scene(device, "scene/forward.wgsl")?;
     let targets = ctx.render_target(pass);
     if targets.color_formats.len() != 1 {
         return Err("forward shading writes exactly one color attachment here".into());
@@ -314,6 +314,12 @@ impl PassImpl for ForwardPbr {
             self.transparent,
         );
         Ok(())
+    }
+
+    /// `pcf_radius`, `min_roughness` and `exposure_ev` are written each frame; only
+    /// `transparent` chooses the pipelines.
+    fn params_changed(&mut self, _: &CreateContext<'_>, pass: &PlannedPass) -> bool {
+        pass.flag("transparent").unwrap_or(false) == self.transparent
     }
 
     fn record<'a>(

@@ -2,10 +2,10 @@
 //! entry alone. Bindings follow docs/shader-bindings.md: group 0 holds the pass's resources
 //! by position, group 1 its parameter block, group 2 the shared samplers it uses.
 
-use super::generic_bindings::{GenericBindings, bindings};
+use super::generic_bindings::{GenericBindings, ParamsBlock, bindings, rewrite_params};
 use super::triangle::{ScreenTriangle, Stage, triangle_pipeline};
-use crate::generic::shader_module;
-use crate::pass::{CreateContext, PassImpl};
+use crate::commands::Commands;
+use crate::pass::{CreateContext, PassImpl, RecordContext};
 use kiln_graph::plan::PlannedPass;
 
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
@@ -19,11 +19,17 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         .fullscreen_vertex
         .as_ref()
         .ok_or("the shared fullscreen vertex stage `common/fullscreen.wgsl` is missing")?;
-    let fragment = shader_module(device, shader, &interface.shader);
-    let vertex = shader_module(device, vertex, "fullscreen vertex");
+    let fragment = ctx.gpu.modules.composed(device, shader, &interface.shader);
+    let vertex = ctx
+        .gpu
+        .modules
+        .composed(device, vertex, "fullscreen vertex");
 
-    let GenericBindings { layouts, groups } =
-        bindings(ctx, pass, interface, wgpu::ShaderStages::FRAGMENT)?;
+    let GenericBindings {
+        layouts,
+        groups,
+        params,
+    } = bindings(ctx, pass, interface, wgpu::ShaderStages::FRAGMENT)?;
     let layout_refs: Vec<Option<&wgpu::BindGroupLayout>> =
         layouts.iter().map(|l| l.as_ref()).collect();
     let targets = ctx.render_target(pass);
@@ -42,9 +48,32 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         &targets.color_formats,
         None,
     );
-    Ok(Box::new(ScreenTriangle {
-        pipeline,
-        groups,
-        target: targets,
+    Ok(Box::new(Fullscreen {
+        triangle: ScreenTriangle {
+            pipeline,
+            groups,
+            target: targets,
+        },
+        params,
     }))
+}
+
+struct Fullscreen {
+    triangle: ScreenTriangle,
+    params: Option<ParamsBlock>,
+}
+
+impl PassImpl for Fullscreen {
+    fn params_changed(&mut self, ctx: &CreateContext<'_>, pass: &PlannedPass) -> bool {
+        rewrite_params(&self.params, ctx, pass)
+    }
+
+    fn record<'a>(
+        &'a self,
+        pass: &'a PlannedPass,
+        frame: &RecordContext<'a>,
+        out: &mut Commands<'a>,
+    ) {
+        self.triangle.record(pass, frame, out);
+    }
 }

@@ -15,6 +15,54 @@ pub struct GenericBindings {
     /// Per group index; `None` for a group the shader does not use.
     pub layouts: Vec<Option<wgpu::BindGroupLayout>>,
     pub groups: Vec<(u32, wgpu::BindGroup)>,
+    /// The parameter block, when the shader has one.
+    pub params: Option<ParamsBlock>,
+}
+
+/// A generic pass's parameter uniform, rewritten in place when only its values change.
+pub struct ParamsBlock {
+    buffer: wgpu::Buffer,
+    /// Shader bindings that got a default texture: their `has_` flags stay 0.
+    defaulted: Vec<String>,
+}
+
+impl ParamsBlock {
+    /// Pack the values of `pass` (as the re-checked interface in `ctx` holds them) into the
+    /// uniform. False when the layout changed, so the pass must be made anew.
+    pub fn rewrite(&self, ctx: &CreateContext<'_>, pass: &PlannedPass) -> bool {
+        let Some(params) = ctx
+            .shaders
+            .interface(&pass.name)
+            .and_then(|(interface, _)| interface.params.as_ref())
+        else {
+            return false;
+        };
+        let bytes = params.pack(&|name| {
+            !self.defaulted.iter().any(|d| d == name)
+                && !pass.defaulted.iter().any(|d| &**d == name)
+        });
+        if bytes.len() as u64 != self.buffer.size() {
+            return false;
+        }
+        ctx.gpu.queue.write_buffer(&self.buffer, 0, &bytes);
+        true
+    }
+}
+
+/// What `params_changed` answers for a generic pass: its block takes new values in place;
+/// a pass without a block has nothing to change.
+pub fn rewrite_params(
+    block: &Option<ParamsBlock>,
+    ctx: &CreateContext<'_>,
+    pass: &PlannedPass,
+) -> bool {
+    match block {
+        Some(b) => b.rewrite(ctx, pass),
+        None => ctx
+            .shaders
+            .interface(&pass.name)
+            .is_some_and(|(i, _)| i.params.is_none()),
+    }
 }
 
 pub fn view_dimension(d: TextureDimension) -> wgpu::TextureViewDimension {
@@ -224,9 +272,10 @@ pub fn bindings(
         entries: &entries0,
     });
 
-    // Group 1: the parameter block, packed once: parameters are fixed for a plan.
+    // Group 1: the parameter block, rewritten when a re-plan changes only its values.
     let mut layouts: Vec<Option<wgpu::BindGroupLayout>> = vec![Some(layout0), None, None];
     let mut groups = vec![(0, group0)];
+    let mut block = None;
     if let Some(params) = &interface.params {
         let bytes = params.pack(&|name| {
             !defaulted.iter().any(|d| d == name) && !pass.defaulted.iter().any(|d| &**d == name)
@@ -234,7 +283,7 @@ pub fn bindings(
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("params"),
             contents: &bytes,
-            usage: wgpu::BufferUsages::UNIFORM,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("params"),
@@ -259,6 +308,7 @@ pub fn bindings(
         });
         layouts[params.group as usize] = Some(layout);
         groups.push((params.group, group));
+        block = Some(ParamsBlock { buffer, defaulted });
     }
     // Group 2: the shared samplers the shader uses.
     if !interface.samplers.is_empty() {
@@ -328,5 +378,9 @@ pub fn bindings(
     while layouts.last().is_some_and(|l| l.is_none()) {
         layouts.pop();
     }
-    Ok(GenericBindings { layouts, groups })
+    Ok(GenericBindings {
+        layouts,
+        groups,
+        params: block,
+    })
 }

@@ -13,6 +13,7 @@ pub mod sky;
 mod triangle;
 
 use crate::registry::Registry;
+pub use scene_common::projection_reversed_z as scene_reversed_z;
 
 /// The registry with every kind this crate implements.
 pub fn builtin() -> Registry {

@@ -195,7 +195,8 @@ pub fn reversed_z(scene: &GpuScene) -> bool {
     projection_reversed_z(&scene.camera.projection)
 }
 
-fn projection_reversed_z(p: &kiln_scene::camera::Projection) -> bool {
+/// Whether a projection uses reversed-Z.
+pub fn projection_reversed_z(p: &kiln_scene::camera::Projection) -> bool {
     match *p {
         kiln_scene::camera::Projection::Perspective { reversed_z, .. }
         | kiln_scene::camera::Projection::Orthographic { reversed_z, .. } => reversed_z,

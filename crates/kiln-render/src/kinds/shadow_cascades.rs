@@ -52,7 +52,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         return Err("the shadow target is not a texture".into());
     };
     let settings = settings(pass, texture.width());
-    let module = crate::scene_shaders::scene_module(device, "scene/prepass.wgsl")?;
+    let module = ctx.gpu.modules.scene(device, "scene/prepass.wgsl")?;
     let bias = wgpu::DepthBiasState {
         constant: pass.number("depth_bias").unwrap_or(1.0).round() as i32,
         slope_scale: pass.number("slope_bias").unwrap_or(2.0),

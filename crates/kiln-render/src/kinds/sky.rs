@@ -29,7 +29,7 @@ struct Sky {
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
     let scene = ctx.scene.ok_or("the sky needs a scene")?;
     let device = &ctx.gpu.device;
-    let module = crate::scene_shaders::scene_module(device, "scene/sky.wgsl")?;
+    let module = ctx.gpu.modules.scene(device, "scene/sky.wgsl")?;
     let targets = ctx.render_target(pass);
     let layout = layout_for(
         device,
@@ -131,6 +131,12 @@ impl PassImpl for Sky {
         );
         self.group = Some((scene.environment_id, group));
         Ok(())
+    }
+
+    /// `sun_disk_scale` is in the uniform: write it again next frame.
+    fn params_changed(&mut self, _: &CreateContext<'_>, _: &PlannedPass) -> bool {
+        self.group = None;
+        true
     }
 
     fn record<'a>(
