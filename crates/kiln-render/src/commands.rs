@@ -129,13 +129,18 @@ fn end(open: &mut Open) {
     *open = Open::None;
 }
 
-/// Record `commands` into `encoder`. `queries` receives the timestamps the commands name.
+/// Timestamp queries per query set: wgpu's most. A pass's two stamps (2k and 2k + 1) always
+/// fall in one set.
+pub const QUERIES_PER_SET: u32 = wgpu::QUERY_SET_MAX_QUERIES;
+
+/// Record `commands` into `encoder`. `queries` receives the timestamps the commands name,
+/// query i in set i / QUERIES_PER_SET.
 /// A draw or dispatch outside a pass of its type is a bug in a pass kind: it is skipped in
 /// release builds and stops debug builds.
 pub fn encode(
     encoder: &mut wgpu::CommandEncoder,
     commands: &[Command<'_>],
-    queries: Option<&wgpu::QuerySet>,
+    queries: Option<&[wgpu::QuerySet]>,
 ) {
     let mut open = Open::None;
     for command in commands {
@@ -228,19 +233,27 @@ pub fn encode(
     }
 }
 
-fn render_stamps(q: &wgpu::QuerySet, s: Stamps) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
-    (s != Stamps::default()).then_some(wgpu::RenderPassTimestampWrites {
-        query_set: q,
-        beginning_of_pass_write_index: s.begin,
-        end_of_pass_write_index: s.end,
+/// The query set a wgpu pass writes its stamps to, and their indices in it.
+fn in_set(q: &[wgpu::QuerySet], s: Stamps) -> Option<(&wgpu::QuerySet, Option<u32>, Option<u32>)> {
+    let first = s.begin.or(s.end)?;
+    let set = q.get((first / QUERIES_PER_SET) as usize)?;
+    let local = |i: Option<u32>| i.map(|i| i % QUERIES_PER_SET);
+    Some((set, local(s.begin), local(s.end)))
+}
+
+fn render_stamps(q: &[wgpu::QuerySet], s: Stamps) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+    in_set(q, s).map(|(query_set, begin, end)| wgpu::RenderPassTimestampWrites {
+        query_set,
+        beginning_of_pass_write_index: begin,
+        end_of_pass_write_index: end,
     })
 }
 
-fn compute_stamps(q: &wgpu::QuerySet, s: Stamps) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
-    (s != Stamps::default()).then_some(wgpu::ComputePassTimestampWrites {
-        query_set: q,
-        beginning_of_pass_write_index: s.begin,
-        end_of_pass_write_index: s.end,
+fn compute_stamps(q: &[wgpu::QuerySet], s: Stamps) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+    in_set(q, s).map(|(query_set, begin, end)| wgpu::ComputePassTimestampWrites {
+        query_set,
+        beginning_of_pass_write_index: begin,
+        end_of_pass_write_index: end,
     })
 }
 

@@ -13,6 +13,8 @@ pub struct Gpu {
     pub timestamps: bool,
     /// Shader modules made on this device, by source.
     pub modules: crate::module_cache::ModuleCache,
+    /// Errors no scope captured, and the device's loss.
+    pub health: crate::device_health::DeviceHealth,
 }
 
 #[derive(Debug)]
@@ -40,10 +42,16 @@ impl std::error::Error for GpuError {}
 impl Gpu {
     /// A device with no window. Blocks until the adapter answers.
     pub fn headless() -> Result<Gpu, GpuError> {
-        pollster::block_on(Self::headless_async())
+        pollster::block_on(Self::headless_async(None))
     }
 
-    async fn headless_async() -> Result<Gpu, GpuError> {
+    /// A device with no window and exactly `limits` (lower than the adapter's), to run a
+    /// plan as a smaller device would.
+    pub fn headless_with_limits(limits: wgpu::Limits) -> Result<Gpu, GpuError> {
+        pollster::block_on(Self::headless_async(Some(limits)))
+    }
+
+    async fn headless_async(limits: Option<wgpu::Limits>) -> Result<Gpu, GpuError> {
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let adapter = wgpu::util::initialize_adapter_from_env_or_default(&instance, None)
@@ -75,7 +83,8 @@ impl Gpu {
         {
             required_features |= wgpu::Features::DEPTH_CLIP_CONTROL;
         }
-        let required_limits = wgpu::Limits::default().using_resolution(adapter.limits());
+        let required_limits =
+            limits.unwrap_or_else(|| wgpu::Limits::default().using_resolution(adapter.limits()));
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("kiln"),
@@ -85,6 +94,7 @@ impl Gpu {
             })
             .await
             .map_err(|e| GpuError::Device(e.to_string()))?;
+        let health = crate::device_health::DeviceHealth::watch(&device);
         Ok(Gpu {
             adapter,
             device,
@@ -92,6 +102,7 @@ impl Gpu {
             info,
             timestamps,
             modules: Default::default(),
+            health,
         })
     }
 

@@ -8,6 +8,14 @@ pub enum RenderError {
     Unimplemented(Vec<(String, String)>),
     /// A pass implementation could not be created for this plan.
     Pass { pass: String, message: String },
+    /// Resources the device cannot hold: `(resource, why)`.
+    Limits(Vec<(String, String)>),
+    /// wgpu refused something the executor asked for: `during` says what it was doing
+    /// (realizing the plan, creating a pass, a frame); wgpu's message names the labelled
+    /// object, which is the pass.
+    Wgpu { during: String, message: String },
+    /// The device is gone; nothing more can run on it.
+    DeviceLost(String),
     /// A frame was asked for at another size than the plan's.
     Viewport { plan: (u32, u32), view: (u32, u32) },
 }
@@ -30,6 +38,21 @@ impl fmt::Display for RenderError {
                 )
             }
             RenderError::Pass { pass, message } => write!(f, "pass `{pass}`: {message}"),
+            RenderError::Limits(list) => {
+                writeln!(
+                    f,
+                    "this device cannot hold {} resource(s) of the plan:",
+                    list.len()
+                )?;
+                for (resource, why) in list {
+                    writeln!(f, "  {resource}: {why}")?;
+                }
+                write!(f, "compile with `--limits downlevel` or make them smaller")
+            }
+            RenderError::Wgpu { during, message } => {
+                write!(f, "wgpu refused this {during}: {message}")
+            }
+            RenderError::DeviceLost(why) => write!(f, "the GPU device was lost: {why}"),
             RenderError::Viewport { plan, view } => write!(
                 f,
                 "the view is {}x{} but the plan was compiled for {}x{}; re-plan at the view's size",

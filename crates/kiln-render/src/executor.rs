@@ -65,6 +65,29 @@ impl FrameTimes {
     }
 }
 
+/// Close an error scope; what it caught becomes an error about `during`.
+fn refused(scope: wgpu::ErrorScopeGuard, during: &str) -> Result<(), RenderError> {
+    match pollster::block_on(scope.pop()) {
+        None => Ok(()),
+        Some(e) => Err(RenderError::Wgpu {
+            during: during.to_string(),
+            message: error_text(&e),
+        }),
+    }
+}
+
+/// wgpu's error with its chain of sources, which hold the label and the rule broken.
+fn error_text(e: &wgpu::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    text
+}
+
 impl Executor {
     /// Realize the plan and create every pass's pipelines. `previous` lends its objects to
     /// the new executor, so a resize or graph edit re-creates only what changed: textures
@@ -79,6 +102,13 @@ impl Executor {
         previous: Option<Executor>,
     ) -> Result<Executor, RenderError> {
         registry.check(&plan, &inputs.shaders)?;
+        if let Some(why) = gpu.health.lost() {
+            return Err(RenderError::DeviceLost(why));
+        }
+        let too_large = crate::limits_check::exceeding(&plan, &gpu.device.limits());
+        if !too_large.is_empty() {
+            return Err(RenderError::Limits(too_large));
+        }
         let (old_realization, mut old_passes, view_slot) = match previous {
             Some(p) => {
                 let old: Vec<_> = p
@@ -93,8 +123,10 @@ impl Executor {
             }
             None => (None, Vec::new(), None),
         };
+        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let realization = realize(&gpu.device, &plan, old_realization);
         let resources = ResourceTable::new(&plan, &realization);
+        refused(scope, "realization of the plan")?;
         let ctx = CreateContext {
             gpu,
             plan: &plan,
@@ -134,7 +166,10 @@ impl Executor {
                 None => {
                     reuse.created += 1;
                     let factory = registry.get(p.kind).expect("checked above");
-                    factory(&ctx, p).map_err(|message| RenderError::Pass {
+                    let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+                    let made = factory(&ctx, p);
+                    refused(scope, &format!("creation of pass `{}`", p.name))?;
+                    made.map_err(|message| RenderError::Pass {
                         pass: p.name.to_string(),
                         message,
                     })?
@@ -228,7 +263,7 @@ impl Executor {
         encode(
             &mut encoder,
             commands.as_slice(),
-            self.timer.as_ref().map(|t| t.query_set()),
+            self.timer.as_ref().map(|t| t.query_sets()),
         );
         if let Some(t) = &self.timer {
             t.resolve(&mut encoder, self.plan.passes.len() as u32);
@@ -257,9 +292,27 @@ impl Executor {
         scene: Option<&GpuScene>,
         view: &FrameView,
     ) -> Result<FrameTimes, RenderError> {
-        let commands = self.record(gpu, scene, view)?;
+        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let commands = self.record(gpu, scene, view);
+        let commands = match commands {
+            Ok(c) => c,
+            Err(e) => {
+                drop(scope);
+                return Err(e);
+            }
+        };
         let n = self.plan.passes.len() as u32;
         gpu.queue.submit([commands]);
+        refused(scope, "frame")?;
+        if let Some(why) = gpu.health.lost() {
+            return Err(RenderError::DeviceLost(why));
+        }
+        if let Some(message) = gpu.health.take_uncaptured().into_iter().next() {
+            return Err(RenderError::Wgpu {
+                during: "frame".into(),
+                message,
+            });
+        }
         let ms = match &self.timer {
             Some(t) => t.read_ms(gpu, n),
             None => {

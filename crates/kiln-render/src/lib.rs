@@ -3,15 +3,18 @@
 
 pub mod attachments;
 pub mod bind_groups;
+pub mod buffer_groups;
 pub mod cascades;
 pub mod commands;
 pub mod device;
+pub mod device_health;
 pub mod error;
 pub mod executor;
 pub mod frustum;
 pub mod generic;
 pub mod golden;
 pub mod kinds;
+pub mod limits_check;
 pub mod module_cache;
 pub mod pass;
 pub mod pass_key;

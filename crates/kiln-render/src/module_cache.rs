@@ -14,6 +14,9 @@ const KEPT: usize = 128;
 #[derive(Default)]
 pub struct ModuleCache {
     modules: Mutex<Vec<(u64, wgpu::ShaderModule)>>,
+    /// Compute pipelines by shader, entry point and layout: a graph of thousands of passes
+    /// running one shader compiles it once.
+    compute: Mutex<Vec<(u64, wgpu::ComputePipeline)>>,
 }
 
 impl ModuleCache {
@@ -55,6 +58,30 @@ impl ModuleCache {
             Ok(crate::generic::shader_module(device, shader, label))
         })
         .expect("making a module from checked naga IR does not fail here")
+    }
+
+    /// The compute pipeline for `shader`'s `entry` over bind groups whose layout entries
+    /// hash to `layout_key`, made by `make` the first time.
+    pub fn compute_pipeline(
+        &self,
+        shader: &kiln_shader::ComposedShader,
+        entry: &str,
+        layout_key: u64,
+        make: impl FnOnce() -> wgpu::ComputePipeline,
+    ) -> wgpu::ComputePipeline {
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        (shader_hash(shader), entry, layout_key).hash(&mut h);
+        let key = h.finish();
+        let mut pipelines = self.compute.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some((_, p)) = pipelines.iter().find(|(k, _)| *k == key) {
+            return p.clone();
+        }
+        let pipeline = make();
+        if pipelines.len() == KEPT {
+            pipelines.remove(0);
+        }
+        pipelines.push((key, pipeline.clone()));
+        pipeline
     }
 
     /// How many modules are held.

@@ -42,6 +42,12 @@ impl TextureKey {
     }
 }
 
+pub struct ArenaBuffer {
+    pub base: u64,
+    pub usage: wgpu::BufferUsages,
+    pub buffer: wgpu::Buffer,
+}
+
 pub struct RealizedTexture {
     pub key: TextureKey,
     pub texture: wgpu::Texture,
@@ -54,8 +60,13 @@ pub struct Realization {
     /// Imported and history textures, by resource name. The output is created here too,
     /// with `COPY_SRC` added so it can be read back.
     pub persistent: Vec<(String, RealizedTexture)>,
-    /// The transient-buffer arena; buffers live at their plan offsets inside it.
-    pub arena: Option<(u64, wgpu::BufferUsages, wgpu::Buffer)>,
+    /// The transient-buffer arena, split into buffers no pass uses twice
+    /// (`buffer_groups`); each holds arena bytes `base..base + size`.
+    pub arena: Vec<ArenaBuffer>,
+    /// Per plan resource: the arena buffer it is in.
+    pub arena_buffer_of: Vec<Option<usize>>,
+    /// Imported and history buffers, by resource name.
+    pub persistent_buffers: Vec<(String, wgpu::Buffer)>,
     pub stats: RealizeStats,
 }
 
@@ -104,9 +115,9 @@ fn format_of(name: &str) -> wgpu::TextureFormat {
 /// Create (or keep from `previous`) every object the plan needs.
 pub fn realize(device: &wgpu::Device, plan: &Plan, previous: Option<Realization>) -> Realization {
     let mut stats = RealizeStats::default();
-    let (mut old_physical, mut old_persistent, old_arena) = match previous {
-        Some(p) => (p.physical, p.persistent, p.arena),
-        None => (Vec::new(), Vec::new(), None),
+    let (mut old_physical, mut old_persistent, mut old_arena, mut old_buffers) = match previous {
+        Some(p) => (p.physical, p.persistent, p.arena, p.persistent_buffers),
+        None => (Vec::new(), Vec::new(), Vec::new(), Vec::new()),
     };
     let take_or_create = |key: TextureKey,
                           label: &str,
@@ -186,35 +197,74 @@ pub fn realize(device: &wgpu::Device, plan: &Plan, previous: Option<Realization>
         stats.persistent_bytes += texture_bytes(&t.texture);
         persistent.push((r.name.to_string(), t));
     }
-    let arena_usage = plan
+    let (groups, arena_buffer_of) = crate::buffer_groups::group_buffers(plan);
+    let arena: Vec<ArenaBuffer> = groups
+        .iter()
+        .map(|g| {
+            let usage = g.members.iter().fold(wgpu::BufferUsages::empty(), |u, &m| {
+                u | buffer_usages(&plan.resources[m].usages.names())
+            });
+            let kept = old_arena
+                .iter()
+                .position(|a| a.base == g.base && a.buffer.size() == g.size && a.usage == usage);
+            let a = match kept {
+                Some(i) => old_arena.swap_remove(i),
+                None => {
+                    stats.buffers_created += 1;
+                    ArenaBuffer {
+                        base: g.base,
+                        usage,
+                        buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                            label: Some("kiln transient buffer arena"),
+                            size: g.size,
+                            usage,
+                            mapped_at_creation: false,
+                        }),
+                    }
+                }
+            };
+            stats.transient_bytes += a.buffer.size();
+            a
+        })
+        .collect();
+    let mut persistent_buffers = Vec::new();
+    for r in plan
         .resources
         .iter()
-        .filter(|r| r.arena_offset.is_some())
-        .fold(wgpu::BufferUsages::empty(), |u, r| {
-            u | buffer_usages(&r.usages.names())
-        });
-    let arena = (plan.buffer_arena_bytes > 0).then(|| match old_arena {
-        Some((size, usage, buffer)) if size == plan.buffer_arena_bytes && usage == arena_usage => {
-            (size, usage, buffer)
+        .filter(|r| r.origin != Origin::Transient)
+    {
+        let ResourceShape::Buffer { size } = r.desc else {
+            continue;
+        };
+        let mut usage = buffer_usages(&r.usages.names());
+        if r.origin == Origin::Imported {
+            // Imported buffers are filled or read outside the graph.
+            usage |= wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
         }
-        _ => {
-            stats.buffers_created += 1;
-            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("kiln transient buffer arena"),
-                size: plan.buffer_arena_bytes,
-                usage: arena_usage,
-                mapped_at_creation: false,
-            });
-            (plan.buffer_arena_bytes, arena_usage, buffer)
-        }
-    });
-    if let Some((_, _, b)) = &arena {
-        stats.transient_bytes += b.size();
+        let kept = old_buffers
+            .iter()
+            .position(|(n, b)| **n == *r.name && b.size() == size && b.usage() == usage);
+        let buffer = match kept {
+            Some(i) => old_buffers.swap_remove(i).1,
+            None => {
+                stats.buffers_created += 1;
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(&r.name),
+                    size,
+                    usage,
+                    mapped_at_creation: false,
+                })
+            }
+        };
+        stats.persistent_bytes += buffer.size();
+        persistent_buffers.push((r.name.to_string(), buffer));
     }
     Realization {
         physical,
         persistent,
         arena,
+        arena_buffer_of,
+        persistent_buffers,
         stats,
     }
 }

@@ -80,14 +80,27 @@ impl ResourceTable {
                 texture: texture_of(realization, *source),
                 view,
             }),
-            (ResourceShape::Buffer { size }, _) => {
-                let (_, _, buffer) = realization.arena.as_ref()?;
-                Some(Bound::Buffer {
-                    buffer,
-                    offset: r.arena_offset?,
-                    size: *size,
-                })
-            }
+            (ResourceShape::Buffer { size }, _) => match r.arena_offset {
+                Some(offset) => {
+                    let a = &realization.arena[realization.arena_buffer_of[i]?];
+                    Some(Bound::Buffer {
+                        buffer: &a.buffer,
+                        offset: offset - a.base,
+                        size: *size,
+                    })
+                }
+                None => {
+                    let (_, buffer) = realization
+                        .persistent_buffers
+                        .iter()
+                        .find(|(n, _)| **n == *r.name)?;
+                    Some(Bound::Buffer {
+                        buffer,
+                        offset: 0,
+                        size: *size,
+                    })
+                }
+            },
             _ => None,
         }
     }

@@ -1,10 +1,12 @@
 //! Per-pass GPU times from timestamp queries: two queries per pass, resolved and read back
-//! once per frame.
+//! once per frame. A query set holds at most `QUERIES_PER_SET` queries, so a graph of
+//! thousands of passes is timed across several sets.
 
 use crate::Gpu;
+use crate::commands::QUERIES_PER_SET;
 
 pub struct PassTimer {
-    query_set: wgpu::QuerySet,
+    query_sets: Vec<wgpu::QuerySet>,
     resolve: wgpu::Buffer,
     read: wgpu::Buffer,
     capacity: u32,
@@ -17,11 +19,15 @@ impl PassTimer {
             return None;
         }
         let count = passes * 2;
-        let query_set = gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
-            label: Some("kiln pass timestamps"),
-            ty: wgpu::QueryType::Timestamp,
-            count,
-        });
+        let query_sets = (0..count.div_ceil(QUERIES_PER_SET))
+            .map(|i| {
+                gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+                    label: Some("kiln pass timestamps"),
+                    ty: wgpu::QueryType::Timestamp,
+                    count: (count - i * QUERIES_PER_SET).min(QUERIES_PER_SET),
+                })
+            })
+            .collect();
         let bytes = u64::from(count) * 8;
         let resolve = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("kiln timestamp resolve"),
@@ -36,21 +42,29 @@ impl PassTimer {
             mapped_at_creation: false,
         });
         Some(PassTimer {
-            query_set,
+            query_sets,
             resolve,
             read,
             capacity: passes,
         })
     }
 
-    pub fn query_set(&self) -> &wgpu::QuerySet {
-        &self.query_set
+    pub fn query_sets(&self) -> &[wgpu::QuerySet] {
+        &self.query_sets
     }
 
-    /// Record the resolve at the end of the frame's encoder.
+    /// Record the resolve at the end of the frame's encoder. Each set lands at its own
+    /// offset, a multiple of 32 KiB and so of the 256 bytes a resolve needs.
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder, passes: u32) {
         let n = passes.min(self.capacity) * 2;
-        encoder.resolve_query_set(&self.query_set, 0..n, &self.resolve, 0);
+        for (i, set) in self.query_sets.iter().enumerate() {
+            let first = i as u32 * QUERIES_PER_SET;
+            if first >= n {
+                break;
+            }
+            let count = (n - first).min(QUERIES_PER_SET);
+            encoder.resolve_query_set(set, 0..count, &self.resolve, u64::from(first) * 8);
+        }
         encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, u64::from(n) * 8);
     }
 

@@ -44,7 +44,7 @@ fn cleared(
             })],
             depth_stencil_attachment: None,
             timestamp_writes: timer.map(|t| wgpu::RenderPassTimestampWrites {
-                query_set: t.query_set(),
+                query_set: &t.query_sets()[0],
                 beginning_of_pass_write_index: Some(0),
                 end_of_pass_write_index: Some(1),
             }),

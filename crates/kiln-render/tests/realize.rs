@@ -30,6 +30,15 @@ fn plan(name: &str, width: u32, height: u32) -> kiln_graph::Plan {
     .expect("compiles")
 }
 
+/// The bytes the plan says its transients take, with the arena counted as the spans of
+/// the buffer groups the executor makes of it (`buffer_groups`): those cover every byte a
+/// buffer uses, without the arena's trailing alignment.
+fn planned_transient_bytes(plan: &kiln_graph::Plan) -> u64 {
+    let (groups, _) = kiln_render::buffer_groups::group_buffers(plan);
+    plan.memory.physical_bytes - plan.buffer_arena_bytes
+        + groups.iter().map(|g| g.size).sum::<u64>()
+}
+
 #[test]
 fn allocated_bytes_equal_the_plans_physical_bytes() {
     let gpu = gpu();
@@ -41,9 +50,36 @@ fn allocated_bytes_equal_the_plans_physical_bytes() {
         let plan = plan(name, 320, 180);
         let r = realize(&gpu.device, &plan, None);
         assert_eq!(
-            r.stats.transient_bytes, plan.memory.physical_bytes,
+            r.stats.transient_bytes,
+            planned_transient_bytes(&plan),
             "{name}"
         );
+        assert!(
+            r.stats.transient_bytes <= plan.memory.physical_bytes,
+            "{name}"
+        );
+        // No pass binds two different buffers of one wgpu buffer.
+        for pass in &plan.passes {
+            let mut groups: Vec<(usize, &str)> = Vec::new();
+            for a in &pass.accesses {
+                let i = plan
+                    .resources
+                    .iter()
+                    .position(|r| r.name == a.resource)
+                    .unwrap();
+                if let Some(g) = r.arena_buffer_of[i] {
+                    let other = groups.iter().find(|(h, n)| *h == g && *n != &*a.resource);
+                    assert!(
+                        other.is_none(),
+                        "{name}: pass `{}` uses `{}` and `{}` in one wgpu buffer",
+                        pass.name,
+                        a.resource,
+                        other.unwrap().1
+                    );
+                    groups.push((g, &a.resource));
+                }
+            }
+        }
         assert_eq!(r.physical.len(), plan.physical_textures.len());
         assert_eq!(r.stats.textures_kept, 0);
     }
@@ -88,7 +124,7 @@ fn realizing_again_keeps_everything_and_a_resize_keeps_fixed_sizes() {
         resized.stats.textures_created + resized.stats.textures_kept,
         big.physical_textures.len() + resized.persistent.len()
     );
-    assert_eq!(resized.stats.transient_bytes, big.memory.physical_bytes);
+    assert_eq!(resized.stats.transient_bytes, planned_transient_bytes(&big));
 }
 
 #[test]

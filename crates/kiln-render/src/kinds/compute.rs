@@ -55,32 +55,51 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let extent = extent
         .or(words)
         .ok_or("a compute pass must write a texture or a buffer to size its dispatch")?;
+    let groups_needed = workgroups(extent, size);
+    let limit = device.limits().max_compute_workgroups_per_dimension;
+    if let Some(axis) = (0..3).find(|&i| groups_needed[i] > limit) {
+        return Err(format!(
+            "its dispatch needs {} workgroups along {}, past this device's limit of {limit}: \
+             {} invocations at a workgroup size of {}; make the shader's workgroup larger or \
+             the written resource smaller",
+            groups_needed[axis],
+            ["x", "y", "z"][axis],
+            extent[axis],
+            size[axis]
+        ));
+    }
     let GenericBindings {
         layouts,
         groups,
         params,
+        layout_key,
     } = bindings(ctx, pass, interface, wgpu::ShaderStages::COMPUTE)?;
-    let layout_refs: Vec<Option<&wgpu::BindGroupLayout>> =
-        layouts.iter().map(|l| l.as_ref()).collect();
-    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(&pass.name),
-        bind_group_layouts: &layout_refs,
-        immediate_size: 0,
-    });
-    let module = ctx.gpu.modules.composed(device, shader, &interface.shader);
-    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some(&pass.name),
-        layout: Some(&layout),
-        module: &module,
-        entry_point: Some(&interface.entry),
-        compilation_options: Default::default(),
-        cache: None,
-    });
+    let pipeline = ctx
+        .gpu
+        .modules
+        .compute_pipeline(shader, &interface.entry, layout_key, || {
+            let layout_refs: Vec<Option<&wgpu::BindGroupLayout>> =
+                layouts.iter().map(|l| l.as_ref()).collect();
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(&pass.name),
+                bind_group_layouts: &layout_refs,
+                immediate_size: 0,
+            });
+            let module = ctx.gpu.modules.composed(device, shader, &interface.shader);
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(&pass.name),
+                layout: Some(&layout),
+                module: &module,
+                entry_point: Some(&interface.entry),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        });
     Ok(Box::new(Compute {
         pipeline,
         groups,
         params,
-        workgroups: workgroups(extent, size),
+        workgroups: groups_needed,
     }))
 }
 

@@ -29,6 +29,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         layouts,
         groups,
         params,
+        ..
     } = bindings(ctx, pass, interface, wgpu::ShaderStages::FRAGMENT)?;
     let layout_refs: Vec<Option<&wgpu::BindGroupLayout>> =
         layouts.iter().map(|l| l.as_ref()).collect();

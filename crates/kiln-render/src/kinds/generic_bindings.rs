@@ -17,6 +17,9 @@ pub struct GenericBindings {
     pub groups: Vec<(u32, wgpu::BindGroup)>,
     /// The parameter block, when the shader has one.
     pub params: Option<ParamsBlock>,
+    /// A hash of every layout entry, for sharing pipelines between passes whose layouts
+    /// are the same.
+    pub layout_key: u64,
 }
 
 /// A generic pass's parameter uniform, rewritten in place when only its values change.
@@ -244,6 +247,8 @@ pub fn bindings(
             texture_bindings.push(r.binding);
         }
     }
+    let mut layout_key = std::collections::hash_map::DefaultHasher::new();
+    std::hash::Hash::hash(&layout0, &mut layout_key);
     let layout0 = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("generic pass resources"),
         entries: &layout0,
@@ -306,6 +311,7 @@ pub fn bindings(
                 resource: buffer.as_entire_binding(),
             }],
         });
+        std::hash::Hash::hash(&(params.group, params.binding), &mut layout_key);
         layouts[params.group as usize] = Some(layout);
         groups.push((params.group, group));
         block = Some(ParamsBlock { buffer, defaulted });
@@ -353,6 +359,7 @@ pub fn bindings(
                 count: None,
             });
         }
+        std::hash::Hash::hash(&entries, &mut layout_key);
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("samplers"),
             entries: &entries,
@@ -382,5 +389,6 @@ pub fn bindings(
         layouts,
         groups,
         params: block,
+        layout_key: std::hash::Hasher::finish(&layout_key),
     })
 }
