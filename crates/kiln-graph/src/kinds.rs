@@ -177,6 +177,14 @@ pub const KINDS: &[KindSchema] = &[
                 "metres covered by the last cascade",
             ),
             num(
+                "normal_bias",
+                F32,
+                1.5,
+                0.0,
+                16.0,
+                "offset along the normal when sampled, in texels of the first cascade",
+            ),
+            num(
                 "depth_bias",
                 F32,
                 1.0,

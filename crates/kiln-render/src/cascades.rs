@@ -14,6 +14,21 @@ pub struct CascadeSettings {
     pub max_distance: f32,
     pub resolution: u32,
     pub stabilize: bool,
+    /// Offset along the normal when the map is sampled, in texels of the first cascade.
+    pub normal_bias: f32,
+}
+
+impl CascadeSettings {
+    /// These settings with what the scene's sun asks for: each field it gives wins.
+    pub fn with_scene(mut self, scene: Option<kiln_scene::light::ShadowSettings>) -> Self {
+        if let Some(s) = scene {
+            self.count = s.cascades.unwrap_or(self.count);
+            self.split_lambda = s.split_lambda.unwrap_or(self.split_lambda);
+            self.max_distance = s.max_distance.unwrap_or(self.max_distance);
+            self.normal_bias = s.normal_bias.unwrap_or(self.normal_bias);
+        }
+        self
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -24,6 +39,8 @@ pub struct Cascades {
     pub splits: Vec<f32>,
     /// World-space size of one shadow texel in each cascade.
     pub texel_size: Vec<f32>,
+    /// Offset along the normal when sampled, in texels of the first cascade.
+    pub normal_bias: f32,
 }
 
 /// Split distances between `near` and `far`: lambda 0 is uniform, 1 logarithmic.
@@ -85,6 +102,7 @@ pub fn fit(scene: &GpuScene, settings: &CascadeSettings, view: &ViewState) -> Op
         light_from_world: Vec::new(),
         splits: splits.clone(),
         texel_size: Vec::new(),
+        normal_bias: settings.normal_bias,
     };
     let mut start = near;
     for &end in &splits {

@@ -4,34 +4,21 @@
 use glam::Vec3;
 use serde::Serialize;
 
-/// Cascaded shadow maps for the sun.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// The sun's cascaded shadows as the scene asks for them. Each field given here wins over
+/// the graph's shadow pass; a field left out (`None`) is the pass's parameter. The shadow
+/// map's size and the rasterizer's depth bias are the graph's alone: they shape the
+/// map's texture and the pass's pipeline.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct ShadowSettings {
-    /// Number of cascades, 1 to 8.
-    pub cascades: u32,
+    /// Number of cascades, 1 to 8; at most the shadow map's layers are drawn.
+    pub cascades: Option<u32>,
     /// Blend between uniform (0) and logarithmic (1) cascade splits.
-    pub split_lambda: f32,
-    /// Width and height of each cascade's shadow map, in texels.
-    pub resolution: u32,
-    /// Constant depth bias, in depth units of the shadow map.
-    pub depth_bias: f32,
-    /// Offset along the surface normal, in texels.
-    pub normal_bias: f32,
+    pub split_lambda: Option<f32>,
+    /// Offset along the surface normal when the map is sampled, in texels of the first
+    /// cascade.
+    pub normal_bias: Option<f32>,
     /// How far from the camera the last cascade reaches, in metres.
-    pub max_distance: f32,
-}
-
-impl Default for ShadowSettings {
-    fn default() -> Self {
-        ShadowSettings {
-            cascades: 4,
-            split_lambda: 0.75,
-            resolution: 2048,
-            depth_bias: 0.002,
-            normal_bias: 1.0,
-            max_distance: 150.0,
-        }
-    }
+    pub max_distance: Option<f32>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

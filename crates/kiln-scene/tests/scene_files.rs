@@ -206,7 +206,7 @@ fn lights_cameras_environment_and_volumes() {
     let s = parse(
         r#"Scene(
             entities: [
-                Entity(name: "sun", rotation: Euler(pitch: -90), light: Directional(illuminance: 50000, shadows: Shadows(cascades: 3, split_lambda: 0.5, resolution: 1024, depth_bias: 0.001, normal_bias: 0.5, max_distance: 80))),
+                Entity(name: "sun", rotation: Euler(pitch: -90), light: Directional(illuminance: 50000, shadows: Shadows(cascades: 3, split_lambda: 0.5, normal_bias: 0.5, max_distance: 80))),
                 Entity(name: "moon", light: Directional(color: (0.5, 0.5, 0.6), illuminance: 0.3)),
                 Entity(name: "bulb", translation: (1, 2, 3), light: Point(color: (1, 0.5, 0.25), intensity: 60, range: 8)),
                 Entity(name: "torch", translation: (0, 4, 0), look_at: (0, 0, 0), light: Spot(intensity: 500, inner_cone_degrees: 10, outer_cone_degrees: 30)),
@@ -224,12 +224,10 @@ fn lights_cameras_environment_and_volumes() {
         light("sun").kind,
         LightKind::Directional {
             shadows: Some(ShadowSettings {
-                cascades: 3,
-                split_lambda: 0.5,
-                resolution: 1024,
-                depth_bias: 0.001,
-                normal_bias: 0.5,
-                max_distance: 80.0
+                cascades: Some(3),
+                split_lambda: Some(0.5),
+                normal_bias: Some(0.5),
+                max_distance: Some(80.0)
             })
         }
     );

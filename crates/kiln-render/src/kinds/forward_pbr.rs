@@ -56,16 +56,17 @@ fn shadow_uniform(
     view: &ViewState,
     cascades: Option<(&Cascades, u32)>,
 ) -> Vec<u8> {
-    let (matrices, splits, texel): (&[glam::Mat4], &[f32], f32) = match cascades {
+    let (matrices, splits, texel, normal_bias): (&[glam::Mat4], &[f32], f32, f32) = match cascades {
         Some((c, layers)) => {
             let count = c.light_from_world.len().min(layers as usize).min(8);
             (
                 &c.light_from_world[..count],
                 &c.splits[..count],
                 c.texel_size[0],
+                c.normal_bias,
             )
         }
-        None => (&[], &[], 0.0),
+        None => (&[], &[], 0.0, 0.0),
     };
     let mut b = Bytes::default();
     for i in 0..8 {
@@ -79,7 +80,7 @@ fn shadow_uniform(
         matrices.len() as f32,
         texel,
         pass.number("pcf_radius").unwrap_or(1.5),
-        1.5,
+        normal_bias,
     ]);
     b.f32s(&[view.forward.x, view.forward.y, view.forward.z, 0.0]);
     b.f32s(&[

@@ -33,6 +33,7 @@ pub fn settings(pass: &PlannedPass, resolution: u32) -> CascadeSettings {
         max_distance: pass.number("max_distance").unwrap_or(150.0),
         resolution,
         stabilize: pass.flag("stabilize").unwrap_or(true),
+        normal_bias: pass.number("normal_bias").unwrap_or(1.5),
     }
 }
 
@@ -74,9 +75,9 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
                 .contains(wgpu::Features::DEPTH_CLIP_CONTROL),
         },
     );
-    let count = texture
-        .depth_or_array_layers()
-        .min(settings.count.clamp(1, 8));
+    // One view per layer; a frame draws as many as its cascades, which the scene may
+    // lower.
+    let count = texture.depth_or_array_layers().min(8);
     let layers = (0..count)
         .map(|i| {
             let view = texture.create_view(&wgpu::TextureViewDescriptor {
@@ -107,7 +108,8 @@ impl PassImpl for ShadowCascades {
     fn update(&mut self, _: &PlannedPass, frame: &mut FrameContext<'_>) -> Result<(), String> {
         let scene = frame.scene()?;
         self.frustums.clear();
-        let Some(mut cascades) = fit(scene, &self.settings, frame.view) else {
+        let settings = self.settings.with_scene(scene.sun.and_then(|s| s.shadows));
+        let Some(mut cascades) = fit(scene, &settings, frame.view) else {
             return Ok(());
         };
         let drawn = cascades.light_from_world.len().min(self.layers.len());

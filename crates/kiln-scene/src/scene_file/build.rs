@@ -493,14 +493,11 @@ fn shape_from(d: &ShapeDesc) -> Shape {
 }
 
 fn shadow_settings(d: &ShadowsDesc) -> ShadowSettings {
-    let s = ShadowSettings::default();
     ShadowSettings {
-        cascades: d.cascades.map_or(s.cascades, |v| v.get()),
-        split_lambda: d.split_lambda.map_or(s.split_lambda, |v| v.get()),
-        resolution: d.resolution.map_or(s.resolution, |v| v.get()),
-        depth_bias: d.depth_bias.map_or(s.depth_bias, |v| v.get()),
-        normal_bias: d.normal_bias.map_or(s.normal_bias, |v| v.get()),
-        max_distance: d.max_distance.map_or(s.max_distance, |v| v.get()),
+        cascades: d.cascades.map(|v| v.get()),
+        split_lambda: d.split_lambda.map(|v| v.get()),
+        normal_bias: d.normal_bias.map(|v| v.get()),
+        max_distance: d.max_distance.map(|v| v.get()),
     }
 }
 

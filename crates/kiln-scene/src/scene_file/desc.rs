@@ -161,9 +161,7 @@ pub enum LightDesc {
 pub struct ShadowsDesc {
     pub cascades: Option<Ranged<1, 8>>,
     pub split_lambda: Option<Fraction>,
-    pub resolution: Option<Ranged<16, 16384>>,
-    pub depth_bias: Option<Finite>,
-    pub normal_bias: Option<Finite>,
+    pub normal_bias: Option<NonNegative>,
     pub max_distance: Option<Positive>,
 }
 
