@@ -120,9 +120,22 @@ impl Live {
             .device
             .poll(kiln_render::wgpu::PollType::wait_indefinitely());
     }
+
+    /// The executor's own work for the next frame (`update` and `prepare`), without the
+    /// wgpu encoding that every frame pays whether or not anything was edited.
+    fn prepare(&mut self) -> usize {
+        let view = FrameView::of_scene(&self.gpu_scene, SIZE.0, SIZE.1);
+        let exec = self.exec.as_mut().unwrap();
+        exec.update(&self.gpu, Some(&self.gpu_scene), &view)
+            .unwrap();
+        let mut commands = kiln_render::commands::Commands::default();
+        exec.prepare(Some(&self.gpu_scene), &mut commands);
+        commands.len()
+    }
 }
 
-/// Time `edit` followed by a recorded frame; `undo` runs untimed after each.
+/// Time `edit` followed by the next frame, prepared (`... to prepared frame`) and recorded
+/// with wgpu (`... to recorded frame`); `undo` runs untimed after each.
 fn measure(
     c: &mut Criterion,
     name: &str,
@@ -130,23 +143,30 @@ fn measure(
     edit: &mut dyn FnMut(&mut Live, u64),
     undo: &mut dyn FnMut(&mut Live, u64),
 ) {
-    c.bench_function(name, |b| {
-        b.iter_custom(|iters| {
-            let mut spent = Duration::ZERO;
-            for i in 0..iters {
-                let t = Instant::now();
-                edit(live, i);
-                black_box(live.record());
-                spent += t.elapsed();
-                undo(live, i);
-                if i % 64 == 63 {
-                    live.flush();
+    for recorded in [false, true] {
+        let label = if recorded { "recorded" } else { "prepared" };
+        c.bench_function(&format!("{name} to {label} frame"), |b| {
+            b.iter_custom(|iters| {
+                let mut spent = Duration::ZERO;
+                for i in 0..iters {
+                    let t = Instant::now();
+                    edit(live, i);
+                    if recorded {
+                        black_box(live.record());
+                    } else {
+                        black_box(live.prepare());
+                    }
+                    spent += t.elapsed();
+                    undo(live, i);
+                    if i % 64 == 63 {
+                        live.flush();
+                    }
                 }
-            }
-            live.flush();
-            spent
-        })
-    });
+                live.flush();
+                spent
+            })
+        });
+    }
 }
 
 fn minimal() -> String {
@@ -217,7 +237,7 @@ fn benches(c: &mut Criterion) {
     let (a, b) = (text.clone(), exposed.clone());
     measure(
         c,
-        "edit to frame: parameter",
+        "parameter edit",
         &mut live,
         &mut |l, i| l.replan(if i % 2 == 0 { &b } else { &a }),
         &mut |_, _| {},
@@ -228,15 +248,18 @@ fn benches(c: &mut Criterion) {
     let graph = text.clone();
     measure(
         c,
-        "edit to frame: shader",
+        "shader edit",
         &mut live,
         &mut |l, i| {
-            // A new constant each time, so the composed module is new and no cache helps.
-            let edited = format!("{tonemap}\nconst KILN_BENCH_EDIT: f32 = {}.0;\n", i + 1);
-            let edited = edited.replace(
-                "fn fs_main(",
-                "fn kiln_bench_unused() -> f32 { return KILN_BENCH_EDIT; }\nfn fs_main(",
+            // A new literal each time, so the composed module is new and no cache helps.
+            let edited = tonemap.replace(
+                "var hdr = textureLoad(scene, texel, 0).rgb;",
+                &format!(
+                    "var hdr = textureLoad(scene, texel, 0).rgb + vec3<f32>({}e-30);",
+                    i + 1
+                ),
             );
+            assert_ne!(edited, tonemap);
             l.library = ShaderLibrary::with_files(shader_files(&edited));
             l.replan(&graph);
         },
@@ -246,7 +269,7 @@ fn benches(c: &mut Criterion) {
     let (full, skyless) = (text.clone(), without_sky(&text));
     measure(
         c,
-        "edit to frame: structural",
+        "structural edit",
         &mut live,
         &mut |l, i| l.replan(if i % 2 == 0 { &skyless } else { &full }),
         &mut |_, _| {},
@@ -261,7 +284,7 @@ fn benches(c: &mut Criterion) {
         .unwrap();
     measure(
         c,
-        "edit to frame: scene transform",
+        "scene transform edit",
         &mut live,
         &mut |l, i| {
             let x = (i % 100) as f32 * 0.01;
@@ -282,7 +305,7 @@ fn benches(c: &mut Criterion) {
 
     measure(
         c,
-        "edit to frame: new light",
+        "new light",
         &mut live,
         &mut |l, _| assert!(!add_lamp(l), "the courtyard has local lights already"),
         &mut |l, _| {
@@ -308,7 +331,7 @@ fn benches(c: &mut Criterion) {
     let graph = text.clone();
     measure(
         c,
-        "edit to frame: first local light",
+        "first local light",
         &mut live,
         &mut |l, _| {
             assert!(add_lamp(l), "the first local light changes the features");

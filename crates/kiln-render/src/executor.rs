@@ -29,6 +29,8 @@ pub struct Executor {
     /// The camera's uniform and frame bind group: this executor's own, so another view of
     /// the same scene does not overwrite it.
     view_slot: ViewSlot,
+    /// The view group of generic passes, when one of them reads it.
+    generic_view: Option<crate::generic_view::GenericView>,
     /// The view of the frame last updated, and what its passes derived.
     state: Option<ViewState>,
     derived: Derived,
@@ -179,6 +181,12 @@ impl Executor {
             keys.push(key);
         }
         let timer = PassTimer::new(gpu, plan.passes.len() as u32);
+        let uses_view = plan.passes.iter().any(|p| {
+            inputs
+                .shaders
+                .interface(&p.name)
+                .is_some_and(|(i, _)| i.uses_view)
+        });
         Ok(Executor {
             plan,
             realization,
@@ -188,6 +196,7 @@ impl Executor {
             reuse,
             timer,
             view_slot: view_slot.unwrap_or_else(|| ViewSlot::new(&gpu.device, "view")),
+            generic_view: uses_view.then(|| crate::generic_view::GenericView::new(&gpu.device)),
             state: None,
             derived: Derived::default(),
         })
@@ -213,6 +222,9 @@ impl Executor {
         if let Some(scene) = scene {
             self.view_slot
                 .write(gpu, scene, &scene.view_uniform(&state).0);
+        }
+        if let Some(g) = &mut self.generic_view {
+            g.write(gpu, &state, scene);
         }
         self.derived.clear();
         let mut frame = FrameContext {
@@ -242,6 +254,7 @@ impl Executor {
         let frame = RecordContext {
             scene,
             view_group: scene.and(self.view_slot.group()),
+            generic_view: self.generic_view.as_ref().and_then(|g| g.group()),
             view,
         };
         for (i, (pass, implementation)) in self.plan.passes.iter().zip(&self.passes).enumerate() {

@@ -12,6 +12,7 @@ pub mod error;
 pub mod executor;
 pub mod frustum;
 pub mod generic;
+pub mod generic_view;
 pub mod golden;
 pub mod kinds;
 pub mod limits_check;

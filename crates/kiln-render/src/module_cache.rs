@@ -3,7 +3,7 @@
 //! same device asks for the same modules again, so they are kept here keyed by their
 //! composed source.
 
-use crate::pass_key::shader_hash;
+use crate::pass_key::shared_shader_hash;
 use std::hash::{Hash, Hasher};
 use std::sync::Mutex;
 
@@ -51,10 +51,10 @@ impl ModuleCache {
     pub fn composed(
         &self,
         device: &wgpu::Device,
-        shader: &kiln_shader::ComposedShader,
+        shader: &std::sync::Arc<kiln_shader::ComposedShader>,
         label: &str,
     ) -> wgpu::ShaderModule {
-        self.get_or(shader_hash(shader), || {
+        self.get_or(shared_shader_hash(shader), || {
             Ok(crate::generic::shader_module(device, shader, label))
         })
         .expect("making a module from checked naga IR does not fail here")
@@ -64,13 +64,13 @@ impl ModuleCache {
     /// hash to `layout_key`, made by `make` the first time.
     pub fn compute_pipeline(
         &self,
-        shader: &kiln_shader::ComposedShader,
+        shader: &std::sync::Arc<kiln_shader::ComposedShader>,
         entry: &str,
         layout_key: u64,
         make: impl FnOnce() -> wgpu::ComputePipeline,
     ) -> wgpu::ComputePipeline {
         let mut h = std::collections::hash_map::DefaultHasher::new();
-        (shader_hash(shader), entry, layout_key).hash(&mut h);
+        (shared_shader_hash(shader), entry, layout_key).hash(&mut h);
         let key = h.finish();
         let mut pipelines = self.compute.lock().unwrap_or_else(|p| p.into_inner());
         if let Some((_, p)) = pipelines.iter().find(|(k, _)| *k == key) {

@@ -83,6 +83,8 @@ pub struct RecordContext<'a> {
     pub scene: Option<&'a GpuScene>,
     /// Group 0 of the scene passes for the camera; `None` without a scene.
     pub view_group: Option<&'a wgpu::BindGroup>,
+    /// Group 3 of generic passes that read the view (`generic_view`).
+    pub generic_view: Option<&'a wgpu::BindGroup>,
     pub view: &'a ViewState,
 }
 

@@ -37,6 +37,25 @@ pub fn shader_hash(shader: &kiln_shader::ComposedShader) -> u64 {
     h.finish()
 }
 
+/// `shader_hash` of a shared shader, computed once per `Arc`: the shader library hands
+/// out one `Arc` per composed shader until it reloads, so a re-plan does not hash the
+/// same module again.
+pub fn shared_shader_hash(shader: &std::sync::Arc<kiln_shader::ComposedShader>) -> u64 {
+    type Known = Vec<(std::sync::Weak<kiln_shader::ComposedShader>, u64)>;
+    static KNOWN: std::sync::Mutex<Known> = std::sync::Mutex::new(Vec::new());
+    let mut known = KNOWN.lock().unwrap_or_else(|p| p.into_inner());
+    known.retain(|(w, _)| w.strong_count() > 0);
+    if let Some((_, h)) = known
+        .iter()
+        .find(|(w, _)| std::ptr::eq(w.as_ptr(), std::sync::Arc::as_ptr(shader)))
+    {
+        return *h;
+    }
+    let h = shader_hash(shader);
+    known.push((std::sync::Arc::downgrade(shader), h));
+    h
+}
+
 impl PassKey {
     pub fn of(ctx: &CreateContext<'_>, pass: &PlannedPass, shaders: &GenericShaders) -> PassKey {
         let names = pass
@@ -71,9 +90,9 @@ impl PassKey {
                 }
             }
             format!("{shape:?}").hash(&mut h);
-            shader_hash(shader).hash(&mut h);
+            shared_shader_hash(shader).hash(&mut h);
             if let Some(v) = &shaders.fullscreen_vertex {
-                shader_hash(v).hash(&mut h);
+                shared_shader_hash(v).hash(&mut h);
             }
             h.finish()
         });

@@ -11,6 +11,8 @@ use kiln_graph::plan::PlannedPass;
 
 struct Compute {
     pipeline: wgpu::ComputePipeline,
+    /// The shader reads the view group (`@group(3)`).
+    uses_view: bool,
     groups: Vec<(u32, wgpu::BindGroup)>,
     params: Option<ParamsBlock>,
     workgroups: [u32; 3],
@@ -97,6 +99,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         });
     Ok(Box::new(Compute {
         pipeline,
+        uses_view: interface.uses_view,
         groups,
         params,
         workgroups: groups_needed,
@@ -108,7 +111,12 @@ impl PassImpl for Compute {
         rewrite_params(&self.params, ctx, pass)
     }
 
-    fn record<'a>(&'a self, pass: &'a PlannedPass, _: &RecordContext<'a>, out: &mut Commands<'a>) {
+    fn record<'a>(
+        &'a self,
+        pass: &'a PlannedPass,
+        frame: &RecordContext<'a>,
+        out: &mut Commands<'a>,
+    ) {
         out.push(Command::BeginCompute {
             label: &pass.name,
             stamps: Default::default(),
@@ -116,6 +124,11 @@ impl PassImpl for Compute {
         out.push(Command::ComputePipeline(&self.pipeline));
         for (index, group) in &self.groups {
             out.push(Command::BindGroup(*index, group));
+        }
+        if self.uses_view
+            && let Some(view) = frame.generic_view
+        {
+            out.push(Command::BindGroup(kiln_shader::check::VIEW_GROUP, view));
         }
         out.push(Command::Dispatch(self.workgroups));
     }

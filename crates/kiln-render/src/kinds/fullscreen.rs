@@ -4,7 +4,7 @@
 
 use super::generic_bindings::{GenericBindings, ParamsBlock, bindings, rewrite_params};
 use super::triangle::{ScreenTriangle, Stage, triangle_pipeline};
-use crate::commands::Commands;
+use crate::commands::{Command, Commands};
 use crate::pass::{CreateContext, PassImpl, RecordContext};
 use kiln_graph::plan::PlannedPass;
 
@@ -56,12 +56,15 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             target: targets,
         },
         params,
+        uses_view: interface.uses_view,
     }))
 }
 
 struct Fullscreen {
     triangle: ScreenTriangle,
     params: Option<ParamsBlock>,
+    /// The shader reads the view group (`@group(3)`).
+    uses_view: bool,
 }
 
 impl PassImpl for Fullscreen {
@@ -75,6 +78,20 @@ impl PassImpl for Fullscreen {
         frame: &RecordContext<'a>,
         out: &mut Commands<'a>,
     ) {
-        self.triangle.record(pass, frame, out);
+        let t = &self.triangle;
+        out.begin_render(&pass.name, &t.target);
+        out.push(Command::RenderPipeline(&t.pipeline));
+        for (index, group) in &t.groups {
+            out.push(Command::BindGroup(*index, group));
+        }
+        if self.uses_view
+            && let Some(view) = frame.generic_view
+        {
+            out.push(Command::BindGroup(kiln_shader::check::VIEW_GROUP, view));
+        }
+        out.push(Command::Draw {
+            vertices: 0..3,
+            instances: 0..1,
+        });
     }
 }

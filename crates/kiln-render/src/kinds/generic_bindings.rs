@@ -379,8 +379,12 @@ pub fn bindings(
         layouts[kiln_shader::samplers::SAMPLER_GROUP as usize] = Some(layout);
         groups.push((kiln_shader::samplers::SAMPLER_GROUP, group));
     }
-    while layouts.last().is_some_and(|l| l.is_none()) {
-        layouts.pop();
+    // Group 3: the view, which the executor fills each frame and binds at record time.
+    if interface.uses_view {
+        std::hash::Hash::hash(&"view", &mut layout_key);
+        layouts.resize_with(4, || None);
+        layouts[kiln_shader::check::VIEW_GROUP as usize] =
+            Some(crate::generic_view::layout(device));
     }
     while layouts.last().is_some_and(|l| l.is_none()) {
         layouts.pop();

@@ -369,6 +369,11 @@ impl GpuScene {
         }
     }
 
+    /// The light list, as the view group of generic passes binds it.
+    pub fn lights_buffer(&self) -> &wgpu::Buffer {
+        &self.lights
+    }
+
     /// The scene features it was uploaded or last edited with.
     pub fn features(&self) -> kiln_graph::SceneFeatures {
         self.features

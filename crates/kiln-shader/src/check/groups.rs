@@ -1,8 +1,9 @@
 //! Which bind group holds what: `@group(0)` the pass's resources, `@group(1)` the `params`
-//! uniform at binding 0, `@group(2)` the shared samplers at their fixed bindings. A binding
-//! anywhere else, or a name these groups do not know, is an error.
+//! uniform at binding 0, `@group(2)` the shared samplers at their fixed bindings, `@group(3)`
+//! the view (`common/view.wgsl`). A binding anywhere else, or a name these groups do not
+//! know, is an error.
 
-use super::{PARAMS_GROUP, PARAMS_NAME, PassContext, RESOURCE_GROUP};
+use super::{PARAMS_GROUP, PARAMS_NAME, PassContext, RESOURCE_GROUP, VIEW_GROUP};
 use crate::reflect::{BindingInfo, BindingKind, EntryPointInfo};
 use crate::samplers::{SAMPLER_GROUP, SAMPLERS, named_sampler};
 use crate::shader_span::ShaderDiagnostic;
@@ -44,6 +45,7 @@ pub(super) fn check_groups(
             RESOURCE_GROUP => {}
             PARAMS_GROUP => check_params_binding(ctx, b, out),
             SAMPLER_GROUP => check_sampler(ctx, b, out),
+            VIEW_GROUP => check_view_binding(ctx, b, out),
             other => out.push(
                 ShaderDiagnostic::error(
                     "binding-group",
@@ -51,12 +53,50 @@ pub(super) fn check_groups(
                     format!("`{}` is in `@group({other})`, which no pass provides", b.name),
                 )
                 .with_hint(
-                    "group 0 holds the pass's resources, group 1 `params`, group 2 the shared samplers",
+                    "group 0 holds the pass's resources, group 1 `params`, group 2 the shared samplers, group 3 the view",
                 ),
             ),
         }
     }
 }
+
+/// Group 3 is `common/view.wgsl`'s: `view` at binding 0, `lights` at binding 1, with its
+/// layouts, which the executor fills.
+fn check_view_binding(ctx: &PassContext, b: &BindingInfo, out: &mut Vec<ShaderDiagnostic>) {
+    let fits = match (b.binding, &b.kind) {
+        (0, BindingKind::UniformBuffer { min_size }) => {
+            b.name == VIEW_NAME && *min_size == VIEW_UNIFORM_BYTES
+        }
+        (
+            1,
+            BindingKind::StorageBuffer {
+                access: crate::reflect::BufferAccess::Read,
+                min_size,
+            },
+        ) => b.name == LIGHTS_NAME && *min_size == LIGHT_BYTES,
+        _ => false,
+    };
+    if !fits {
+        out.push(
+            ShaderDiagnostic::error(
+                "binding-group",
+                ctx.binding_place(b),
+                format!(
+                    "`{}` is `@group(3) @binding({})`, but group 3 holds only the view: `view` at binding 0 and `lights` at binding 1, as `common/view.wgsl` declares them",
+                    b.name, b.binding
+                ),
+            )
+            .with_hint("import them: `#import common::view::{view, lights}`"),
+        );
+    }
+}
+
+/// `View` in common/view.wgsl: nine matrices, five vec4s and four scalars.
+pub const VIEW_UNIFORM_BYTES: u32 = 9 * 64 + 5 * 16 + 16;
+/// `Light` in common/view.wgsl.
+pub const LIGHT_BYTES: u32 = 64;
+pub const VIEW_NAME: &str = "view";
+pub const LIGHTS_NAME: &str = "lights";
 
 fn check_params_binding(ctx: &PassContext, b: &BindingInfo, out: &mut Vec<ShaderDiagnostic>) {
     let is_uniform = matches!(b.kind, BindingKind::UniformBuffer { .. });

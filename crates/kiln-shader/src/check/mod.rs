@@ -27,6 +27,9 @@ pub const RESOURCE_GROUP: u32 = 0;
 pub const PARAMS_GROUP: u32 = 1;
 /// The name of the parameter uniform.
 pub const PARAMS_NAME: &str = "params";
+/// The bind group of the view (`common/view.wgsl`), which the executor fills each frame.
+pub const VIEW_GROUP: u32 = 3;
+pub use groups::{LIGHT_BYTES, LIGHTS_NAME, VIEW_NAME, VIEW_UNIFORM_BYTES};
 
 /// What the executor needs to run one generic pass.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -41,6 +44,9 @@ pub struct PassInterface {
     /// The shared samplers the entry point uses (`@group(2)`), by name.
     pub samplers: Vec<String>,
     pub params: Option<ParamsLayout>,
+    /// The entry point reads the view group (`@group(3)`).
+    #[serde(default)]
+    pub uses_view: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -179,6 +185,7 @@ pub fn check_pass(
             .map(|b| b.name.clone())
             .collect(),
         params,
+        uses_view: used.iter().any(|b| b.group == VIEW_GROUP),
     })
 }
 

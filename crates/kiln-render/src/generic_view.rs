@@ -1,0 +1,128 @@
+//! The view group of generic passes (`@group(3)`, `shaders/common/view.wgsl`): the frame's
+//! matrices, viewport, jitter, time, sun and exposure in a uniform written every frame, and
+//! the scene's light list. With it a screen-space technique or a post effect is one WGSL
+//! file and one graph entry.
+
+use crate::scene_gpu::GpuScene;
+use crate::scene_gpu::bytes::Bytes;
+use crate::view::ViewState;
+use kiln_shader::check::{LIGHT_BYTES, VIEW_UNIFORM_BYTES};
+
+/// The group's layout: the same descriptor everywhere, so wgpu gives every pipeline and
+/// group one layout.
+pub fn layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let visibility = wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::FRAGMENT;
+    let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("generic view"),
+        entries: &[
+            buffer(0, wgpu::BufferBindingType::Uniform),
+            buffer(1, wgpu::BufferBindingType::Storage { read_only: true }),
+        ],
+    })
+}
+
+/// The `View` uniform for a frame; the scene gives the sun and the light count.
+pub fn uniform(view: &ViewState, scene: Option<&GpuScene>) -> Bytes {
+    let m = &view.matrices;
+    let clip_from_view = view.jittered_clip_from_world * m.view_from_world.inverse();
+    let size = view.view.viewport.as_vec2().max(glam::Vec2::ONE);
+    let mut b = Bytes::default();
+    b.mat4(view.jittered_clip_from_world)
+        .mat4(view.jittered_clip_from_world.inverse())
+        .mat4(m.view_from_world)
+        .mat4(view.view.world_from_view)
+        .mat4(clip_from_view)
+        .mat4(clip_from_view.inverse())
+        .mat4(m.clip_from_world)
+        .mat4(view.previous.clip_from_world)
+        .mat4(view.previous.view_from_world);
+    b.f32s(&[view.position.x, view.position.y, view.position.z, 1.0]);
+    b.f32s(&[size.x, size.y, 1.0 / size.x, 1.0 / size.y]);
+    b.f32s(&[view.view.jitter.x, view.view.jitter.y, 0.0, 0.0]);
+    match scene.and_then(|s| s.sun) {
+        Some(s) => b.f32s(&[s.to_sun.x, s.to_sun.y, s.to_sun.z, 1.0]).f32s(&[
+            s.illuminance.x,
+            s.illuminance.y,
+            s.illuminance.z,
+            0.0,
+        ]),
+        None => b.f32s(&[0.0, 1.0, 0.0, 0.0]).f32s(&[0.0; 4]),
+    };
+    b.f32s(&[view.view.exposure, view.view.time]);
+    b.u32s(&[
+        view.view.frame_index as u32,
+        scene.map_or(0, |s| s.light_count),
+    ]);
+    debug_assert_eq!(b.0.len(), VIEW_UNIFORM_BYTES as usize);
+    b
+}
+
+/// The group of one executor: its uniform, and the scene's lights (or one empty light
+/// without a scene).
+pub struct GenericView {
+    layout: wgpu::BindGroupLayout,
+    uniform: wgpu::Buffer,
+    no_lights: wgpu::Buffer,
+    /// The group, for the scene buffers it points at (`GpuScene::buffers_id`; 0 without a
+    /// scene).
+    group: Option<(u64, wgpu::BindGroup)>,
+}
+
+impl GenericView {
+    pub fn new(device: &wgpu::Device) -> GenericView {
+        GenericView {
+            layout: layout(device),
+            uniform: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("generic view"),
+                size: u64::from(VIEW_UNIFORM_BYTES),
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            no_lights: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("no lights"),
+                size: u64::from(LIGHT_BYTES),
+                usage: wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            }),
+            group: None,
+        }
+    }
+
+    pub fn write(&mut self, gpu: &crate::Gpu, view: &ViewState, scene: Option<&GpuScene>) {
+        gpu.queue
+            .write_buffer(&self.uniform, 0, &uniform(view, scene).0);
+        let id = scene.map_or(0, |s| s.buffers_id);
+        if self.group.as_ref().map(|(i, _)| *i) != Some(id) {
+            let lights = scene.map_or(&self.no_lights, |s| s.lights_buffer());
+            let group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("generic view"),
+                layout: &self.layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: self.uniform.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: lights.as_entire_binding(),
+                    },
+                ],
+            });
+            self.group = Some((id, group));
+        }
+    }
+
+    pub fn group(&self) -> Option<&wgpu::BindGroup> {
+        self.group.as_ref().map(|(_, g)| g)
+    }
+}
