@@ -351,6 +351,19 @@ impl Executor {
         self.render(gpu, None, &view)
     }
 
+    /// The buffer a resource lives in, with its offset and size there (for uploading an
+    /// imported buffer, or reading one back).
+    pub fn buffer(&self, name: &str) -> Option<(&wgpu::Buffer, u64, u64)> {
+        match self.resources.get(&self.plan, &self.realization, name)? {
+            crate::resources::Bound::Buffer {
+                buffer,
+                offset,
+                size,
+            } => Some((buffer, offset, size)),
+            crate::resources::Bound::Texture { .. } => None,
+        }
+    }
+
     /// The texture a resource lives in (for readback, `--dump`, or uploading imports).
     pub fn texture(&self, name: &str) -> Option<&wgpu::Texture> {
         match self.resources.get(&self.plan, &self.realization, name)? {
