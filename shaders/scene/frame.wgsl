@@ -15,6 +15,8 @@ struct View {
     sun_illuminance: vec4<f32>,
     // rgb: ambient radiance for surfaces the sky lights; a: 1 when an environment map is bound.
     ambient: vec4<f32>,
+    // The camera's view matrix, for view-space normals (identity in a shadow cascade).
+    view_from_world: mat4x4<f32>,
 };
 
 struct Instance {

@@ -1,7 +1,9 @@
-// Depth prepass: opaque and masked geometry into depth. The position is @invariant and
-// computed by the shared clip_position(), so the forward pass reproduces it exactly.
+// Depth prepass: opaque and masked geometry into depth, and optionally the view-space
+// normals, octahedrally encoded, into an Rg16Float target for screen-space techniques. The
+// position is @invariant and computed by the shared clip_position(), so the forward pass
+// reproduces it exactly.
 
-#import scene::frame::{VertexIn, world_position, clip_position}
+#import scene::frame::{view, instances, VertexIn, world_position, clip_position}
 #import scene::material::{material, base_color_at}
 
 struct PrepassOut {
@@ -9,6 +11,8 @@ struct PrepassOut {
     @location(0) uv_a: vec2<f32>,
     @location(1) uv_b: vec2<f32>,
     @location(2) color: vec4<f32>,
+    // The geometric normal in view space, interpolated.
+    @location(3) view_normal: vec3<f32>,
 };
 
 @vertex
@@ -18,13 +22,49 @@ fn vs_main(v: VertexIn) -> PrepassOut {
     out.uv_a = v.uv_a;
     out.uv_b = v.uv_b;
     out.color = v.color;
+    let world_normal = (instances[v.instance].normal_from_local * vec4<f32>(v.normal, 0.0)).xyz;
+    out.view_normal = (view.view_from_world * vec4<f32>(world_normal, 0.0)).xyz;
     return out;
 }
 
-@fragment
-fn fs_masked(in: PrepassOut) {
+fn cut_masked(in: PrepassOut) {
     let alpha = base_color_at(in.uv_a, in.uv_b, in.color).a;
     if alpha < material.emissive_cutoff.a {
         discard;
     }
+}
+
+// A unit vector on the octahedron, unfolded to [-1, 1]^2 (Cigolle et al. 2014).
+fn octahedral(n: vec3<f32>) -> vec2<f32> {
+    let p = n.xy / max(abs(n.x) + abs(n.y) + abs(n.z), 1e-20);
+    if n.z >= 0.0 {
+        return p;
+    }
+    let s = select(vec2<f32>(-1.0), vec2<f32>(1.0), p >= vec2<f32>(0.0));
+    return (1.0 - abs(p.yx)) * s;
+}
+
+fn encoded_normal(in: PrepassOut, front: bool) -> vec4<f32> {
+    // The side facing the camera: a double-sided surface seen from behind shows its back.
+    var n = normalize(in.view_normal);
+    if !front {
+        n = -n;
+    }
+    return vec4<f32>(octahedral(n), 0.0, 1.0);
+}
+
+@fragment
+fn fs_masked(in: PrepassOut) {
+    cut_masked(in);
+}
+
+@fragment
+fn fs_normals(in: PrepassOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return encoded_normal(in, front);
+}
+
+@fragment
+fn fs_masked_normals(in: PrepassOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    cut_masked(in);
+    return encoded_normal(in, front);
 }

@@ -10,22 +10,84 @@ use kiln_graph::plan::{Plan, PlannedPass};
 /// created here, once, never per frame.
 pub type PassFactory = fn(&CreateContext<'_>, &PlannedPass) -> Result<Box<dyn PassImpl>, String>;
 
+/// What an implementation of a kind supports of what its schema allows: a pass that asks
+/// for more is refused before anything is created, and listed with every other pass that
+/// cannot run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contract {
+    /// The most color attachments it writes.
+    pub max_colors: usize,
+    /// The slots it reads; binding another is refused rather than ignored.
+    pub slots: &'static [&'static str],
+}
+
 #[derive(Default)]
 pub struct Registry {
-    kinds: Vec<(&'static str, PassFactory)>,
+    kinds: Vec<(&'static str, PassFactory, Contract)>,
 }
 
 impl Registry {
-    pub fn register(&mut self, kind: &'static str, factory: PassFactory) {
-        self.kinds.retain(|(k, _)| *k != kind);
-        self.kinds.push((kind, factory));
+    pub fn register(&mut self, kind: &'static str, factory: PassFactory, contract: Contract) {
+        self.kinds.retain(|(k, _, _)| *k != kind);
+        self.kinds.push((kind, factory, contract));
     }
 
     pub fn get(&self, kind: &str) -> Option<PassFactory> {
-        self.kinds.iter().find(|(k, _)| *k == kind).map(|(_, f)| *f)
+        self.kinds
+            .iter()
+            .find(|(k, _, _)| *k == kind)
+            .map(|(_, f, _)| *f)
     }
 
-    /// Every kept pass of the plan that cannot run: its kind has no implementation, or it
+    pub fn contract(&self, kind: &str) -> Option<Contract> {
+        self.kinds
+            .iter()
+            .find(|(k, _, _)| *k == kind)
+            .map(|(_, _, c)| *c)
+    }
+
+    /// Every implemented kind.
+    pub fn kinds(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.kinds.iter().map(|(k, _, _)| *k)
+    }
+
+    /// Why the implementation of `pass`'s kind cannot run it, if it cannot: more color
+    /// attachments than it writes, or a slot it does not read.
+    fn unsupported(&self, pass: &PlannedPass) -> Option<String> {
+        let contract = self.contract(pass.kind)?;
+        let colors = pass
+            .accesses
+            .iter()
+            .filter(|a| matches!(a.access, kiln_graph::desc::Access::Color(_)))
+            .count();
+        if colors > contract.max_colors {
+            return Some(format!(
+                "it writes {colors} color attachment(s), and `{}` here writes at most {}",
+                pass.kind, contract.max_colors
+            ));
+        }
+        let unread: Vec<&str> = pass
+            .slots
+            .iter()
+            .map(|(s, _)| s.as_str())
+            .filter(|s| !contract.slots.contains(s))
+            .collect();
+        if !unread.is_empty() {
+            return Some(format!(
+                "it binds slot(s) {}, which `{}` here does not read yet",
+                unread
+                    .iter()
+                    .map(|s| format!("`{s}`"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                pass.kind
+            ));
+        }
+        None
+    }
+
+    /// Every kept pass of the plan that cannot run, whatever the reason: its kind has no
+    /// implementation, the implementation does not support what the pass asks for, or it
     /// is a generic pass whose shader does not exist or did not check cleanly.
     pub fn missing(&self, plan: &Plan, shaders: &GenericShaders) -> Vec<(String, String)> {
         plan.passes
@@ -36,6 +98,9 @@ impl Registry {
                         p.name.to_string(),
                         format!("pass kind `{}` has no implementation yet", p.kind),
                     ));
+                }
+                if let Some(why) = self.unsupported(p) {
+                    return Some((p.name.to_string(), why));
                 }
                 if matches!(p.kind, "compute" | "fullscreen")
                     && shaders.interface(&p.name).is_none()

@@ -6,7 +6,7 @@
 use crate::scene_gpu::GpuScene;
 
 /// Large enough for frame.wgsl's `View`, with room to grow.
-const VIEW_UNIFORM_BYTES: u64 = 256;
+const VIEW_UNIFORM_BYTES: u64 = 512;
 
 pub struct ViewSlot {
     buffer: wgpu::Buffer,

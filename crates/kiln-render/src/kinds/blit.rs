@@ -1,5 +1,6 @@
 //! `blit`: draw one sampled texture into a color attachment, scaling and converting format.
 
+use super::param;
 use super::triangle::{ScreenTriangle, Stage, triangle_pipeline};
 use crate::bind_groups::layout_and_group;
 use crate::pass::{CreateContext, PassImpl};
@@ -43,7 +44,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         .guaranteed_format_features(device.features())
         .flags
         .contains(wgpu::TextureFormatFeatureFlags::FILTERABLE);
-    let linear = pass.flag("linear").unwrap_or(false) && filterable;
+    let linear = param::flag(pass, "linear") && filterable;
     let filter = if linear {
         wgpu::FilterMode::Linear
     } else {

@@ -1,5 +1,7 @@
 //! `depth_prepass`: opaque and masked meshes into depth, front to back order being left to
 //! the depth test. Masked materials run a fragment shader that discards below the cutoff.
+//! With a color attachment it also writes each pixel's view-space normal, octahedrally
+//! encoded (`scene/prepass.wgsl`), for GTAO and other screen-space passes.
 
 use super::scene_common::{
     DepthOnly, SetPipelines, check_depth_direction, depth_only_sets, draw_set, reversed_z,
@@ -30,9 +32,12 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     } else {
         wgpu::CompareFunction::Less
     };
-    if !targets.color_formats.is_empty() {
-        return Err("this depth prepass writes depth only; drop the color attachment".into());
-    }
+    // One color attachment at most: the view-space normals, octahedrally encoded.
+    let normals = match targets.color_formats[..] {
+        [] => None,
+        [format] => Some(format),
+        _ => return Err("a depth prepass writes at most one color target, its normals".into()),
+    };
     let sets = depth_only_sets(
         device,
         scene,
@@ -44,6 +49,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             cull_back: true,
             bias: Default::default(),
             unclipped: false,
+            normals,
         },
     );
     Ok(Box::new(DepthPrepass {

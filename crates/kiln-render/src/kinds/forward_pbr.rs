@@ -3,6 +3,7 @@
 //! the environment map's image-based lighting.
 //! After a depth prepass it tests depth for equality, so each pixel is shaded once.
 
+use super::param;
 use super::scene_common::{
     DrawSet, PipelineSpec, SetPipelines, check_depth_direction, draw_set, pipeline, reversed_z,
     scene_and_view,
@@ -79,13 +80,13 @@ fn shadow_uniform(
     b.f32s(&[
         matrices.len() as f32,
         texel,
-        pass.number("pcf_radius").unwrap_or(1.5),
+        param::number(pass, "pcf_radius"),
         normal_bias,
     ]);
     b.f32s(&[view.forward.x, view.forward.y, view.forward.z, 0.0]);
     b.f32s(&[
-        pass.number("min_roughness").unwrap_or(0.045),
-        pass.number("exposure_ev").unwrap_or(0.0).exp2(),
+        param::number(pass, "min_roughness"),
+        param::number(pass, "exposure_ev").exp2(),
         0.0,
         0.0,
     ]);
@@ -102,7 +103,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     if targets.color_formats.len() != 1 {
         return Err("forward shading writes exactly one color attachment here".into());
     }
-    let transparent = pass.flag("transparent").unwrap_or(false);
+    let transparent = param::flag(pass, "transparent");
     let reversed = reversed_z(scene);
     let (nearer, nearer_or_equal) = if reversed {
         (
@@ -320,7 +321,7 @@ impl PassImpl for ForwardPbr {
     /// `pcf_radius`, `min_roughness` and `exposure_ev` are written each frame; only
     /// `transparent` chooses the pipelines.
     fn params_changed(&mut self, _: &CreateContext<'_>, pass: &PlannedPass) -> bool {
-        pass.flag("transparent").unwrap_or(false) == self.transparent
+        param::flag(pass, "transparent") == self.transparent
     }
 
     fn record<'a>(

@@ -7,24 +7,37 @@ pub mod depth_prepass;
 pub mod forward_pbr;
 pub mod fullscreen;
 mod generic_bindings;
+pub mod param;
 mod scene_common;
 pub mod shadow_cascades;
 pub mod sky;
 mod triangle;
 
-use crate::registry::Registry;
+use crate::registry::{Contract, Registry};
 pub use scene_common::projection_reversed_z as scene_reversed_z;
 
-/// The registry with every kind this crate implements.
+/// The registry with every kind this crate implements, and what each supports.
 pub fn builtin() -> Registry {
     let mut r = Registry::default();
-    r.register("copy", copy::create);
-    r.register("blit", blit::create);
-    r.register("depth_prepass", depth_prepass::create);
-    r.register("forward_pbr", forward_pbr::create);
-    r.register("fullscreen", fullscreen::create);
-    r.register("compute", compute::create);
-    r.register("shadow_cascades", shadow_cascades::create);
-    r.register("sky", sky::create);
+    let plain = |max_colors| Contract {
+        max_colors,
+        slots: &[],
+    };
+    r.register("copy", copy::create, plain(0));
+    r.register("blit", blit::create, plain(1));
+    // Depth, and the optional normals target.
+    r.register("depth_prepass", depth_prepass::create, plain(1));
+    r.register(
+        "forward_pbr",
+        forward_pbr::create,
+        Contract {
+            max_colors: 1,
+            slots: &["ao", "shadows"],
+        },
+    );
+    r.register("fullscreen", fullscreen::create, plain(8));
+    r.register("compute", compute::create, plain(0));
+    r.register("shadow_cascades", shadow_cascades::create, plain(0));
+    r.register("sky", sky::create, plain(1));
     r
 }

@@ -107,6 +107,8 @@ pub struct DepthOnly<'a> {
     pub cull_back: bool,
     pub bias: wgpu::DepthBiasState,
     pub unclipped: bool,
+    /// Also write octahedral view-space normals into a color target of this format.
+    pub normals: Option<wgpu::TextureFormat>,
 }
 
 /// The opaque and masked pipelines of `scene/prepass.wgsl` for a depth-only pass. Masked
@@ -118,15 +120,22 @@ pub fn depth_only_sets(
     spec: &DepthOnly<'_>,
 ) -> Vec<SetPipelines> {
     let layouts = [Some(&scene.frame_layout), Some(&scene.material_layout)];
+    let color_formats: Vec<wgpu::TextureFormat> = spec.normals.into_iter().collect();
     let make = |set: DrawSet, cull: Option<wgpu::Face>| {
+        let fragment_entry = match (set, spec.normals.is_some()) {
+            (DrawSet::Masked, false) => Some("fs_masked"),
+            (DrawSet::Masked, true) => Some("fs_masked_normals"),
+            (_, true) => Some("fs_normals"),
+            (_, false) => None,
+        };
         pipeline(
             device,
             &PipelineSpec {
                 label: spec.label,
                 module,
-                fragment_entry: (set == DrawSet::Masked).then_some("fs_masked"),
+                fragment_entry,
                 layouts: &layouts,
-                color_formats: &[],
+                color_formats: &color_formats,
                 blend: None,
                 depth_format: Some(spec.depth_format),
                 depth_write: true,

@@ -2,6 +2,7 @@
 //! array, with slope-scaled bias (clamped) from the rasterizer and unclipped depth where the
 //! adapter allows, so casters in front of a cascade's near plane still cast.
 
+use super::param;
 use super::scene_common::{DepthOnly, SetPipelines, depth_only_sets, draw_set};
 use crate::attachments::RenderTarget;
 use crate::cascades::{CascadeSettings, fit};
@@ -28,12 +29,12 @@ struct ShadowCascades {
 /// The cascade settings of a shadow pass.
 pub fn settings(pass: &PlannedPass, resolution: u32) -> CascadeSettings {
     CascadeSettings {
-        count: pass.number("cascades").unwrap_or(4.0) as u32,
-        split_lambda: pass.number("split_lambda").unwrap_or(0.75),
-        max_distance: pass.number("max_distance").unwrap_or(150.0),
+        count: param::number(pass, "cascades") as u32,
+        split_lambda: param::number(pass, "split_lambda"),
+        max_distance: param::number(pass, "max_distance"),
         resolution,
-        stabilize: pass.flag("stabilize").unwrap_or(true),
-        normal_bias: pass.number("normal_bias").unwrap_or(1.5),
+        stabilize: param::flag(pass, "stabilize"),
+        normal_bias: param::number(pass, "normal_bias"),
     }
 }
 
@@ -55,9 +56,9 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let settings = settings(pass, texture.width());
     let module = ctx.gpu.modules.scene(device, "scene/prepass.wgsl")?;
     let bias = wgpu::DepthBiasState {
-        constant: pass.number("depth_bias").unwrap_or(1.0).round() as i32,
-        slope_scale: pass.number("slope_bias").unwrap_or(2.0),
-        clamp: pass.number("bias_clamp").unwrap_or(0.01),
+        constant: param::number(pass, "depth_bias").round() as i32,
+        slope_scale: param::number(pass, "slope_bias"),
+        clamp: param::number(pass, "bias_clamp"),
     };
     let sets = depth_only_sets(
         device,
@@ -73,6 +74,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             unclipped: device
                 .features()
                 .contains(wgpu::Features::DEPTH_CLIP_CONTROL),
+            normals: None,
         },
     );
     // One view per layer; a frame draws as many as its cascades, which the scene may

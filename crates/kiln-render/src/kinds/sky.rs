@@ -1,6 +1,7 @@
 //! `sky`: the analytic sky lit by the scene's sun, or the scene's HDR environment, drawn
 //! behind everything already in the color target.
 
+use super::param;
 use super::scene_common::{check_depth_direction, reversed_z, scene_and_view};
 use super::triangle::{Stage, triangle_pipeline};
 use crate::attachments::RenderTarget;
@@ -86,7 +87,7 @@ impl Sky {
         // in the scene file. The graph chooses only how the sun's disk is drawn.
         b.f32s(&[
             scene.sky.turbidity,
-            pass.number("sun_disk_scale").unwrap_or(1.0),
+            param::number(pass, "sun_disk_scale"),
             use_map,
             intensity,
         ]);

@@ -429,6 +429,7 @@ impl GpuScene {
             None => b.f32s(&[0.0, 1.0, 0.0, 0.0]).f32s(&[0.0; 4]),
         };
         b.f32s(&[self.ambient.x, self.ambient.y, self.ambient.z, 0.0]);
+        b.mat4(state.matrices.view_from_world);
         b
     }
 }
@@ -439,6 +440,7 @@ pub fn transform_uniform(clip_from_world: Mat4) -> Bytes {
     let mut b = Bytes::default();
     b.mat4(clip_from_world)
         .mat4(clip_from_world.inverse())
-        .f32s(&[0.0; 4 * 5]);
+        .f32s(&[0.0; 4 * 5])
+        .mat4(Mat4::IDENTITY);
     b
 }

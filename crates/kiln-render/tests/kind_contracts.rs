@@ -1,0 +1,225 @@
+//! One kind, one contract: what each built-in kind's implementation supports and reads
+//! agrees with its schema in `kiln_graph::kinds`, and the prepass writes the view-space
+//! normals the schema lets a graph declare, checked against a ray cast.
+
+use glam::{DVec3, Vec2, Vec3};
+use kiln_graph::{CompileOptions, Diagnostics, Sources, compile, parse_graph_text};
+use kiln_reference::camera::Pinhole;
+use kiln_render::generic::GenericShaders;
+use kiln_render::kinds::param::noting_reads;
+use kiln_render::readback::read_texture;
+use kiln_render::scene_gpu::GpuScene;
+use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn gpu() -> Gpu {
+    Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"))
+}
+
+#[test]
+fn every_implementation_supports_no_more_than_its_schema_allows() {
+    let registry = kinds::builtin();
+    for kind in registry.kinds() {
+        let schema = kiln_graph::kinds::kind(kind)
+            .unwrap_or_else(|| panic!("`{kind}` is implemented but has no schema"));
+        let contract = registry.contract(kind).unwrap();
+        assert!(
+            contract.max_colors as u32 <= schema.attachments.color_max,
+            "{kind}: writes more color attachments than its schema allows: {contract:?}"
+        );
+        assert!(
+            contract.max_colors as u32 >= schema.attachments.color_min,
+            "{kind}: cannot write the {} color attachment(s) its schema requires",
+            schema.attachments.color_min
+        );
+        for slot in contract.slots {
+            assert!(
+                schema.slots.iter().any(|s| s.name == *slot),
+                "{kind}: reads slot `{slot}`, which its schema does not have"
+            );
+        }
+    }
+}
+
+fn executor(
+    gpu: &Gpu,
+    text: &str,
+    scene: Option<(&kiln_scene::scene::Scene, &GpuScene)>,
+    size: (u32, u32),
+    read_back: &[&str],
+) -> Executor {
+    let mut sources = Sources::new();
+    let mut diags = Diagnostics::default();
+    let desc = parse_graph_text("contract.graph.ron", text, &mut sources, &mut diags)
+        .unwrap_or_else(|| panic!("{diags:#?}"));
+    let options = CompileOptions {
+        width: size.0,
+        height: size.1,
+        features: scene.map_or(kiln_graph::SceneFeatures::all(), |(s, _)| s.features()),
+        read_back: read_back.iter().map(|s| s.to_string()).collect(),
+        ..CompileOptions::default()
+    };
+    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
+    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
+    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
+    assert!(!diags.has_errors(), "{diags:#?}");
+    let inputs = ExecutorInputs {
+        scene: scene.map(|(_, g)| g),
+        shaders,
+    };
+    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn every_implementation_reads_exactly_the_parameters_its_schema_declares() {
+    let gpu = gpu();
+    let minimal = std::fs::read_to_string(root().join("graphs/minimal.graph.ron")).unwrap();
+    let scene = kiln_scene::load(&root().join("assets/scenes/helmets.scene.ron")).unwrap();
+    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let blit_copy = r#"Graph(name: "b", output: "ldr", resources: {
+        "src": Texture(format: Rgba8Unorm, size: Fixed(16, 8), origin: Imported),
+        "mid": Texture(format: Rgba8Unorm, size: Output),
+        "ldr": Texture(format: Rgba8Unorm, size: Output),
+    }, passes: [
+        Pass(name: "scale", kind: "blit", reads: {"src": Sampled}, writes: {"mid": Color(DontCare)}),
+        Pass(name: "present", kind: "copy", reads: {"mid": CopySrc}, writes: {"ldr": CopyDst}),
+    ])"#;
+    let (_, reads) = noting_reads(|| {
+        let mut e = executor(&gpu, &minimal, Some((&scene, &gpu_scene)), (64, 32), &[]);
+        let view = FrameView::of_scene(&gpu_scene, 64, 32);
+        e.render(&gpu, Some(&gpu_scene), &view).unwrap();
+        let mut e = executor(&gpu, blit_copy, None, (32, 16), &[]);
+        e.render_without_scene(&gpu).unwrap();
+    });
+    let registry = kinds::builtin();
+    let mut checked = 0;
+    for kind in registry.kinds() {
+        let Some(params) = kiln_graph::kinds::kind(kind).unwrap().params else {
+            // Generic kinds: their parameters are their shader's.
+            continue;
+        };
+        let declared: BTreeSet<&str> = params.iter().map(|p| p.name).collect();
+        let read: BTreeSet<&str> = reads
+            .iter()
+            .filter(|(k, _)| k == kind)
+            .map(|(_, n)| n.as_str())
+            .collect();
+        assert_eq!(read, declared, "`{kind}`: parameters read and declared");
+        checked += 1;
+    }
+    assert_eq!(checked, 6, "every built-in kind with a schema was run");
+}
+
+/// A ball on a plane, seen from above and to the side.
+const BALL: &str = r#"Scene(
+    entities: [
+        Entity(name: "ground", mesh: Plane(size: (12.0, 12.0))),
+        Entity(name: "ball", translation: (0.0, 1.0, 0.0), mesh: Sphere(radius: 1.0, segments: 256, rings: 128)),
+        Entity(name: "sun", translation: (3.0, 5.0, 2.0), look_at: (0.0, 0.0, 0.0), light: Directional(illuminance: 20000.0)),
+        Entity(name: "camera", translation: (2.0, 3.0, 5.0), look_at: (0.0, 0.6, 0.0),
+            camera: Perspective(fov_y_degrees: 45.0, near: 0.1)),
+    ],
+)"#;
+
+fn decode_octahedral(e: Vec2) -> Vec3 {
+    let mut n = Vec3::new(e.x, e.y, 1.0 - e.x.abs() - e.y.abs());
+    if n.z < 0.0 {
+        let folded =
+            (Vec2::ONE - Vec2::new(n.y, n.x).abs()) * Vec2::new(n.x.signum(), n.y.signum());
+        n.x = folded.x;
+        n.y = folded.y;
+    }
+    n.normalize()
+}
+
+#[test]
+fn the_prepass_writes_view_space_normals_that_match_a_ray_cast() {
+    let gpu = gpu();
+    let dir = std::env::temp_dir().join(format!("kiln-normals-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("ball.scene.ron"), BALL).unwrap();
+    let scene = kiln_scene::load(&dir.join("ball.scene.ron")).unwrap();
+    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let graph = std::fs::read_to_string(root().join("graphs/minimal.graph.ron"))
+        .unwrap()
+        .replace(
+            r#""hdr": Texture(format: Rgba16Float, size: Output),"#,
+            r#""hdr": Texture(format: Rgba16Float, size: Output), "normals": Texture(format: Rg16Float, size: Output),"#,
+        )
+        .replace(
+            r#"writes: {"depth": Depth(Clear(0.0))}"#,
+            r#"writes: {"depth": Depth(Clear(0.0)), "normals": Color(Clear((0.0, 0.0, 0.0, 0.0)))}"#,
+        );
+    let (w, h) = (160u32, 96u32);
+    let mut exec = executor(
+        &gpu,
+        &graph,
+        Some((&scene, &gpu_scene)),
+        (w, h),
+        &["normals"],
+    );
+    let view = FrameView::of_scene(&gpu_scene, w, h);
+    exec.render(&gpu, Some(&gpu_scene), &view).unwrap();
+    let texels = read_texture(&gpu, exec.texture("normals").unwrap())
+        .unwrap()
+        .to_rgba_f32()
+        .unwrap();
+    let camera = &scene.cameras[0];
+    let kiln_scene::camera::Projection::Perspective { fov_y, .. } = camera.projection else {
+        unreachable!()
+    };
+    let pinhole = Pinhole {
+        world_from_view: camera.world_from_view.as_dmat4(),
+        fov_y: f64::from(fov_y),
+        aspect: f64::from(w) / f64::from(h),
+    };
+    let view_from_world = camera.world_from_view.inverse().as_dmat4();
+    let (mut worst, mut compared) = (0.0f64, 0);
+    for y in (0..h).step_by(3) {
+        for x in (0..w).step_by(3) {
+            let eye = pinhole.eye();
+            let d = pinhole.ray(x, y, w, h);
+            // The sphere first, then the plane; skip the silhouette's mixed pixels.
+            let center = DVec3::new(0.0, 1.0, 0.0);
+            let oc = eye - center;
+            let b = oc.dot(d);
+            let disc = b * b - (oc.length_squared() - 1.0);
+            let normal = if disc > 0.05 {
+                (eye + d * (-b - disc.sqrt()) - center).normalize()
+            } else if disc > -0.05 {
+                continue;
+            } else {
+                let t = -eye.y / d.y;
+                let at = eye + d * t;
+                if t <= 0.0 || at.x.abs() > 5.8 || at.z.abs() > 5.8 {
+                    continue;
+                }
+                DVec3::Y
+            };
+            let want = view_from_world.transform_vector3(normal).normalize();
+            let i = ((y * w + x) * 4) as usize;
+            let got = decode_octahedral(Vec2::new(texels[i], texels[i + 1])).as_dvec3();
+            worst = worst.max((got - want).length());
+            compared += 1;
+        }
+    }
+    println!("normals: worst difference {worst:.5} over {compared} pixels");
+    assert!(compared > 1000, "{compared}");
+    // Half floats hold the encoding to about 1e-3; the sphere's interpolated normals add
+    // a little at 256 segments.
+    assert!(worst < 5e-3, "worst normal difference {worst}");
+}
+
+#[test]
+fn the_octahedral_decoder_of_this_test_catches_a_wrong_normal() {
+    // A known-bad input: the encoding of one normal decoded as another fails the bound the
+    // test above uses.
+    let a = decode_octahedral(Vec2::new(0.3, -0.2));
+    let b = decode_octahedral(Vec2::new(0.3, -0.19));
+    assert!((a - b).length() > 5e-3);
+}
