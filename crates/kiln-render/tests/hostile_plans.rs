@@ -96,8 +96,16 @@ fn chain_files() -> MemoryShaderFiles {
 
 #[test]
 fn three_thousand_generic_passes_run_and_are_all_timed() {
+    chain_runs(3000);
+}
+
+#[test]
+fn ten_thousand_passes_run_with_their_timestamps_across_query_sets() {
+    chain_runs(10_000);
+}
+
+fn chain_runs(steps: usize) {
     let gpu = gpu();
-    let steps = 3000;
     let (plan, shaders) = plan_and_shaders(&chain(steps), (1, 1), chain_files());
     assert_eq!(plan.passes.len(), steps + 2);
     let inputs = ExecutorInputs {
@@ -110,10 +118,13 @@ fn three_thousand_generic_passes_run_and_are_all_timed() {
         .render_without_scene(&gpu)
         .unwrap_or_else(|e| panic!("{e}"));
     let out = read_texture(&gpu, exec.texture("ldr").unwrap()).unwrap();
-    // 3000 = 11 * 256 + 184.
-    assert_eq!(&out.bytes[..2], [184, 11], "the chain counted wrong");
+    assert_eq!(
+        &out.bytes[..2],
+        [(steps % 256) as u8, (steps / 256 % 256) as u8],
+        "the chain counted wrong"
+    );
     if gpu.timestamps {
-        // 6004 queries: more than the 4096 one query set holds.
+        // 2 * (steps + 2) queries: more than the 4096 one query set holds.
         assert_eq!(times.passes.len(), steps + 2);
         assert!(
             times
