@@ -1,8 +1,10 @@
 //! The CPU cost of preparing image-based lighting when a scene with an environment map is
-//! uploaded: `cargo bench -p kiln-render --bench ibl`.
+//! uploaded: `cargo bench -p kiln-render --bench ibl`. `prepared again` is what a second
+//! scene with the same map pays: the cache's lookup, a hash of the map's texels.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kiln_render::scene_gpu::ibl::{irradiance_map, mip_chain, specular_chain};
+use kiln_render::scene_gpu::ibl_cache;
 use std::hint::black_box;
 use std::path::Path;
 
@@ -26,6 +28,16 @@ fn benches(c: &mut Criterion) {
     group.bench_function(format!("specular chain {label}"), |b| {
         b.iter(|| black_box(specular_chain(&boxes)))
     });
+    let before = ibl_cache::preparations();
+    black_box(ibl_cache::prepare(map));
+    group.bench_function(format!("prepared again {label}"), |b| {
+        b.iter(|| black_box(ibl_cache::prepare(map)))
+    });
+    assert_eq!(
+        ibl_cache::preparations(),
+        before + 1,
+        "later scenes with the map hit the cache"
+    );
     group.finish();
 }
 

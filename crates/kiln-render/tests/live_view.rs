@@ -148,3 +148,25 @@ fn a_view_at_another_size_than_the_plan_is_refused() {
         .unwrap_err();
     assert!(err.to_string().contains("prepass"), "{err}");
 }
+
+#[test]
+fn a_second_scene_with_the_same_map_reuses_its_image_based_lighting() {
+    let gpu = gpu();
+    let scene = load_scene("helmets.scene.ron");
+    let first = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let before = kiln_render::scene_gpu::ibl_cache::preparations();
+    let second = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    assert_eq!(
+        kiln_render::scene_gpu::ibl_cache::preparations(),
+        before,
+        "the map was prepared again"
+    );
+    assert_eq!(first.environment.is_some(), second.environment.is_some());
+    // A map with other texels is prepared anew.
+    let mut other = scene;
+    if let Some(kiln_scene::environment::Environment::Map(m)) = &mut other.environment {
+        m.rgb[0][0] += 1.0;
+    }
+    let _third = GpuScene::new(&gpu.device, &gpu.queue, &other);
+    assert_eq!(kiln_render::scene_gpu::ibl_cache::preparations(), before + 1);
+}
