@@ -250,3 +250,27 @@ fn a_plan_wgpu_refuses_is_a_typed_error_not_a_panic() {
     // The device still works afterwards.
     assert!(gpu.health.lost().is_none());
 }
+
+#[test]
+fn a_lost_device_is_an_error_not_a_panic() {
+    let gpu = gpu();
+    let (plan, shaders) = plan_and_shaders(&chain(3), (1, 1), chain_files());
+    let inputs = ExecutorInputs {
+        scene: None,
+        shaders,
+    };
+    let mut exec = Executor::new(&gpu, plan.clone(), &kinds::builtin(), &inputs, None)
+        .unwrap_or_else(|e| panic!("{e}"));
+    exec.render_without_scene(&gpu).unwrap();
+    gpu.device.destroy();
+    let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+    let err = exec.render_without_scene(&gpu).err().expect("refused");
+    assert!(
+        matches!(err, RenderError::DeviceLost(_) | RenderError::Wgpu { .. }),
+        "{err}"
+    );
+    let err = Executor::new(&gpu, plan, &kinds::builtin(), &inputs, None)
+        .err()
+        .expect("refused");
+    assert!(matches!(err, RenderError::DeviceLost(_)), "{err}");
+}

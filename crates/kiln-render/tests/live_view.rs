@@ -168,5 +168,8 @@ fn a_second_scene_with_the_same_map_reuses_its_image_based_lighting() {
         m.rgb[0][0] += 1.0;
     }
     let _third = GpuScene::new(&gpu.device, &gpu.queue, &other);
-    assert_eq!(kiln_render::scene_gpu::ibl_cache::preparations(), before + 1);
+    assert_eq!(
+        kiln_render::scene_gpu::ibl_cache::preparations(),
+        before + 1
+    );
 }

@@ -432,3 +432,36 @@ fn edits_naming_what_is_not_there_are_errors() {
         .unwrap_err();
     assert!(err.to_string().contains("meshes"), "{err}");
 }
+
+#[test]
+fn adding_fog_or_clouds_asks_for_a_re_plan() {
+    let gpu = gpu();
+    let dir = std::env::temp_dir().join(format!("kiln-scene-edits-volumes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut scene = load_text(&dir, "s.scene.ron", SUNLIT);
+    let foggy = load_text(
+        &dir,
+        "fog.scene.ron",
+        &SUNLIT.replace(
+            "\n)",
+            "\n    fog: Fog(density: 0.02),\n    clouds: Clouds(),\n)",
+        ),
+    );
+    let mut gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    scene.fog = foggy.fog;
+    let outcome = gpu_scene
+        .apply(&gpu.device, &gpu.queue, &scene, &SceneEdit::Volumes)
+        .unwrap();
+    assert!(outcome.replan);
+    assert!(outcome.features.has(kiln_graph::SceneFeature::Fog));
+    scene.clouds = foggy.clouds;
+    let outcome = gpu_scene
+        .apply(&gpu.device, &gpu.queue, &scene, &SceneEdit::Volumes)
+        .unwrap();
+    assert!(outcome.replan && outcome.features.has(kiln_graph::SceneFeature::Clouds));
+    // Nothing changed since: no re-plan.
+    let outcome = gpu_scene
+        .apply(&gpu.device, &gpu.queue, &scene, &SceneEdit::Volumes)
+        .unwrap();
+    assert!(!outcome.replan);
+}
