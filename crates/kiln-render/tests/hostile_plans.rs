@@ -264,7 +264,7 @@ fn a_lost_device_is_an_error_not_a_panic() {
     exec.render_without_scene(&gpu).unwrap();
     gpu.device.destroy();
     let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
-    let err = exec.render_without_scene(&gpu).err().expect("refused");
+    let err = exec.render_without_scene(&gpu).expect_err("refused");
     assert!(
         matches!(err, RenderError::DeviceLost(_) | RenderError::Wgpu { .. }),
         "{err}"
