@@ -21,6 +21,9 @@ pub struct Plan {
     pub features: Vec<String>,
     pub limits: String,
     pub schedule: crate::compile::schedule::ScheduleStrategy,
+    /// For `min-memory`: the order kept and the peak transient bytes of both candidate
+    /// orders, each measured like `memory.lower_bound_bytes`. `None` for `declaration`.
+    pub schedule_choice: Option<crate::compile::schedule::ScheduleChoice>,
     /// Kept passes in execution order.
     pub passes: Vec<PlannedPass>,
     pub culled: Vec<CulledPass>,

@@ -149,6 +149,21 @@ proptest! {
     }
 
     #[test]
+    fn min_memory_never_raises_the_plan_peak(seed in any::<u64>(), passes in 2usize..120) {
+        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 30 });
+        let text = g.text();
+        let features = features_for(seed);
+        let declared = plan_of(&text, features);
+        let options = CompileOptions { features, schedule: kiln_graph::ScheduleStrategy::MinMemory, ..CompileOptions::default() };
+        let (min, _, _) = compile_text("synthetic.graph.ron", &text, &options);
+        let min = min.expect("valid graphs compile");
+        let choice = min.schedule_choice.expect("min-memory reports its choice");
+        prop_assert_eq!(choice.declaration_peak_bytes, declared.memory.lower_bound_bytes);
+        prop_assert_eq!(min.memory.lower_bound_bytes, choice.declaration_peak_bytes.min(choice.min_memory_peak_bytes));
+        prop_assert!(min.memory.lower_bound_bytes <= declared.memory.lower_bound_bytes);
+    }
+
+    #[test]
     fn same_input_gives_identical_json(seed in any::<u64>(), passes in 2usize..200) {
         let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 20 });
         let text = g.text();

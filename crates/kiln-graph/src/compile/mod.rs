@@ -154,16 +154,41 @@ pub fn compile_timed(
             }
         })
         .collect();
-    let order = times.run("schedule", || {
-        schedule::schedule(&g, &dg, &culled.alive, options.schedule, &aligned)
+    let read_back = read_back_resources(&g, options, diags);
+    let plan_lifetimes = |order: &[PassIndex]| {
+        let mut l = lifetimes::lifetimes(&g, order, &culled.dropped);
+        keep_to_the_end(&read_back, order.len(), &mut l);
+        l
+    };
+    let plan_peak = |order: &[PassIndex]| {
+        let l = plan_lifetimes(order);
+        heap::lower_bound(&transient_items(&g, &aligned, &l))
+    };
+    let scheduled = times.run("schedule", || {
+        schedule::schedule(&g, &dg, &culled, options.schedule, &aligned, &plan_peak)
     });
-    let mut lifetimes = times.run("lifetimes", || {
-        lifetimes::lifetimes(&g, &order, &culled.dropped)
-    });
+    let order = scheduled.order;
+    let lifetimes = times.run("lifetimes", || plan_lifetimes(&order));
     let mut usage = times.run("usages", || {
         usage::derive(&g, &order, &culled.dropped, &lifetimes)
     });
-    keep_for_read_back(&g, options, order.len(), &mut lifetimes, &mut usage, diags);
+    let read_back: Vec<ResourceId> = read_back
+        .into_iter()
+        .filter(|&r| {
+            let used = lifetimes[r.index()].is_some();
+            if !used {
+                diags.push(Diagnostic::global(
+                    "read-back",
+                    format!(
+                        "cannot read back `{}`: no pass kept for this scene uses it",
+                        g.resource_name(r)
+                    ),
+                ));
+            }
+            used
+        })
+        .collect();
+    allow_read_back(&g, &read_back, &mut usage);
     if diags.has_errors() {
         return None;
     }
@@ -177,7 +202,17 @@ pub fn compile_timed(
     let edges = dg.edges.len();
     Some(times.run("aliasing+plan", || {
         assemble(
-            &g, options, &sizes, &aligned, params, &culled, &order, &lifetimes, usage, edges,
+            &g,
+            options,
+            &sizes,
+            &aligned,
+            params,
+            &culled,
+            &order,
+            scheduled.choice,
+            &lifetimes,
+            usage,
+            edges,
         )
     }))
 }
@@ -191,6 +226,7 @@ fn assemble(
     mut params: Vec<Vec<(String, validate::ParamValue)>>,
     culled: &cull::CullResult,
     order: &[PassIndex],
+    schedule_choice: Option<schedule::ScheduleChoice>,
     lifetimes: &[Option<lifetimes::Lifetime>],
     mut usage: usage::UsageResult,
     edge_count: usize,
@@ -206,13 +242,7 @@ fn assemble(
         .collect();
 
     // Heap placement over every transient.
-    let items: Vec<HeapItem> = transients
-        .iter()
-        .map(|r| HeapItem {
-            bytes: aligned[r.index()],
-            life: lifetimes[r.index()].expect("used"),
-        })
-        .collect();
+    let items = transient_items(g, aligned, lifetimes);
     let (heap_offsets, heap_bytes) = heap::place(&items);
     let lower_bound_bytes = heap::lower_bound(&items);
     let naive_bytes: u64 = items.iter().map(|i| i.bytes).sum();
@@ -379,6 +409,7 @@ fn assemble(
         features: options.features.iter().map(|f| f.cli_name()).collect(),
         limits: options.limits.name().to_string(),
         schedule: options.schedule,
+        schedule_choice,
         passes,
         culled: culled.culled.clone(),
         resources,
@@ -395,47 +426,83 @@ fn assemble(
     }
 }
 
-/// Extend each read-back resource to the end of the frame and let it be copied from.
-fn keep_for_read_back(
+/// Every used transient with its aligned size and lifetime, in resource order: what heap
+/// placement and its lower bound work on.
+fn transient_items(
+    g: &resolve::ResolvedGraph,
+    aligned: &[u64],
+    lifetimes: &[Option<lifetimes::Lifetime>],
+) -> Vec<HeapItem> {
+    (0..g.resource_count())
+        .filter(|&r| g.origins[r] == Origin::Transient)
+        .filter_map(|r| {
+            lifetimes[r].map(|life| HeapItem {
+                bytes: aligned[r],
+                life,
+            })
+        })
+        .collect()
+}
+
+/// The resources named by `options.read_back`; each unknown name is a `read-back` error.
+fn read_back_resources(
     g: &resolve::ResolvedGraph,
     options: &CompileOptions,
-    steps: usize,
-    lifetimes: &mut [Option<lifetimes::Lifetime>],
-    usage: &mut usage::UsageResult,
     diags: &mut Diagnostics,
-) {
+) -> Vec<ResourceId> {
+    let mut out = Vec::new();
     for name in &options.read_back {
-        let Some(r) = g
+        match g
             .desc
             .resources
             .iter()
             .position(|x| *x.name.value == **name)
-        else {
-            let names = g.desc.resources.iter().map(|x| x.name.value.as_ref());
-            let hint = crate::diagnostic::did_you_mean(name, names)
-                .map(|h| format!("; {h}"))
-                .unwrap_or_default();
-            diags.push(Diagnostic::global(
-                "read-back",
-                format!("cannot read back `{name}`: the graph has no such resource{hint}"),
-            ));
-            continue;
-        };
-        let Some(life) = lifetimes[r].as_mut() else {
-            diags.push(Diagnostic::global(
-                "read-back",
-                format!("cannot read back `{name}`: no pass kept for this scene uses it"),
-            ));
-            continue;
-        };
-        life.last = steps.saturating_sub(1) as u32;
-        usage.usages[r] |= usage::COPY_SRC;
-        usage.transient_attachment[r] = false;
+        {
+            Some(r) => out.push(ResourceId(r as u32)),
+            None => {
+                let names = g.desc.resources.iter().map(|x| x.name.value.as_ref());
+                let hint = crate::diagnostic::did_you_mean(name, names)
+                    .map(|h| format!("; {h}"))
+                    .unwrap_or_default();
+                diags.push(Diagnostic::global(
+                    "read-back",
+                    format!("cannot read back `{name}`: the graph has no such resource{hint}"),
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// Read-back resources live to the end of the frame, so the caller can copy them after the
+/// last pass. Part of the lifetimes the schedule is judged on, like every other lifetime.
+fn keep_to_the_end(
+    read_back: &[ResourceId],
+    steps: usize,
+    lifetimes: &mut [Option<lifetimes::Lifetime>],
+) {
+    for r in read_back {
+        if let Some(life) = lifetimes[r.index()].as_mut() {
+            life.last = steps.saturating_sub(1) as u32;
+        }
+    }
+}
+
+/// Let each read-back resource be copied from, and keep its contents past its last pass.
+fn allow_read_back(
+    g: &resolve::ResolvedGraph,
+    read_back: &[ResourceId],
+    usage: &mut usage::UsageResult,
+) {
+    for &r in read_back {
+        usage.usages[r.index()] |= usage::COPY_SRC;
+        usage.transient_attachment[r.index()] = false;
+        let name = g.resource_name(r);
         for access in usage
             .accesses
             .iter_mut()
             .flatten()
-            .filter(|a| *a.resource == **name)
+            .filter(|a| *a.resource == *name)
         {
             if access.store == Some(usage::Store::Discard) {
                 access.store = Some(usage::Store::Store);

@@ -1,8 +1,15 @@
 //! Stage 5, schedule: a deterministic topological order of the kept passes.
+//!
+//! Both strategies walk the dependency graph of *every* pass, culled ones included, and
+//! leave the culled ones out of the result. An order that runs through a culled pass
+//! (`decals` has `after: ["transparent"]`, `transparent` has `after: ["sky"]`) so survives
+//! the culling of `transparent`: `decals` still runs after `sky`.
 
-use super::deps::{DepGraph, topo_order};
-use super::resolve::{PassIndex, ResolvedGraph};
+use super::cull::CullResult;
+use super::deps::DepGraph;
+use super::resolve::{PassIndex, ResolvedGraph, ResourceId};
 use serde::Serialize;
+use std::collections::HashSet;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -15,87 +22,107 @@ pub enum ScheduleStrategy {
     MinMemory,
 }
 
+/// What `--schedule min-memory` compared: the peak of each candidate order, measured on
+/// the lifetimes the plan itself would have with that order, and the order it kept.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct ScheduleChoice {
+    pub chosen: ScheduleStrategy,
+    pub declaration_peak_bytes: u64,
+    pub min_memory_peak_bytes: u64,
+}
+
+pub struct Schedule {
+    pub order: Vec<PassIndex>,
+    /// `None` for the declaration strategy, which has nothing to choose.
+    pub choice: Option<ScheduleChoice>,
+}
+
 /// `bytes[r]` is the aligned size of transient resource `r`, or 0 for resources that never
-/// share memory.
+/// share memory. `plan_peak` measures an order the way the plan will: the most transient
+/// bytes alive at once under that order's lifetimes.
 pub fn schedule(
     g: &ResolvedGraph,
     dg: &DepGraph,
-    alive: &[bool],
+    culled: &CullResult,
     strategy: ScheduleStrategy,
+    bytes: &[u64],
+    plan_peak: &dyn Fn(&[PassIndex]) -> u64,
+) -> Schedule {
+    let declared = declaration_order(dg, &culled.alive);
+    if strategy == ScheduleStrategy::Declaration {
+        return Schedule {
+            order: declared,
+            choice: None,
+        };
+    }
+    let greedy = min_memory(g, dg, culled, bytes);
+    let declaration_peak_bytes = plan_peak(&declared);
+    let min_memory_peak_bytes = plan_peak(&greedy);
+    // Ties keep the order the author wrote.
+    let (order, chosen) = if min_memory_peak_bytes < declaration_peak_bytes {
+        (greedy, ScheduleStrategy::MinMemory)
+    } else {
+        (declared, ScheduleStrategy::Declaration)
+    };
+    Schedule {
+        order,
+        choice: Some(ScheduleChoice {
+            chosen,
+            declaration_peak_bytes,
+            min_memory_peak_bytes,
+        }),
+    }
+}
+
+/// The order over all passes, found while checking for cycles (smallest declaration index
+/// first among ready passes), with the culled passes left out.
+fn declaration_order(dg: &DepGraph, alive: &[bool]) -> Vec<PassIndex> {
+    dg.topo
+        .as_ref()
+        .expect("cycles were rejected before scheduling")
+        .iter()
+        .copied()
+        .filter(|p| alive[p.index()])
+        .collect()
+}
+
+/// Greedy: among ready kept passes, the one that raises live transient bytes least. A
+/// culled pass takes no step and holds no memory; it is released as soon as it is ready so
+/// that the orders running through it still bind. Optional reads dropped by culling are no
+/// uses: the plan does not count them either.
+fn min_memory(
+    g: &ResolvedGraph,
+    dg: &DepGraph,
+    culled: &CullResult,
     bytes: &[u64],
 ) -> Vec<PassIndex> {
     let n = g.pass_count();
-    match strategy {
-        // With nothing culled the order over all passes, found while checking for cycles, is
-        // the answer already.
-        ScheduleStrategy::Declaration if alive.iter().all(|a| *a) => dg
-            .topo
-            .clone()
-            .expect("cycles were rejected before scheduling"),
-        ScheduleStrategy::Declaration => {
-            topo_order(dg, n, &|i| alive[i]).expect("cycles were rejected before scheduling")
-        }
-        ScheduleStrategy::MinMemory => {
-            let declared =
-                topo_order(dg, n, &|i| alive[i]).expect("cycles were rejected before scheduling");
-            let greedy = min_memory(g, dg, alive, bytes);
-            if peak_bytes(g, &greedy, bytes) < peak_bytes(g, &declared, bytes) {
-                greedy
-            } else {
-                declared
-            }
-        }
-    }
-}
-
-/// The most transient bytes alive at once in an order.
-pub fn peak_bytes(g: &ResolvedGraph, order: &[PassIndex], bytes: &[u64]) -> u64 {
-    let mut first = vec![u32::MAX; g.resource_count()];
-    let mut last = vec![0u32; g.resource_count()];
-    for (step, p) in order.iter().enumerate() {
-        for a in &g.passes[p.index()].accesses {
-            let r = a.resource.index();
-            first[r] = first[r].min(step as u32);
-            last[r] = step as u32;
-        }
-    }
-    let mut delta = vec![0i128; order.len() + 1];
-    for r in 0..g.resource_count() {
-        if first[r] != u32::MAX {
-            delta[first[r] as usize] += i128::from(bytes[r]);
-            delta[last[r] as usize + 1] -= i128::from(bytes[r]);
-        }
-    }
-    let (mut live, mut peak) = (0i128, 0i128);
-    for d in delta {
-        live += d;
-        peak = peak.max(live);
-    }
-    peak as u64
-}
-
-fn min_memory(g: &ResolvedGraph, dg: &DepGraph, alive: &[bool], bytes: &[u64]) -> Vec<PassIndex> {
-    let n = g.pass_count();
+    let alive = &culled.alive;
+    let dropped: HashSet<(PassIndex, ResourceId)> = culled.dropped.iter().copied().collect();
+    let uses = |p: usize| {
+        let dropped = &dropped;
+        g.passes[p]
+            .accesses
+            .iter()
+            .map(|a| a.resource)
+            .filter(move |r| !dropped.contains(&(PassIndex(p as u32), *r)))
+    };
     let mut indegree = vec![0u32; n];
-    for e in dg
-        .edges
-        .iter()
-        .filter(|e| e.orders && alive[e.from.index()] && alive[e.to.index()])
-    {
+    for e in dg.edges.iter().filter(|e| e.orders) {
         indegree[e.to.index()] += 1;
     }
     // Uses left per resource, to know when a pass frees one.
     let mut uses_left = vec![0u32; g.resource_count()];
-    for (_, p) in g.passes.iter().enumerate().filter(|(i, _)| alive[*i]) {
-        for a in &p.accesses {
-            uses_left[a.resource.index()] += 1;
+    for p in (0..n).filter(|&p| alive[p]) {
+        for r in uses(p) {
+            uses_left[r.index()] += 1;
         }
     }
     let mut started = vec![false; g.resource_count()];
     let cost = |p: usize, uses_left: &[u32], started: &[bool]| -> i128 {
         let mut delta = 0i128;
-        for a in &g.passes[p].accesses {
-            let r = a.resource.index();
+        for r in uses(p) {
+            let r = r.index();
             if !started[r] {
                 delta += i128::from(bytes[r]);
             }
@@ -105,26 +132,40 @@ fn min_memory(g: &ResolvedGraph, dg: &DepGraph, alive: &[bool], bytes: &[u64]) -
         }
         delta
     };
-    let mut ready: Vec<usize> = (0..n).filter(|&i| alive[i] && indegree[i] == 0).collect();
+    let (mut ready, mut ready_culled): (Vec<usize>, Vec<usize>) = (0..n)
+        .filter(|&i| indegree[i] == 0)
+        .partition(|&i| alive[i]);
     let mut order = Vec::new();
-    while !ready.is_empty() {
-        let (k, _) = ready
-            .iter()
-            .enumerate()
-            .min_by_key(|(_, p)| (cost(**p, &uses_left, &started), **p))
-            .expect("ready is not empty");
-        let p = ready.swap_remove(k);
-        order.push(PassIndex(p as u32));
-        for a in &g.passes[p].accesses {
-            started[a.resource.index()] = true;
-            uses_left[a.resource.index()] -= 1;
-        }
+    loop {
+        let p = if let Some(c) = ready_culled.pop() {
+            c
+        } else if ready.is_empty() {
+            break;
+        } else {
+            let (k, _) = ready
+                .iter()
+                .enumerate()
+                .min_by_key(|(_, p)| (cost(**p, &uses_left, &started), **p))
+                .expect("ready is not empty");
+            let p = ready.swap_remove(k);
+            order.push(PassIndex(p as u32));
+            for r in uses(p) {
+                started[r.index()] = true;
+                uses_left[r.index()] -= 1;
+            }
+            p
+        };
         for &ei in &dg.out[p] {
             let e = dg.edges[ei as usize];
-            if e.orders && alive[e.to.index()] {
-                indegree[e.to.index()] -= 1;
-                if indegree[e.to.index()] == 0 {
-                    ready.push(e.to.index());
+            if e.orders {
+                let to = e.to.index();
+                indegree[to] -= 1;
+                if indegree[to] == 0 {
+                    if alive[to] {
+                        ready.push(to);
+                    } else {
+                        ready_culled.push(to);
+                    }
                 }
             }
         }
@@ -135,8 +176,23 @@ fn min_memory(g: &ResolvedGraph, dg: &DepGraph, alive: &[bool], bytes: &[u64]) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::compile::{deps, fixture, resolve::resolve};
+    use crate::compile::{cull, deps, fixture, resolve::resolve};
     use crate::diagnostic::Diagnostics;
+    use crate::features::SceneFeatures;
+
+    /// The most bytes alive at once when each resource lives from its first to its last use.
+    fn peak(g: &ResolvedGraph, order: &[PassIndex], bytes: &[u64]) -> u64 {
+        let l = crate::compile::lifetimes::lifetimes(g, order, &[]);
+        let items: Vec<_> = (0..g.resource_count())
+            .filter_map(|r| {
+                l[r].map(|life| crate::compile::heap::HeapItem {
+                    bytes: bytes[r],
+                    life,
+                })
+            })
+            .collect();
+        crate::compile::heap::lower_bound(&items)
+    }
 
     #[test]
     fn declaration_order_breaks_ties_and_min_memory_never_raises_the_peak() {
@@ -152,15 +208,44 @@ mod tests {
         let mut diags = Diagnostics::default();
         let g = resolve(&d, &mut diags);
         let dg = deps::build(&g, &mut diags);
-        let alive = vec![true; g.pass_count()];
+        let culled = cull::cull(&g, &dg, dg.topo.as_ref().unwrap(), SceneFeatures::all());
         let bytes = vec![100; g.resource_count()];
-        let declared = schedule(&g, &dg, &alive, ScheduleStrategy::Declaration, &bytes);
+        let measure = |o: &[PassIndex]| peak(&g, o, &bytes);
+        let declared = schedule(
+            &g,
+            &dg,
+            &culled,
+            ScheduleStrategy::Declaration,
+            &bytes,
+            &measure,
+        );
         assert_eq!(
-            declared.iter().map(|p| p.0).collect::<Vec<_>>(),
+            declared.order.iter().map(|p| p.0).collect::<Vec<_>>(),
             [0, 1, 2, 3, 4]
         );
-        let min = schedule(&g, &dg, &alive, ScheduleStrategy::MinMemory, &bytes);
-        assert!(peak_bytes(&g, &min, &bytes) <= peak_bytes(&g, &declared, &bytes));
-        assert_eq!(min.len(), 5);
+        assert_eq!(declared.choice, None);
+        let min = schedule(
+            &g,
+            &dg,
+            &culled,
+            ScheduleStrategy::MinMemory,
+            &bytes,
+            &measure,
+        );
+        let choice = min.choice.expect("min-memory reports its choice");
+        assert_eq!(choice.declaration_peak_bytes, measure(&declared.order));
+        let lower = if choice.min_memory_peak_bytes < choice.declaration_peak_bytes {
+            ScheduleStrategy::MinMemory
+        } else {
+            ScheduleStrategy::Declaration
+        };
+        assert_eq!(choice.chosen, lower);
+        assert_eq!(
+            measure(&min.order),
+            choice
+                .declaration_peak_bytes
+                .min(choice.min_memory_peak_bytes)
+        );
+        assert_eq!(min.order.len(), 5);
     }
 }

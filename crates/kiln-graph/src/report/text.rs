@@ -1,6 +1,7 @@
 //! The plan as deterministic, readable text: what `kiln compile` prints and the snapshot
 //! tests compare.
 
+use crate::compile::schedule::ScheduleStrategy;
 use crate::compile::usage::{Load, Store};
 use crate::desc::{Access, LoadOp, SampleKind};
 use crate::plan::{Plan, ResourceShape};
@@ -36,6 +37,19 @@ pub fn plan_to_text(p: &Plan) -> String {
     writeln!(s, "plan `{}` at {}x{}", p.graph, p.width, p.height).ok();
     writeln!(s, "features: {features}").ok();
     writeln!(s, "limits: {}, schedule: {:?}", p.limits, p.schedule).ok();
+    if let Some(c) = p.schedule_choice {
+        let kept = match c.chosen {
+            ScheduleStrategy::Declaration => "declaration order kept",
+            ScheduleStrategy::MinMemory => "min-memory order kept",
+        };
+        writeln!(
+            s,
+            "schedule choice: {kept} (peak: declaration {}, min-memory {})",
+            mib(c.declaration_peak_bytes),
+            mib(c.min_memory_peak_bytes)
+        )
+        .ok();
+    }
     writeln!(s).ok();
     writeln!(
         s,
