@@ -3,6 +3,7 @@
 //! technique variant is a few lines. Diagnostics keep pointing into the file each piece of
 //! text came from.
 
+use crate::contained_read::{self, ReadRefusal};
 use crate::desc::{GraphDesc, PassDesc, ResourceDesc};
 use crate::diagnostic::{Diagnostic, Diagnostics, did_you_mean};
 use crate::lower::{GraphFile, PassPatch, lower_graph};
@@ -13,16 +14,87 @@ use std::path::{Path, PathBuf};
 /// Longest chain of `extends` followed.
 pub const MAX_EXTENDS_DEPTH: usize = 16;
 
-/// Where graph text comes from: the file system, or memory in tests and the editor.
+/// Where graph text comes from: the file system, or memory in tests, the fuzzer and the
+/// editor. An in-memory loader implements only [`GraphLoader::read`]; the other methods
+/// then keep its reads inside the root by the path's text alone.
 pub trait GraphLoader {
+    /// The bytes at `path`.
     fn read(&mut self, path: &Path) -> std::io::Result<Vec<u8>>;
+
+    /// The root a graph's `extends` stays in when [`LoadOptions::root`] gives none.
+    fn default_root(&mut self, graph: &Path) -> PathBuf {
+        graph.parent().unwrap_or(Path::new("")).to_path_buf()
+    }
+
+    /// The graph named by the caller: a regular file of at most `max_bytes`.
+    fn read_named(&mut self, path: &Path, max_bytes: u64) -> Result<Vec<u8>, ReadRefusal> {
+        let bytes = self.read(path)?;
+        if bytes.len() as u64 > max_bytes {
+            return Err(ReadRefusal::TooLarge { limit: max_bytes });
+        }
+        Ok(bytes)
+    }
+
+    /// A file a graph names (an `extends` base): inside `root`, a regular file, at most
+    /// `max_bytes`.
+    fn read_inside(
+        &mut self,
+        path: &Path,
+        root: &Path,
+        max_bytes: u64,
+    ) -> Result<Vec<u8>, ReadRefusal> {
+        if !contained_read::lexically_inside(path, root) {
+            return Err(ReadRefusal::OutsideRoot {
+                resolved: path.to_path_buf(),
+                root: root.to_path_buf(),
+            });
+        }
+        self.read_named(path, max_bytes)
+    }
 }
 
+/// Graph files on disk, read through [`contained_read`].
 pub struct FsLoader;
 
 impl GraphLoader for FsLoader {
     fn read(&mut self, path: &Path) -> std::io::Result<Vec<u8>> {
         std::fs::read(path)
+    }
+
+    fn default_root(&mut self, graph: &Path) -> PathBuf {
+        contained_read::project_root(graph)
+    }
+
+    fn read_named(&mut self, path: &Path, max_bytes: u64) -> Result<Vec<u8>, ReadRefusal> {
+        contained_read::read_regular(path, max_bytes)
+    }
+
+    fn read_inside(
+        &mut self,
+        path: &Path,
+        root: &Path,
+        max_bytes: u64,
+    ) -> Result<Vec<u8>, ReadRefusal> {
+        contained_read::read_inside(path, root, max_bytes)
+    }
+}
+
+/// How graph files are read.
+#[derive(Clone, Debug)]
+pub struct LoadOptions {
+    /// The folder every `extends` must resolve inside; `None` for the loader's default
+    /// (for files on disk, the graph's project: see [`contained_read::project_root`]).
+    pub root: Option<PathBuf>,
+    /// The largest graph file read, the named one and every base.
+    pub max_graph_bytes: u64,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions {
+            root: None,
+            max_graph_bytes: contained_read::DEFAULT_MAX_GRAPH_BYTES,
+        }
     }
 }
 
@@ -34,7 +106,18 @@ pub fn load_graph(
     sources: &mut Sources,
     diags: &mut Diagnostics,
 ) -> Option<GraphDesc> {
-    let bytes = match loader.read(path) {
+    load_graph_with(path, loader, &LoadOptions::default(), sources, diags)
+}
+
+/// [`load_graph`] with a root and size limit of the caller's choosing.
+pub fn load_graph_with(
+    path: &Path,
+    loader: &mut dyn GraphLoader,
+    options: &LoadOptions,
+    sources: &mut Sources,
+    diags: &mut Diagnostics,
+) -> Option<GraphDesc> {
+    let bytes = match loader.read_named(path, options.max_graph_bytes) {
         Ok(b) => b,
         Err(e) => {
             diags.push(Diagnostic::global(
@@ -44,30 +127,52 @@ pub fn load_graph(
             return None;
         }
     };
-    load_from_bytes(path, bytes, loader, sources, diags, &mut Vec::new())
+    let root = match &options.root {
+        Some(r) => r.clone(),
+        None => loader.default_root(path),
+    };
+    let reads = Reads {
+        root: &root,
+        max_bytes: options.max_graph_bytes,
+    };
+    load_from_bytes(path, bytes, loader, &reads, sources, diags, &mut Vec::new())
 }
 
-/// Parse graph text that is already in memory (the editor's buffer, a test string).
+/// Parse graph text that is already in memory (the editor's buffer, a test string). Its
+/// `extends` resolve inside the folder `name` is in.
 pub fn parse_graph_text(
     name: &str,
     text: &str,
     sources: &mut Sources,
     diags: &mut Diagnostics,
 ) -> Option<GraphDesc> {
+    let root = FsLoader.default_root(Path::new(name));
+    let reads = Reads {
+        root: &root,
+        max_bytes: contained_read::DEFAULT_MAX_GRAPH_BYTES,
+    };
     load_from_bytes(
         Path::new(name),
         text.as_bytes().to_vec(),
         &mut FsLoader,
+        &reads,
         sources,
         diags,
         &mut Vec::new(),
     )
 }
 
+/// Where the bases of one load may be read from, and how much of each.
+struct Reads<'a> {
+    root: &'a Path,
+    max_bytes: u64,
+}
+
 fn load_from_bytes(
     path: &Path,
     bytes: Vec<u8>,
     loader: &mut dyn GraphLoader,
+    reads: &Reads,
     sources: &mut Sources,
     diags: &mut Diagnostics,
     chain: &mut Vec<PathBuf>,
@@ -124,24 +229,36 @@ fn load_from_bytes(
         );
         return None;
     }
-    let bytes = match loader.read(&base_path) {
+    let bytes = match loader.read_inside(&base_path, reads.root, reads.max_bytes) {
         Ok(b) => b,
-        Err(e) => {
-            diags.push(
-                Diagnostic::error(
-                    "extends-missing",
-                    extends.span,
-                    format!("cannot read base graph `{}`: {e}", base_path.display()),
-                )
-                .with_hint("`extends` is a path relative to this file"),
-            );
+        Err(refusal) => {
+            diags.push(refused_base(&extends, &base_path, &refusal));
             return None;
         }
     };
     chain.push(own_key);
-    let base = load_from_bytes(&base_path, bytes, loader, sources, diags, chain);
+    let base = load_from_bytes(&base_path, bytes, loader, reads, sources, diags, chain);
     chain.pop();
     apply_variant(base?, graph, diags)
+}
+
+/// The error for a base graph that was not read, at the `extends` that names it.
+fn refused_base(extends: &Spanned<String>, base_path: &Path, refusal: &ReadRefusal) -> Diagnostic {
+    let message = format!(
+        "cannot read base graph `{}`: {refusal}",
+        base_path.display()
+    );
+    match refusal.code() {
+        Some(code) => {
+            let d = Diagnostic::error(code, extends.span, message);
+            match refusal.hint() {
+                Some(h) => d.with_hint(h),
+                None => d,
+            }
+        }
+        None => Diagnostic::error("extends-missing", extends.span, message)
+            .with_hint("`extends` is a path relative to this file"),
+    }
 }
 
 fn flat(g: GraphFile) -> Option<GraphDesc> {

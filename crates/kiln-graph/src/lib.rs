@@ -2,6 +2,7 @@
 
 pub mod compile;
 pub mod compose;
+pub mod contained_read;
 pub mod desc;
 pub mod diagnostic;
 pub mod features;
@@ -16,7 +17,9 @@ pub mod syntax;
 
 pub use compile::schedule::ScheduleStrategy;
 pub use compile::{CompileOptions, LimitsProfile, compile, validate_for_all_scenes};
-pub use compose::{FsLoader, GraphLoader, load_graph, parse_graph_text};
+pub use compose::{
+    FsLoader, GraphLoader, LoadOptions, load_graph, load_graph_with, parse_graph_text,
+};
 pub use diagnostic::{Diagnostic, Diagnostics, Severity};
 pub use features::{SceneFeature, SceneFeatures};
 pub use plan::Plan;
