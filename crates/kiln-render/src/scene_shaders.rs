@@ -42,6 +42,10 @@ pub fn scene_module(device: &wgpu::Device, path: &str) -> Result<wgpu::ShaderMod
     match library.load(path) {
         ShaderStatus::Ready(shader) => Ok(crate::generic::shader_module(device, &shader, path)),
         ShaderStatus::Missing => Err(format!("built-in shader `{path}` is missing")),
+        ShaderStatus::Refused(r) => Err(format!(
+            "built-in shader `{path}` cannot be read: {}",
+            r.why
+        )),
         ShaderStatus::Failed(d) => Err(format!("built-in shader `{path}` does not compile: {d:?}")),
     }
 }

@@ -1,14 +1,15 @@
 //! Where shader text comes from: a folder on disk (`shaders/`), or memory for tests and for
 //! the editor's unsaved buffers. Paths are always relative to the shader root and use `/`.
 
+use kiln_graph::contained_read::{self, DEFAULT_MAX_SHADER_BYTES, ReadRefusal};
 use std::collections::BTreeMap;
 use std::io;
 use std::path::{Component, Path, PathBuf};
 
 pub trait ShaderFiles {
-    /// The text of `path`, relative to the shader root. A file that does not exist is an
-    /// error of kind [`io::ErrorKind::NotFound`]: a graph may name a shader written later.
-    fn read(&mut self, path: &str) -> io::Result<String>;
+    /// The text of `path`, relative to the shader root. A file that does not exist is
+    /// [`ReadRefusal::NotFound`]: a graph may name a shader written later.
+    fn read(&mut self, path: &str) -> Result<String, ReadRefusal>;
 
     /// The name diagnostics show for `path`, such as `shaders/tonemap.wgsl`.
     fn display_name(&self, path: &str) -> String;
@@ -17,14 +18,26 @@ pub trait ShaderFiles {
     fn list(&mut self) -> io::Result<Vec<String>>;
 }
 
-/// Shader files in a folder.
+/// Shader files in a folder. Every read (a shader a graph names, or a file it imports)
+/// stays inside the folder with symlinks resolved, reads only regular files, and at most
+/// `max_bytes` of each.
 pub struct FsShaderFiles {
     root: PathBuf,
+    max_bytes: u64,
 }
 
 impl FsShaderFiles {
     pub fn new(root: impl Into<PathBuf>) -> Self {
-        FsShaderFiles { root: root.into() }
+        FsShaderFiles {
+            root: root.into(),
+            max_bytes: DEFAULT_MAX_SHADER_BYTES,
+        }
+    }
+
+    /// The same folder with another size limit per file.
+    pub fn with_max_bytes(mut self, max_bytes: u64) -> Self {
+        self.max_bytes = max_bytes;
+        self
     }
 
     pub fn root(&self) -> &Path {
@@ -33,16 +46,13 @@ impl FsShaderFiles {
 }
 
 impl ShaderFiles for FsShaderFiles {
-    fn read(&mut self, path: &str) -> io::Result<String> {
-        let bytes = std::fs::read(self.root.join(path))?;
+    fn read(&mut self, path: &str) -> Result<String, ReadRefusal> {
+        let bytes = contained_read::read_inside(&self.root.join(path), &self.root, self.max_bytes)?;
         String::from_utf8(bytes).map_err(|e| {
-            io::Error::new(
-                io::ErrorKind::InvalidData,
-                format!(
-                    "not UTF-8 text (invalid byte at offset {})",
-                    e.utf8_error().valid_up_to()
-                ),
-            )
+            ReadRefusal::Io(format!(
+                "not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ))
         })
     }
 
@@ -95,11 +105,8 @@ impl MemoryShaderFiles {
 }
 
 impl ShaderFiles for MemoryShaderFiles {
-    fn read(&mut self, path: &str) -> io::Result<String> {
-        self.files
-            .get(path)
-            .cloned()
-            .ok_or_else(|| io::Error::new(io::ErrorKind::NotFound, "no such shader"))
+    fn read(&mut self, path: &str) -> Result<String, ReadRefusal> {
+        self.files.get(path).cloned().ok_or(ReadRefusal::NotFound)
     }
 
     fn display_name(&self, path: &str) -> String {

@@ -18,9 +18,12 @@ pub mod samplers;
 pub mod shader_span;
 pub mod text_map;
 
-pub use check::{BoundResource, FULLSCREEN_VERTEX_OUTPUTS, PassInterface, check_graph, check_pass};
+pub use check::{
+    BoundResource, FULLSCREEN_VERTEX_OUTPUTS, PassInterface, check_graph, check_pass,
+    check_shader_paths,
+};
 pub use files::{FsShaderFiles, MemoryShaderFiles, ShaderFiles};
-pub use library::{ComposedShader, ShaderLibrary, ShaderStatus};
+pub use library::{ComposedShader, Refusal, ShaderLibrary, ShaderStatus};
 pub use params::{ParamMember, ParamMemberType, ParamSource, ParamValue, ParamsLayout};
 pub use reflect::{
     BindingInfo, BindingKind, EntryPointInfo, InterfaceValue, ScalarType, ShaderReflection, Stage,

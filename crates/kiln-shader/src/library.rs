@@ -9,6 +9,7 @@ use crate::files::{FsShaderFiles, ShaderFiles};
 use crate::module_path::{file_module, module_file};
 use crate::reflect::{ShaderReflection, reflect_module};
 use crate::shader_span::{ShaderDiagnostic, ShaderSpan, ShaderTexts};
+use kiln_graph::contained_read::ReadRefusal;
 use naga::proc::Layouter;
 use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
 use naga_oil::compose::{
@@ -52,8 +53,37 @@ pub enum ShaderStatus {
     Ready(Arc<ComposedShader>),
     /// The file does not exist (yet).
     Missing,
+    /// The path names something that is not read: outside the shader folder, not a regular
+    /// file, too large, or unreadable. Reported at the graph's `shader:`.
+    Refused(Refusal),
     /// It exists but does not compose or validate; the diagnostics say why.
     Failed(Vec<ShaderDiagnostic>),
+}
+
+/// Why a shader file was not read, ready for a diagnostic.
+#[derive(Clone, Debug)]
+pub struct Refusal {
+    pub code: &'static str,
+    /// "it is a directory, not a regular file".
+    pub why: String,
+    pub hint: Option<&'static str>,
+}
+
+impl Refusal {
+    /// `unreadable` is the code for failures that are no refusal (permissions, not UTF-8).
+    fn of(refusal: &ReadRefusal, unreadable: &'static str) -> Refusal {
+        let hint = match refusal {
+            ReadRefusal::OutsideRoot { .. } => Some(
+                "shaders and the files they import stay inside the shader folder (`--shaders`)",
+            ),
+            other => other.hint(),
+        };
+        Refusal {
+            code: refusal.code().unwrap_or(unreadable),
+            why: refusal.to_string(),
+            hint,
+        }
+    }
 }
 
 pub struct ShaderLibrary {
@@ -106,7 +136,18 @@ impl ShaderLibrary {
         status
     }
 
-    fn read(&mut self, path: &str) -> io::Result<&LoadedFile> {
+    /// Read the shader at `path` (normalized) without composing it: `Ok` when it can be,
+    /// else [`ShaderStatus::Missing`] or [`ShaderStatus::Refused`]. The path checks that
+    /// `kiln compile` runs; [`ShaderLibrary::load`] runs them too.
+    pub fn check_readable(&mut self, path: &str) -> Result<(), ShaderStatus> {
+        match self.read(path) {
+            Ok(_) => Ok(()),
+            Err(ReadRefusal::NotFound) => Err(ShaderStatus::Missing),
+            Err(e) => Err(ShaderStatus::Refused(Refusal::of(&e, "shader-io"))),
+        }
+    }
+
+    fn read(&mut self, path: &str) -> Result<&LoadedFile, ReadRefusal> {
         if !self.texts.contains_key(path) {
             let raw = self.files.read(path)?;
             let text = raw.replace("\r\n", "\n").replace('\r', "\n");
@@ -122,19 +163,10 @@ impl ShaderLibrary {
     }
 
     fn compose(&mut self, path: &str) -> ShaderStatus {
-        let text = match self.read(path) {
-            Ok(file) => file.text.clone(),
-            Err(e) if e.kind() == io::ErrorKind::NotFound => return ShaderStatus::Missing,
-            Err(e) => {
-                return ShaderStatus::Failed(vec![ShaderDiagnostic::global(
-                    "shader-io",
-                    format!(
-                        "cannot read shader `{}`: {e}",
-                        self.files.display_name(path)
-                    ),
-                )]);
-            }
-        };
+        if let Err(status) = self.check_readable(path) {
+            return status;
+        }
+        let text = self.texts[path].text.clone();
 
         let mut diags = Vec::new();
         for module in imported_modules(&text) {
@@ -237,20 +269,17 @@ impl ShaderLibrary {
         let text = match self.read(&path) {
             Ok(file) => file.text.clone(),
             Err(e) => {
-                let why = if e.kind() == io::ErrorKind::NotFound {
-                    "there is no such file".to_string()
-                } else {
-                    e.to_string()
-                };
+                let refusal = Refusal::of(&e, "missing-import");
+                let hint = refusal.hint.unwrap_or(
+                    "an import names a file below the shader folder: `common::color` is `common/color.wgsl`",
+                );
                 diags.push(
                     ShaderDiagnostic::error(
-                        "missing-import",
+                        refusal.code,
                         at_import,
-                        format!("cannot import `{module}`: `{path}`: {why}"),
+                        format!("cannot import `{module}`: `{path}`: {}", refusal.why),
                     )
-                    .with_hint(
-                        "an import names a file below the shader folder: `common::color` is `common/color.wgsl`",
-                    ),
+                    .with_hint(hint),
                 );
                 return false;
             }

@@ -133,6 +133,7 @@ fn every_shipped_shader_validates() {
         match library.load(&path) {
             ShaderStatus::Ready(_) => {}
             ShaderStatus::Missing => panic!("{path} is listed but missing"),
+            ShaderStatus::Refused(r) => panic!("{path} cannot be read: {r:?}"),
             ShaderStatus::Failed(d) => panic!("{path}: {d:?}"),
         }
     }

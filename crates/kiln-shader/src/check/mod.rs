@@ -92,51 +92,16 @@ pub fn check_pass(
     library: &mut ShaderLibrary,
     out: &mut Vec<ShaderDiagnostic>,
 ) -> Option<PassInterface> {
-    let stage = match pass.kind.value.as_str() {
-        "compute" => Stage::Compute,
-        "fullscreen" => Stage::Fragment,
-        _ => return None,
-    };
-    // A generic pass without a shader is the graph compiler's error.
-    let shader_name = pass.shader.as_ref()?;
-    let path = match normalize_shader_path(&shader_name.value) {
-        Ok(p) => p,
-        Err(why) => {
-            out.push(ShaderDiagnostic::error(
-                "shader-path",
-                shader_name.span,
-                why,
-            ));
-            return None;
-        }
-    };
+    let stage = generic_stage(pass)?;
+    let path = locate_shader(pass, stage, library, out)?;
     let shader = match library.load(&path) {
         ShaderStatus::Ready(shader) => shader,
-        ShaderStatus::Missing => {
-            let entry = pass
-                .entry
-                .as_ref()
-                .map_or(String::new(), |e| format!(" `{}`", e.value));
-            out.push(
-                ShaderDiagnostic::warning(
-                    "missing-shader",
-                    shader_name.span,
-                    format!(
-                        "pass `{}` names shader `{path}`, which does not exist yet",
-                        pass.name.value
-                    ),
-                )
-                .with_hint(format!(
-                    "the pass cannot run until the file exists with a {} entry point{entry}",
-                    stage.attribute()
-                )),
-            );
-            return None;
-        }
         ShaderStatus::Failed(found) => {
             out.extend(found);
             return None;
         }
+        // Reported by `locate_shader`.
+        ShaderStatus::Missing | ShaderStatus::Refused(_) => return None,
     };
 
     let ctx = PassContext {
@@ -180,6 +145,98 @@ pub fn check_pass(
             .collect(),
         params,
     })
+}
+
+/// The path checks alone, for every generic pass of `desc`: what `kiln compile` runs, so
+/// that no plan names a shader path `kiln validate` would refuse. Shaders are read (inside
+/// the library's folder, within its size limit) but not composed.
+pub fn check_shader_paths(
+    desc: &GraphDesc,
+    library: &mut ShaderLibrary,
+    sources: &mut Sources,
+    diags: &mut Diagnostics,
+) {
+    let mut found = Vec::new();
+    for pass in &desc.passes {
+        if let Some(stage) = generic_stage(pass) {
+            locate_shader(pass, stage, library, &mut found);
+        }
+    }
+    for d in &found {
+        diags.push(to_diagnostic(d, library, sources));
+    }
+}
+
+fn generic_stage(pass: &PassDesc) -> Option<Stage> {
+    match pass.kind.value.as_str() {
+        "compute" => Some(Stage::Compute),
+        "fullscreen" => Some(Stage::Fragment),
+        _ => None,
+    }
+}
+
+/// The normalized path of a generic pass's shader if the file can be read. Otherwise the
+/// reason, at the graph's `shader:`: a path that leaves the folder (`shader-path`), a file
+/// that does not exist yet (`missing-shader`, a warning), or one that is refused
+/// (`path-outside-root` through a symlink, `not-a-file`, `file-too-large`, `shader-io`).
+fn locate_shader(
+    pass: &PassDesc,
+    stage: Stage,
+    library: &mut ShaderLibrary,
+    out: &mut Vec<ShaderDiagnostic>,
+) -> Option<String> {
+    // A generic pass without a shader is the graph compiler's error.
+    let shader_name = pass.shader.as_ref()?;
+    let path = match normalize_shader_path(&shader_name.value) {
+        Ok(p) => p,
+        Err(why) => {
+            out.push(ShaderDiagnostic::error(
+                "shader-path",
+                shader_name.span,
+                why,
+            ));
+            return None;
+        }
+    };
+    match library.check_readable(&path) {
+        Ok(()) => Some(path),
+        Err(ShaderStatus::Refused(r)) => {
+            let d = ShaderDiagnostic::error(
+                r.code,
+                shader_name.span,
+                format!(
+                    "pass `{}` names shader `{path}`, which cannot be read: {}",
+                    pass.name.value, r.why
+                ),
+            );
+            out.push(match r.hint {
+                Some(h) => d.with_hint(h),
+                None => d,
+            });
+            None
+        }
+        Err(_) => {
+            let entry = pass
+                .entry
+                .as_ref()
+                .map_or(String::new(), |e| format!(" `{}`", e.value));
+            out.push(
+                ShaderDiagnostic::warning(
+                    "missing-shader",
+                    shader_name.span,
+                    format!(
+                        "pass `{}` names shader `{path}`, which does not exist yet",
+                        pass.name.value
+                    ),
+                )
+                .with_hint(format!(
+                    "the pass cannot run until the file exists with a {} entry point{entry}",
+                    stage.attribute()
+                )),
+            );
+            None
+        }
+    }
 }
 
 /// What the checks of one pass look at.
