@@ -10,8 +10,8 @@ use clap::{Parser, Subcommand, ValueEnum};
 use kiln_graph::compile::{StageTimes, compile_timed};
 use kiln_graph::report::{DiagnosticFormat, plan_to_dot, plan_to_text, render_diagnostics};
 use kiln_graph::{
-    CompileOptions, Diagnostics, FsLoader, LimitsProfile, SceneFeatures, ScheduleStrategy, Sources,
-    load_graph, validate_for_all_scenes,
+    CompileOptions, Diagnostics, FsLoader, LimitsProfile, LoadOptions, SceneFeatures,
+    ScheduleStrategy, Sources, load_graph_with, validate_for_all_scenes,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -38,9 +38,6 @@ enum Command {
         /// Diagnostics format.
         #[arg(long, value_enum, default_value = "human")]
         format: DiagFormatArg,
-        /// Where generic passes' shaders are; each is checked against its graph entry.
-        #[arg(long, default_value = "shaders")]
-        shaders: PathBuf,
     },
     /// Compile one graph into a plan and print it.
     Compile {
@@ -102,6 +99,45 @@ struct Common {
     /// Fail on warnings too.
     #[arg(long)]
     deny_warnings: bool,
+    /// The folder every `extends` must resolve inside (symlinks resolved). Default: the
+    /// graph's project, the nearest folder above it with `graphs/` or `shaders/`, else the
+    /// graph's own folder.
+    #[arg(long)]
+    root: Option<PathBuf>,
+    /// Where generic passes' shaders are; every shader and import is read inside it.
+    /// Default: `shaders/` in the root.
+    #[arg(long)]
+    shaders: Option<PathBuf>,
+    /// The largest graph file read (the named one and every base), in bytes.
+    #[arg(long, default_value_t = kiln_graph::contained_read::DEFAULT_MAX_GRAPH_BYTES)]
+    max_graph_bytes: u64,
+    /// The largest shader file read, in bytes.
+    #[arg(long, default_value_t = kiln_graph::contained_read::DEFAULT_MAX_SHADER_BYTES)]
+    max_shader_bytes: u64,
+}
+
+impl Common {
+    fn load_options(&self) -> LoadOptions {
+        LoadOptions {
+            root: self.root.clone(),
+            max_graph_bytes: self.max_graph_bytes,
+        }
+    }
+
+    /// The shader folder for a graph: `--shaders`, or `shaders/` in the graph's root.
+    fn shader_folder(&self, graph: &Path) -> PathBuf {
+        match (&self.shaders, &self.root) {
+            (Some(s), _) => s.clone(),
+            (None, Some(root)) => root.join("shaders"),
+            (None, None) => kiln_graph::contained_read::project_root(graph).join("shaders"),
+        }
+    }
+
+    fn shader_library(&self, folder: PathBuf) -> kiln_shader::ShaderLibrary {
+        kiln_shader::ShaderLibrary::with_files(
+            kiln_shader::FsShaderFiles::new(folder).with_max_bytes(self.max_shader_bytes),
+        )
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -181,8 +217,7 @@ fn main() -> ExitCode {
             paths,
             common,
             format,
-            shaders,
-        } => validate(&paths, &common, format.into(), &shaders),
+        } => validate(&paths, &common, format.into()),
         Command::Compile {
             graph,
             common,
@@ -277,12 +312,7 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
     Ok(())
 }
 
-fn validate(
-    paths: &[PathBuf],
-    common: &Common,
-    format: DiagnosticFormat,
-    shaders: &Path,
-) -> ExitCode {
+fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> ExitCode {
     let files = match collect(paths) {
         Ok(f) => f,
         Err(e) => {
@@ -293,12 +323,21 @@ fn validate(
     let mut sources = Sources::new();
     let mut all = Diagnostics::default();
     let mut io_error = false;
-    let mut library = kiln_shader::ShaderLibrary::new(shaders);
+    // One library per shader folder, so graphs of one project share composed shaders.
+    let mut libraries: std::collections::HashMap<PathBuf, kiln_shader::ShaderLibrary> =
+        std::collections::HashMap::new();
+    let load_options = common.load_options();
     for file in &files {
         let mut diags = Diagnostics::default();
-        if let Some(desc) = load_graph(file, &mut FsLoader, &mut sources, &mut diags) {
+        if let Some(desc) =
+            load_graph_with(file, &mut FsLoader, &load_options, &mut sources, &mut diags)
+        {
             validate_for_all_scenes(&desc, common.limits.into(), &mut diags);
-            kiln_shader::check_graph(&desc, &mut library, &mut sources, &mut diags);
+            let folder = common.shader_folder(file);
+            let library = libraries
+                .entry(folder.clone())
+                .or_insert_with(|| common.shader_library(folder));
+            kiln_shader::check_graph(&desc, library, &mut sources, &mut diags);
         }
         io_error |= diags.items.iter().any(|d| d.code == "io");
         diags.sort();
@@ -338,9 +377,20 @@ fn compile_one(
     let mut diags = Diagnostics::default();
     let mut times = StageTimes::default();
     let parse_start = std::time::Instant::now();
-    let desc = load_graph(graph, &mut FsLoader, &mut sources, &mut diags);
+    let desc = load_graph_with(
+        graph,
+        &mut FsLoader,
+        &common.load_options(),
+        &mut sources,
+        &mut diags,
+    );
     times.0.push(("read+parse", parse_start.elapsed()));
-    let plan = desc.and_then(|d| compile_timed(&d, options, &mut diags, &mut times));
+    let plan = desc.and_then(|d| {
+        // The same shader path checks as `validate`, so no plan names a file it refuses.
+        let mut library = common.shader_library(common.shader_folder(graph));
+        kiln_shader::check_shader_paths(&d, &mut library, &mut sources, &mut diags);
+        compile_timed(&d, options, &mut diags, &mut times)
+    });
     if timings {
         for (stage, t) in &times.0 {
             eprintln!("{stage:>14} {:>10.1} µs", t.as_secs_f64() * 1e6);

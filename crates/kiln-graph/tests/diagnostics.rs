@@ -723,3 +723,39 @@ fn scene_kind_parameters_take_typed_literals_of_their_type() {
         pos(&t, "F32(4)", 0),
     );
 }
+
+/// A name with ESC, BEL and NUL in it, written both as escapes and as raw bytes, cannot
+/// reach the terminal or the annotation log as is.
+#[test]
+fn control_characters_in_names_are_escaped_in_human_and_github_output() {
+    let text = "Graph(name: \"t\", output: \"out\", resources: {\"out\": Texture(format: Rgba8Unorm)}, passes: [\n\
+        Pass(name: \"p\", kind: \"fullscreen\", shader: \"p.wgsl\", reads: {\"\\u{1b}[2J\\u{7}\": Sampled, \"raw\u{1b}]0;title\u{7}\0\": Sampled}, writes: {\"out\": Color(DontCare)}),\n])";
+    let (_, diags, sources) =
+        kiln_graph::compile_text("t.graph.ron", text, &CompileOptions::default());
+    assert!(
+        diags
+            .items
+            .iter()
+            .filter(|d| d.code == "unknown-resource")
+            .count()
+            == 2,
+        "{:#?}",
+        diags.items
+    );
+    for format in [DiagnosticFormat::Human, DiagnosticFormat::Github] {
+        let out = render_diagnostics(&diags.items, &sources, format);
+        let hostile: Vec<char> = out
+            .chars()
+            .filter(|c| c.is_control() && *c != '\n')
+            .collect();
+        assert!(hostile.is_empty(), "{format:?} prints {hostile:?}:\n{out}");
+        assert!(out.contains("\\u{1b}[2J\\u{7}"), "{format:?}:\n{out}");
+        assert!(
+            out.contains("raw\\u{1b}]0;title\\u{7}\\u{0}"),
+            "{format:?}:\n{out}"
+        );
+    }
+    // GitHub annotations stay one line each: one per diagnostic.
+    let github = render_diagnostics(&diags.items, &sources, DiagnosticFormat::Github);
+    assert_eq!(github.lines().count(), diags.items.len());
+}

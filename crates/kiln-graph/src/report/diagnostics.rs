@@ -1,6 +1,7 @@
 //! Diagnostics as rustc-style text (codespan-reporting), a JSON array, or GitHub Actions
 //! annotations.
 
+use super::control_chars::{escape_controls, mask_controls};
 use crate::diagnostic::{Diagnostic, Severity};
 use crate::source::Sources;
 use codespan_reporting::diagnostic::{Diagnostic as CsDiagnostic, Label, Severity as CsSeverity};
@@ -74,9 +75,9 @@ pub fn render_diagnostics(
 fn github_line(d: &Diagnostic, sources: &Sources) -> String {
     let j = to_json_diagnostic(d, sources);
     let level = if d.is_error() { "error" } else { "warning" };
-    let mut msg = format!("{} [{}]", d.message, d.code);
+    let mut msg = format!("{} [{}]", escape_controls(&d.message), d.code);
     if let Some(h) = &d.hint {
-        msg.push_str(&format!(" (hint: {h})"));
+        msg.push_str(&format!(" (hint: {})", escape_controls(h)));
     }
     // Annotation values must stay on one line; GitHub decodes these escapes.
     let msg = msg
@@ -85,8 +86,9 @@ fn github_line(d: &Diagnostic, sources: &Sources) -> String {
         .replace('\n', "%0A");
     match (j.file, j.line, j.column) {
         (Some(f), Some(l), Some(c)) => {
-            let f = f
+            let f = escape_controls(&f)
                 .replace('%', "%25")
+                .replace('\n', "%0A")
                 .replace(',', "%2C")
                 .replace(':', "%3A");
             format!(
@@ -103,7 +105,12 @@ fn human(diags: &[Diagnostic], sources: &Sources) -> String {
     let mut files = SimpleFiles::new();
     let ids: Vec<usize> = sources
         .files()
-        .map(|(_, f)| files.add(f.name.clone(), f.text.clone()))
+        .map(|(_, f)| {
+            files.add(
+                escape_controls(&f.name).into_owned(),
+                mask_controls(&f.text).into_owned(),
+            )
+        })
         .collect();
     let config = term::Config::default();
     let mut out = String::new();
@@ -114,7 +121,7 @@ fn human(diags: &[Diagnostic], sources: &Sources) -> String {
             CsSeverity::Warning
         };
         let mut cs = CsDiagnostic::new(severity)
-            .with_message(&d.message)
+            .with_message(escape_controls(&d.message))
             .with_code(d.code);
         let mut labels = Vec::new();
         if let Some(s) = d.span {
@@ -126,19 +133,19 @@ fn human(diags: &[Diagnostic], sources: &Sources) -> String {
         for (s, text) in &d.labels {
             labels.push(
                 Label::secondary(ids[s.file.0 as usize], s.start as usize..s.end as usize)
-                    .with_message(text),
+                    .with_message(escape_controls(text)),
             );
         }
         cs = cs.with_labels(labels);
         if let Some(h) = &d.hint {
-            cs = cs.with_notes(vec![format!("help: {h}")]);
+            cs = cs.with_notes(vec![format!("help: {}", escape_controls(h))]);
         }
         match term::emit_into_string(&config, &files, &cs) {
             Ok(s) => out.push_str(&s),
             Err(_) => out.push_str(&format!(
                 "{}: {}\n",
                 if d.is_error() { "error" } else { "warning" },
-                d.message
+                escape_controls(&d.message)
             )),
         }
     }

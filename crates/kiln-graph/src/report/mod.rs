@@ -1,9 +1,11 @@
 //! Output forms: diagnostics (human, JSON, GitHub annotations) and plans (text, DOT).
 
+mod control_chars;
 mod diagnostics;
 mod dot;
 mod text;
 
+pub use control_chars::{escape_controls, mask_controls};
 pub use diagnostics::{DiagnosticFormat, JsonDiagnostic, render_diagnostics};
 pub use dot::plan_to_dot;
 pub use text::plan_to_text;

@@ -149,7 +149,9 @@ pub fn check_pass(
 
 /// The path checks alone, for every generic pass of `desc`: what `kiln compile` runs, so
 /// that no plan names a shader path `kiln validate` would refuse. Shaders are read (inside
-/// the library's folder, within its size limit) but not composed.
+/// the library's folder, within its size limit) but not composed. Only the errors are
+/// reported: a shader not written yet (`missing-shader`) is `validate`'s warning, and the
+/// plan is still good for every other pass.
 pub fn check_shader_paths(
     desc: &GraphDesc,
     library: &mut ShaderLibrary,
@@ -162,7 +164,7 @@ pub fn check_shader_paths(
             locate_shader(pass, stage, library, &mut found);
         }
     }
-    for d in &found {
+    for d in found.iter().filter(|d| d.is_error()) {
         diags.push(to_diagnostic(d, library, sources));
     }
 }
