@@ -382,7 +382,10 @@ impl Lowerer<'_> {
             .take("overrides")
             .map(|v| self.overrides(v))
             .unwrap_or_default();
-        if extends.is_none() {
+        // An `extends` that is there but wrong has its own error; the fields a base would
+        // give are no further problem.
+        let extends_written = f.fields.iter().any(|x| x.name.value == "extends");
+        if !extends_written {
             for field in ["remove_passes", "remove_resources", "overrides"] {
                 if let Some(f) = f.fields.iter().find(|x| x.name.value == field) {
                     self.err(
@@ -392,7 +395,7 @@ impl Lowerer<'_> {
                 }
             }
         }
-        if extends.is_none() {
+        if !extends_written {
             for (field, present) in [("name", name.is_some()), ("output", output.is_some())] {
                 if !present && !f.fields.iter().any(|x| x.name.value == field) {
                     self.err(
@@ -914,6 +917,17 @@ impl Lowerer<'_> {
             ValueKind::Bool(b) => ParamLiteral::Bool(*b),
             ValueKind::Int(i) => ParamLiteral::Int(*i),
             ValueKind::Float(f) if f.is_finite() => ParamLiteral::Float(*f),
+            ValueKind::Float(_) => {
+                self.err(
+                    Diagnostic::error(
+                        "param-range",
+                        v.span,
+                        "this number is not finite: it is too large for any float",
+                    )
+                    .with_hint("f32 parameters lie within ±3.4028235e38"),
+                );
+                return None;
+            }
             ValueKind::Ident(n) => ParamLiteral::Name(n.clone()),
             ValueKind::Str(t) => ParamLiteral::Text(t.clone()),
             ValueKind::Tuple { name: None, items } if (2..=4).contains(&items.len()) => {

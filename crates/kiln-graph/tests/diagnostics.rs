@@ -759,3 +759,179 @@ fn control_characters_in_names_are_escaped_in_human_and_github_output() {
     let github = render_diagnostics(&diags.items, &sources, DiagnosticFormat::Github);
     assert_eq!(github.lines().count(), diags.items.len());
 }
+
+/// A generic pass with these parameters, for the overflow checks.
+fn with_params(params: &str) -> String {
+    graph(
+        "",
+        &TONEMAP.replace("{\"hdr\": Sampled}", "{}").replace(
+            "writes: {\"ldr\": Color(DontCare)}",
+            &format!("writes: {{\"ldr\": Color(DontCare)}}, params: {{{params}}}"),
+        ),
+    )
+}
+
+#[test]
+fn parameters_that_overflow_an_f32_are_param_range_errors() {
+    for (param, message) in [
+        (
+            "\"p\": 1e39",
+            "parameter `p` is 1e39, which does not fit in an f32",
+        ),
+        (
+            "\"p\": -1e39",
+            "parameter `p` is -1e39, which does not fit in an f32",
+        ),
+        (
+            "\"p\": F32(1e39)",
+            "parameter `p` is 1e39, which does not fit in an f32",
+        ),
+        (
+            "\"p\": (1.0, 1e39, 0.0)",
+            "parameter `p` has the component 1e39, which does not fit in an f32",
+        ),
+        ("\"p\": 1e400", "this number is not finite"),
+    ] {
+        let text = with_params(param);
+        let value = param.trim_start_matches("\"p\": ");
+        expect(&run(&text), "param-range", message, pos(&text, value, 0));
+    }
+    // The largest f32 itself is fine.
+    let text = with_params("\"p\": 3.4028235e38");
+    assert!(run(&text).is_empty(), "{:#?}", run(&text));
+}
+
+#[test]
+fn a_scene_kind_parameter_of_1e39_is_a_range_error() {
+    // Never stored as infinity (`null` in JSON): past the schema range, and past f32 too.
+    let text = graph(
+        "",
+        "        Pass(name: \"tonemap\", kind: \"fullscreen\", shader: \"t.wgsl\", writes: {\"ldr\": Color(DontCare)}),\n        Pass(name: \"shadows\", kind: \"shadow_cascades\", side_effect: true, writes: {\"sm\": Depth(Clear(1.0))}, params: {\"max_distance\": 1e39}),\n",
+    )
+    .replace(
+        "resources: {\n",
+        "resources: {\n        \"sm\": Texture(format: Depth32Float, size: Fixed(1024, 1024), layers: 4),\n",
+    );
+    let d = run(&text);
+    let r: Vec<_> = d.iter().filter(|d| d.code == "param-range").collect();
+    assert_eq!(r.len(), 1, "{d:#?}");
+    assert!(r[0].message.contains("max_distance"), "{d:#?}");
+}
+
+#[test]
+fn no_json_plan_holds_a_null_parameter() {
+    // Every literal form that reaches the plan is finite: parameters are never `null`.
+    let text = with_params(
+        "\"a\": 3.4028235e38, \"b\": (1.0, -3.4e38), \"c\": F32(1e-45), \"d\": I32(-2147483648)",
+    );
+    let (plan, diags, _) =
+        kiln_graph::compile_text("g.graph.ron", &text, &CompileOptions::default());
+    assert!(!diags.has_errors(), "{:#?}", diags.items);
+    let json: serde_json::Value = serde_json::from_str(&plan.unwrap().to_json()).unwrap();
+    let params = &json["passes"][0]["params"];
+    assert!(params.as_array().is_some_and(|p| p.len() == 4), "{params}");
+    assert!(!params.to_string().contains("null"), "{params}");
+}
+
+#[test]
+fn after_naming_the_pass_itself_is_a_warning() {
+    let text = graph(HDR, TONEMAP).replace(
+        "Pass(name: \"tonemap\",",
+        "Pass(name: \"tonemap\", after: [\"tonemap\"],",
+    );
+    let d = run(&text);
+    let w = expect(
+        &d,
+        "after-self",
+        "pass `tonemap` is `after` itself",
+        pos(&text, "\"tonemap\"", 1),
+    );
+    assert_eq!(w.severity, kiln_graph::Severity::Warning);
+}
+
+#[test]
+fn an_unterminated_attribute_is_reported_on_its_own_line() {
+    let text = format!("#![enable(implicit_some)\n{}", graph(HDR, TONEMAP));
+    let d = run(&text);
+    assert_eq!(d.len(), 1, "{d:#?}");
+    expect(&d, "syntax", "unterminated `#![...]` attribute", (1, 1));
+    // Closed, it is skipped as before.
+    let ok = format!(
+        "#![enable(implicit_some)] // comment\n{}",
+        graph(HDR, TONEMAP)
+    );
+    assert!(
+        run(&ok).iter().all(|d| d.code != "syntax"),
+        "{:#?}",
+        run(&ok)
+    );
+}
+
+#[test]
+fn a_wrong_format_name_is_not_reported_again_as_missing_attachments() {
+    let text = graph(HDR, TONEMAP).replace("Rgba8UnormSrgb", "Rgba8UnormSrg");
+    let d = run(&text);
+    expect(
+        &d,
+        "unknown-format",
+        "unknown texture format",
+        pos(&text, "Rgba8UnormSrg", 0),
+    );
+    assert!(d.iter().all(|d| d.code != "attachments"), "{d:#?}");
+}
+
+#[test]
+fn a_wrong_extends_is_not_reported_again_as_missing_name_and_output() {
+    for text in ["Graph(extends: \"nope.graph.ron\")", "Graph(extends: 5)"] {
+        let d = run(text);
+        assert_eq!(d.len(), 1, "{text}: {d:#?}");
+        assert!(
+            d[0].code == "extends-missing" || d[0].code == "type",
+            "{d:#?}"
+        );
+    }
+}
+
+#[test]
+fn integer_limits_are_worded_by_what_they_are() {
+    let text = graph(
+        "        \"buf\": Buffer(size: Bytes(18446744073709551615)),\n",
+        TONEMAP,
+    )
+    .replace("{\"hdr\": Sampled}", "{}");
+    expect(
+        &run(&text),
+        "number-too-large",
+        "outside the signed 64-bit range of graph files",
+        pos(&text, "18446744073709551615", 0),
+    );
+    let text = graph("", TONEMAP).replace("{\"hdr\": Sampled}", "{}");
+    let huge = text.replace(
+        "Rgba8UnormSrgb, size: Output",
+        "Rgba8UnormSrgb, size: Output, mips: 0x1_0000_0000_0000_0000",
+    );
+    expect(
+        &run(&huge),
+        "number-too-large",
+        "does not fit in 64 bits",
+        pos(&huge, "0x1_0000", 0),
+    );
+}
+
+#[test]
+fn the_smallest_integer_reads_the_same_in_decimal_and_hex() {
+    for n in [
+        "-9223372036854775808",
+        "-0x8000000000000000",
+        "-0o1000000000000000000000",
+        "-0b1000000000000000000000000000000000000000000000000000000000000000",
+    ] {
+        let text = with_params(&format!("\"n\": {n}"));
+        expect(
+            &run(&text),
+            "param-range",
+            "parameter `n` does not fit its type",
+            pos(&text, n, 0),
+        );
+    }
+}

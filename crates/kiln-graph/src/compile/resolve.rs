@@ -39,6 +39,10 @@ pub struct ResolvedPass {
     pub after: Vec<PassIndex>,
     /// Slot name and the resource bound to it.
     pub slots: Vec<(String, ResourceId)>,
+    /// Some access named a resource that is unknown or failed to parse (reported already),
+    /// so `accesses` is not all the pass declared: checks that count them would only repeat
+    /// that error.
+    pub incomplete: bool,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -182,8 +186,10 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
             });
         }
         let mut accesses = Vec::with_capacity(p.reads.len() + p.writes.len());
+        let mut incomplete = false;
         for a in p.reads.iter().chain(&p.writes) {
             let Some(&id) = resource_ids.get(a.resource.value.as_str()) else {
+                incomplete = true;
                 if !broken.contains(&a.resource.value) {
                     diags.push(unknown_resource(&a.resource.value, a.resource.span));
                 }
@@ -237,6 +243,14 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         let mut after = Vec::new();
         for a in &p.after {
             match pass_ids.get(a.value.as_str()) {
+                Some(&id) if id.index() == pi => diags.push(
+                    Diagnostic::warning(
+                        "after-self",
+                        a.span,
+                        format!("pass `{}` is `after` itself, which orders nothing", a.value),
+                    )
+                    .with_hint("remove it, or name the pass this one must follow"),
+                ),
                 Some(&id) => after.push(id),
                 None if broken.contains(&a.value) => {}
                 None => {
@@ -265,6 +279,7 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
             accesses,
             after,
             slots,
+            incomplete,
         });
     }
     // A resource declared in this file that no pass touches is likely a typo or leftover.

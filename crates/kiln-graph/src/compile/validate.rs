@@ -241,6 +241,11 @@ fn check_kind_shape(
     diags: &mut Diagnostics,
 ) {
     let pass = &g.passes[i];
+    if pass.incomplete {
+        // An access was dropped with its own error; counting the rest would report it again
+        // as "has 0 color attachments".
+        return;
+    }
     let desc = &g.desc.passes[i];
     let n = pass
         .accesses
@@ -528,7 +533,7 @@ fn check_params(
                     }
                     (ParamType::U32 | ParamType::I32, ParamLiteral::Int(x)) => {
                         let x = *x as f64;
-                        if !in_range(s.range, x, span, s.name, kind.name, diags) {
+                        if !in_range(s.ty, s.range, x, span, s.name, kind.name, diags) {
                             continue;
                         }
                         number_value(s.ty, x)
@@ -539,13 +544,13 @@ fn check_params(
                     }
                     (ParamType::F32, ParamLiteral::Int(x)) => {
                         let x = *x as f64;
-                        if !in_range(s.range, x, span, s.name, kind.name, diags) {
+                        if !in_range(s.ty, s.range, x, span, s.name, kind.name, diags) {
                             continue;
                         }
                         ParamValue::F32(x as f32)
                     }
                     (ParamType::F32, ParamLiteral::Float(x)) => {
-                        if !in_range(s.range, *x, span, s.name, kind.name, diags) {
+                        if !in_range(s.ty, s.range, *x, span, s.name, kind.name, diags) {
                             continue;
                         }
                         ParamValue::F32(*x as f32)
@@ -603,7 +608,10 @@ fn check_cascades_match_layers(
     }
 }
 
+/// Whether `x` lies in the parameter's range; a schema without one still has its type's,
+/// so that no value is clamped or made infinite when it is stored.
 fn in_range(
+    ty: ParamType,
     range: Option<(f64, f64)>,
     x: f64,
     span: crate::source::Span,
@@ -611,6 +619,12 @@ fn in_range(
     kind: &str,
     diags: &mut Diagnostics,
 ) -> bool {
+    let range = range.or(match ty {
+        ParamType::U32 => Some((0.0, f64::from(u32::MAX))),
+        ParamType::I32 => Some((f64::from(i32::MIN), f64::from(i32::MAX))),
+        ParamType::F32 => Some((-f64::from(f32::MAX), f64::from(f32::MAX))),
+        _ => None,
+    });
     match range {
         Some((lo, hi)) if x < lo || x > hi => {
             diags.push(
@@ -662,7 +676,11 @@ fn generic_param(
             diags.push(Diagnostic::error(
                 "param-range",
                 span,
-                format!("parameter `{}` does not fit its type", p.name.value),
+                format!(
+                    "parameter `{}` {}",
+                    p.name.value,
+                    does_not_fit(&p.value.value)
+                ),
             ));
             None
         }
@@ -678,9 +696,9 @@ pub fn generic_literal_value(literal: &ParamLiteral) -> Option<ParamValue> {
         ParamLiteral::Bool(b) => ParamValue::Bool(*b),
         ParamLiteral::Int(x) if *x >= 0 && *x <= i64::from(u32::MAX) => ParamValue::U32(*x as u32),
         ParamLiteral::Int(x) if *x < 0 && *x >= i64::from(i32::MIN) => ParamValue::I32(*x as i32),
-        ParamLiteral::Float(x) => ParamValue::F32(*x as f32),
+        ParamLiteral::Float(x) => ParamValue::F32(as_f32(*x)?),
         ParamLiteral::Vector(v) if (2..=4).contains(&v.len()) => {
-            ParamValue::Vec(v.iter().map(|x| *x as f32).collect())
+            ParamValue::Vec(v.iter().map(|x| as_f32(*x)).collect::<Option<_>>()?)
         }
         ParamLiteral::Typed(ParamType::U32, x)
             if x.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(x) =>
@@ -692,9 +710,34 @@ pub fn generic_literal_value(literal: &ParamLiteral) -> Option<ParamValue> {
         {
             ParamValue::I32(*x as i32)
         }
-        ParamLiteral::Typed(ParamType::F32, x) => ParamValue::F32(*x as f32),
+        ParamLiteral::Typed(ParamType::F32, x) => ParamValue::F32(as_f32(*x)?),
         _ => return None,
     })
+}
+
+/// `x` as an f32, if it is one: finite, and not so large that narrowing makes it infinite
+/// (JSON has no infinity, and a shader may assume finite floats).
+fn as_f32(x: f64) -> Option<f32> {
+    let narrowed = x as f32;
+    narrowed.is_finite().then_some(narrowed)
+}
+
+/// Why a literal that is a number does not fit its type, for `param-range`.
+fn does_not_fit(literal: &ParamLiteral) -> String {
+    let too_large_for_f32 = |x: &f64| as_f32(*x).is_none();
+    match literal {
+        ParamLiteral::Float(x) | ParamLiteral::Typed(ParamType::F32, x) if too_large_for_f32(x) => {
+            format!("is {x:e}, which does not fit in an f32 (at most ±3.4028235e38)")
+        }
+        ParamLiteral::Vector(v) if v.iter().any(too_large_for_f32) => {
+            let x = v
+                .iter()
+                .find(|x| too_large_for_f32(x))
+                .expect("one is too large");
+            format!("has the component {x:e}, which does not fit in an f32 (at most ±3.4028235e38)")
+        }
+        _ => "does not fit its type".into(),
+    }
 }
 
 fn check_slots(g: &ResolvedGraph, i: usize, kind: &KindSchema, diags: &mut Diagnostics) {

@@ -122,16 +122,21 @@ impl<'a> Lexer<'a> {
                 }
                 [b'/', b'*', ..] => self.block_comment()?,
                 [b'#', b'!', b'[', ..] => {
-                    // `#![enable(...)]` extensions: skipped, they change nothing here.
+                    // `#![enable(...)]` extensions: skipped, they change nothing here. One
+                    // ends on its own line, so a missing `]` is reported there rather than
+                    // at whatever `]` comes next in the file.
                     let start = self.pos;
-                    match rest.iter().position(|&c| c == b']') {
+                    let line = &rest[..rest.iter().position(|&c| c == b'\n').unwrap_or(rest.len())];
+                    match attribute_end(line) {
                         Some(end) => self.pos += end + 1,
                         None => {
+                            let shown = line.trim_ascii_end().len().max(3);
                             return Err(Diagnostic::error(
                                 "syntax",
-                                self.span(start, start + 3),
+                                self.span(start, start + shown),
                                 "unterminated `#![...]` attribute",
-                            ));
+                            )
+                            .with_hint("close it on the same line: `#![enable(implicit_some)]`"));
                         }
                     }
                 }
@@ -286,10 +291,7 @@ impl<'a> Lexer<'a> {
                 .filter(|&c| c != '_')
                 .collect();
             let negative = self.bytes[start] == b'-';
-            return match i64::from_str_radix(&digits, radix) {
-                Ok(v) => Ok(Token::Int(if negative { -v } else { v })),
-                Err(_) => Err(self.bad_number(start)),
-            };
+            return self.integer(start, &digits, radix, negative);
         }
         let mut is_float = false;
         while let Some(&c) = self.bytes.get(self.pos) {
@@ -323,13 +325,36 @@ impl<'a> Lexer<'a> {
                 .map(Token::Float)
                 .map_err(|_| self.bad_number(start))
         } else {
-            match literal.parse::<i64>() {
-                Ok(v) => Ok(Token::Int(v)),
-                Err(_) if literal.trim_start_matches(['-', '+']).bytes().all(|b| b.is_ascii_digit()) => {
-                    Err(Diagnostic::error("number-too-large", self.span(start, self.pos), "integer does not fit in 64 bits")
-                        .with_hint("sizes and counts in graph files are far smaller than this; check for a typo"))
-                }
-                Err(_) => Err(self.bad_number(start)),
+            let negative = literal.starts_with('-');
+            let digits = literal.trim_start_matches(['-', '+']);
+            self.integer(start, digits, 10, negative)
+        }
+    }
+
+    /// A signed 64-bit integer from its digits, the same way in every radix: the magnitude is
+    /// read as u64, so `-0x8000_0000_0000_0000` is `i64::MIN` as `-9223372036854775808` is.
+    fn integer(&self, start: usize, digits: &str, radix: u32, negative: bool) -> LexResult<Token> {
+        if digits.is_empty() || !digits.chars().all(|c| c.is_digit(radix)) {
+            return Err(self.bad_number(start));
+        }
+        let magnitude = u64::from_str_radix(digits, radix).ok();
+        let value = magnitude.and_then(|m| {
+            if negative {
+                0i64.checked_sub_unsigned(m)
+            } else {
+                i64::try_from(m).ok()
+            }
+        });
+        match value {
+            Some(v) => Ok(Token::Int(v)),
+            None => {
+                let why = if magnitude.is_some() {
+                    "integer is outside the signed 64-bit range of graph files, -2^63 to 2^63-1"
+                } else {
+                    "integer does not fit in 64 bits"
+                };
+                Err(Diagnostic::error("number-too-large", self.span(start, self.pos), why)
+                    .with_hint("sizes and counts in graph files are far smaller than this; check for a typo"))
             }
         }
     }
@@ -341,6 +366,21 @@ impl<'a> Lexer<'a> {
             "invalid number",
         )
     }
+}
+
+/// In a line that starts with `#![`, the index of the `]` that closes it: the first one
+/// outside parentheses.
+fn attribute_end(line: &[u8]) -> Option<usize> {
+    let mut depth = 0usize;
+    for (i, &c) in line.iter().enumerate().skip(3) {
+        match c {
+            b'(' => depth += 1,
+            b')' => depth = depth.saturating_sub(1),
+            b']' if depth == 0 => return Some(i),
+            _ => {}
+        }
+    }
+    None
 }
 
 fn is_ident_start(c: char) -> bool {
