@@ -10,6 +10,7 @@ pub mod lifetimes;
 pub mod physical;
 pub mod resolve;
 pub mod schedule;
+pub mod texture_rules;
 pub mod usage;
 pub mod validate;
 

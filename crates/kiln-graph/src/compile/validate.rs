@@ -30,6 +30,7 @@ pub fn validate(
     diags: &mut Diagnostics,
 ) -> Vec<Vec<(String, ParamValue)>> {
     let mut params = Vec::with_capacity(g.pass_count());
+    super::texture_rules::check(g, sizes, diags);
     for (i, pass) in g.passes.iter().enumerate() {
         let desc = &g.desc.passes[i];
         for a in &pass.accesses {
