@@ -266,21 +266,10 @@ impl ShaderLibrary {
             return false;
         }
         let path = module_file(module);
-        let text = match self.read(&path) {
-            Ok(file) => file.text.clone(),
-            Err(e) => {
-                let refusal = Refusal::of(&e, "missing-import");
-                let hint = refusal.hint.unwrap_or(
-                    "an import names a file below the shader folder: `common::color` is `common/color.wgsl`",
-                );
-                diags.push(
-                    ShaderDiagnostic::error(
-                        refusal.code,
-                        at_import,
-                        format!("cannot import `{module}`: `{path}`: {}", refusal.why),
-                    )
-                    .with_hint(hint),
-                );
+        let text = match self.read_import(module, at_import.clone()) {
+            Ok(text) => text,
+            Err(d) => {
+                diags.push(*d);
                 return false;
             }
         };
@@ -342,6 +331,59 @@ impl ShaderLibrary {
                 false
             }
         }
+    }
+
+    /// The text of the file `module` names, or the error at the `#import` (`at_import`).
+    fn read_import(
+        &mut self,
+        module: &str,
+        at_import: ShaderSpan,
+    ) -> Result<String, Box<ShaderDiagnostic>> {
+        let path = module_file(module);
+        match self.read(&path) {
+            Ok(file) => Ok(file.text.clone()),
+            Err(e) => {
+                let refusal = Refusal::of(&e, "missing-import");
+                let hint = refusal.hint.unwrap_or(
+                    "an import names a file below the shader folder: `common::color` is `common/color.wgsl`",
+                );
+                Err(Box::new(
+                    ShaderDiagnostic::error(
+                        refusal.code,
+                        at_import,
+                        format!("cannot import `{module}`: `{path}`: {}", refusal.why),
+                    )
+                    .with_hint(hint),
+                ))
+            }
+        }
+    }
+
+    /// Every file the shader at `path` imports, directly or not, read with the same checks
+    /// as a shader (inside the folder, regular files, size limit) but not composed: the
+    /// import half of `kiln compile`'s path checks. Each file is visited once.
+    pub fn check_import_paths(&mut self, path: &str) -> Vec<ShaderDiagnostic> {
+        let mut diags = Vec::new();
+        let mut seen: Vec<String> = vec![path.to_string()];
+        let mut stack = vec![path.to_string()];
+        while let Some(importer) = stack.pop() {
+            let Some(text) = self.texts.get(&importer).map(|f| f.text.clone()) else {
+                continue;
+            };
+            for module in imported_modules(&text) {
+                let file = module_file(&module);
+                if seen.contains(&file) {
+                    continue;
+                }
+                seen.push(file.clone());
+                let at_import = ShaderSpan::new(&importer, import_span(&text, &module));
+                match self.read_import(&module, at_import) {
+                    Ok(_) => stack.push(file),
+                    Err(d) => diags.push(*d),
+                }
+            }
+        }
+        diags
     }
 
     /// Run the composer, turning a panic inside it into an error (and a fresh composer, as

@@ -135,10 +135,13 @@ fn an_import_through_a_symlink_out_of_the_folder_is_refused_at_the_import() {
     std::os::unix::fs::symlink(&outside.0, folder.0.join("lib")).unwrap();
     let shader = "#import lib::evil::thing\n@fragment fn main() -> @location(0) vec4<f32> { return thing(); }\n";
     std::fs::write(folder.0.join("p.wgsl"), shader).unwrap();
-    let c = check_in(&folder, &pass("p.wgsl"), 1 << 20, false);
-    let d = c.one("path-outside-root");
-    let (file, line, _) = c.at(d.span.unwrap());
-    assert!(file.ends_with("p.wgsl"), "{file}");
-    assert_eq!(line, 1);
-    assert!(!c.render().contains("SECRET-CONTENTS"));
+    // The full check and the paths-only check of `kiln compile` agree.
+    for paths_only in [false, true] {
+        let c = check_in(&folder, &pass("p.wgsl"), 1 << 20, paths_only);
+        let d = c.one("path-outside-root");
+        let (file, line, column) = c.at(d.span.unwrap());
+        assert!(file.ends_with("p.wgsl"), "{file}");
+        assert_eq!((line, column), (1, 9), "paths only: {paths_only}");
+        assert!(!c.render().contains("SECRET-CONTENTS"));
+    }
 }

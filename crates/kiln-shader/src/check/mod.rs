@@ -148,8 +148,9 @@ pub fn check_pass(
 }
 
 /// The path checks alone, for every generic pass of `desc`: what `kiln compile` runs, so
-/// that no plan names a shader path `kiln validate` would refuse. Shaders are read (inside
-/// the library's folder, within its size limit) but not composed. Only the errors are
+/// that no plan names a shader path `kiln validate` would refuse. Shaders and the files
+/// they import are read (inside the library's folder, within its size limit) but not
+/// composed. Only the errors are
 /// reported: a shader not written yet (`missing-shader`) is `validate`'s warning, and the
 /// plan is still good for every other pass.
 pub fn check_shader_paths(
@@ -160,8 +161,15 @@ pub fn check_shader_paths(
 ) {
     let mut found = Vec::new();
     for pass in &desc.passes {
-        if let Some(stage) = generic_stage(pass) {
-            locate_shader(pass, stage, library, &mut found);
+        if let Some(stage) = generic_stage(pass)
+            && let Some(path) = locate_shader(pass, stage, library, &mut found)
+        {
+            for d in library.check_import_paths(&path) {
+                // A file imported by several shaders is reported once.
+                if !found.contains(&d) {
+                    found.push(d);
+                }
+            }
         }
     }
     for d in found.iter().filter(|d| d.is_error()) {
