@@ -15,8 +15,9 @@ pub mod report;
 pub mod source;
 pub mod syntax;
 
+pub use compile::scenes::validate_for_all_scenes;
 pub use compile::schedule::ScheduleStrategy;
-pub use compile::{CompileOptions, LimitsProfile, compile, validate_for_all_scenes};
+pub use compile::{CompileOptions, LimitsProfile, compile};
 pub use compose::{
     FsLoader, GraphLoader, LoadOptions, load_graph, load_graph_with, parse_graph_text,
 };

@@ -16,8 +16,15 @@ pub struct CulledPass {
 pub struct CullResult {
     pub alive: Vec<bool>,
     pub culled: Vec<CulledPass>,
-    /// Optional reads dropped because nothing writes the resource this frame.
+    /// Optional reads dropped because nothing writes the resource this frame, sorted, so
+    /// that [`is_dropped`] is a binary search: a graph may drop tens
+    /// of thousands of reads.
     pub dropped: Vec<(PassIndex, ResourceId)>,
+}
+
+/// Whether pass `p`'s read of `r` was dropped; `dropped` is sorted.
+pub fn is_dropped(dropped: &[(PassIndex, ResourceId)], p: PassIndex, r: ResourceId) -> bool {
+    dropped.binary_search(&(p, r)).is_ok()
 }
 
 pub fn cull(
@@ -70,6 +77,8 @@ pub fn cull(
             }
         }
     }
+    dropped.sort_unstable();
+    dropped.dedup();
     // Keep what the output and the side effects need.
     let mut needed = vec![false; n];
     let mut stack: Vec<usize> = Vec::new();
@@ -90,10 +99,11 @@ pub fn cull(
             if e.keeps_alive
                 && alive[from]
                 && !needed[from]
-                && !dropped.contains(&(
+                && !is_dropped(
+                    &dropped,
                     PassIndex(p as u32),
                     e.resource.unwrap_or(ResourceId(u32::MAX)),
-                ))
+                )
             {
                 needed[from] = true;
                 stack.push(from);

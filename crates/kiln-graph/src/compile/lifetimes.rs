@@ -16,7 +16,7 @@ impl Lifetime {
     }
 }
 
-/// `None` for resources no kept pass uses. Imported and history resources live for the
+/// `None` for resources no kept pass uses; `dropped` (sorted) reads are no use. Imported and history resources live for the
 /// whole frame: their contents exist before the first pass and after the last.
 pub fn lifetimes(
     g: &ResolvedGraph,
@@ -27,7 +27,7 @@ pub fn lifetimes(
     for (step, p) in order.iter().enumerate() {
         let step = step as u32;
         for a in &g.passes[p.index()].accesses {
-            if dropped.contains(&(*p, a.resource)) {
+            if super::cull::is_dropped(dropped, *p, a.resource) {
                 continue;
             }
             let l = out[a.resource.index()].get_or_insert(Lifetime {

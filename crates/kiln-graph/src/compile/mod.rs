@@ -9,6 +9,7 @@ pub mod heap;
 pub mod lifetimes;
 pub mod physical;
 pub mod resolve;
+pub mod scenes;
 pub mod schedule;
 pub mod texture_rules;
 pub mod usage;
@@ -16,7 +17,7 @@ pub mod validate;
 
 use crate::desc::{GraphDesc, Origin};
 use crate::diagnostic::{Diagnostic, Diagnostics};
-use crate::features::{SceneFeature, SceneFeatures};
+use crate::features::SceneFeatures;
 use crate::plan::{Memory, Plan, PlannedPass, PlannedResource, ResourceShape, Stats};
 use extent::ResourceSize;
 use heap::{HEAP_ALIGNMENT, HeapItem, align_up};
@@ -107,6 +108,28 @@ pub fn compile_timed(
     diags: &mut Diagnostics,
     times: &mut StageTimes,
 ) -> Option<Plan> {
+    let front = front(desc, options, diags, times)?;
+    let culled = cull_for_scene(&front, options.features, diags, times)?;
+    back(&front, options, &culled, diags, times)
+}
+
+/// What the stages before culling find. None of it depends on the scene's features, so
+/// [`validate_for_all_scenes`] computes it once for every scene.
+pub(crate) struct Front<'d> {
+    g: resolve::ResolvedGraph<'d>,
+    sizes: Vec<ResourceSize>,
+    params: Vec<Vec<(String, validate::ParamValue)>>,
+    dg: deps::DepGraph,
+}
+
+/// Resolve, sizes, validate and dependencies; `None` when any of them (or parsing) found
+/// an error.
+pub(crate) fn front<'d>(
+    desc: &'d GraphDesc,
+    options: &CompileOptions,
+    diags: &mut Diagnostics,
+    times: &mut StageTimes,
+) -> Option<Front<'d>> {
     let limits = options.limits.limits();
     let g = times.run("resolve", || resolve::resolve(desc, diags));
     let sizes = times.run("sizes", || {
@@ -123,8 +146,26 @@ pub fn compile_timed(
         .into_iter()
         .map(|s| s.expect("sizes are valid when there are no errors"))
         .collect();
-    let topo = dg.topo.clone().expect("no cycle when there are no errors");
-    let culled = times.run("cull", || cull::cull(&g, &dg, &topo, options.features));
+    Some(Front {
+        g,
+        sizes,
+        params,
+        dg,
+    })
+}
+
+/// Culling for one scene, and the one error it can cause: nothing left writes the output.
+/// The stages after it report nothing a scene could change (read-back names aside).
+pub(crate) fn cull_for_scene(
+    front: &Front,
+    features: SceneFeatures,
+    diags: &mut Diagnostics,
+    times: &mut StageTimes,
+) -> Option<cull::CullResult> {
+    let (g, dg) = (&front.g, &front.dg);
+    let desc = g.desc;
+    let topo = dg.topo.as_ref().expect("no cycle when there are no errors");
+    let culled = times.run("cull", || cull::cull(g, dg, topo, features));
     let output = g.output?;
     if !dg
         .users
@@ -146,6 +187,18 @@ pub fn compile_timed(
         });
         return None;
     }
+    Some(culled)
+}
+
+/// Schedule, lifetimes, usages, aliasing and the plan.
+fn back(
+    front: &Front,
+    options: &CompileOptions,
+    culled: &cull::CullResult,
+    diags: &mut Diagnostics,
+    times: &mut StageTimes,
+) -> Option<Plan> {
+    let (g, dg, sizes) = (&front.g, &front.dg, &front.sizes);
     let aligned: Vec<u64> = (0..g.resource_count())
         .map(|r| {
             if g.origins[r] == Origin::Transient {
@@ -155,23 +208,23 @@ pub fn compile_timed(
             }
         })
         .collect();
-    let read_back = read_back_resources(&g, options, diags);
+    let read_back = read_back_resources(g, options, diags);
     let plan_lifetimes = |order: &[PassIndex]| {
-        let mut l = lifetimes::lifetimes(&g, order, &culled.dropped);
+        let mut l = lifetimes::lifetimes(g, order, &culled.dropped);
         keep_to_the_end(&read_back, order.len(), &mut l);
         l
     };
     let plan_peak = |order: &[PassIndex]| {
         let l = plan_lifetimes(order);
-        heap::lower_bound(&transient_items(&g, &aligned, &l))
+        heap::lower_bound(&transient_items(g, &aligned, &l))
     };
     let scheduled = times.run("schedule", || {
-        schedule::schedule(&g, &dg, &culled, options.schedule, &aligned, &plan_peak)
+        schedule::schedule(g, dg, culled, options.schedule, &aligned, &plan_peak)
     });
     let order = scheduled.order;
     let lifetimes = times.run("lifetimes", || plan_lifetimes(&order));
     let mut usage = times.run("usages", || {
-        usage::derive(&g, &order, &culled.dropped, &lifetimes)
+        usage::derive(g, &order, &culled.dropped, &lifetimes)
     });
     let read_back: Vec<ResourceId> = read_back
         .into_iter()
@@ -189,7 +242,7 @@ pub fn compile_timed(
             used
         })
         .collect();
-    allow_read_back(&g, &read_back, &mut usage);
+    allow_read_back(g, &read_back, &mut usage);
     if diags.has_errors() {
         return None;
     }
@@ -203,12 +256,12 @@ pub fn compile_timed(
     let edges = dg.edges.len();
     Some(times.run("aliasing+plan", || {
         assemble(
-            &g,
+            g,
             options,
-            &sizes,
+            sizes,
             &aligned,
-            params,
-            &culled,
+            front.params.clone(),
+            culled,
             &order,
             scheduled.choice,
             &lifetimes,
@@ -374,14 +427,15 @@ fn assemble(
                 slots: g.passes[p.index()]
                     .slots
                     .iter()
-                    .filter(|(_, r)| !culled.dropped.contains(&(p, *r)))
+                    .filter(|(_, r)| !cull::is_dropped(&culled.dropped, p, *r))
                     .map(|(s, r)| (s.clone(), g.name_of(*r)))
                     .collect(),
-                defaulted: culled
-                    .dropped
+                // In the order the pass declares its reads.
+                defaulted: g.passes[p.index()]
+                    .accesses
                     .iter()
-                    .filter(|(q, _)| *q == p)
-                    .map(|(_, r)| g.name_of(*r))
+                    .filter(|a| cull::is_dropped(&culled.dropped, p, a.resource))
+                    .map(|a| g.name_of(a.resource))
                     .collect(),
                 accesses: std::mem::take(&mut usage.accesses[step]),
                 transitions: std::mem::take(&mut usage.transitions[step]),
@@ -508,48 +562,6 @@ fn allow_read_back(
             if access.store == Some(usage::Store::Discard) {
                 access.store = Some(usage::Store::Store);
             }
-        }
-    }
-}
-
-/// Check a graph for every scene it could meet: compile it with every feature on (which
-/// checks every pass), then once for each combination of scene features, so that a frame
-/// that breaks only for some scenes (its output culled, say) is reported too. Each distinct
-/// problem is reported once, with the first feature set that shows it.
-pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &mut Diagnostics) {
-    let all = CompileOptions {
-        limits,
-        ..CompileOptions::default()
-    };
-    if compile(desc, &all, diags).is_none() {
-        return;
-    }
-    let mut seen: Vec<(&'static str, String)> = Vec::new();
-    let count = SceneFeature::ALL.len();
-    for mask in 0u32..(1 << count) {
-        let features: SceneFeatures = SceneFeature::ALL
-            .into_iter()
-            .enumerate()
-            .filter(|(i, _)| mask & (1 << i) != 0)
-            .map(|(_, f)| f)
-            .collect();
-        let mut scene_diags = Diagnostics::default();
-        compile(
-            desc,
-            &CompileOptions {
-                features,
-                ..all.clone()
-            },
-            &mut scene_diags,
-        );
-        for mut d in scene_diags.items.into_iter().filter(|d| d.is_error()) {
-            let key = (d.code, d.message.clone());
-            if seen.contains(&key) {
-                continue;
-            }
-            seen.push(key);
-            d.message = format!("{} (for a scene with features: {features})", d.message);
-            diags.push(d);
         }
     }
 }

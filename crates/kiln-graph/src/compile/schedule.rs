@@ -7,9 +7,8 @@
 
 use super::cull::CullResult;
 use super::deps::DepGraph;
-use super::resolve::{PassIndex, ResolvedGraph, ResourceId};
+use super::resolve::{PassIndex, ResolvedGraph};
 use serde::Serialize;
-use std::collections::HashSet;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -98,14 +97,13 @@ fn min_memory(
 ) -> Vec<PassIndex> {
     let n = g.pass_count();
     let alive = &culled.alive;
-    let dropped: HashSet<(PassIndex, ResourceId)> = culled.dropped.iter().copied().collect();
+    let dropped = &culled.dropped;
     let uses = |p: usize| {
-        let dropped = &dropped;
         g.passes[p]
             .accesses
             .iter()
             .map(|a| a.resource)
-            .filter(move |r| !dropped.contains(&(PassIndex(p as u32), *r)))
+            .filter(move |r| !super::cull::is_dropped(dropped, PassIndex(p as u32), *r))
     };
     let mut indegree = vec![0u32; n];
     for e in dg.edges.iter().filter(|e| e.orders) {

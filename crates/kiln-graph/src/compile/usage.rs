@@ -201,7 +201,7 @@ pub fn derive(
             g.passes[p.index()]
                 .accesses
                 .iter()
-                .filter(|a| !dropped.contains(&(p, a.resource)))
+                .filter(|a| !super::cull::is_dropped(dropped, p, a.resource))
                 .copied(),
         );
         kept[begin..].sort_by_key(|a| a.resource);
