@@ -9,13 +9,15 @@ pub mod heap;
 pub mod lifetimes;
 pub mod physical;
 pub mod resolve;
+pub mod scenes;
 pub mod schedule;
+pub mod texture_rules;
 pub mod usage;
 pub mod validate;
 
 use crate::desc::{GraphDesc, Origin};
 use crate::diagnostic::{Diagnostic, Diagnostics};
-use crate::features::{SceneFeature, SceneFeatures};
+use crate::features::SceneFeatures;
 use crate::plan::{Memory, Plan, PlannedPass, PlannedResource, ResourceShape, Stats};
 use extent::ResourceSize;
 use heap::{HEAP_ALIGNMENT, HeapItem, align_up};
@@ -106,6 +108,28 @@ pub fn compile_timed(
     diags: &mut Diagnostics,
     times: &mut StageTimes,
 ) -> Option<Plan> {
+    let front = front(desc, options, diags, times)?;
+    let culled = cull_for_scene(&front, options.features, diags, times)?;
+    back(&front, options, &culled, diags, times)
+}
+
+/// What the stages before culling find. None of it depends on the scene's features, so
+/// [`validate_for_all_scenes`] computes it once for every scene.
+pub(crate) struct Front<'d> {
+    g: resolve::ResolvedGraph<'d>,
+    sizes: Vec<ResourceSize>,
+    params: Vec<Vec<(String, validate::ParamValue)>>,
+    dg: deps::DepGraph,
+}
+
+/// Resolve, sizes, validate and dependencies; `None` when any of them (or parsing) found
+/// an error.
+pub(crate) fn front<'d>(
+    desc: &'d GraphDesc,
+    options: &CompileOptions,
+    diags: &mut Diagnostics,
+    times: &mut StageTimes,
+) -> Option<Front<'d>> {
     let limits = options.limits.limits();
     let g = times.run("resolve", || resolve::resolve(desc, diags));
     let sizes = times.run("sizes", || {
@@ -122,8 +146,26 @@ pub fn compile_timed(
         .into_iter()
         .map(|s| s.expect("sizes are valid when there are no errors"))
         .collect();
-    let topo = dg.topo.clone().expect("no cycle when there are no errors");
-    let culled = times.run("cull", || cull::cull(&g, &dg, &topo, options.features));
+    Some(Front {
+        g,
+        sizes,
+        params,
+        dg,
+    })
+}
+
+/// Culling for one scene, and the one error it can cause: nothing left writes the output.
+/// The stages after it report nothing a scene could change (read-back names aside).
+pub(crate) fn cull_for_scene(
+    front: &Front,
+    features: SceneFeatures,
+    diags: &mut Diagnostics,
+    times: &mut StageTimes,
+) -> Option<cull::CullResult> {
+    let (g, dg) = (&front.g, &front.dg);
+    let desc = g.desc;
+    let topo = dg.topo.as_ref().expect("no cycle when there are no errors");
+    let culled = times.run("cull", || cull::cull(g, dg, topo, features));
     let output = g.output?;
     if !dg
         .users
@@ -145,6 +187,18 @@ pub fn compile_timed(
         });
         return None;
     }
+    Some(culled)
+}
+
+/// Schedule, lifetimes, usages, aliasing and the plan.
+fn back(
+    front: &Front,
+    options: &CompileOptions,
+    culled: &cull::CullResult,
+    diags: &mut Diagnostics,
+    times: &mut StageTimes,
+) -> Option<Plan> {
+    let (g, dg, sizes) = (&front.g, &front.dg, &front.sizes);
     let aligned: Vec<u64> = (0..g.resource_count())
         .map(|r| {
             if g.origins[r] == Origin::Transient {
@@ -154,16 +208,41 @@ pub fn compile_timed(
             }
         })
         .collect();
-    let order = times.run("schedule", || {
-        schedule::schedule(&g, &dg, &culled.alive, options.schedule, &aligned)
+    let read_back = read_back_resources(g, options, diags);
+    let plan_lifetimes = |order: &[PassIndex]| {
+        let mut l = lifetimes::lifetimes(g, order, &culled.dropped);
+        keep_to_the_end(&read_back, order.len(), &mut l);
+        l
+    };
+    let plan_peak = |order: &[PassIndex]| {
+        let l = plan_lifetimes(order);
+        heap::lower_bound(&transient_items(g, &aligned, &l))
+    };
+    let scheduled = times.run("schedule", || {
+        schedule::schedule(g, dg, culled, options.schedule, &aligned, &plan_peak)
     });
-    let mut lifetimes = times.run("lifetimes", || {
-        lifetimes::lifetimes(&g, &order, &culled.dropped)
-    });
+    let order = scheduled.order;
+    let lifetimes = times.run("lifetimes", || plan_lifetimes(&order));
     let mut usage = times.run("usages", || {
-        usage::derive(&g, &order, &culled.dropped, &lifetimes)
+        usage::derive(g, &order, &culled.dropped, &lifetimes)
     });
-    keep_for_read_back(&g, options, order.len(), &mut lifetimes, &mut usage, diags);
+    let read_back: Vec<ResourceId> = read_back
+        .into_iter()
+        .filter(|&r| {
+            let used = lifetimes[r.index()].is_some();
+            if !used {
+                diags.push(Diagnostic::global(
+                    "read-back",
+                    format!(
+                        "cannot read back `{}`: no pass kept for this scene uses it",
+                        g.resource_name(r)
+                    ),
+                ));
+            }
+            used
+        })
+        .collect();
+    allow_read_back(g, &read_back, &mut usage);
     if diags.has_errors() {
         return None;
     }
@@ -177,7 +256,17 @@ pub fn compile_timed(
     let edges = dg.edges.len();
     Some(times.run("aliasing+plan", || {
         assemble(
-            &g, options, &sizes, &aligned, params, &culled, &order, &lifetimes, usage, edges,
+            g,
+            options,
+            sizes,
+            &aligned,
+            front.params.clone(),
+            culled,
+            &order,
+            scheduled.choice,
+            &lifetimes,
+            usage,
+            edges,
         )
     }))
 }
@@ -191,6 +280,7 @@ fn assemble(
     mut params: Vec<Vec<(String, validate::ParamValue)>>,
     culled: &cull::CullResult,
     order: &[PassIndex],
+    schedule_choice: Option<schedule::ScheduleChoice>,
     lifetimes: &[Option<lifetimes::Lifetime>],
     mut usage: usage::UsageResult,
     edge_count: usize,
@@ -206,13 +296,7 @@ fn assemble(
         .collect();
 
     // Heap placement over every transient.
-    let items: Vec<HeapItem> = transients
-        .iter()
-        .map(|r| HeapItem {
-            bytes: aligned[r.index()],
-            life: lifetimes[r.index()].expect("used"),
-        })
-        .collect();
+    let items = transient_items(g, aligned, lifetimes);
     let (heap_offsets, heap_bytes) = heap::place(&items);
     let lower_bound_bytes = heap::lower_bound(&items);
     let naive_bytes: u64 = items.iter().map(|i| i.bytes).sum();
@@ -343,14 +427,15 @@ fn assemble(
                 slots: g.passes[p.index()]
                     .slots
                     .iter()
-                    .filter(|(_, r)| !culled.dropped.contains(&(p, *r)))
+                    .filter(|(_, r)| !cull::is_dropped(&culled.dropped, p, *r))
                     .map(|(s, r)| (s.clone(), g.name_of(*r)))
                     .collect(),
-                defaulted: culled
-                    .dropped
+                // In the order the pass declares its reads.
+                defaulted: g.passes[p.index()]
+                    .accesses
                     .iter()
-                    .filter(|(q, _)| *q == p)
-                    .map(|(_, r)| g.name_of(*r))
+                    .filter(|a| cull::is_dropped(&culled.dropped, p, a.resource))
+                    .map(|a| g.name_of(a.resource))
                     .collect(),
                 accesses: std::mem::take(&mut usage.accesses[step]),
                 transitions: std::mem::take(&mut usage.transitions[step]),
@@ -379,6 +464,7 @@ fn assemble(
         features: options.features.iter().map(|f| f.cli_name()).collect(),
         limits: options.limits.name().to_string(),
         schedule: options.schedule,
+        schedule_choice,
         passes,
         culled: culled.culled.clone(),
         resources,
@@ -395,93 +481,87 @@ fn assemble(
     }
 }
 
-/// Extend each read-back resource to the end of the frame and let it be copied from.
-fn keep_for_read_back(
+/// Every used transient with its aligned size and lifetime, in resource order: what heap
+/// placement and its lower bound work on.
+fn transient_items(
+    g: &resolve::ResolvedGraph,
+    aligned: &[u64],
+    lifetimes: &[Option<lifetimes::Lifetime>],
+) -> Vec<HeapItem> {
+    (0..g.resource_count())
+        .filter(|&r| g.origins[r] == Origin::Transient)
+        .filter_map(|r| {
+            lifetimes[r].map(|life| HeapItem {
+                bytes: aligned[r],
+                life,
+            })
+        })
+        .collect()
+}
+
+/// The resources named by `options.read_back`; each unknown name is a `read-back` error.
+fn read_back_resources(
     g: &resolve::ResolvedGraph,
     options: &CompileOptions,
-    steps: usize,
-    lifetimes: &mut [Option<lifetimes::Lifetime>],
-    usage: &mut usage::UsageResult,
     diags: &mut Diagnostics,
-) {
+) -> Vec<ResourceId> {
+    let mut out = Vec::new();
     for name in &options.read_back {
-        let Some(r) = g
+        match g
             .desc
             .resources
             .iter()
             .position(|x| *x.name.value == **name)
-        else {
-            let names = g.desc.resources.iter().map(|x| x.name.value.as_ref());
-            let hint = crate::diagnostic::did_you_mean(name, names)
-                .map(|h| format!("; {h}"))
-                .unwrap_or_default();
-            diags.push(Diagnostic::global(
-                "read-back",
-                format!("cannot read back `{name}`: the graph has no such resource{hint}"),
-            ));
-            continue;
-        };
-        let Some(life) = lifetimes[r].as_mut() else {
-            diags.push(Diagnostic::global(
-                "read-back",
-                format!("cannot read back `{name}`: no pass kept for this scene uses it"),
-            ));
-            continue;
-        };
-        life.last = steps.saturating_sub(1) as u32;
-        usage.usages[r] |= usage::COPY_SRC;
-        usage.transient_attachment[r] = false;
-        for access in usage
-            .accesses
-            .iter_mut()
-            .flatten()
-            .filter(|a| *a.resource == **name)
         {
-            if access.store == Some(usage::Store::Discard) {
-                access.store = Some(usage::Store::Store);
+            Some(r) => out.push(ResourceId(r as u32)),
+            None => {
+                let names = g.desc.resources.iter().map(|x| x.name.value.as_ref());
+                let hint = crate::diagnostic::did_you_mean(name, names)
+                    .map(|h| format!("; {h}"))
+                    .unwrap_or_default();
+                diags.push(Diagnostic::global(
+                    "read-back",
+                    format!("cannot read back `{name}`: the graph has no such resource{hint}"),
+                ));
             }
+        }
+    }
+    out
+}
+
+/// Read-back resources live to the end of the frame, so the caller can copy them after the
+/// last pass. Part of the lifetimes the schedule is judged on, like every other lifetime.
+fn keep_to_the_end(
+    read_back: &[ResourceId],
+    steps: usize,
+    lifetimes: &mut [Option<lifetimes::Lifetime>],
+) {
+    for r in read_back {
+        if let Some(life) = lifetimes[r.index()].as_mut() {
+            life.last = steps.saturating_sub(1) as u32;
         }
     }
 }
 
-/// Check a graph for every scene it could meet: compile it with every feature on (which
-/// checks every pass), then once for each combination of scene features, so that a frame
-/// that breaks only for some scenes (its output culled, say) is reported too. Each distinct
-/// problem is reported once, with the first feature set that shows it.
-pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &mut Diagnostics) {
-    let all = CompileOptions {
-        limits,
-        ..CompileOptions::default()
-    };
-    if compile(desc, &all, diags).is_none() {
-        return;
-    }
-    let mut seen: Vec<(&'static str, String)> = Vec::new();
-    let count = SceneFeature::ALL.len();
-    for mask in 0u32..(1 << count) {
-        let features: SceneFeatures = SceneFeature::ALL
-            .into_iter()
-            .enumerate()
-            .filter(|(i, _)| mask & (1 << i) != 0)
-            .map(|(_, f)| f)
-            .collect();
-        let mut scene_diags = Diagnostics::default();
-        compile(
-            desc,
-            &CompileOptions {
-                features,
-                ..all.clone()
-            },
-            &mut scene_diags,
-        );
-        for mut d in scene_diags.items.into_iter().filter(|d| d.is_error()) {
-            let key = (d.code, d.message.clone());
-            if seen.contains(&key) {
-                continue;
+/// Let each read-back resource be copied from, and keep its contents past its last pass.
+fn allow_read_back(
+    g: &resolve::ResolvedGraph,
+    read_back: &[ResourceId],
+    usage: &mut usage::UsageResult,
+) {
+    for &r in read_back {
+        usage.usages[r.index()] |= usage::COPY_SRC;
+        usage.transient_attachment[r.index()] = false;
+        let name = g.resource_name(r);
+        for access in usage
+            .accesses
+            .iter_mut()
+            .flatten()
+            .filter(|a| *a.resource == *name)
+        {
+            if access.store == Some(usage::Store::Discard) {
+                access.store = Some(usage::Store::Store);
             }
-            seen.push(key);
-            d.message = format!("{} (for a scene with features: {features})", d.message);
-            diags.push(d);
         }
     }
 }
