@@ -29,6 +29,10 @@ const FILES: &[(&str, &str)] = &[
         "scene/sky.wgsl",
         include_str!("../../../shaders/scene/sky.wgsl"),
     ),
+    (
+        "scene/prefilter.wgsl",
+        include_str!("../../../shaders/scene/prefilter.wgsl"),
+    ),
 ];
 
 /// A wgpu module for one of the scene shaders. They are tested to compose and validate, so

@@ -16,7 +16,9 @@
 //! Run with `--nocapture` to see the figures.
 
 use glam::DVec3;
-use kiln_graph::{CompileOptions, Diagnostics, FsLoader, Sources, compile, load_graph};
+use kiln_graph::{
+    CompileOptions, Diagnostics, FsLoader, LoadOptions, Sources, compile, load_graph_with,
+};
 use kiln_reference::brdf::{MIN_PERCEPTUAL_ROUGHNESS, Material, brdf_cos};
 use kiln_reference::camera::Pinhole;
 use kiln_reference::exposure::{ev100_incident, exposure_from_ev100};
@@ -196,7 +198,14 @@ fn render(case: &Case) -> Frame {
         std::fs::write(&path, text).unwrap();
         path
     };
-    let desc = load_graph(&graph, &mut FsLoader, &mut sources, &mut diags).unwrap();
+    // The variant lives in a temporary folder and extends the shipped graph: its reads are
+    // allowed anywhere below the file system's root, which holds both.
+    let options = LoadOptions {
+        root: Some(PathBuf::from("/")),
+        ..LoadOptions::default()
+    };
+    let desc = load_graph_with(&graph, &mut FsLoader, &options, &mut sources, &mut diags)
+        .unwrap_or_else(|| panic!("{diags:#?}"));
     let options = CompileOptions {
         width: WIDTH,
         height: HEIGHT,

@@ -153,13 +153,13 @@ pub const SPECULAR_LEVELS: usize = 6;
 
 /// The narrowest level 0 of the specular chain: its level 2 (roughness 0.4, a lobe about
 /// 20° wide) then still has 5.6° texels.
-const CHAIN_MIN_WIDTH: u32 = 256;
+pub const CHAIN_MIN_WIDTH: u32 = 256;
 
 /// GGX samples per texel of prefiltered level k (index k - 1). Filtered importance
 /// sampling (Křivánek and Colbert 2008) reads each from the box mip whose texels match the
 /// sample's share of the lobe, so few samples give a smooth result; the narrow lobes of the
 /// large first levels need fewest, and those levels hold most of the texels.
-const SAMPLES: [u32; SPECULAR_LEVELS - 1] = [16, 32, 48, 48, 48];
+pub const SAMPLES: [u32; SPECULAR_LEVELS - 1] = [16, 32, 48, 48, 48];
 
 fn radical_inverse(mut bits: u32) -> f32 {
     bits = bits.reverse_bits();
@@ -234,24 +234,46 @@ fn prefilter(boxes: &[MipLevel], r: Vec3, alpha: f32, samples: u32) -> Vec3 {
     }
 }
 
-/// The specular chain: level 0 is the map itself, level k the map prefiltered for
-/// perceptual roughness k / (levels - 1), each half the size of the one before, read from
-/// `boxes`, the map's `mip_chain`. Rows are shared between the available threads.
-pub fn specular_chain(boxes: &[MipLevel]) -> Vec<MipLevel> {
+/// The size of level 0 of the specular chain and its number of levels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ChainShape {
+    pub width: u32,
+    pub height: u32,
+    pub levels: usize,
+}
+
+/// Level k is 2^k times coarser than the map: below CHAIN_MIN_WIDTH, the rough levels
+/// would have texels wider than their lobes, so a small map is enlarged first.
+pub fn chain_shape(boxes: &[MipLevel]) -> ChainShape {
     let count = SPECULAR_LEVELS.min(boxes.len());
-    // Level k is 2^k times coarser than the map: below CHAIN_MIN_WIDTH, the rough levels
-    // would have texels wider than their lobes, so a small map is enlarged first.
     let (bw, bh) = (boxes[0].width, boxes[0].height);
     let (w0, h0) = if bw < CHAIN_MIN_WIDTH {
         (CHAIN_MIN_WIDTH, (CHAIN_MIN_WIDTH * bh / bw.max(1)).max(1))
     } else {
         (bw, bh)
     };
-    let count = if (w0, h0) == (bw, bh) {
+    let levels = if (w0, h0) == (bw, bh) {
         count
     } else {
         SPECULAR_LEVELS.min(w0.min(h0).ilog2() as usize + 1)
     };
+    ChainShape {
+        width: w0,
+        height: h0,
+        levels,
+    }
+}
+
+/// The specular chain: level 0 is the map itself, level k the map prefiltered for
+/// perceptual roughness k / (levels - 1), each half the size of the one before, read from
+/// `boxes`, the map's `mip_chain`. Rows are shared between the available threads.
+pub fn specular_chain(boxes: &[MipLevel]) -> Vec<MipLevel> {
+    let ChainShape {
+        width: w0,
+        height: h0,
+        levels: count,
+    } = chain_shape(boxes);
+    let (bw, bh) = (boxes[0].width, boxes[0].height);
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut levels = Vec::with_capacity(count);
     for k in 0..count {

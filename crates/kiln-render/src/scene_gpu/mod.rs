@@ -10,6 +10,7 @@ pub mod bytes;
 pub mod edit;
 pub mod ibl;
 pub mod ibl_cache;
+pub mod ibl_gpu;
 pub mod instances;
 pub mod lights;
 pub mod materials;

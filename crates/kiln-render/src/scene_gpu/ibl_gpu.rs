@@ -1,0 +1,172 @@
+//! The specular chain prefiltered on the GPU: the same method as `ibl::specular_chain`
+//! (`shaders/scene/prefilter.wgsl`), one compute dispatch per level, written straight into
+//! the mip levels of the texture the forward pass samples.
+
+use super::ibl::{ChainShape, MipLevel, SAMPLES, chain_shape};
+use super::textures::f32_to_f16;
+use wgpu::util::DeviceExt;
+
+fn half_texels(level: &MipLevel) -> Vec<u8> {
+    let mut bytes = Vec::with_capacity(level.rgb.len() * 8);
+    for t in &level.rgb {
+        for c in [t[0], t[1], t[2], 1.0] {
+            bytes.extend_from_slice(&f32_to_f16(c).to_le_bytes());
+        }
+    }
+    bytes
+}
+
+/// The box mips as one filterable Rgba16Float texture with a level per mip.
+fn upload_boxes(device: &wgpu::Device, queue: &wgpu::Queue, boxes: &[MipLevel]) -> wgpu::Texture {
+    let bytes: Vec<u8> = boxes.iter().flat_map(half_texels).collect();
+    device.create_texture_with_data(
+        queue,
+        &wgpu::TextureDescriptor {
+            label: Some("environment box mips"),
+            size: wgpu::Extent3d {
+                width: boxes[0].width,
+                height: boxes[0].height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: boxes.len() as u32,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba16Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        &bytes,
+    )
+}
+
+/// The specular chain of `boxes` (the map's `mip_chain`) as an Rgba16Float texture with
+/// one mip per level, and its level count. The work is submitted, not waited for.
+pub fn specular_chain(
+    gpu: (&wgpu::Device, &wgpu::Queue),
+    module: &wgpu::ShaderModule,
+    boxes: &[MipLevel],
+) -> (wgpu::Texture, u32) {
+    let (device, queue) = gpu;
+    let ChainShape {
+        width,
+        height,
+        levels,
+    } = chain_shape(boxes);
+    let source = upload_boxes(device, queue, boxes);
+    let source_view = source.create_view(&Default::default());
+    let chain = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("environment"),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: levels as u32,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba16Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::STORAGE_BINDING
+            | wgpu::TextureUsages::COPY_DST
+            | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    // Wrap in u, clamp in v, trilinear: as the CPU chain reads the box mips.
+    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("environment box mips"),
+        address_mode_u: wgpu::AddressMode::Repeat,
+        address_mode_v: wgpu::AddressMode::ClampToEdge,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        mipmap_filter: wgpu::MipmapFilterMode::Linear,
+        ..Default::default()
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("specular prefilter"),
+        layout: None,
+        module,
+        entry_point: Some("main"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let layout = pipeline.get_bind_group_layout(0);
+    let texel_solid_angle =
+        4.0 * std::f32::consts::PI / (boxes[0].width as f32 * boxes[0].height as f32);
+    let enlarged = (width, height) != (boxes[0].width, boxes[0].height);
+    if !enlarged {
+        queue.write_texture(
+            chain.as_image_copy(),
+            &half_texels(&boxes[0]),
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(width * 8),
+                rows_per_image: Some(height),
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+    let mut encoder = device.create_command_encoder(&Default::default());
+    // Uniforms and groups live until the encoder is submitted.
+    let mut keep = Vec::new();
+    for k in 0..levels {
+        if k == 0 && !enlarged {
+            continue;
+        }
+        let perceptual = k as f32 / (levels - 1).max(1) as f32;
+        let mut b = super::bytes::Bytes::default();
+        b.f32s(&[perceptual * perceptual])
+            .u32s(&[if k == 0 { 0 } else { SAMPLES[k - 1] }])
+            .f32s(&[texel_solid_angle, (boxes.len() - 1) as f32])
+            .u32s(&[u32::from(k > 0), 0, 0, 0]);
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("prefilter"),
+            contents: &b.0,
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let target = chain.create_view(&wgpu::TextureViewDescriptor {
+            base_mip_level: k as u32,
+            mip_level_count: Some(1),
+            ..Default::default()
+        });
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("prefilter"),
+            layout: &layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&source_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&target),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: uniform.as_entire_binding(),
+                },
+            ],
+        });
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("specular prefilter"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            let (w, h) = ((width >> k).max(1), (height >> k).max(1));
+            pass.dispatch_workgroups(w.div_ceil(8), h.div_ceil(8), 1);
+        }
+        keep.push((uniform, group));
+    }
+    queue.submit([encoder.finish()]);
+    (chain, levels as u32)
+}
