@@ -92,7 +92,7 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         Err(e) => return fail(2, e),
     };
     eprintln!("adapter: {}", gpu.describe());
-    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let gpu_scene = GpuScene::new(&gpu, &scene);
     let inputs = ExecutorInputs {
         scene: Some(&gpu_scene),
         shaders,

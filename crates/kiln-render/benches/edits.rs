@@ -71,7 +71,7 @@ struct Live {
 
 impl Live {
     fn new(gpu: Gpu, scene: Scene, graph: &str) -> Live {
-        let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+        let gpu_scene = GpuScene::new(&gpu, &scene);
         let tonemap = std::fs::read_to_string(root().join("shaders/tonemap.wgsl")).unwrap();
         let mut live = Live {
             gpu,
@@ -204,12 +204,7 @@ fn add_lamp(live: &mut Live) -> bool {
     live.scene.update_world_transforms().unwrap();
     let outcome = live
         .gpu_scene
-        .apply(
-            &live.gpu.device,
-            &live.gpu.queue,
-            &live.scene,
-            &SceneEdit::Entities,
-        )
+        .apply(&live.gpu, &live.scene, &SceneEdit::Entities)
         .unwrap();
     outcome.replan
 }
@@ -218,12 +213,7 @@ fn remove_lamp(live: &mut Live) -> bool {
     let last = live.scene.entities.len() - 1;
     live.scene.remove_entity(last).unwrap();
     live.gpu_scene
-        .apply(
-            &live.gpu.device,
-            &live.gpu.queue,
-            &live.scene,
-            &SceneEdit::Entities,
-        )
+        .apply(&live.gpu, &live.scene, &SceneEdit::Entities)
         .unwrap()
         .replan
 }
@@ -292,12 +282,7 @@ fn benches(c: &mut Criterion) {
                 glam::Mat4::from_translation(glam::Vec3::new(x, 1.25, -6.0));
             l.scene.update_world_transforms().unwrap();
             l.gpu_scene
-                .apply(
-                    &l.gpu.device,
-                    &l.gpu.queue,
-                    &l.scene,
-                    &SceneEdit::Transform(pillar),
-                )
+                .apply(&l.gpu, &l.scene, &SceneEdit::Transform(pillar))
                 .unwrap();
         },
         &mut |_, _| {},

@@ -1,6 +1,8 @@
-//! The CPU cost of preparing image-based lighting when a scene with an environment map is
-//! uploaded: `cargo bench -p kiln-render --bench ibl`. `prepared again` is what a second
-//! scene with the same map pays: the cache's lookup, a hash of the map's texels.
+//! The cost of preparing image-based lighting when a scene with an environment map is
+//! uploaded: `cargo bench -p kiln-render --bench ibl`. The specular chain is measured on
+//! the CPU (the reference, `ibl::specular_chain`) and on the GPU (what uploads use,
+//! `ibl_gpu`), up to the GPU finishing. `prepared again` is what a second scene with the
+//! same map pays: the cache's lookup, a hash of the map's texels.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kiln_render::scene_gpu::ibl::{irradiance_map, mip_chain, specular_chain};
@@ -28,13 +30,33 @@ fn benches(c: &mut Criterion) {
     group.bench_function(format!("specular chain {label}"), |b| {
         b.iter(|| black_box(specular_chain(&boxes)))
     });
-    let before = ibl_cache::preparations();
-    black_box(ibl_cache::prepare(map));
+    let gpu = kiln_render::Gpu::headless().expect("a GPU adapter");
+    let module = gpu
+        .modules
+        .scene(&gpu.device, "scene/prefilter.wgsl")
+        .expect("the prefilter shader");
+    group.bench_function(
+        format!("specular chain on {} {label}", gpu.info.name),
+        |b| {
+            b.iter(|| {
+                let (chain, _) = kiln_render::scene_gpu::ibl_gpu::specular_chain(
+                    (&gpu.device, &gpu.queue),
+                    &module,
+                    &boxes,
+                );
+                // Until the GPU has finished: the chain is usable then.
+                let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+                black_box(chain)
+            })
+        },
+    );
+    let before = gpu.environments.preparations();
+    black_box(ibl_cache::prepare(&gpu, map).unwrap());
     group.bench_function(format!("prepared again {label}"), |b| {
-        b.iter(|| black_box(ibl_cache::prepare(map)))
+        b.iter(|| black_box(ibl_cache::prepare(&gpu, map).unwrap()))
     });
     assert_eq!(
-        ibl_cache::preparations(),
+        gpu.environments.preparations(),
         before + 1,
         "later scenes with the map hit the cache"
     );

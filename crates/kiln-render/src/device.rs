@@ -15,6 +15,8 @@ pub struct Gpu {
     pub modules: crate::module_cache::ModuleCache,
     /// Errors no scope captured, and the device's loss.
     pub health: crate::device_health::DeviceHealth,
+    /// Image-based lighting prepared on this device, by environment map.
+    pub environments: crate::scene_gpu::ibl_cache::EnvironmentCache,
 }
 
 #[derive(Debug)]
@@ -103,6 +105,7 @@ impl Gpu {
             timestamps,
             modules: Default::default(),
             health,
+            environments: Default::default(),
         })
     }
 

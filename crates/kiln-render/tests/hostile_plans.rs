@@ -199,7 +199,7 @@ fn textures_past_the_device_limits_are_listed_before_anything_is_made() {
     })
     .unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"));
     let scene = kiln_scene::load(&root().join("assets/scenes/courtyard.scene.ron")).unwrap();
-    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let gpu_scene = GpuScene::new(&gpu, &scene);
     let (plan, shaders) = minimal_plan(&gpu_scene, &scene);
     let inputs = ExecutorInputs {
         scene: Some(&gpu_scene),
@@ -224,7 +224,7 @@ fn textures_past_the_device_limits_are_listed_before_anything_is_made() {
 fn a_plan_wgpu_refuses_is_a_typed_error_not_a_panic() {
     let gpu = gpu();
     let scene = kiln_scene::load(&root().join("assets/scenes/courtyard.scene.ron")).unwrap();
-    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let gpu_scene = GpuScene::new(&gpu, &scene);
     let (mut plan, shaders) = minimal_plan(&gpu_scene, &scene);
     // Not one the compiler makes: the depth buffer as a 3D texture, which wgpu does not
     // allow for depth formats.

@@ -96,10 +96,17 @@ fn compare(width: u32, height: u32) {
         .unwrap_or_else(|e| panic!("{e}"));
     let (chain, levels) = ibl_gpu::specular_chain((&gpu.device, &gpu.queue), &module, &boxes);
     assert_eq!(levels as usize, cpu.len());
-    assert_eq!((chain.width(), chain.height()), (cpu[0].width, cpu[0].height));
+    assert_eq!(
+        (chain.width(), chain.height()),
+        (cpu[0].width, cpu[0].height)
+    );
     for (k, level) in cpu.iter().enumerate() {
         let (mean, worst) = level_error(&gpu, &chain, k as u32, &level.rgb);
-        println!("{width}x{height} level {k}: mean {:.4}%, worst {:.3}%", mean * 100.0, worst * 100.0);
+        println!(
+            "{width}x{height} level {k}: mean {:.4}%, worst {:.3}%",
+            mean * 100.0,
+            worst * 100.0
+        );
         // Half-float box mips against f32 ones, and the filtering hardware's 8-bit
         // interpolation weights: a fraction of a percent on average.
         assert!(mean < 5e-3, "level {k}: mean error {mean}");
@@ -124,7 +131,10 @@ fn the_comparison_catches_a_wrong_roughness() {
     let gpu = gpu();
     let boxes = mip_chain(&patch_map(512, 256));
     let cpu = specular_chain(&boxes);
-    let module = gpu.modules.scene(&gpu.device, "scene/prefilter.wgsl").unwrap();
+    let module = gpu
+        .modules
+        .scene(&gpu.device, "scene/prefilter.wgsl")
+        .unwrap();
     let (chain, _) = ibl_gpu::specular_chain((&gpu.device, &gpu.queue), &module, &boxes);
     // Level 2 of the GPU chain against a CPU level 2 computed at level 3's roughness is not
     // available directly; compare level 1 of the GPU chain with the CPU's level 1 made blurry

@@ -80,7 +80,7 @@ fn every_implementation_reads_exactly_the_parameters_its_schema_declares() {
     let gpu = gpu();
     let minimal = std::fs::read_to_string(root().join("graphs/minimal.graph.ron")).unwrap();
     let scene = kiln_scene::load(&root().join("assets/scenes/helmets.scene.ron")).unwrap();
-    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let gpu_scene = GpuScene::new(&gpu, &scene);
     let blit_copy = r#"Graph(name: "b", output: "ldr", resources: {
         "src": Texture(format: Rgba8Unorm, size: Fixed(16, 8), origin: Imported),
         "mid": Texture(format: Rgba8Unorm, size: Output),
@@ -144,7 +144,7 @@ fn the_prepass_writes_view_space_normals_that_match_a_ray_cast() {
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("ball.scene.ron"), BALL).unwrap();
     let scene = kiln_scene::load(&dir.join("ball.scene.ron")).unwrap();
-    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let gpu_scene = GpuScene::new(&gpu, &scene);
     let graph = std::fs::read_to_string(root().join("graphs/minimal.graph.ron"))
         .unwrap()
         .replace(

@@ -217,7 +217,7 @@ fn render(case: &Case) -> Frame {
     let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
     let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
     let gpu = gpu();
-    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let gpu_scene = GpuScene::new(&gpu, &scene);
     let inputs = ExecutorInputs {
         scene: Some(&gpu_scene),
         shaders,

@@ -67,7 +67,7 @@ fn swung(view: &FrameView, degrees: f32) -> FrameView {
 fn two_views_of_one_scene_keep_their_own_cameras() {
     let gpu = gpu();
     let scene = load_scene("courtyard.scene.ron");
-    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let gpu_scene = GpuScene::new(&gpu, &scene);
     let mut wide = executor(&gpu, &scene, &gpu_scene, (320, 180));
     let mut small = executor(&gpu, &scene, &gpu_scene, (160, 120));
     let wide_view = FrameView::of_scene(&gpu_scene, 320, 180);
@@ -98,7 +98,7 @@ fn a_moved_camera_renders_what_a_fresh_executor_renders_from_there() {
     let gpu = gpu();
     for name in ["courtyard.scene.ron", "helmets.scene.ron"] {
         let scene = load_scene(name);
-        let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+        let gpu_scene = GpuScene::new(&gpu, &scene);
         let start = FrameView::of_scene(&gpu_scene, 240, 160);
         let mut moved = swung(&start, 150.0);
         moved.world_from_view =
@@ -137,7 +137,7 @@ fn a_moved_camera_renders_what_a_fresh_executor_renders_from_there() {
 fn a_view_at_another_size_than_the_plan_is_refused() {
     let gpu = gpu();
     let scene = load_scene("courtyard.scene.ron");
-    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let gpu_scene = GpuScene::new(&gpu, &scene);
     let mut exec = executor(&gpu, &scene, &gpu_scene, (64, 32));
     let view = FrameView::of_scene(&gpu_scene, 65, 32);
     let err = exec.render(&gpu, Some(&gpu_scene), &view).unwrap_err();
@@ -153,11 +153,11 @@ fn a_view_at_another_size_than_the_plan_is_refused() {
 fn a_second_scene_with_the_same_map_reuses_its_image_based_lighting() {
     let gpu = gpu();
     let scene = load_scene("helmets.scene.ron");
-    let first = GpuScene::new(&gpu.device, &gpu.queue, &scene);
-    let before = kiln_render::scene_gpu::ibl_cache::preparations();
-    let second = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let first = GpuScene::new(&gpu, &scene);
+    let before = gpu.environments.preparations();
+    let second = GpuScene::new(&gpu, &scene);
     assert_eq!(
-        kiln_render::scene_gpu::ibl_cache::preparations(),
+        gpu.environments.preparations(),
         before,
         "the map was prepared again"
     );
@@ -167,9 +167,6 @@ fn a_second_scene_with_the_same_map_reuses_its_image_based_lighting() {
     if let Some(kiln_scene::environment::Environment::Map(m)) = &mut other.environment {
         m.rgb[0][0] += 1.0;
     }
-    let _third = GpuScene::new(&gpu.device, &gpu.queue, &other);
-    assert_eq!(
-        kiln_render::scene_gpu::ibl_cache::preparations(),
-        before + 1
-    );
+    let _third = GpuScene::new(&gpu, &other);
+    assert_eq!(gpu.environments.preparations(), before + 1);
 }

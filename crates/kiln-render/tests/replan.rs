@@ -33,7 +33,7 @@ impl Rig {
     fn new() -> Rig {
         let gpu = gpu();
         let scene = kiln_scene::load(&root().join("assets/scenes/courtyard.scene.ron")).unwrap();
-        let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+        let gpu_scene = GpuScene::new(&gpu, &scene);
         Rig {
             gpu,
             scene,

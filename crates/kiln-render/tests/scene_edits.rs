@@ -341,14 +341,14 @@ fn every_edit_renders_what_the_edited_file_renders() {
         let base = (case.base)();
         let mut live = load_text(&dir, "live.scene.ron", &base);
         let edited = load_text(&dir, "edited.scene.ron", &(case.edit)(&base));
-        let mut live_gpu = GpuScene::new(&gpu.device, &gpu.queue, &live);
+        let mut live_gpu = GpuScene::new(&gpu, &live);
         let mut live_exec = executor(&gpu, &live, &live_gpu);
         let before = frame(&gpu, &mut live_exec, &live_gpu);
 
         let mut replanned = false;
         for edit in (case.change)(&mut live, &edited) {
             let outcome = live_gpu
-                .apply(&gpu.device, &gpu.queue, &live, &edit)
+                .apply(&gpu, &live, &edit)
                 .unwrap_or_else(|e| panic!("{}: {e}", case.name));
             replanned |= outcome.replan;
         }
@@ -364,7 +364,7 @@ fn every_edit_renders_what_the_edited_file_renders() {
         }
         let after = frame(&gpu, &mut live_exec, &live_gpu);
 
-        let edited_gpu = GpuScene::new(&gpu.device, &gpu.queue, &edited);
+        let edited_gpu = GpuScene::new(&gpu, &edited);
         let mut edited_exec = executor(&gpu, &edited, &edited_gpu);
         let want = frame(&gpu, &mut edited_exec, &edited_gpu);
 
@@ -401,34 +401,28 @@ fn edits_naming_what_is_not_there_are_errors() {
     let dir = std::env::temp_dir().join(format!("kiln-scene-edits-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut scene = load_text(&dir, "s.scene.ron", SUNLIT);
-    let mut gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let mut gpu_scene = GpuScene::new(&gpu, &scene);
     for edit in [
         SceneEdit::Transform(99),
         SceneEdit::Light(5),
         SceneEdit::Material(3),
     ] {
-        let err = gpu_scene
-            .apply(&gpu.device, &gpu.queue, &scene, &edit)
-            .unwrap_err();
+        let err = gpu_scene.apply(&gpu, &scene, &edit).unwrap_err();
         assert!(err.to_string().contains("has no"), "{err}");
     }
     // Entities removed without telling the GPU copy: a transform edit is refused rather
     // than writing rows for the wrong entities.
     scene.remove_entity(1).unwrap();
     let err = gpu_scene
-        .apply(&gpu.device, &gpu.queue, &scene, &SceneEdit::Transform(0))
+        .apply(&gpu, &scene, &SceneEdit::Transform(0))
         .unwrap_err();
     assert!(err.to_string().contains("SceneEdit::Entities"), "{err}");
-    assert!(
-        gpu_scene
-            .apply(&gpu.device, &gpu.queue, &scene, &SceneEdit::Entities)
-            .is_ok()
-    );
+    assert!(gpu_scene.apply(&gpu, &scene, &SceneEdit::Entities).is_ok());
     // Meshes removed from a live scene: refused.
     scene.meshes.clear();
     scene.entities.iter_mut().for_each(|e| e.mesh = None);
     let err = gpu_scene
-        .apply(&gpu.device, &gpu.queue, &scene, &SceneEdit::Entities)
+        .apply(&gpu, &scene, &SceneEdit::Entities)
         .unwrap_err();
     assert!(err.to_string().contains("meshes"), "{err}");
 }
@@ -447,21 +441,15 @@ fn adding_fog_or_clouds_asks_for_a_re_plan() {
             "\n    fog: Fog(density: 0.02),\n    clouds: Clouds(),\n)",
         ),
     );
-    let mut gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let mut gpu_scene = GpuScene::new(&gpu, &scene);
     scene.fog = foggy.fog;
-    let outcome = gpu_scene
-        .apply(&gpu.device, &gpu.queue, &scene, &SceneEdit::Volumes)
-        .unwrap();
+    let outcome = gpu_scene.apply(&gpu, &scene, &SceneEdit::Volumes).unwrap();
     assert!(outcome.replan);
     assert!(outcome.features.has(kiln_graph::SceneFeature::Fog));
     scene.clouds = foggy.clouds;
-    let outcome = gpu_scene
-        .apply(&gpu.device, &gpu.queue, &scene, &SceneEdit::Volumes)
-        .unwrap();
+    let outcome = gpu_scene.apply(&gpu, &scene, &SceneEdit::Volumes).unwrap();
     assert!(outcome.replan && outcome.features.has(kiln_graph::SceneFeature::Clouds));
     // Nothing changed since: no re-plan.
-    let outcome = gpu_scene
-        .apply(&gpu.device, &gpu.queue, &scene, &SceneEdit::Volumes)
-        .unwrap();
+    let outcome = gpu_scene.apply(&gpu, &scene, &SceneEdit::Volumes).unwrap();
     assert!(!outcome.replan);
 }

@@ -52,7 +52,7 @@ fn close(a: Vec4, b: Vec4) -> bool {
 fn a_generic_pass_sees_the_frames_view_and_the_scenes_lights() {
     let gpu = Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"));
     let scene = kiln_scene::load(&root().join("assets/scenes/courtyard.scene.ron")).unwrap();
-    let gpu_scene = GpuScene::new(&gpu.device, &gpu.queue, &scene);
+    let gpu_scene = GpuScene::new(&gpu, &scene);
 
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();

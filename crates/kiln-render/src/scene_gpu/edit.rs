@@ -89,11 +89,11 @@ impl GpuScene {
     /// Follow one edit of `scene`, the document this scene was uploaded from.
     pub fn apply(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
+        gpu: &crate::Gpu,
         scene: &Scene,
         edit: &SceneEdit,
     ) -> Result<EditOutcome, EditError> {
+        let (device, queue) = (&gpu.device, &gpu.queue);
         if *edit != SceneEdit::Entities && scene.entities.len() != self.row_of_entity.len() {
             return Err(EditError::EntitiesChanged);
         }
@@ -121,7 +121,7 @@ impl GpuScene {
                 );
             }
             SceneEdit::Camera => self.camera = scene_camera(scene),
-            SceneEdit::Environment => self.follow_environment(device, queue, scene),
+            SceneEdit::Environment => self.follow_environment(gpu, scene),
             // Nothing of the volumes is on the GPU yet; only the features can change.
             SceneEdit::Volumes => {}
             SceneEdit::Entities => self.follow_entities(device, queue, scene)?,
@@ -188,18 +188,20 @@ impl GpuScene {
         self.light_table = table;
     }
 
-    fn follow_environment(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
+    fn follow_environment(&mut self, gpu: &crate::Gpu, scene: &Scene) {
         self.sky = sky_of(scene);
+        let queue = &gpu.queue;
         match &scene.environment {
             Some(Environment::Map(m)) => {
-                let prepared = super::ibl_cache::prepare(m);
+                let prepared = super::ibl_cache::prepare(gpu, m)
+                    .expect("the built-in prefilter shader is tested to compose");
                 match &mut self.environment {
                     // The same texels: only the intensity and rotation change.
                     Some(e) if std::sync::Arc::ptr_eq(&e.source, &prepared) => {
                         e.intensity = m.intensity;
                         e.rotation = m.rotation;
                     }
-                    _ => self.environment = Some(super::upload_environment(device, queue, m)),
+                    _ => self.environment = Some(super::upload_environment(gpu, m)),
                 }
             }
             _ => self.environment = None,

@@ -215,22 +215,15 @@ fn scene_camera(scene: &Scene) -> SceneCamera {
     }
 }
 
-fn upload_environment(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    map: &EnvironmentMap,
-) -> GpuEnvironment {
-    let prepared = ibl_cache::prepare(map);
+fn upload_environment(gpu: &crate::Gpu, map: &EnvironmentMap) -> GpuEnvironment {
+    let prepared =
+        ibl_cache::prepare(gpu, map).expect("the built-in prefilter shader is tested to compose");
     GpuEnvironment {
-        view: textures::environment(device, queue, &prepared.specular),
+        view: prepared.specular.clone(),
         intensity: map.intensity,
         rotation: map.rotation,
-        irradiance: textures::environment(
-            device,
-            queue,
-            std::slice::from_ref(&prepared.irradiance),
-        ),
-        mip_levels: prepared.specular.len() as u32,
+        irradiance: prepared.irradiance.clone(),
+        mip_levels: prepared.levels,
         source: prepared,
     }
 }
@@ -258,7 +251,8 @@ fn sky_of(scene: &Scene) -> kiln_scene::environment::Sky {
 }
 
 impl GpuScene {
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) -> GpuScene {
+    pub fn new(gpu: &crate::Gpu, scene: &Scene) -> GpuScene {
+        let (device, queue) = (&gpu.device, &gpu.queue);
         let frame_layout = frame_layout(device);
         let material_layout = material_layout(device);
 
@@ -313,7 +307,7 @@ impl GpuScene {
         let ambient = lights::ambient(light_table.sun, scene.environment.as_ref(), exposure);
 
         let environment = match &scene.environment {
-            Some(Environment::Map(m)) => Some(upload_environment(device, queue, m)),
+            Some(Environment::Map(m)) => Some(upload_environment(gpu, m)),
             _ => None,
         };
         let ibl = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
