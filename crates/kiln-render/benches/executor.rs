@@ -44,7 +44,7 @@ fn rig(gpu: &Gpu, graph: &Path, scene: &str) -> Rig {
     let plan = compile(&desc, &options, &mut diags).expect("plan");
     let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
     let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
-    let scene = GpuScene::new(&gpu, &scene);
+    let scene = GpuScene::new(gpu, &scene);
     let inputs = ExecutorInputs {
         scene: Some(&scene),
         shaders,

@@ -40,7 +40,7 @@ fn run(gpu: &Gpu, desc: &kiln_graph::desc::GraphDesc, scene: &str, read_back: &[
     let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
     let shaders = GenericShaders::load(desc, &mut library, &mut sources, &mut diags);
     assert!(!diags.has_errors(), "{:#?}", diags.items);
-    let gpu_scene = GpuScene::new(&gpu, &scene);
+    let gpu_scene = GpuScene::new(gpu, &scene);
     let inputs = ExecutorInputs {
         scene: Some(&gpu_scene),
         shaders,

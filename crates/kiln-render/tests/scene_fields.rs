@@ -46,7 +46,7 @@ fn frame(gpu: &Gpu, graph: &str, scene: &str) -> Vec<u8> {
     let path = dir.join("s.scene.ron");
     std::fs::write(&path, scene).unwrap();
     let scene = kiln_scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
-    let gpu_scene = GpuScene::new(&gpu, &scene);
+    let gpu_scene = GpuScene::new(gpu, &scene);
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
     let desc = parse_graph_text("g.graph.ron", graph, &mut sources, &mut diags)
