@@ -4,8 +4,8 @@
 //! - `parameter`: the tone mapper's exposure: parse and compile the edited graph, check
 //!   its shaders (cached), re-plan the executor (the parameter block is rewritten in
 //!   place), record a frame;
-//! - `shader`: a constant of the tone mapper's WGSL: the shader library composes it again,
-//!   and the pass gets a new module and pipeline;
+//! - `shader`: a literal of the tone mapper's WGSL saved to disk: the shader library
+//!   forgets that file and composes it again, and the pass gets a new module and pipeline;
 //! - `structural`: the sky pass removed or put back;
 //! - `scene transform`: an entity moved: its instance row and box, then a frame;
 //! - `new light`: a point light added to a scene that has local lights (no re-plan);
@@ -22,7 +22,7 @@ use kiln_render::scene_gpu::GpuScene;
 use kiln_render::scene_gpu::edit::SceneEdit;
 use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
 use kiln_scene::scene::{Entity, Scene};
-use kiln_shader::{MemoryShaderFiles, ShaderLibrary};
+use kiln_shader::ShaderLibrary;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -33,32 +33,25 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// Every shader of `shaders/` in memory, so the benchmark can edit one.
-fn shader_files(tonemap: &str) -> MemoryShaderFiles {
-    let mut files = MemoryShaderFiles::new();
-    let dir = root().join("shaders");
-    let mut stack = vec![dir.clone()];
+/// A copy of `shaders/` in a temporary folder, so the benchmark can edit one file as an
+/// editor saves it.
+fn shader_copy() -> PathBuf {
+    let from = root().join("shaders");
+    let to = std::env::temp_dir().join(format!("kiln-bench-shaders-{}", std::process::id()));
+    let mut stack = vec![from.clone()];
     while let Some(d) = stack.pop() {
         for entry in std::fs::read_dir(&d).unwrap() {
             let path = entry.unwrap().path();
+            let target = to.join(path.strip_prefix(&from).unwrap());
             if path.is_dir() {
                 stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "wgsl") {
-                let rel = path
-                    .strip_prefix(&dir)
-                    .unwrap()
-                    .to_string_lossy()
-                    .replace('\\', "/");
-                let text = if rel == "tonemap.wgsl" {
-                    tonemap.to_string()
-                } else {
-                    std::fs::read_to_string(&path).unwrap()
-                };
-                files.insert(&rel, &text);
+            } else {
+                std::fs::create_dir_all(target.parent().unwrap()).unwrap();
+                std::fs::copy(&path, &target).unwrap();
             }
         }
     }
-    files
+    to
 }
 
 struct Live {
@@ -72,12 +65,11 @@ struct Live {
 impl Live {
     fn new(gpu: Gpu, scene: Scene, graph: &str) -> Live {
         let gpu_scene = GpuScene::new(&gpu, &scene);
-        let tonemap = std::fs::read_to_string(root().join("shaders/tonemap.wgsl")).unwrap();
         let mut live = Live {
             gpu,
             scene,
             gpu_scene,
-            library: ShaderLibrary::with_files(shader_files(&tonemap)),
+            library: ShaderLibrary::new(shader_copy()),
             exec: None,
         };
         live.replan(graph);
@@ -235,6 +227,8 @@ fn benches(c: &mut Criterion) {
     assert_eq!(live.exec.as_ref().unwrap().reuse.created, 0);
 
     let tonemap = std::fs::read_to_string(root().join("shaders/tonemap.wgsl")).unwrap();
+    let shaders = shader_copy();
+    live.library = ShaderLibrary::new(&shaders);
     let graph = text.clone();
     measure(
         c,
@@ -250,7 +244,8 @@ fn benches(c: &mut Criterion) {
                 ),
             );
             assert_ne!(edited, tonemap);
-            l.library = ShaderLibrary::with_files(shader_files(&edited));
+            std::fs::write(shaders.join("tonemap.wgsl"), edited).unwrap();
+            l.library.forget("tonemap.wgsl");
             l.replan(&graph);
         },
         &mut |_, _| {},

@@ -116,6 +116,50 @@ impl ShaderLibrary {
         self.composer = new_composer();
     }
 
+    /// Forget one edited file, so its next load reads it again: the file's text, the
+    /// module composed from it (and those importing it), and every shader whose imports
+    /// reach it. Everything else stays composed, so an editor that saves one shader pays
+    /// for that shader alone.
+    pub fn forget(&mut self, path: &str) {
+        let module = crate::module_path::file_module(path);
+        let affected: Vec<String> = self
+            .shaders
+            .keys()
+            .filter(|k| {
+                k.as_str() == path
+                    || module
+                        .as_deref()
+                        .is_some_and(|m| self.imports_reach(k, m, &mut Vec::new()))
+            })
+            .cloned()
+            .collect();
+        for k in affected {
+            self.shaders.remove(&k);
+        }
+        if let Some(m) = &module {
+            self.composer.remove_composable_module(m);
+        }
+        self.texts.remove(path);
+    }
+
+    /// Whether `file`'s imports, followed through the files read so far, reach `module`.
+    fn imports_reach(&self, file: &str, module: &str, seen: &mut Vec<String>) -> bool {
+        let Some(loaded) = self.texts.get(file) else {
+            return false;
+        };
+        imported_modules(&loaded.text).into_iter().any(|m| {
+            if m == module {
+                return true;
+            }
+            let next = crate::module_path::module_file(&m);
+            if seen.contains(&next) {
+                return false;
+            }
+            seen.push(next.clone());
+            self.imports_reach(&next, module, seen)
+        })
+    }
+
     /// Every `.wgsl` file of the library, relative to its root.
     pub fn shader_paths(&mut self) -> io::Result<Vec<String>> {
         self.files.list()
