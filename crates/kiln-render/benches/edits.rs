@@ -224,6 +224,9 @@ fn benches(c: &mut Criterion) {
         &mut |l, i| l.replan(if i % 2 == 0 { &b } else { &a }),
         &mut |_, _| {},
     );
+    // Whichever benchmarks ran, a parameter edit makes no pass anew.
+    live.replan(&exposed);
+    live.replan(&text);
     assert_eq!(live.exec.as_ref().unwrap().reuse.created, 0);
 
     let tonemap = std::fs::read_to_string(root().join("shaders/tonemap.wgsl")).unwrap();
