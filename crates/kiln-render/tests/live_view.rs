@@ -2,25 +2,12 @@
 //! their own cameras, and a moved camera renders what a fresh executor renders from there,
 //! so nothing of the first view (culling, cascade fits, draw order) stays frozen.
 
+mod support;
+
 use glam::{Mat4, Vec3};
-use kiln_graph::{CompileOptions, Diagnostics, FsLoader, Sources, compile, load_graph};
-use kiln_render::generic::GenericShaders;
-use kiln_render::readback::read_texture;
 use kiln_render::scene_gpu::GpuScene;
-use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
-use std::path::{Path, PathBuf};
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn gpu() -> Gpu {
-    Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"))
-}
-
-fn load_scene(name: &str) -> kiln_scene::scene::Scene {
-    kiln_scene::load(&root().join("assets/scenes").join(name)).unwrap_or_else(|e| panic!("{e}"))
-}
+use kiln_render::{Executor, FrameView, Gpu};
+use support::{gpu, ldr, shipped_graph, shipped_scene as load_scene};
 
 /// An executor for `minimal` at a size, for the scene's features.
 fn executor(
@@ -29,31 +16,12 @@ fn executor(
     gpu_scene: &GpuScene,
     size: (u32, u32),
 ) -> Executor {
-    let mut sources = Sources::new();
-    let mut diags = Diagnostics::default();
-    let graph = root().join("graphs/minimal.graph.ron");
-    let desc = load_graph(&graph, &mut FsLoader, &mut sources, &mut diags).expect("graph");
-    let options = CompileOptions {
-        width: size.0,
-        height: size.1,
-        features: scene.features(),
-        read_back: vec!["ldr".into()],
-        ..CompileOptions::default()
-    };
-    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
-    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
-    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
-    let inputs = ExecutorInputs {
-        scene: Some(gpu_scene),
-        shaders,
-    };
-    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn ldr(gpu: &Gpu, exec: &Executor) -> Vec<u8> {
-    read_texture(gpu, exec.texture("ldr").unwrap())
-        .unwrap()
-        .bytes
+    support::executor(
+        gpu,
+        &shipped_graph("minimal.graph.ron"),
+        Some((scene, gpu_scene)),
+        size,
+    )
 }
 
 /// The scene's camera swung about the vertical axis through the origin.

@@ -139,10 +139,12 @@ fn a_forward_parameter_is_taken_in_place_and_a_shadow_bias_makes_its_pass_anew()
     let reuse = replan(&mut rig, &text, &forward, (160, 96));
     assert_eq!((reuse.params_in_place, reuse.created), (1, 0), "{reuse:?}");
 
+    // A bias large enough to detach the shadows: the rasterizer state changes, so the pass
+    // is made anew. (The distance would not do: the courtyard's own `Shadows` sets it.)
     let bias = edit(
         &text,
         r#""max_distance": 60.0}"#,
-        r#""max_distance": 20.0, "depth_bias": 8.0}"#,
+        r#""max_distance": 60.0, "depth_bias": 60.0, "slope_bias": 60.0}"#,
     );
     let reuse = replan(&mut rig, &text, &bias, (160, 96));
     assert_eq!((reuse.params_in_place, reuse.created), (0, 1), "{reuse:?}");

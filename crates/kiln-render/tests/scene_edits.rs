@@ -3,68 +3,31 @@
 //! are deterministic). Each case also checks that the edit changed the frame, so a stale
 //! upload cannot pass, and that edits which change the scene's features ask for a re-plan.
 
-use kiln_graph::{CompileOptions, Diagnostics, FsLoader, Sources, compile, load_graph};
-use kiln_render::generic::GenericShaders;
-use kiln_render::readback::read_texture;
+mod support;
+
 use kiln_render::scene_gpu::GpuScene;
 use kiln_render::scene_gpu::edit::SceneEdit;
-use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
+use kiln_render::{Executor, FrameView, Gpu};
 use kiln_scene::scene::Scene;
-use std::path::{Path, PathBuf};
+use std::path::Path;
+use support::{courtyard_text as courtyard, differing, gpu, ldr, shipped_graph};
 
 const SIZE: (u32, u32) = (160, 96);
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn gpu() -> Gpu {
-    Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"))
-}
-
 fn executor(gpu: &Gpu, scene: &Scene, gpu_scene: &GpuScene) -> Executor {
-    let mut sources = Sources::new();
-    let mut diags = Diagnostics::default();
-    let graph = root().join("graphs/minimal.graph.ron");
-    let desc = load_graph(&graph, &mut FsLoader, &mut sources, &mut diags).expect("graph");
-    let options = CompileOptions {
-        width: SIZE.0,
-        height: SIZE.1,
-        features: scene.features(),
-        read_back: vec!["ldr".into()],
-        ..CompileOptions::default()
-    };
-    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
-    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
-    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
-    let inputs = ExecutorInputs {
-        scene: Some(gpu_scene),
-        shaders,
-    };
-    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
+    support::executor(
+        gpu,
+        &shipped_graph("minimal.graph.ron"),
+        Some((scene, gpu_scene)),
+        SIZE,
+    )
 }
 
 fn frame(gpu: &Gpu, exec: &mut Executor, scene: &GpuScene) -> Vec<u8> {
     let view = FrameView::of_scene(scene, SIZE.0, SIZE.1);
     exec.render(gpu, Some(scene), &view)
         .unwrap_or_else(|e| panic!("{e}"));
-    read_texture(gpu, exec.texture("ldr").unwrap())
-        .unwrap()
-        .bytes
-}
-
-/// The courtyard's text, with its texture path made absolute so a copy loads anywhere.
-fn courtyard() -> String {
-    let dir = root().join("assets/scenes");
-    std::fs::read_to_string(dir.join("courtyard.scene.ron"))
-        .unwrap()
-        .replace(
-            "\"textures/checker.png\"",
-            &format!(
-                "{:?}",
-                dir.join("textures/checker.png").display().to_string()
-            ),
-        )
+    ldr(gpu, exec)
 }
 
 /// A plane and a ball under a sun, with no local light.
@@ -368,26 +331,18 @@ fn every_edit_renders_what_the_edited_file_renders() {
         let mut edited_exec = executor(&gpu, &edited, &edited_gpu);
         let want = frame(&gpu, &mut edited_exec, &edited_gpu);
 
-        let changed = before
-            .chunks_exact(4)
-            .zip(after.chunks_exact(4))
-            .filter(|(a, b)| a != b)
-            .count();
-        let differing = after
-            .chunks_exact(4)
-            .zip(want.chunks_exact(4))
-            .filter(|(a, b)| a != b)
-            .count();
+        let changed = differing(&before, &after);
+        let off = differing(&after, &want);
         println!(
-            "{}: {changed} pixels changed by the edit, {differing} differ from the edited file",
+            "{}: {changed} pixels changed by the edit, {off} differ from the edited file",
             case.name
         );
         if changed == 0 {
             failures.push(format!("{}: the edit changed nothing on screen", case.name));
         }
-        if differing != 0 {
+        if off != 0 {
             failures.push(format!(
-                "{}: {differing} pixels differ from the edited file",
+                "{}: {off} pixels differ from the edited file",
                 case.name
             ));
         }

@@ -2,36 +2,14 @@
 //! scene and the graph both set it, the scene's value wins (`docs/scene-format.md`,
 //! "Shadows"). Frames are compared bit for bit on lavapipe.
 
-use kiln_graph::{CompileOptions, Diagnostics, Sources, compile, parse_graph_text};
-use kiln_render::generic::GenericShaders;
-use kiln_render::readback::read_texture;
+mod support;
+
 use kiln_render::scene_gpu::GpuScene;
-use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
-use std::path::{Path, PathBuf};
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn gpu() -> Gpu {
-    Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"))
-}
-
-fn courtyard() -> String {
-    let dir = root().join("assets/scenes");
-    std::fs::read_to_string(dir.join("courtyard.scene.ron"))
-        .unwrap()
-        .replace(
-            "\"textures/checker.png\"",
-            &format!(
-                "{:?}",
-                dir.join("textures/checker.png").display().to_string()
-            ),
-        )
-}
+use kiln_render::{FrameView, Gpu};
+use support::{courtyard_text as courtyard, differing, gpu, ldr, scene_from_text, shipped_graph};
 
 fn minimal() -> String {
-    std::fs::read_to_string(root().join("graphs/minimal.graph.ron")).unwrap()
+    shipped_graph("minimal.graph.ron")
 }
 
 fn replace(text: &str, from: &str, to: &str) -> String {
@@ -41,45 +19,13 @@ fn replace(text: &str, from: &str, to: &str) -> String {
 
 /// The frame of `graph` on `scene` at 160x96.
 fn frame(gpu: &Gpu, graph: &str, scene: &str) -> Vec<u8> {
-    let dir = std::env::temp_dir().join(format!("kiln-scene-fields-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("s.scene.ron");
-    std::fs::write(&path, scene).unwrap();
-    let scene = kiln_scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let scene = scene_from_text("scene-fields", "s.scene.ron", scene);
     let gpu_scene = GpuScene::new(gpu, &scene);
-    let mut sources = Sources::new();
-    let mut diags = Diagnostics::default();
-    let desc = parse_graph_text("g.graph.ron", graph, &mut sources, &mut diags)
-        .unwrap_or_else(|| panic!("{diags:#?}"));
-    let options = CompileOptions {
-        width: 160,
-        height: 96,
-        features: scene.features(),
-        read_back: vec!["ldr".into()],
-        ..CompileOptions::default()
-    };
-    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
-    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
-    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
-    let inputs = ExecutorInputs {
-        scene: Some(&gpu_scene),
-        shaders,
-    };
-    let mut exec = Executor::new(gpu, plan, &kinds::builtin(), &inputs, None)
-        .unwrap_or_else(|e| panic!("{e}"));
+    let mut exec = support::executor(gpu, graph, Some((&scene, &gpu_scene)), (160, 96));
     let view = FrameView::of_scene(&gpu_scene, 160, 96);
     exec.render(gpu, Some(&gpu_scene), &view)
         .unwrap_or_else(|e| panic!("{e}"));
-    read_texture(gpu, exec.texture("ldr").unwrap())
-        .unwrap()
-        .bytes
-}
-
-fn differing(a: &[u8], b: &[u8]) -> usize {
-    a.chunks_exact(4)
-        .zip(b.chunks_exact(4))
-        .filter(|(x, y)| x != y)
-        .count()
+    ldr(gpu, &exec)
 }
 
 const SHADOWS: &str =

@@ -3,7 +3,9 @@
 //! written buffer, counted in 4-byte words, when it writes no texture), at the shader's
 //! workgroup size.
 
-use super::generic_bindings::{GenericBindings, ParamsBlock, bindings, rewrite_params};
+use super::generic_bindings::{
+    GenericBindings, ParamsBlock, bind_view_group, bindings, rewrite_params,
+};
 use crate::commands::{Command, Commands};
 use crate::pass::{CreateContext, PassImpl, RecordContext};
 use crate::resources::Bound;
@@ -125,11 +127,7 @@ impl PassImpl for Compute {
         for (index, group) in &self.groups {
             out.push(Command::BindGroup(*index, group));
         }
-        if self.uses_view
-            && let Some(view) = frame.generic_view
-        {
-            out.push(Command::BindGroup(kiln_shader::check::VIEW_GROUP, view));
-        }
+        bind_view_group(self.uses_view, frame, out);
         out.push(Command::Dispatch(self.workgroups));
     }
 }

@@ -2,7 +2,9 @@
 //! entry alone. Bindings follow docs/shader-bindings.md: group 0 holds the pass's resources
 //! by position, group 1 its parameter block, group 2 the shared samplers it uses.
 
-use super::generic_bindings::{GenericBindings, ParamsBlock, bindings, rewrite_params};
+use super::generic_bindings::{
+    GenericBindings, ParamsBlock, bind_view_group, bindings, rewrite_params,
+};
 use super::triangle::{ScreenTriangle, Stage, triangle_pipeline};
 use crate::commands::{Command, Commands};
 use crate::pass::{CreateContext, PassImpl, RecordContext};
@@ -84,11 +86,7 @@ impl PassImpl for Fullscreen {
         for (index, group) in &t.groups {
             out.push(Command::BindGroup(*index, group));
         }
-        if self.uses_view
-            && let Some(view) = frame.generic_view
-        {
-            out.push(Command::BindGroup(kiln_shader::check::VIEW_GROUP, view));
-        }
+        bind_view_group(self.uses_view, frame, out);
         out.push(Command::Draw {
             vertices: 0..3,
             instances: 0..1,

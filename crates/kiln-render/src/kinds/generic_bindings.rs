@@ -52,6 +52,20 @@ impl ParamsBlock {
     }
 }
 
+/// Bind the view group (`@group(3)`) for a generic pass whose shader reads it.
+pub fn bind_view_group<'a>(
+    uses_view: bool,
+    frame: &crate::pass::RecordContext<'a>,
+    out: &mut crate::commands::Commands<'a>,
+) {
+    if uses_view && let Some(view) = frame.generic_view {
+        out.push(crate::commands::Command::BindGroup(
+            kiln_shader::check::VIEW_GROUP,
+            view,
+        ));
+    }
+}
+
 /// What `params_changed` answers for a generic pass: its block takes new values in place;
 /// a pass without a block has nothing to change.
 pub fn rewrite_params(

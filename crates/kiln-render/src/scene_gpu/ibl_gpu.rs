@@ -3,42 +3,8 @@
 //! the mip levels of the texture the forward pass samples.
 
 use super::ibl::{ChainShape, MipLevel, SAMPLES, chain_shape};
-use super::textures::f32_to_f16;
+use super::textures::half_texels;
 use wgpu::util::DeviceExt;
-
-fn half_texels(level: &MipLevel) -> Vec<u8> {
-    let mut bytes = Vec::with_capacity(level.rgb.len() * 8);
-    for t in &level.rgb {
-        for c in [t[0], t[1], t[2], 1.0] {
-            bytes.extend_from_slice(&f32_to_f16(c).to_le_bytes());
-        }
-    }
-    bytes
-}
-
-/// The box mips as one filterable Rgba16Float texture with a level per mip.
-fn upload_boxes(device: &wgpu::Device, queue: &wgpu::Queue, boxes: &[MipLevel]) -> wgpu::Texture {
-    let bytes: Vec<u8> = boxes.iter().flat_map(half_texels).collect();
-    device.create_texture_with_data(
-        queue,
-        &wgpu::TextureDescriptor {
-            label: Some("environment box mips"),
-            size: wgpu::Extent3d {
-                width: boxes[0].width,
-                height: boxes[0].height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: boxes.len() as u32,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba16Float,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        },
-        wgpu::util::TextureDataOrder::LayerMajor,
-        &bytes,
-    )
-}
 
 /// The specular chain of `boxes` (the map's `mip_chain`) as an Rgba16Float texture with
 /// one mip per level, and its level count. The work is submitted, not waited for.
@@ -53,8 +19,8 @@ pub fn specular_chain(
         height,
         levels,
     } = chain_shape(boxes);
-    let source = upload_boxes(device, queue, boxes);
-    let source_view = source.create_view(&Default::default());
+    // The box mips as one filterable Rgba16Float texture with a level per mip.
+    let source_view = super::textures::environment(device, queue, boxes);
     let chain = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("environment"),
         size: wgpu::Extent3d {

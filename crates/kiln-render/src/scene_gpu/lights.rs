@@ -31,6 +31,28 @@ pub struct LightTable {
     pub brightest: Option<f32>,
 }
 
+/// One `Light` entry: a point light, or a spot light with its axis and cone angles.
+fn local_light(
+    b: &mut Bytes,
+    position: Vec3,
+    range: Option<f32>,
+    color: Vec3,
+    spot: Option<(Vec3, f32, f32)>,
+) {
+    let (direction, kind, cone) = match spot {
+        Some((axis, inner, outer)) => {
+            let cos_outer = outer.cos();
+            let inv = 1.0 / (inner.cos() - cos_outer).max(1e-4);
+            (axis, 1.0, [cos_outer, inv])
+        }
+        None => (Vec3::NEG_Z, 0.0, [0.0, 0.0]),
+    };
+    b.f32s(&[position.x, position.y, position.z, range.unwrap_or(0.0)])
+        .f32s(&[color.x, color.y, color.z, 0.0])
+        .f32s(&[direction.x, direction.y, direction.z, kind])
+        .f32s(&[cone[0], cone[1], 0.0, 0.0]);
+}
+
 pub fn light_table(lights: &[Light]) -> LightTable {
     let mut sun = None;
     let mut b = Bytes::default();
@@ -48,15 +70,7 @@ pub fn light_table(lights: &[Light]) -> LightTable {
             }
             LightKind::Directional { .. } => {}
             LightKind::Point { range } => {
-                b.f32s(&[
-                    l.position.x,
-                    l.position.y,
-                    l.position.z,
-                    range.unwrap_or(0.0),
-                ])
-                .f32s(&[color.x, color.y, color.z, 0.0])
-                .f32s(&[0.0, 0.0, -1.0, 0.0])
-                .f32s(&[0.0; 4]);
+                local_light(&mut b, l.position, range, color, None);
                 count += 1;
                 brightest = Some(brightest.unwrap_or(0.0).max(l.intensity));
             }
@@ -65,17 +79,8 @@ pub fn light_table(lights: &[Light]) -> LightTable {
                 inner_cone,
                 outer_cone,
             } => {
-                let cos_outer = outer_cone.cos();
-                let inv = 1.0 / (inner_cone.cos() - cos_outer).max(1e-4);
-                b.f32s(&[
-                    l.position.x,
-                    l.position.y,
-                    l.position.z,
-                    range.unwrap_or(0.0),
-                ])
-                .f32s(&[color.x, color.y, color.z, 0.0])
-                .f32s(&[l.direction.x, l.direction.y, l.direction.z, 1.0])
-                .f32s(&[cos_outer, inv, 0.0, 0.0]);
+                let cone = (l.direction, inner_cone, outer_cone);
+                local_light(&mut b, l.position, range, color, Some(cone));
                 count += 1;
                 brightest = Some(brightest.unwrap_or(0.0).max(l.intensity));
             }

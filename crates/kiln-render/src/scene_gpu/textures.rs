@@ -160,21 +160,25 @@ pub fn f32_to_f16(v: f32) -> u16 {
     sign | rounded as u16
 }
 
-/// Equirectangular levels (the specular chain, or the one-level irradiance map) as a
+/// One level's texels as Rgba16Float bytes, alpha 1.
+pub fn half_texels(level: &super::ibl::MipLevel) -> Vec<u8> {
+    let mut bytes = Vec::with_capacity(level.rgb.len() * 8);
+    for t in &level.rgb {
+        for c in [t[0], t[1], t[2], 1.0] {
+            bytes.extend_from_slice(&f32_to_f16(c).to_le_bytes());
+        }
+    }
+    bytes
+}
+
+/// Equirectangular levels (the box mips, the specular chain, or the one-level irradiance map) as a
 /// filterable Rgba16Float texture with one mip per level.
 pub fn environment(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     levels: &[super::ibl::MipLevel],
 ) -> wgpu::TextureView {
-    let mut bytes = Vec::new();
-    for level in levels {
-        for t in &level.rgb {
-            for c in [t[0], t[1], t[2], 1.0] {
-                bytes.extend_from_slice(&f32_to_f16(c).to_le_bytes());
-            }
-        }
-    }
+    let bytes: Vec<u8> = levels.iter().flat_map(half_texels).collect();
     device
         .create_texture_with_data(
             queue,

@@ -1,0 +1,97 @@
+//! What the frame tests share: the adapter, the shipped files, an executor for a graph's
+//! text on a scene, and its output read back.
+
+// Each test file uses some of these.
+#![allow(dead_code)]
+
+use kiln_graph::{CompileOptions, Diagnostics, Sources, compile, parse_graph_text};
+use kiln_render::generic::GenericShaders;
+use kiln_render::readback::read_texture;
+use kiln_render::scene_gpu::GpuScene;
+use kiln_render::{Executor, ExecutorInputs, Gpu, kinds};
+use kiln_scene::scene::Scene;
+use std::path::{Path, PathBuf};
+
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+pub fn gpu() -> Gpu {
+    Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"))
+}
+
+pub fn shipped_graph(name: &str) -> String {
+    std::fs::read_to_string(root().join("graphs").join(name)).unwrap()
+}
+
+pub fn shipped_scene(name: &str) -> Scene {
+    kiln_scene::load(&root().join("assets/scenes").join(name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The courtyard's text, with its texture path made absolute so a copy loads anywhere.
+pub fn courtyard_text() -> String {
+    let dir = root().join("assets/scenes");
+    std::fs::read_to_string(dir.join("courtyard.scene.ron"))
+        .unwrap()
+        .replace(
+            "\"textures/checker.png\"",
+            &format!(
+                "{:?}",
+                dir.join("textures/checker.png").display().to_string()
+            ),
+        )
+}
+
+/// Write `text` as `name` in a folder of this test process, and load it.
+pub fn scene_from_text(folder: &str, name: &str, text: &str) -> Scene {
+    let dir = std::env::temp_dir().join(format!("kiln-{folder}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    kiln_scene::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// An executor for the graph `text` at `size`, for the scene's features (every feature
+/// without a scene), with the shipped shaders and `ldr` kept for reading back.
+pub fn executor(
+    gpu: &Gpu,
+    text: &str,
+    scene: Option<(&Scene, &GpuScene)>,
+    size: (u32, u32),
+) -> Executor {
+    let mut sources = Sources::new();
+    let mut diags = Diagnostics::default();
+    let desc = parse_graph_text("test.graph.ron", text, &mut sources, &mut diags)
+        .unwrap_or_else(|| panic!("{diags:#?}"));
+    let options = CompileOptions {
+        width: size.0,
+        height: size.1,
+        features: scene.map_or(kiln_graph::SceneFeatures::all(), |(s, _)| s.features()),
+        read_back: vec!["ldr".into()],
+        ..CompileOptions::default()
+    };
+    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
+    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
+    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
+    assert!(!diags.has_errors(), "{diags:#?}");
+    let inputs = ExecutorInputs {
+        scene: scene.map(|(_, g)| g),
+        shaders,
+    };
+    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The `ldr` output's bytes.
+pub fn ldr(gpu: &Gpu, exec: &Executor) -> Vec<u8> {
+    read_texture(gpu, exec.texture("ldr").unwrap())
+        .unwrap()
+        .bytes
+}
+
+/// Pixels of two RGBA8 images that differ in any channel.
+pub fn differing(a: &[u8], b: &[u8]) -> usize {
+    a.chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .filter(|(x, y)| x != y)
+        .count()
+}
