@@ -26,6 +26,9 @@ pub struct Plan {
     pub schedule_choice: Option<crate::compile::schedule::ScheduleChoice>,
     /// Kept passes in execution order.
     pub passes: Vec<PlannedPass>,
+    /// Every dependency edge between declared passes, culled ones included, from the
+    /// rules in the format docs: an order through a culled pass still binds kept passes.
+    pub edges: Vec<PlannedEdge>,
     pub culled: Vec<CulledPass>,
     /// Resources used by kept passes, in declaration order.
     pub resources: Vec<PlannedResource>,
@@ -35,11 +38,53 @@ pub struct Plan {
     pub buffer_arena_bytes: u64,
     pub memory: Memory,
     pub stats: Stats,
+    /// The conventions the byte figures rest on.
+    pub layout: Layout,
+}
+
+/// One dependency between two declared passes.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlannedEdge {
+    pub from: Name,
+    pub to: Name,
+    pub cause: EdgeCause,
+    /// The resource the edge is about; `None` for `after`.
+    pub resource: Option<Name>,
+    /// `from` runs before `to`.
+    pub orders: bool,
+    /// Keeping `to` keeps `from` alive.
+    pub keeps_alive: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EdgeCause {
+    /// A writer before its readers, or an overwriter before an updater.
+    Data,
+    /// `after: [...]`.
+    After,
+    /// A `History` resource: its readers (last frame's contents) before its writers, and
+    /// the writers kept alive by the readers.
+    History,
+}
+
+/// Alignments and texel sizes the memory figures use.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Layout {
+    /// Every heap offset and transient's heap size is a multiple of this.
+    pub heap_alignment: u64,
+    /// Transient buffers are placed in the arena at multiples of this.
+    pub arena_alignment: u64,
+    /// Bytes per texel of the depth and stencil formats, which have no copy size in
+    /// wgpu-types: the size drivers allocate.
+    pub depth_stencil_texel_bytes: std::collections::BTreeMap<&'static str, u64>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlannedPass {
     pub name: Name,
+    /// Its index in the composed graph's `passes` (after `extends`).
+    pub declared_index: usize,
     pub kind: &'static str,
     pub shader: Option<String>,
     pub entry: Option<String>,

@@ -10,6 +10,10 @@ use serde::Serialize;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CulledPass {
     pub pass: crate::plan::Name,
+    /// Why, as a stable code: `condition` (its `when:` is false for the scene),
+    /// `no-producer` (a required input lost every producer) or `unused` (nothing it
+    /// writes reaches the output or a side-effect pass).
+    pub code: &'static str,
     pub reason: String,
 }
 
@@ -35,13 +39,13 @@ pub fn cull(
 ) -> CullResult {
     let n = g.pass_count();
     let mut alive = vec![true; n];
-    let mut reason: Vec<Option<String>> = vec![None; n];
+    let mut reason: Vec<Option<(&'static str, String)>> = vec![None; n];
     for (i, p) in g.desc.passes.iter().enumerate() {
         if let Some(w) = &p.when
             && !w.value.holds(features)
         {
             alive[i] = false;
-            reason[i] = Some(w.value.why_false(features));
+            reason[i] = Some(("condition", w.value.why_false(features)));
         }
     }
     // In dependency order, so a removed producer removes its consumers in the same sweep.
@@ -68,10 +72,13 @@ pub fn cull(
                 dropped.push((p, a.resource));
             } else if let Some(w) = producers.next() {
                 alive[p.index()] = false;
-                reason[p.index()] = Some(format!(
-                    "input `{}` has no producer (`{}` culled)",
-                    g.resource_name(a.resource),
-                    g.pass_name(*w)
+                reason[p.index()] = Some((
+                    "no-producer",
+                    format!(
+                        "input `{}` has no producer (`{}` culled)",
+                        g.resource_name(a.resource),
+                        g.pass_name(*w)
+                    ),
                 ));
                 break;
             }
@@ -114,14 +121,16 @@ pub fn cull(
     for i in 0..n {
         if alive[i] && !needed[i] {
             alive[i] = false;
-            reason[i] = Some(
+            reason[i] = Some((
+                "unused",
                 "output unused: nothing it writes reaches the output or a side-effect pass".into(),
-            );
+            ));
         }
-        if let Some(r) = reason[i].take() {
+        if let Some((code, reason)) = reason[i].take() {
             culled.push(CulledPass {
                 pass: g.desc.passes[i].name.value.clone(),
-                reason: r,
+                code,
+                reason,
             });
         }
     }
@@ -164,7 +173,7 @@ mod tests {
         assert!(
             r.culled
                 .iter()
-                .all(|c| c.reason.starts_with("output unused"))
+                .all(|c| c.code == "unused" && c.reason.starts_with("output unused"))
         );
         assert!(r.dropped.is_empty());
     }
@@ -174,9 +183,14 @@ mod tests {
         let r = cull_of(GRAPH, SceneFeatures::none());
         assert_eq!(r.alive, [false, false, false, true]);
         assert_eq!(
-            (&*r.culled[0].pass, r.culled[0].reason.as_str()),
-            ("cull", "scene has no local lights")
+            (
+                &*r.culled[0].pass,
+                r.culled[0].code,
+                r.culled[0].reason.as_str()
+            ),
+            ("cull", "condition", "scene has no local lights")
         );
+        assert_eq!(r.culled[1].code, "no-producer");
         assert_eq!(
             r.culled[1].reason,
             "input `lights` has no producer (`cull` culled)"

@@ -253,7 +253,8 @@ fn back(
             usage.transient_attachment[r] = false;
         }
     }
-    let edges = dg.edges.len();
+    let edge_count = dg.edges.len();
+    let edges = planned_edges(g, dg);
     Some(times.run("aliasing+plan", || {
         assemble(
             g,
@@ -266,6 +267,7 @@ fn back(
             scheduled.choice,
             &lifetimes,
             usage,
+            edge_count,
             edges,
         )
     }))
@@ -284,6 +286,7 @@ fn assemble(
     lifetimes: &[Option<lifetimes::Lifetime>],
     mut usage: usage::UsageResult,
     edge_count: usize,
+    edges: Vec<crate::plan::PlannedEdge>,
 ) -> Plan {
     let used: Vec<ResourceId> = (0..g.resource_count())
         .map(|r| ResourceId(r as u32))
@@ -414,6 +417,7 @@ fn assemble(
             let d = &g.desc.passes[p.index()];
             PlannedPass {
                 name: g.desc.passes[p.index()].name.value.clone(),
+                declared_index: p.index(),
                 kind: g.passes[p.index()]
                     .kind
                     .expect("kinds are known when there are no errors")
@@ -478,6 +482,53 @@ fn assemble(
             physical_bytes,
         },
         stats,
+        edges,
+        layout: layout(),
+    }
+}
+
+/// Every dependency edge, culled passes included (an order through a culled pass still
+/// binds the kept ones), with its cause.
+fn planned_edges(g: &resolve::ResolvedGraph, dg: &deps::DepGraph) -> Vec<crate::plan::PlannedEdge> {
+    use crate::plan::EdgeCause;
+    dg.edges
+        .iter()
+        .map(|e| crate::plan::PlannedEdge {
+            from: g.desc.passes[e.from.index()].name.value.clone(),
+            to: g.desc.passes[e.to.index()].name.value.clone(),
+            cause: match e.resource {
+                None => EdgeCause::After,
+                Some(r) if g.origins[r.index()] == Origin::History => EdgeCause::History,
+                Some(_) => EdgeCause::Data,
+            },
+            resource: e.resource.map(|r| g.name_of(r)),
+            orders: e.orders,
+            keeps_alive: e.keeps_alive,
+        })
+        .collect()
+}
+
+fn layout() -> crate::plan::Layout {
+    use wgpu_types::TextureFormat as F;
+    crate::plan::Layout {
+        heap_alignment: HEAP_ALIGNMENT,
+        arena_alignment: ARENA_ALIGNMENT,
+        depth_stencil_texel_bytes: [
+            F::Stencil8,
+            F::Depth16Unorm,
+            F::Depth24Plus,
+            F::Depth24PlusStencil8,
+            F::Depth32Float,
+            F::Depth32FloatStencil8,
+        ]
+        .into_iter()
+        .map(|f| {
+            (
+                crate::formats::format_name(f),
+                crate::formats::texel_bytes(f),
+            )
+        })
+        .collect(),
     }
 }
 

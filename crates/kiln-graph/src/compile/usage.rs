@@ -131,6 +131,8 @@ pub enum Hazard {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Transition {
     pub resource: crate::plan::Name,
+    /// The pass's access to `resource` that needs the new state.
+    pub access: Access,
     pub before: State,
     pub after: State,
     /// `None` for a first use or a read-to-read state change.
@@ -224,6 +226,7 @@ pub fn derive(
             if needed {
                 list.push(Transition {
                     resource: g.name_of(a.resource),
+                    access: a.access,
                     before,
                     after,
                     hazard,
