@@ -4,7 +4,9 @@
 //! Finding the smallest heap is dynamic storage allocation, which is NP-hard. Placing the
 //! largest resources first, each into the tightest gap left between the resources it is
 //! alive with, is the heuristic behind AMD RPS's and TFLite's planners; a few orderings are
-//! tried and the smallest heap kept.
+//! tried and the smallest heap kept. That looks at every pair of resources alive together,
+//! so where there are too many pairs (thousands of resources alive at once) the sweep of
+//! `heap_sweep.rs` places them instead, in O(n log n).
 
 use super::lifetimes::Lifetime;
 
@@ -45,8 +47,60 @@ pub fn lower_bound(items: &[HeapItem]) -> u64 {
 /// An order to place items in: larger keys first.
 type SortKey = fn(&HeapItem) -> (u64, u64);
 
+/// Best fit visits, for each item, every item alive with it: past this many visits per
+/// placement order, the sweep of `heap_sweep` places the items in O(n log n) instead.
+const BEST_FIT_BUDGET: u64 = 4_000_000;
+
 /// Offsets for each item (in input order) and the heap size they reach.
 pub fn place(items: &[HeapItem]) -> (Vec<u64>, u64) {
+    if best_fit_work(items) > BEST_FIT_BUDGET {
+        return super::heap_sweep::place(items);
+    }
+    let (offsets, heap) = best_fit(items);
+    // The sweep is cheap; where best fit misses the lower bound it sometimes does better.
+    if heap > lower_bound(items) {
+        let sweep = super::heap_sweep::place(items);
+        if sweep.1 < heap {
+            return sweep;
+        }
+    }
+    (offsets, heap)
+}
+
+/// How many (item, item alive with it) pairs best fit visits in one order: for each item,
+/// those alive at its first step and those starting later within its life. The same
+/// count bounds the size of its time index.
+fn best_fit_work(items: &[HeapItem]) -> u64 {
+    let steps = items
+        .iter()
+        .map(|i| i.life.last as usize + 2)
+        .max()
+        .unwrap_or(0);
+    // Alive at each step, and started up to each step, from prefix sums.
+    let mut alive = vec![0i64; steps + 1];
+    let mut started = vec![0u64; steps + 1];
+    for i in items {
+        alive[i.life.first as usize] += 1;
+        alive[i.life.last as usize + 1] -= 1;
+        started[i.life.first as usize + 1] += 1;
+    }
+    for t in 1..=steps {
+        alive[t] += alive[t - 1];
+        started[t] += started[t - 1];
+    }
+    items
+        .iter()
+        .map(|i| {
+            let (f, l) = (i.life.first as usize, i.life.last as usize);
+            alive[f] as u64
+                + (started[l + 1] - started[f + 1])
+                + u64::from(i.life.last - i.life.first)
+        })
+        .fold(0u64, u64::saturating_add)
+}
+
+/// Best fit in a few orders, the smallest heap kept.
+fn best_fit(items: &[HeapItem]) -> (Vec<u64>, u64) {
     // Trying several orders costs a few passes over the items; past a few thousand items
     // one order is kept so compile time stays linear in practice.
     let orders: &[SortKey] = if items.len() <= 4096 {
@@ -196,6 +250,23 @@ mod tests {
             bytes,
             life: Lifetime { first, last },
         }
+    }
+
+    #[test]
+    fn twenty_thousand_items_alive_at_once_are_stacked_at_the_lower_bound() {
+        // Best fit would visit 2 × 10⁸ pairs here; the sweep takes milliseconds.
+        let items: Vec<HeapItem> = (0..20_000u32)
+            .map(|i| item(256 * u64::from(1 + i % 7), i, 20_000 + i))
+            .collect();
+        assert!(best_fit_work(&items) > BEST_FIT_BUDGET);
+        let (offsets, heap) = place(&items);
+        assert_eq!(heap, lower_bound(&items));
+        // All of them are alive at step 20,000: no two may share a byte.
+        let mut ranges: Vec<(u64, u64)> = (0..items.len())
+            .map(|i| (offsets[i], offsets[i] + items[i].bytes))
+            .collect();
+        ranges.sort_unstable();
+        assert!(ranges.windows(2).all(|w| w[0].1 <= w[1].0));
     }
 
     #[test]

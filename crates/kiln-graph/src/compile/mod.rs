@@ -6,6 +6,7 @@ pub mod cull;
 pub mod deps;
 pub mod extent;
 pub mod heap;
+pub mod heap_sweep;
 pub mod lifetimes;
 pub mod physical;
 pub mod resolve;
