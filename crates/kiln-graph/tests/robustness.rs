@@ -144,3 +144,53 @@ fn agrees_with_the_ron_crate_on_well_formed_input() {
         );
     }
 }
+
+/// A chain of `SameAs` sizes as long as the file: sized without recursion, so it cannot
+/// overflow the stack (a 100,000-link chain aborted the process), and a cycle in it is
+/// still an error at the link that closes it.
+#[test]
+fn a_long_same_as_chain_neither_overflows_nor_hides_a_cycle() {
+    let chain = |links: usize, cyclic: bool| {
+        let mut resources: Vec<String> = (1..links)
+            .map(|i| {
+                format!(
+                    "\"r{i}\": Texture(format: Rgba8Unorm, size: SameAs(\"r{}\")),",
+                    i - 1
+                )
+            })
+            .collect();
+        resources.reverse();
+        let first = if cyclic {
+            format!("SameAs(\"r{}\")", links - 1)
+        } else {
+            "Output".to_string()
+        };
+        format!(
+            "Graph(name: \"c\", output: \"ldr\", resources: {{\"ldr\": Texture(format: Rgba8Unorm), {} \"r0\": Texture(format: Rgba8Unorm, size: {first})}}, passes: [Pass(name: \"p\", kind: \"fullscreen\", shader: \"p.wgsl\", writes: {{\"ldr\": Color(DontCare)}})])",
+            resources.concat()
+        )
+    };
+    // Test threads have small stacks: 2 MiB.
+    let (_, diags, _) = compile_text(
+        "c.graph.ron",
+        &chain(50_000, false),
+        &CompileOptions::default(),
+    );
+    assert!(!diags.has_errors(), "{:?}", diags.items.first());
+    let (_, diags, _) = compile_text(
+        "c.graph.ron",
+        &chain(50_000, true),
+        &CompileOptions::default(),
+    );
+    let cycles: Vec<_> = diags
+        .items
+        .iter()
+        .filter(|d| d.code == "size-cycle")
+        .collect();
+    assert_eq!(
+        cycles.len(),
+        1,
+        "{:?}",
+        diags.items.iter().map(|d| d.code).collect::<Vec<_>>()
+    );
+}

@@ -3,9 +3,11 @@
 //! sizes are errors and never overflow.
 
 use super::resolve::{ResolvedGraph, ResourceId};
-use crate::desc::{BufferSize, Mips, ResourceKind, SizeSpec};
+use crate::desc::{BufferSize, Mips, ResourceKind, SizeSpec, TextureDesc};
 use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::formats;
+use crate::hash::FxHashMap;
+use crate::source::Spanned;
 use wgpu_types::{Limits, TextureFormat};
 
 /// The largest `Scaled` factor accepted: a render target 64 times the output is a typo.
@@ -64,6 +66,10 @@ pub fn full_mip_count(width: u32, height: u32) -> u32 {
 }
 
 /// Sizes of every resource; `None` where the size is invalid (the error is in `diags`).
+///
+/// A `SameAs` size needs its target's first, so each resource's chain of `SameAs` links is
+/// followed to its end and sized back from there, without recursion: a chain may be as
+/// long as the file, and names are looked up in a table, not by scanning.
 pub fn resolve_sizes(
     g: &ResolvedGraph,
     width: u32,
@@ -71,161 +77,184 @@ pub fn resolve_sizes(
     limits: &Limits,
     diags: &mut Diagnostics,
 ) -> Vec<Option<ResourceSize>> {
-    let mut out: Vec<Option<Option<ResourceSize>>> = vec![None; g.resource_count()];
-    let mut visiting = vec![false; g.resource_count()];
-    for i in 0..g.resource_count() {
-        size_of(
-            g,
-            ResourceId(i as u32),
-            width,
-            height,
-            limits,
-            &mut out,
-            &mut visiting,
-            diags,
-        );
+    let n = g.resource_count();
+    let mut index: FxHashMap<&str, usize> = FxHashMap::default();
+    for (i, r) in g.desc.resources.iter().enumerate() {
+        index.entry(&r.name.value).or_insert(i);
     }
-    out.into_iter().map(|s| s.flatten()).collect()
+    let sizes = Sizes {
+        g,
+        index,
+        out_w: width,
+        out_h: height,
+        limits,
+    };
+    let mut memo: Vec<Option<Option<ResourceSize>>> = vec![None; n];
+    let mut on_path = vec![false; n];
+    let mut path = Vec::new();
+    for start in 0..n {
+        if memo[start].is_some() {
+            continue;
+        }
+        path.clear();
+        path.push(start);
+        on_path[start] = true;
+        while let Some(next) = sizes
+            .same_as_target(*path.last().expect("not empty"))
+            .filter(|&t| memo[t].is_none() && !on_path[t])
+        {
+            path.push(next);
+            on_path[next] = true;
+        }
+        for &id in path.iter().rev() {
+            let size = sizes.size_of(ResourceId(id as u32), &memo, &on_path, diags);
+            memo[id] = Some(size);
+            on_path[id] = false;
+        }
+    }
+    memo.into_iter().map(|s| s.flatten()).collect()
 }
 
-#[allow(clippy::too_many_arguments)]
-fn size_of(
-    g: &ResolvedGraph,
-    id: ResourceId,
+/// What sizing one resource needs to know.
+struct Sizes<'a, 'd> {
+    g: &'a ResolvedGraph<'d>,
+    index: FxHashMap<&'d str, usize>,
     out_w: u32,
     out_h: u32,
-    limits: &Limits,
-    memo: &mut Vec<Option<Option<ResourceSize>>>,
-    visiting: &mut Vec<bool>,
-    diags: &mut Diagnostics,
-) -> Option<ResourceSize> {
-    if let Some(done) = memo[id.index()] {
-        return done;
+    limits: &'a Limits,
+}
+
+impl Sizes<'_, '_> {
+    /// The resource a `SameAs` size names, if it is one and the name is known.
+    fn same_as_target(&self, id: usize) -> Option<usize> {
+        match &self.g.desc.resources[id].kind {
+            ResourceKind::Texture(TextureDesc {
+                size:
+                    Spanned {
+                        value: SizeSpec::SameAs { name, .. },
+                        ..
+                    },
+                ..
+            }) => self.index.get(name.value.as_str()).copied(),
+            _ => None,
+        }
     }
-    if visiting[id.index()] {
-        return None;
-    }
-    visiting[id.index()] = true;
-    let r = &g.desc.resources[id.index()];
-    let result = match &r.kind {
-        ResourceKind::Buffer(b) => {
-            let bytes: Option<u128> = match b.size.value {
-                BufferSize::Bytes(n) => Some(u128::from(n)),
-                BufferSize::PerPixel(n) => {
-                    Some(u128::from(out_w) * u128::from(out_h) * u128::from(n))
-                }
-                BufferSize::PerTile {
-                    tile,
-                    bytes_per_tile,
-                } => {
-                    if tile == 0 {
+
+    /// The size of `id`, whose `SameAs` target (if any) is sized already, or on the path
+    /// being sized, which makes a cycle.
+    fn size_of(
+        &self,
+        id: ResourceId,
+        memo: &[Option<Option<ResourceSize>>],
+        on_path: &[bool],
+        diags: &mut Diagnostics,
+    ) -> Option<ResourceSize> {
+        let (g, out_w, out_h, limits) = (self.g, self.out_w, self.out_h, self.limits);
+        let r = &g.desc.resources[id.index()];
+        match &r.kind {
+            ResourceKind::Buffer(b) => {
+                let bytes: Option<u128> = match b.size.value {
+                    BufferSize::Bytes(n) => Some(u128::from(n)),
+                    BufferSize::PerPixel(n) => {
+                        Some(u128::from(out_w) * u128::from(out_h) * u128::from(n))
+                    }
+                    BufferSize::PerTile {
+                        tile,
+                        bytes_per_tile,
+                    } => {
+                        if tile == 0 {
+                            diags.push(Diagnostic::error(
+                                "range",
+                                b.size.span,
+                                "tile size must be at least 1",
+                            ));
+                            None
+                        } else {
+                            let tiles =
+                                u128::from(out_w.div_ceil(tile)) * u128::from(out_h.div_ceil(tile));
+                            Some(tiles * u128::from(bytes_per_tile))
+                        }
+                    }
+                };
+                bytes.and_then(|bytes| {
+                    if bytes == 0 {
                         diags.push(Diagnostic::error(
                             "range",
                             b.size.span,
-                            "tile size must be at least 1",
+                            format!("buffer `{}` has size 0", r.name.value),
                         ));
                         None
+                    } else if bytes > u128::from(limits.max_buffer_size) {
+                        diags.push(
+                            Diagnostic::error(
+                                "limit",
+                                b.size.span,
+                                format!(
+                                    "buffer `{}` needs {bytes} bytes, over the limit of {}",
+                                    r.name.value, limits.max_buffer_size
+                                ),
+                            )
+                            .with_hint("reduce the size or choose a larger `--limits` profile"),
+                        );
+                        None
                     } else {
-                        let tiles =
-                            u128::from(out_w.div_ceil(tile)) * u128::from(out_h.div_ceil(tile));
-                        Some(tiles * u128::from(bytes_per_tile))
+                        Some(ResourceSize::Buffer(bytes as u64))
                     }
-                }
-            };
-            bytes.and_then(|bytes| {
-                if bytes == 0 {
-                    diags.push(Diagnostic::error(
-                        "range",
-                        b.size.span,
-                        format!("buffer `{}` has size 0", r.name.value),
-                    ));
-                    None
-                } else if bytes > u128::from(limits.max_buffer_size) {
-                    diags.push(
-                        Diagnostic::error(
-                            "limit",
-                            b.size.span,
-                            format!(
-                                "buffer `{}` needs {bytes} bytes, over the limit of {}",
-                                r.name.value, limits.max_buffer_size
-                            ),
-                        )
-                        .with_hint("reduce the size or choose a larger `--limits` profile"),
-                    );
-                    None
-                } else {
-                    Some(ResourceSize::Buffer(bytes as u64))
-                }
-            })
-        }
-        ResourceKind::Texture(t) => {
-            let base: Option<(u32, u32)> = match &t.size.value {
-                SizeSpec::Output => Some((out_w, out_h)),
-                SizeSpec::Fixed(w, h) => Some((*w, *h)),
-                SizeSpec::Scaled(f) => scaled(*f, out_w, out_h, t.size.span, diags),
-                SizeSpec::SameAs { name, scale } => {
-                    match g
-                        .desc
-                        .resources
-                        .iter()
-                        .position(|x| *x.name.value == *name.value)
-                    {
-                        None => {
-                            let names = g.desc.resources.iter().map(|x| x.name.value.as_ref());
-                            let mut d = Diagnostic::error(
-                                "unknown-resource",
-                                name.span,
-                                format!("unknown resource `{}`", name.value),
-                            );
-                            if let Some(h) = crate::diagnostic::did_you_mean(&name.value, names) {
-                                d = d.with_hint(h);
-                            }
-                            diags.push(d);
-                            None
-                        }
-                        Some(other) if visiting[other] => {
-                            diags.push(Diagnostic::error(
-                                "size-cycle",
-                                name.span,
-                                format!("`SameAs` sizes of `{}` form a cycle", r.name.value),
-                            ));
-                            None
-                        }
-                        Some(other) => match size_of(
-                            g,
-                            ResourceId(other as u32),
-                            out_w,
-                            out_h,
-                            limits,
-                            memo,
-                            visiting,
-                            diags,
-                        ) {
-                            Some(ResourceSize::Texture(o)) => {
-                                scaled(*scale, o.width, o.height, t.size.span, diags)
-                            }
-                            Some(ResourceSize::Buffer(_)) => {
-                                diags.push(Diagnostic::error(
-                                    "size",
+                })
+            }
+            ResourceKind::Texture(t) => {
+                let base: Option<(u32, u32)> = match &t.size.value {
+                    SizeSpec::Output => Some((out_w, out_h)),
+                    SizeSpec::Fixed(w, h) => Some((*w, *h)),
+                    SizeSpec::Scaled(f) => scaled(*f, out_w, out_h, t.size.span, diags),
+                    SizeSpec::SameAs { name, scale } => {
+                        match self.index.get(name.value.as_str()).copied() {
+                            None => {
+                                let names = g.desc.resources.iter().map(|x| x.name.value.as_ref());
+                                let mut d = Diagnostic::error(
+                                    "unknown-resource",
                                     name.span,
-                                    format!(
-                                        "`{}` is a buffer; `SameAs` needs a texture",
-                                        name.value
-                                    ),
+                                    format!("unknown resource `{}`", name.value),
+                                );
+                                if let Some(h) = crate::diagnostic::did_you_mean(&name.value, names)
+                                {
+                                    d = d.with_hint(h);
+                                }
+                                diags.push(d);
+                                None
+                            }
+                            Some(other) if on_path[other] => {
+                                diags.push(Diagnostic::error(
+                                    "size-cycle",
+                                    name.span,
+                                    format!("`SameAs` sizes of `{}` form a cycle", r.name.value),
                                 ));
                                 None
                             }
-                            None => None,
-                        },
+                            Some(other) => match memo[other].expect("targets are sized first") {
+                                Some(ResourceSize::Texture(o)) => {
+                                    scaled(*scale, o.width, o.height, t.size.span, diags)
+                                }
+                                Some(ResourceSize::Buffer(_)) => {
+                                    diags.push(Diagnostic::error(
+                                        "size",
+                                        name.span,
+                                        format!(
+                                            "`{}` is a buffer; `SameAs` needs a texture",
+                                            name.value
+                                        ),
+                                    ));
+                                    None
+                                }
+                                None => None,
+                            },
+                        }
                     }
-                }
-            };
-            base.and_then(|(w, h)| texture_extent(g, id, w, h, limits, diags))
+                };
+                base.and_then(|(w, h)| texture_extent(g, id, w, h, limits, diags))
+            }
         }
-    };
-    visiting[id.index()] = false;
-    memo[id.index()] = Some(result);
-    result
+    }
 }
 
 fn scaled(
