@@ -26,8 +26,15 @@ pub struct Plan {
     pub schedule_choice: Option<crate::compile::schedule::ScheduleChoice>,
     /// Kept passes in execution order.
     pub passes: Vec<PlannedPass>,
+    /// Every pass of the composed graph, in declaration order: what `declared_index` and
+    /// the passes of `edges` index.
+    pub declared_passes: Vec<Name>,
+    /// Every resource of the composed graph, in declaration order: what the resources of
+    /// `edges` index.
+    pub declared_resources: Vec<Name>,
     /// Every dependency edge between declared passes, culled ones included, from the
     /// rules in the format docs: an order through a culled pass still binds kept passes.
+    /// Indices, not names: a graph may have millions of edges.
     pub edges: Vec<PlannedEdge>,
     pub culled: Vec<CulledPass>,
     /// Resources used by kept passes, in declaration order.
@@ -42,14 +49,15 @@ pub struct Plan {
     pub layout: Layout,
 }
 
-/// One dependency between two declared passes.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// One dependency between two declared passes, by their index in `declared_passes`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct PlannedEdge {
-    pub from: Name,
-    pub to: Name,
+    pub from: u32,
+    pub to: u32,
     pub cause: EdgeCause,
-    /// The resource the edge is about; `None` for `after`.
-    pub resource: Option<Name>,
+    /// The resource the edge is about, by its index in `declared_resources`; `None` for
+    /// `after`.
+    pub resource: Option<u32>,
     /// `from` runs before `to`.
     pub orders: bool,
     /// Keeping `to` keeps `from` alive.

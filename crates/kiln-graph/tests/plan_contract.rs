@@ -34,6 +34,8 @@ fn passes_carry_their_declaration_index() {
     let declared = [
         "tonemap", "decals", "sky", "glass", "clear", "keep", "unused",
     ];
+    let names: Vec<&str> = p.declared_passes.iter().map(|n| &**n).collect();
+    assert_eq!(names, declared);
     for pass in &p.passes {
         assert_eq!(declared[pass.declared_index], &*pass.name);
     }
@@ -42,10 +44,16 @@ fn passes_carry_their_declaration_index() {
 #[test]
 fn edges_name_their_cause_and_include_culled_passes() {
     let p = plan(SceneFeatures::none());
+    let pass = |i: u32| &*p.declared_passes[i as usize];
+    let hdr = p
+        .declared_resources
+        .iter()
+        .position(|r| &**r == "hdr")
+        .map(|i| i as u32);
     let edge = |from: &str, to: &str| {
         p.edges
             .iter()
-            .filter(|e| &*e.from == from && &*e.to == to)
+            .filter(|e| pass(e.from) == from && pass(e.to) == to)
             .collect::<Vec<_>>()
     };
     // `glass` is culled, yet its `after` edges are there: they still order sky and decals.
@@ -59,7 +67,7 @@ fn edges_name_their_cause_and_include_culled_passes() {
     let data = edge("clear", "sky");
     assert!(
         data.iter()
-            .any(|e| e.cause == EdgeCause::Data && e.resource.as_deref() == Some("hdr"))
+            .any(|e| e.cause == EdgeCause::Data && e.resource == hdr)
     );
     // History: the reader runs first, and keeps the writer alive through a second edge.
     let first = edge("tonemap", "keep");

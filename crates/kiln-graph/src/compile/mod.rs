@@ -483,6 +483,13 @@ fn assemble(
             physical_bytes,
         },
         stats,
+        declared_passes: g.desc.passes.iter().map(|p| p.name.value.clone()).collect(),
+        declared_resources: g
+            .desc
+            .resources
+            .iter()
+            .map(|r| r.name.value.clone())
+            .collect(),
         edges,
         layout: layout(),
     }
@@ -495,14 +502,14 @@ fn planned_edges(g: &resolve::ResolvedGraph, dg: &deps::DepGraph) -> Vec<crate::
     dg.edges
         .iter()
         .map(|e| crate::plan::PlannedEdge {
-            from: g.desc.passes[e.from.index()].name.value.clone(),
-            to: g.desc.passes[e.to.index()].name.value.clone(),
+            from: e.from.0,
+            to: e.to.0,
             cause: match e.resource {
                 None => EdgeCause::After,
                 Some(r) if g.origins[r.index()] == Origin::History => EdgeCause::History,
                 Some(_) => EdgeCause::Data,
             },
-            resource: e.resource.map(|r| g.name_of(r)),
+            resource: e.resource.map(|r| r.0),
             orders: e.orders,
             keeps_alive: e.keeps_alive,
         })
