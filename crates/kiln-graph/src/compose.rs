@@ -21,6 +21,12 @@ pub trait GraphLoader {
     /// The bytes at `path`.
     fn read(&mut self, path: &Path) -> std::io::Result<Vec<u8>>;
 
+    /// What tells two paths to one file apart from paths to two files, for `extends`
+    /// cycles: `a/../b.graph.ron` is `b.graph.ron`.
+    fn identity(&mut self, path: &Path) -> PathBuf {
+        contained_read::fold(path).unwrap_or_else(|| path.to_path_buf())
+    }
+
     /// The root a graph's `extends` stays in when [`LoadOptions::root`] gives none.
     fn default_root(&mut self, graph: &Path) -> PathBuf {
         graph.parent().unwrap_or(Path::new("")).to_path_buf()
@@ -59,6 +65,10 @@ pub struct FsLoader;
 impl GraphLoader for FsLoader {
     fn read(&mut self, path: &Path) -> std::io::Result<Vec<u8>> {
         std::fs::read(path)
+    }
+
+    fn identity(&mut self, path: &Path) -> PathBuf {
+        std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
     }
 
     fn default_root(&mut self, graph: &Path) -> PathBuf {
@@ -216,8 +226,8 @@ fn load_from_bytes(
         return None;
     }
     let base_path = path.parent().unwrap_or(Path::new("")).join(&extends.value);
-    let key = std::fs::canonicalize(&base_path).unwrap_or_else(|_| base_path.clone());
-    let own_key = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    let key = loader.identity(&base_path);
+    let own_key = loader.identity(path);
     if chain.contains(&key) || key == own_key {
         diags.push(
             Diagnostic::error(

@@ -181,7 +181,9 @@ pub fn lexically_inside(path: &Path, root: &Path) -> bool {
     }
 }
 
-fn fold(path: &Path) -> Option<PathBuf> {
+/// `path` with `.` and `..` folded away by its text alone; `None` when a `..` climbs above
+/// its start.
+pub fn fold(path: &Path) -> Option<PathBuf> {
     let mut out = PathBuf::new();
     for c in path.components() {
         match c {
