@@ -130,6 +130,37 @@ fn criterion_benches(c: &mut Criterion) {
         });
     }
     group.finish();
+    // The extreme shapes of `kiln_graph::shapes`, compile and validate. Writers x readers
+    // has a quarter of its passes squared in edges, so it is measured at 2k and 6k passes.
+    let mut group = c.benchmark_group("shapes");
+    group.sample_size(10);
+    for shape in kiln_graph::shapes::Shape::ALL {
+        let sizes: &[usize] = if shape == kiln_graph::shapes::Shape::WritersReaders {
+            &[2_000, 6_000]
+        } else {
+            &[20_000, 100_000]
+        };
+        for &n in sizes {
+            let desc = parse_desc(&kiln_graph::shapes::shape_graph(shape, n));
+            let id = format!("{}/compile", shape.name());
+            group.bench_with_input(BenchmarkId::new(id, n), &desc, |b, d| {
+                b.iter(|| black_box(compile_desc(d)))
+            });
+            let id = format!("{}/validate", shape.name());
+            group.bench_with_input(BenchmarkId::new(id, n), &desc, |b, d| {
+                b.iter(|| {
+                    let mut diags = Diagnostics::default();
+                    kiln_graph::validate_for_all_scenes(
+                        d,
+                        kiln_graph::LimitsProfile::Default,
+                        &mut diags,
+                    );
+                    black_box(diags)
+                })
+            });
+        }
+    }
+    group.finish();
 }
 
 /// Median wall time of `f` in microseconds over enough runs to fill about `budget_ms`.

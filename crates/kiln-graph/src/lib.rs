@@ -12,6 +12,7 @@ pub mod kinds;
 pub mod lower;
 pub mod plan;
 pub mod report;
+pub mod shapes;
 pub mod source;
 pub mod syntax;
 
