@@ -100,7 +100,22 @@ pub struct PassDesc {
     pub slots: Vec<(Spanned<String>, Spanned<String>)>,
     pub label: Option<String>,
     pub group: Option<String>,
+    /// How many workgroups a compute pass dispatches; `None` sizes it from the first
+    /// resource it writes.
+    pub dispatch: Option<Spanned<DispatchDesc>>,
     pub span: Span,
+}
+
+/// `dispatch:` of a compute pass.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DispatchDesc {
+    /// One invocation per texel of a texture the pass accesses (per 4-byte word of a
+    /// buffer), in workgroups of the shader's size.
+    PerTexel(Spanned<String>),
+    /// One workgroup per `tile` x `tile` texels of a texture the pass accesses.
+    PerTile(Spanned<String>, u32),
+    /// Exactly these workgroups.
+    Fixed([u32; 3]),
 }
 
 #[derive(Clone, Debug)]

@@ -68,6 +68,7 @@ const PASS_FIELDS: &[&str] = &[
     "slots",
     "label",
     "group",
+    "dispatch",
 ];
 const PATCH_FIELDS: &[&str] = &[
     "reads",
@@ -704,6 +705,7 @@ impl Lowerer<'_> {
             .take("group")
             .and_then(|s| self.string(s))
             .map(|s| s.value);
+        let dispatch = f.take("dispatch").and_then(|d| self.dispatch(d));
         let name = Spanned::new(crate::plan::Name::from(name.value), name.span);
         Some(PassDesc {
             name,
@@ -719,8 +721,44 @@ impl Lowerer<'_> {
             slots,
             label,
             group,
+            dispatch,
             span: v.span,
         })
+    }
+
+    /// `PerTexel("name")`, `PerTile("name", 16)` or `Fixed(x)`, `Fixed(x, y)`, `Fixed(x, y, z)`.
+    fn dispatch(&mut self, v: &Value) -> Option<Spanned<DispatchDesc>> {
+        let (n, v) = self.variant(v, "a dispatch", &["PerTexel", "PerTile", "Fixed"])?;
+        let d = match n.value.as_str() {
+            "PerTexel" => {
+                let a = self.args(v, 1, "PerTexel(\"resource\")")?;
+                DispatchDesc::PerTexel(self.string(&a[0])?)
+            }
+            "PerTile" => {
+                let a = self.args(v, 2, "PerTile(\"resource\", tile)")?;
+                let (r, t) = (self.string(&a[0]), self.u32(&a[1], "tile size"));
+                DispatchDesc::PerTile(r?, t?)
+            }
+            _ => {
+                let items = match &v.kind {
+                    ValueKind::Tuple { items, .. } if (1..=3).contains(&items.len()) => items,
+                    _ => {
+                        self.err(Diagnostic::error(
+                            "type",
+                            v.span,
+                            "expected `Fixed(x)`, `Fixed(x, y)` or `Fixed(x, y, z)`",
+                        ));
+                        return None;
+                    }
+                };
+                let mut counts = [1u32; 3];
+                for (i, item) in items.iter().enumerate() {
+                    counts[i] = self.u32(item, "workgroup count")?;
+                }
+                DispatchDesc::Fixed(counts)
+            }
+        };
+        Some(Spanned::new(d, v.span))
     }
 
     fn slots(&mut self, v: &Value) -> Vec<(Spanned<String>, Spanned<String>)> {

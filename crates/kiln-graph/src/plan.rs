@@ -106,6 +106,18 @@ pub struct PlannedPass {
     pub accesses: Vec<PlannedAccess>,
     /// State changes needed before the pass runs.
     pub transitions: Vec<Transition>,
+    /// A compute pass's `dispatch:`, resolved to sizes; absent when the pass has none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dispatch: Option<PlannedDispatch>,
+}
+
+/// How many workgroups a compute pass dispatches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum PlannedDispatch {
+    /// One invocation per element of this extent, in workgroups of the shader's size.
+    Invocations([u32; 3]),
+    /// Exactly these workgroups.
+    Workgroups([u32; 3]),
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -177,3 +177,67 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         assert_eq!(p, [x as u8 + 3, y as u8, 128, 255], "texel ({x}, {y})");
     }
 }
+
+#[test]
+fn a_compute_pass_dispatches_what_the_graph_says() {
+    // One invocation per workgroup: each writes the texel of its workgroup id, so the
+    // texels written show the dispatch (wgpu zeroes the rest before first use).
+    const MARK: &str = r#"
+@group(0) @binding(0) var grid: texture_storage_2d<rgba8unorm, write>;
+@compute @workgroup_size(1, 1, 1)
+fn main(@builtin(workgroup_id) id: vec3<u32>) {
+    textureStore(grid, id.xy, vec4<f32>(1.0, 1.0, 1.0, 1.0));
+}
+"#;
+    let gpu = gpu();
+    for (dispatch, written) in [
+        ("Fixed(3, 2)", 6usize),
+        (r#"PerTile("grid", 4)"#, 4 * 2),
+        (r#"PerTexel("grid")"#, 16 * 8),
+    ] {
+        let text = format!(
+            r#"Graph(name: "c", output: "ldr", resources: {{
+                "grid": Texture(format: Rgba8Unorm, size: Output),
+                "ldr": Texture(format: Rgba8Unorm, size: Output),
+            }}, passes: [
+                Pass(name: "mark", kind: "compute", shader: "mark.wgsl", entry: "main", writes: {{"grid": StorageWrite}}, dispatch: {dispatch}),
+                Pass(name: "present", kind: "copy", reads: {{"grid": CopySrc}}, writes: {{"ldr": CopyDst}}),
+            ])"#
+        );
+        let mut sources = kiln_graph::Sources::new();
+        let mut diags = kiln_graph::Diagnostics::default();
+        let desc =
+            kiln_graph::parse_graph_text("c.graph.ron", &text, &mut sources, &mut diags).unwrap();
+        let mut library = kiln_shader::ShaderLibrary::with_files(
+            kiln_shader::MemoryShaderFiles::new().with("mark.wgsl", MARK),
+        );
+        let shaders = kiln_render::generic::GenericShaders::load(
+            &desc,
+            &mut library,
+            &mut sources,
+            &mut diags,
+        );
+        assert!(!diags.has_errors(), "{:#?}", diags.items);
+        let plan = kiln_graph::compile(
+            &desc,
+            &kiln_graph::CompileOptions {
+                width: 16,
+                height: 8,
+                read_back: vec!["ldr".into()],
+                ..Default::default()
+            },
+            &mut diags,
+        )
+        .unwrap();
+        let inputs = kiln_render::ExecutorInputs {
+            scene: None,
+            shaders,
+        };
+        let mut exec = Executor::new(&gpu, plan, &kinds::builtin(), &inputs, None)
+            .unwrap_or_else(|e| panic!("{e}"));
+        exec.render_without_scene(&gpu).unwrap();
+        let out = read_texture(&gpu, exec.texture("ldr").unwrap()).unwrap();
+        let marked = out.bytes.chunks_exact(4).filter(|p| p[0] == 255).count();
+        assert_eq!(marked, written, "{dispatch}");
+    }
+}

@@ -4,6 +4,7 @@
 
 pub mod cull;
 pub mod deps;
+pub mod dispatch;
 pub mod extent;
 pub mod heap;
 pub mod heap_sweep;
@@ -120,6 +121,8 @@ pub(crate) struct Front<'d> {
     g: resolve::ResolvedGraph<'d>,
     sizes: Vec<ResourceSize>,
     params: Vec<Vec<(String, validate::ParamValue)>>,
+    /// Each pass's `dispatch:`, by declaration index.
+    dispatches: Vec<Option<crate::plan::PlannedDispatch>>,
     dg: deps::DepGraph,
 }
 
@@ -139,6 +142,7 @@ pub(crate) fn front<'d>(
     let params = times.run("validate", || {
         validate::validate(&g, &sizes, &limits, diags)
     });
+    let dispatches = times.run("dispatch", || dispatch::resolve(&g, &sizes, &limits, diags));
     let dg = times.run("dependencies", || deps::build(&g, diags));
     if diags.has_errors() {
         return None;
@@ -151,6 +155,7 @@ pub(crate) fn front<'d>(
         g,
         sizes,
         params,
+        dispatches,
         dg,
     })
 }
@@ -270,6 +275,7 @@ fn back(
             usage,
             edge_count,
             edges,
+            &front.dispatches,
         )
     }))
 }
@@ -288,6 +294,7 @@ fn assemble(
     mut usage: usage::UsageResult,
     edge_count: usize,
     edges: Vec<crate::plan::PlannedEdge>,
+    dispatches: &[Option<crate::plan::PlannedDispatch>],
 ) -> Plan {
     let used: Vec<ResourceId> = (0..g.resource_count())
         .map(|r| ResourceId(r as u32))
@@ -444,6 +451,7 @@ fn assemble(
                     .collect(),
                 accesses: std::mem::take(&mut usage.accesses[step]),
                 transitions: std::mem::take(&mut usage.transitions[step]),
+                dispatch: dispatches[p.index()],
             }
         })
         .collect();

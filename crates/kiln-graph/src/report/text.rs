@@ -122,6 +122,15 @@ pub fn plan_to_text(p: &Plan) -> String {
                 .collect();
             writeln!(s, "        params {}", params.join(" ")).ok();
         }
+        match pass.dispatch {
+            Some(crate::plan::PlannedDispatch::Invocations([x, y, z])) => {
+                writeln!(s, "        dispatch {x}x{y}x{z} invocations").ok();
+            }
+            Some(crate::plan::PlannedDispatch::Workgroups([x, y, z])) => {
+                writeln!(s, "        dispatch {x}x{y}x{z} workgroups").ok();
+            }
+            None => {}
+        }
     }
     if !p.culled.is_empty() {
         writeln!(s).ok();

@@ -1,4 +1,5 @@
-//! `compute`: a generic dispatch defined by its WGSL and the graph entry alone. It runs one
+//! `compute`: a generic dispatch defined by its WGSL and the graph entry alone. Its size is
+//! the graph's `dispatch:` (per texel of a named resource, per tile, or fixed), or else one
 //! invocation per texel of the first texture the pass writes (one per element of the first
 //! written buffer, counted in 4-byte words, when it writes no texture), at the shader's
 //! workgroup size.
@@ -9,7 +10,7 @@ use super::generic_bindings::{
 use crate::commands::{Command, Commands};
 use crate::pass::{CreateContext, PassImpl, RecordContext};
 use crate::resources::Bound;
-use kiln_graph::plan::PlannedPass;
+use kiln_graph::plan::{PlannedDispatch, PlannedPass};
 
 struct Compute {
     pipeline: wgpu::ComputePipeline,
@@ -25,15 +26,9 @@ pub fn workgroups(extent: [u32; 3], size: [u32; 3]) -> [u32; 3] {
     [0, 1, 2].map(|i| extent[i].div_ceil(size[i].max(1)).max(1))
 }
 
-pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
-    let device = &ctx.gpu.device;
-    let (interface, shader) = ctx
-        .shaders
-        .interface(&pass.name)
-        .ok_or("its shader did not check against the graph")?;
-    let size = interface
-        .workgroup_size
-        .ok_or("the entry point's workgroup size is not a constant")?;
+/// Invocations for a pass without `dispatch:`: the first texture it writes, or the words
+/// of the first buffer.
+fn written_extent(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<[u32; 3], String> {
     let written = pass
         .accesses
         .iter()
@@ -56,10 +51,31 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             _ => {}
         }
     }
-    let extent = extent
-        .or(words)
-        .ok_or("a compute pass must write a texture or a buffer to size its dispatch")?;
-    let groups_needed = workgroups(extent, size);
+    extent.or(words).ok_or_else(|| {
+        "a compute pass must write a texture or a buffer to size its dispatch, or give `dispatch:`"
+            .to_string()
+    })
+}
+
+pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
+    let device = &ctx.gpu.device;
+    let (interface, shader) = ctx
+        .shaders
+        .interface(&pass.name)
+        .ok_or("its shader did not check against the graph")?;
+    let size = interface
+        .workgroup_size
+        .ok_or("the entry point's workgroup size is not a constant")?;
+    // The graph's `dispatch:`, or one invocation per texel of the first texture the
+    // pass writes (per word of the first buffer).
+    let (extent, groups_needed) = match pass.dispatch {
+        Some(PlannedDispatch::Workgroups(w)) => (w, w),
+        Some(PlannedDispatch::Invocations(e)) => (e, workgroups(e, size)),
+        None => {
+            let e = written_extent(ctx, pass)?;
+            (e, workgroups(e, size))
+        }
+    };
     let limit = device.limits().max_compute_workgroups_per_dimension;
     if let Some(axis) = (0..3).find(|&i| groups_needed[i] > limit) {
         return Err(format!(
