@@ -18,8 +18,9 @@ enum BoundObject {
 
 #[derive(Clone, Debug)]
 pub struct PassKey {
-    /// The pass as planned, without its parameters and transitions: kind, shader, entry,
-    /// slots and accesses (with their load and store operations).
+    /// The pass as planned, without its parameters, transitions and declaration index:
+    /// kind, shader, entry, slots, dispatch and accesses (with their load and store
+    /// operations).
     shape: PlannedPass,
     params: Vec<(String, kiln_graph::compile::validate::ParamValue)>,
     /// The objects behind every resource the pass names, in access then slot order.
@@ -76,7 +77,9 @@ impl PassKey {
             .collect();
         let mut shape = pass.clone();
         let params = std::mem::take(&mut shape.params);
+        // Bookkeeping that moves when other passes change, not an input of this one.
         shape.transitions.clear();
+        shape.declared_index = 0;
         let shader = shaders.interface(&pass.name).map(|(interface, shader)| {
             let mut h = std::collections::hash_map::DefaultHasher::new();
             // The interface without the parameters' values, which the pass can take in
