@@ -2,6 +2,7 @@
 //! usages/transitions → aliasing → plan. Each stage is a module with its own input and
 //! output types; this file only runs them in order.
 
+pub mod aliasing;
 pub mod cull;
 pub mod deps;
 pub mod dispatch;
@@ -22,8 +23,7 @@ use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::features::SceneFeatures;
 use crate::plan::{Memory, Plan, PlannedPass, PlannedResource, ResourceShape, Stats};
 use extent::ResourceSize;
-use heap::{HEAP_ALIGNMENT, HeapItem, align_up};
-use physical::{PhysicalTexture, ReuseCandidate};
+use heap::{HEAP_ALIGNMENT, align_up};
 use resolve::{PassIndex, ResourceId};
 use schedule::ScheduleStrategy;
 use wgpu_types::Limits;
@@ -222,7 +222,7 @@ fn back(
     };
     let plan_peak = |order: &[PassIndex]| {
         let l = plan_lifetimes(order);
-        heap::lower_bound(&transient_items(g, &aligned, &l))
+        heap::lower_bound(&aliasing::transient_items(g, &aligned, &l))
     };
     let scheduled = times.run("schedule", || {
         schedule::schedule(g, dg, culled, options.schedule, &aligned, &plan_peak)
@@ -261,7 +261,14 @@ fn back(
     }
     let edge_count = dg.edges.len();
     let edges = planned_edges(g, dg);
-    Some(times.run("aliasing+plan", || {
+    let used: Vec<ResourceId> = (0..g.resource_count())
+        .map(|r| ResourceId(r as u32))
+        .filter(|r| lifetimes[r.index()].is_some())
+        .collect();
+    let aliased = times.run("aliasing", || {
+        aliasing::alias(g, sizes, &aligned, &lifetimes, &usage, &used)
+    });
+    Some(times.run("plan", || {
         assemble(
             g,
             options,
@@ -276,6 +283,8 @@ fn back(
             edge_count,
             edges,
             &front.dispatches,
+            used,
+            aliased,
         )
     }))
 }
@@ -295,84 +304,23 @@ fn assemble(
     edge_count: usize,
     edges: Vec<crate::plan::PlannedEdge>,
     dispatches: &[Option<crate::plan::PlannedDispatch>],
+    used: Vec<ResourceId>,
+    aliased: aliasing::Aliasing,
 ) -> Plan {
-    let used: Vec<ResourceId> = (0..g.resource_count())
-        .map(|r| ResourceId(r as u32))
-        .filter(|r| lifetimes[r.index()].is_some())
-        .collect();
-    let transients: Vec<ResourceId> = used
-        .iter()
-        .copied()
-        .filter(|r| g.origins[r.index()] == Origin::Transient)
-        .collect();
-
-    // Heap placement over every transient.
-    let items = transient_items(g, aligned, lifetimes);
-    let (heap_offsets, heap_bytes) = heap::place(&items);
-    let lower_bound_bytes = heap::lower_bound(&items);
-    let naive_bytes: u64 = items.iter().map(|i| i.bytes).sum();
-
-    // Physical reuse: textures by descriptor, buffers in one arena.
-    let tex: Vec<ResourceId> = transients
-        .iter()
-        .copied()
-        .filter(|r| g.is_texture(*r))
-        .collect();
-    let candidates: Vec<ReuseCandidate> = tex
-        .iter()
-        .map(|r| {
-            let ResourceSize::Texture(extent) = sizes[r.index()] else {
-                unreachable!("filtered to textures")
-            };
-            ReuseCandidate {
-                extent,
-                life: lifetimes[r.index()].expect("used"),
-                transient_attachment: usage.transient_attachment[r.index()],
-                usages: usage.usages[r.index()],
-            }
-        })
-        .collect();
-    let (slot_of, slots) = physical::assign(&candidates);
-    let mut physical_textures: Vec<PhysicalTexture> = slots
-        .iter()
-        .enumerate()
-        .map(|(i, (e, transient, bits))| PhysicalTexture {
-            slot: i as u32,
-            format: crate::formats::format_name(e.format),
-            width: e.width,
-            height: e.height,
-            depth_or_layers: e.depth_or_layers,
-            dimension: if e.is_3d { "D3" } else { "D2" },
-            mips: e.mips,
-            samples: e.samples,
-            usages: usage::Usages(*bits),
-            transient_attachment: *transient,
-            bytes: align_up(e.bytes(), HEAP_ALIGNMENT),
-            resources: Vec::new(),
-        })
-        .collect();
-    for (k, r) in tex.iter().enumerate() {
-        physical_textures[slot_of[k] as usize]
-            .resources
-            .push(g.name_of(*r));
-    }
-    let bufs: Vec<ResourceId> = transients
-        .iter()
-        .copied()
-        .filter(|r| !g.is_texture(*r))
-        .collect();
-    let buf_items: Vec<HeapItem> = bufs
-        .iter()
-        .map(|r| HeapItem {
-            bytes: align_up(sizes[r.index()].bytes(), ARENA_ALIGNMENT),
-            life: lifetimes[r.index()].expect("used"),
-        })
-        .collect();
-    let (arena_offsets, arena_bytes) = heap::place(&buf_items);
-    let buffer_arena_bytes = align_up(arena_bytes, HEAP_ALIGNMENT);
-    let physical_bytes =
-        physical_textures.iter().map(|p| p.bytes).sum::<u64>() + buffer_arena_bytes;
-
+    let aliasing::Aliasing {
+        transients,
+        textures: tex,
+        buffers: bufs,
+        heap_offsets,
+        heap_bytes,
+        lower_bound_bytes,
+        naive_bytes,
+        slot_of,
+        physical_textures,
+        arena_offsets,
+        buffer_arena_bytes,
+        physical_bytes,
+    } = aliased;
     let position = |list: &[ResourceId]| {
         let mut at = vec![None; g.resource_count()];
         for (k, r) in list.iter().enumerate() {
@@ -546,24 +494,6 @@ fn layout() -> crate::plan::Layout {
         })
         .collect(),
     }
-}
-
-/// Every used transient with its aligned size and lifetime, in resource order: what heap
-/// placement and its lower bound work on.
-fn transient_items(
-    g: &resolve::ResolvedGraph,
-    aligned: &[u64],
-    lifetimes: &[Option<lifetimes::Lifetime>],
-) -> Vec<HeapItem> {
-    (0..g.resource_count())
-        .filter(|&r| g.origins[r] == Origin::Transient)
-        .filter_map(|r| {
-            lifetimes[r].map(|life| HeapItem {
-                bytes: aligned[r],
-                life,
-            })
-        })
-        .collect()
 }
 
 /// The resources named by `options.read_back`; each unknown name is a `read-back` error.
