@@ -5,17 +5,7 @@ use super::deps::DepGraph;
 use super::resolve::{PassIndex, ResolvedGraph, ResourceId};
 use crate::desc::Origin;
 use crate::features::SceneFeatures;
-use serde::Serialize;
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct CulledPass {
-    pub pass: crate::plan::Name,
-    /// Why, as a stable code: `condition` (its `when:` is false for the scene),
-    /// `no-producer` (a required input lost every producer) or `unused` (nothing it
-    /// writes reaches the output or a side-effect pass).
-    pub code: &'static str,
-    pub reason: String,
-}
+pub use crate::plan::outcome::CulledPass;
 
 pub struct CullResult {
     pub alive: Vec<bool>,

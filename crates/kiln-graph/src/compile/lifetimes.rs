@@ -2,19 +2,7 @@
 
 use super::resolve::{PassIndex, ResolvedGraph, ResourceId};
 use crate::desc::Origin;
-use serde::Serialize;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub struct Lifetime {
-    pub first: u32,
-    pub last: u32,
-}
-
-impl Lifetime {
-    pub fn overlaps(self, other: Lifetime) -> bool {
-        self.first <= other.last && other.first <= self.last
-    }
-}
+pub use crate::plan::outcome::Lifetime;
 
 /// `None` for resources no kept pass uses; `dropped` (sorted) reads are no use. Imported and history resources live for the
 /// whole frame: their contents exist before the first pass and after the last.

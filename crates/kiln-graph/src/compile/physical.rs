@@ -4,7 +4,7 @@
 use super::extent::TextureExtent;
 use super::lifetimes::Lifetime;
 use crate::hash::FxHashMap;
-use serde::Serialize;
+pub use crate::plan::outcome::PhysicalTexture;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -15,22 +15,6 @@ pub struct ReuseCandidate {
     /// Transient attachments are created with their own usage and never share with others.
     pub transient_attachment: bool,
     pub usages: u32,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PhysicalTexture {
-    pub slot: u32,
-    pub format: &'static str,
-    pub width: u32,
-    pub height: u32,
-    pub depth_or_layers: u32,
-    pub dimension: &'static str,
-    pub mips: u32,
-    pub samples: u32,
-    pub usages: super::usage::Usages,
-    pub transient_attachment: bool,
-    pub bytes: u64,
-    pub resources: Vec<crate::plan::Name>,
 }
 
 /// Free slots of one descriptor class, soonest-free first: (last use, slot).

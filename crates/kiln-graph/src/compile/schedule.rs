@@ -8,27 +8,7 @@
 use super::cull::CullResult;
 use super::deps::DepGraph;
 use super::resolve::{PassIndex, ResolvedGraph};
-use serde::Serialize;
-
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ScheduleStrategy {
-    /// Declaration order wherever dependencies allow: the order the author wrote.
-    #[default]
-    Declaration,
-    /// Among ready passes, run the one that raises live memory least (frees most). The
-    /// greedy choice is myopic, so the declaration order is kept when its peak is lower.
-    MinMemory,
-}
-
-/// What `--schedule min-memory` compared: the peak of each candidate order, measured on
-/// the lifetimes the plan itself would have with that order, and the order it kept.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub struct ScheduleChoice {
-    pub chosen: ScheduleStrategy,
-    pub declaration_peak_bytes: u64,
-    pub min_memory_peak_bytes: u64,
-}
+pub use crate::plan::outcome::{ScheduleChoice, ScheduleStrategy};
 
 pub struct Schedule {
     pub order: Vec<PassIndex>,

@@ -7,21 +7,10 @@ use super::resolve::{PassAccess, ResolvedGraph};
 use crate::desc::{Access, ParamLiteral, ParamType, SampleKind};
 use crate::diagnostic::{Diagnostic, Diagnostics, did_you_mean, one_of};
 use crate::kinds::{DepthNeed, KindCategory, KindSchema, ParamDefault, SlotAccess};
-use serde::Serialize;
+pub use crate::plan::outcome::ParamValue;
 use wgpu_types::{
     Limits, TextureFormat, TextureFormatFeatureFlags, TextureSampleType, TextureUsages,
 };
-
-/// A parameter with its type settled and its default filled in.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub enum ParamValue {
-    Bool(bool),
-    U32(u32),
-    I32(i32),
-    F32(f32),
-    Vec(Vec<f32>),
-    Enum(String),
-}
 
 pub fn validate(
     g: &ResolvedGraph,

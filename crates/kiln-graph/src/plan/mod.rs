@@ -1,12 +1,14 @@
 //! The Plan: everything the compiler decided, as plain serializable data. The same value
 //! is printed by `kiln compile`, snapshot-tested, drawn by the editor and executed.
 
-use crate::compile::cull::CulledPass;
-use crate::compile::lifetimes::Lifetime;
-use crate::compile::physical::PhysicalTexture;
-use crate::compile::usage::{PlannedAccess, Transition};
-use crate::compile::validate::ParamValue;
+pub mod access;
+pub mod outcome;
+
 use crate::desc::Origin;
+pub use access::{Load, PlannedAccess, State, Store, Transition, Usages};
+pub use outcome::{
+    CulledPass, Lifetime, ParamValue, PhysicalTexture, ScheduleChoice, ScheduleStrategy,
+};
 use serde::Serialize;
 use std::sync::Arc;
 
@@ -20,10 +22,10 @@ pub struct Plan {
     pub height: u32,
     pub features: Vec<String>,
     pub limits: String,
-    pub schedule: crate::compile::schedule::ScheduleStrategy,
+    pub schedule: ScheduleStrategy,
     /// For `min-memory`: the order kept and the peak transient bytes of both candidate
     /// orders, each measured like `memory.lower_bound_bytes`. `None` for `declaration`.
-    pub schedule_choice: Option<crate::compile::schedule::ScheduleChoice>,
+    pub schedule_choice: Option<ScheduleChoice>,
     /// Kept passes in execution order.
     pub passes: Vec<PlannedPass>,
     /// Every pass of the composed graph, in declaration order: what `declared_index` and
@@ -125,7 +127,7 @@ pub struct PlannedResource {
     pub name: Name,
     pub origin: Origin,
     pub desc: ResourceShape,
-    pub usages: crate::compile::usage::Usages,
+    pub usages: Usages,
     pub lifetime: Lifetime,
     /// Bytes of the resource itself.
     pub bytes: u64,
