@@ -17,7 +17,7 @@ pub fn exceeding(plan: &Plan, limits: &wgpu::Limits) -> Vec<(String, String)> {
                 dimension,
                 ..
             } => {
-                let is_3d = *dimension == "D3";
+                let is_3d = *dimension == wgpu::TextureDimension::D3;
                 let largest = (*width).max(*height);
                 let (max_side, what) = if is_3d {
                     (limits.max_texture_dimension_3d, "3D")

@@ -80,38 +80,6 @@ pub struct RealizeStats {
     pub persistent_bytes: u64,
 }
 
-fn texture_usages(names: &[&str]) -> wgpu::TextureUsages {
-    names.iter().fold(wgpu::TextureUsages::empty(), |u, n| {
-        u | match *n {
-            "COPY_SRC" => wgpu::TextureUsages::COPY_SRC,
-            "COPY_DST" => wgpu::TextureUsages::COPY_DST,
-            "TEXTURE_BINDING" => wgpu::TextureUsages::TEXTURE_BINDING,
-            "STORAGE_BINDING" => wgpu::TextureUsages::STORAGE_BINDING,
-            "RENDER_ATTACHMENT" => wgpu::TextureUsages::RENDER_ATTACHMENT,
-            _ => wgpu::TextureUsages::empty(),
-        }
-    })
-}
-
-fn buffer_usages(names: &[&str]) -> wgpu::BufferUsages {
-    names.iter().fold(wgpu::BufferUsages::empty(), |u, n| {
-        u | match *n {
-            "COPY_SRC" => wgpu::BufferUsages::COPY_SRC,
-            "COPY_DST" => wgpu::BufferUsages::COPY_DST,
-            "UNIFORM" => wgpu::BufferUsages::UNIFORM,
-            "STORAGE" => wgpu::BufferUsages::STORAGE,
-            "VERTEX" => wgpu::BufferUsages::VERTEX,
-            "INDEX" => wgpu::BufferUsages::INDEX,
-            "INDIRECT" => wgpu::BufferUsages::INDIRECT,
-            _ => wgpu::BufferUsages::empty(),
-        }
-    })
-}
-
-fn format_of(name: &str) -> wgpu::TextureFormat {
-    kiln_graph::formats::parse_format(name).expect("plans name only known formats")
-}
-
 /// Create (or keep from `previous`) every object the plan needs.
 pub fn realize(device: &wgpu::Device, plan: &Plan, previous: Option<Realization>) -> Realization {
     let mut stats = RealizeStats::default();
@@ -135,16 +103,16 @@ pub fn realize(device: &wgpu::Device, plan: &Plan, previous: Option<Realization>
         .physical_textures
         .iter()
         .map(|p| {
-            let mut usage = texture_usages(&p.usages.names());
+            let mut usage = p.usages.texture();
             if p.transient_attachment {
                 usage |= wgpu::TextureUsages::TRANSIENT_ATTACHMENT;
             }
             let key = TextureKey {
-                format: format_of(p.format),
+                format: p.format,
                 width: p.width,
                 height: p.height,
                 depth_or_layers: p.depth_or_layers,
-                is_3d: p.dimension == "D3",
+                is_3d: p.dimension == wgpu::TextureDimension::D3,
                 mips: p.mips,
                 samples: p.samples,
                 usage,
@@ -173,17 +141,17 @@ pub fn realize(device: &wgpu::Device, plan: &Plan, previous: Option<Realization>
         else {
             continue;
         };
-        let mut usage = texture_usages(&r.usages.names());
+        let mut usage = r.usages.texture();
         if r.origin == Origin::Imported {
             // Imported textures are filled or read outside the graph.
             usage |= wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST;
         }
         let key = TextureKey {
-            format: format_of(format),
+            format,
             width,
             height,
             depth_or_layers,
-            is_3d: dimension == "D3",
+            is_3d: dimension == wgpu::TextureDimension::D3,
             mips,
             samples,
             usage,
@@ -202,7 +170,7 @@ pub fn realize(device: &wgpu::Device, plan: &Plan, previous: Option<Realization>
         .iter()
         .map(|g| {
             let usage = g.members.iter().fold(wgpu::BufferUsages::empty(), |u, &m| {
-                u | buffer_usages(&plan.resources[m].usages.names())
+                u | plan.resources[m].usages.buffer()
             });
             let kept = old_arena
                 .iter()
@@ -236,7 +204,7 @@ pub fn realize(device: &wgpu::Device, plan: &Plan, previous: Option<Realization>
         let ResourceShape::Buffer { size } = r.desc else {
             continue;
         };
-        let mut usage = buffer_usages(&r.usages.names());
+        let mut usage = r.usages.buffer();
         if r.origin == Origin::Imported {
             // Imported buffers are filled or read outside the graph.
             usage |= wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;

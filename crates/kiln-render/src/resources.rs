@@ -52,7 +52,7 @@ impl ResourceTable {
                 };
                 let texture = texture_of(realization, source);
                 let dimension = match (dimension, depth_or_layers) {
-                    ("D3", _) => wgpu::TextureViewDimension::D3,
+                    (wgpu::TextureDimension::D3, _) => wgpu::TextureViewDimension::D3,
                     (_, 1) => wgpu::TextureViewDimension::D2,
                     _ => wgpu::TextureViewDimension::D2Array,
                 };

@@ -233,7 +233,7 @@ fn a_plan_wgpu_refuses_is_a_typed_error_not_a_panic() {
         .iter_mut()
         .find(|t| t.resources.iter().any(|r| &**r == "depth"))
         .unwrap();
-    depth.dimension = "D3";
+    depth.dimension = wgpu::TextureDimension::D3;
     depth.depth_or_layers = 4;
     let inputs = ExecutorInputs {
         scene: Some(&gpu_scene),

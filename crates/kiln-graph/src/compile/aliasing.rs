@@ -79,11 +79,15 @@ pub fn alias(
         .enumerate()
         .map(|(i, (e, transient, bits))| PhysicalTexture {
             slot: i as u32,
-            format: crate::formats::format_name(e.format),
+            format: e.format,
             width: e.width,
             height: e.height,
             depth_or_layers: e.depth_or_layers,
-            dimension: if e.is_3d { "D3" } else { "D2" },
+            dimension: if e.is_3d {
+                wgpu_types::TextureDimension::D3
+            } else {
+                wgpu_types::TextureDimension::D2
+            },
             mips: e.mips,
             samples: e.samples,
             usages: usage::Usages(*bits),

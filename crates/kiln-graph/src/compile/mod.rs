@@ -335,11 +335,15 @@ fn assemble(
             let i = r.index();
             let desc = match sizes[i] {
                 ResourceSize::Texture(t) => ResourceShape::Texture {
-                    format: crate::formats::format_name(t.format),
+                    format: t.format,
                     width: t.width,
                     height: t.height,
                     depth_or_layers: t.depth_or_layers,
-                    dimension: if t.is_3d { "D3" } else { "D2" },
+                    dimension: if t.is_3d {
+                        wgpu_types::TextureDimension::D3
+                    } else {
+                        wgpu_types::TextureDimension::D2
+                    },
                     mips: t.mips,
                     samples: t.samples,
                 },

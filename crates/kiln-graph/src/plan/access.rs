@@ -45,6 +45,38 @@ impl Usages {
     pub fn names(self) -> Vec<&'static str> {
         usage_names(self.0).collect()
     }
+
+    /// As wgpu's texture usages.
+    pub fn texture(self) -> wgpu_types::TextureUsages {
+        use wgpu_types::TextureUsages as T;
+        [
+            (COPY_SRC, T::COPY_SRC),
+            (COPY_DST, T::COPY_DST),
+            (TEXTURE_BINDING, T::TEXTURE_BINDING),
+            (STORAGE_BINDING, T::STORAGE_BINDING),
+            (RENDER_ATTACHMENT, T::RENDER_ATTACHMENT),
+        ]
+        .into_iter()
+        .filter(|(bit, _)| self.0 & bit != 0)
+        .fold(T::empty(), |u, (_, t)| u | t)
+    }
+
+    /// As wgpu's buffer usages.
+    pub fn buffer(self) -> wgpu_types::BufferUsages {
+        use wgpu_types::BufferUsages as B;
+        [
+            (COPY_SRC, B::COPY_SRC),
+            (COPY_DST, B::COPY_DST),
+            (UNIFORM, B::UNIFORM),
+            (STORAGE, B::STORAGE),
+            (VERTEX, B::VERTEX),
+            (INDEX, B::INDEX),
+            (INDIRECT, B::INDIRECT),
+        ]
+        .into_iter()
+        .filter(|(bit, _)| self.0 & bit != 0)
+        .fold(B::empty(), |u, (_, b)| u | b)
+    }
 }
 
 impl Serialize for Usages {

@@ -3,6 +3,7 @@
 
 pub mod access;
 pub mod outcome;
+pub mod wire;
 
 use crate::desc::Origin;
 pub use access::{Load, PlannedAccess, State, Store, Transition, Usages};
@@ -145,11 +146,15 @@ pub struct PlannedResource {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum ResourceShape {
     Texture {
-        format: &'static str,
+        /// wgpu-types' own format; the JSON plan names it as graph files do.
+        #[serde(serialize_with = "wire::format")]
+        format: wgpu_types::TextureFormat,
         width: u32,
         height: u32,
         depth_or_layers: u32,
-        dimension: &'static str,
+        /// `D2` (layers) or `D3` (depth slices).
+        #[serde(serialize_with = "wire::dimension")]
+        dimension: wgpu_types::TextureDimension,
         mips: u32,
         samples: u32,
     },

@@ -50,11 +50,13 @@ pub struct ScheduleChoice {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PhysicalTexture {
     pub slot: u32,
-    pub format: &'static str,
+    #[serde(serialize_with = "super::wire::format")]
+    pub format: wgpu_types::TextureFormat,
     pub width: u32,
     pub height: u32,
     pub depth_or_layers: u32,
-    pub dimension: &'static str,
+    #[serde(serialize_with = "super::wire::dimension")]
+    pub dimension: wgpu_types::TextureDimension,
     pub mips: u32,
     pub samples: u32,
     pub usages: super::access::Usages,

@@ -158,8 +158,9 @@ pub fn plan_to_text(p: &Plan) -> String {
                 mips,
                 samples,
             } => {
+                let format = crate::formats::format_name(*format);
                 let mut x = format!("{format} {width}x{height}");
-                if *dimension == "D3" {
+                if *dimension == wgpu_types::TextureDimension::D3 {
                     x.push_str(&format!("x{depth_or_layers}"));
                 } else if *depth_or_layers > 1 {
                     x.push_str(&format!(" l{depth_or_layers}"));
