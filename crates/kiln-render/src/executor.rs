@@ -181,12 +181,10 @@ impl Executor {
             keys.push(key);
         }
         let timer = PassTimer::new(gpu, plan.passes.len() as u32);
-        let uses_view = plan.passes.iter().any(|p| {
-            inputs
-                .shaders
-                .interface(&p.name)
-                .is_some_and(|(i, _)| i.uses_view)
-        });
+        let uses_view = plan
+            .passes
+            .iter()
+            .any(|p| inputs.shaders.of(p).is_some_and(|(i, _)| i.uses_view));
         Ok(Executor {
             plan,
             realization,

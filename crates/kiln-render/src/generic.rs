@@ -1,6 +1,7 @@
 //! The shaders of generic passes: each pass's checked interface and its composed module.
 
 use kiln_graph::desc::GraphDesc;
+use kiln_graph::plan::PlannedPass;
 use kiln_graph::{Diagnostics, Sources};
 use kiln_shader::{ComposedShader, PassInterface, ShaderLibrary, ShaderStatus};
 use std::sync::Arc;
@@ -19,9 +20,13 @@ pub fn shader_module(
     })
 }
 
+/// The checked interface of each generic pass, by its index in the composed graph: the
+/// executor finds a planned pass's shader through `PlannedPass::declared_index`.
 #[derive(Default)]
 pub struct GenericShaders {
-    passes: Vec<(PassInterface, Arc<ComposedShader>)>,
+    /// Per pass of the graph, in declaration order; `None` for passes that are not generic
+    /// or whose shader did not check.
+    passes: Vec<Option<(PassInterface, Arc<ComposedShader>)>>,
     /// The vertex stage every fullscreen pass shares (`common/fullscreen.wgsl`).
     pub fullscreen_vertex: Option<Arc<ComposedShader>>,
 }
@@ -35,12 +40,17 @@ impl GenericShaders {
         sources: &mut Sources,
         diags: &mut Diagnostics,
     ) -> GenericShaders {
-        let interfaces = kiln_shader::check_graph(desc, library, sources, diags);
-        let passes = interfaces
-            .into_iter()
-            .filter_map(|i| match library.load(&i.shader) {
-                ShaderStatus::Ready(module) => Some((i, module)),
-                _ => None,
+        let mut interfaces = kiln_shader::check_graph(desc, library, sources, diags);
+        let passes = desc
+            .passes
+            .iter()
+            .map(|p| {
+                let i = interfaces.iter().position(|i| i.pass == *p.name.value)?;
+                let interface = interfaces.swap_remove(i);
+                match library.load(&interface.shader) {
+                    ShaderStatus::Ready(module) => Some((interface, module)),
+                    _ => None,
+                }
             })
             .collect();
         let fullscreen_vertex = match library.load(FULLSCREEN_VERTEX) {
@@ -53,9 +63,18 @@ impl GenericShaders {
         }
     }
 
+    /// The interface of a planned pass, by its declaration index; `None` when the plan
+    /// comes from another graph than these shaders were checked for.
+    pub fn of(&self, pass: &PlannedPass) -> Option<(&PassInterface, &Arc<ComposedShader>)> {
+        let (i, m) = self.passes.get(pass.declared_index)?.as_ref()?;
+        (*i.pass == *pass.name).then_some((i, m))
+    }
+
+    /// The interface of the pass named `pass`, for callers without a plan.
     pub fn interface(&self, pass: &str) -> Option<(&PassInterface, &Arc<ComposedShader>)> {
         self.passes
             .iter()
+            .flatten()
             .find(|(i, _)| i.pass == pass)
             .map(|(i, m)| (i, m))
     }

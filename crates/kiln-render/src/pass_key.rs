@@ -80,7 +80,7 @@ impl PassKey {
         // Bookkeeping that moves when other passes change, not an input of this one.
         shape.transitions.clear();
         shape.declared_index = 0;
-        let shader = shaders.interface(&pass.name).map(|(interface, shader)| {
+        let shader = shaders.of(pass).map(|(interface, shader)| {
             let mut h = std::collections::hash_map::DefaultHasher::new();
             // The interface without the parameters' values, which the pass can take in
             // place.

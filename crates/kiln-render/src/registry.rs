@@ -102,9 +102,7 @@ impl Registry {
                 if let Some(why) = self.unsupported(p) {
                     return Some((p.name.to_string(), why));
                 }
-                if matches!(p.kind, "compute" | "fullscreen")
-                    && shaders.interface(&p.name).is_none()
-                {
+                if matches!(p.kind, "compute" | "fullscreen") && shaders.of(p).is_none() {
                     let shader = p.shader.as_deref().unwrap_or("?");
                     return Some((
                         p.name.to_string(),

@@ -61,7 +61,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     let device = &ctx.gpu.device;
     let (interface, shader) = ctx
         .shaders
-        .interface(&pass.name)
+        .of(pass)
         .ok_or("its shader did not check against the graph")?;
     let size = interface
         .workgroup_size

@@ -35,7 +35,7 @@ impl ParamsBlock {
     pub fn rewrite(&self, ctx: &CreateContext<'_>, pass: &PlannedPass) -> bool {
         let Some(params) = ctx
             .shaders
-            .interface(&pass.name)
+            .of(pass)
             .and_then(|(interface, _)| interface.params.as_ref())
         else {
             return false;
@@ -77,7 +77,7 @@ pub fn rewrite_params(
         Some(b) => b.rewrite(ctx, pass),
         None => ctx
             .shaders
-            .interface(&pass.name)
+            .of(pass)
             .is_some_and(|(i, _)| i.params.is_none()),
     }
 }
