@@ -40,13 +40,16 @@ impl GenericShaders {
         sources: &mut Sources,
         diags: &mut Diagnostics,
     ) -> GenericShaders {
-        let mut interfaces = kiln_shader::check_graph(desc, library, sources, diags);
+        let mut interfaces: std::collections::HashMap<String, PassInterface> =
+            kiln_shader::check_graph(desc, library, sources, diags)
+                .into_iter()
+                .map(|i| (i.pass.clone(), i))
+                .collect();
         let passes = desc
             .passes
             .iter()
             .map(|p| {
-                let i = interfaces.iter().position(|i| i.pass == *p.name.value)?;
-                let interface = interfaces.swap_remove(i);
+                let interface = interfaces.remove(&*p.name.value)?;
                 match library.load(&interface.shader) {
                     ShaderStatus::Ready(module) => Some((interface, module)),
                     _ => None,

@@ -104,9 +104,7 @@ impl PassKey {
             params,
             bound,
             shader,
-            reversed_z: ctx
-                .scene
-                .map(|s| crate::kinds::scene_reversed_z(&s.camera.projection)),
+            reversed_z: ctx.scene.map(|s| s.camera.projection.reversed_z()),
         }
     }
 

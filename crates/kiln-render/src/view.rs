@@ -119,10 +119,7 @@ impl ViewState {
         // `jitter` pixels after the perspective divide, for any projection.
         let offset = 2.0 * view.jitter / size;
         let jitter = Mat4::from_translation(Vec3::new(offset.x, -offset.y, 0.0));
-        let reversed_z = match view.projection {
-            Projection::Perspective { reversed_z, .. }
-            | Projection::Orthographic { reversed_z, .. } => reversed_z,
-        };
+        let reversed_z = view.projection.reversed_z();
         ViewState {
             view: view.clone(),
             matrices,

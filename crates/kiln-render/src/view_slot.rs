@@ -5,8 +5,9 @@
 
 use crate::scene_gpu::GpuScene;
 
-/// Large enough for frame.wgsl's `View`, with room to grow.
-const VIEW_UNIFORM_BYTES: u64 = 512;
+/// Large enough for frame.wgsl's `View` (the scene passes' view, not the generic view
+/// group's), with room to grow.
+const SCENE_VIEW_BYTES: u64 = 512;
 
 pub struct ViewSlot {
     buffer: wgpu::Buffer,
@@ -18,7 +19,7 @@ impl ViewSlot {
         ViewSlot {
             buffer: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
-                size: VIEW_UNIFORM_BYTES,
+                size: SCENE_VIEW_BYTES,
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),

@@ -2,20 +2,35 @@
 //! set holds), a dispatch past the workgroup limit, textures past the device's limits, and
 //! a plan wgpu itself refuses. Each renders or gives a typed error; none panics.
 
-use kiln_graph::{CompileOptions, Diagnostics, Sources, compile, parse_graph_text};
+mod support;
+
 use kiln_render::generic::GenericShaders;
 use kiln_render::readback::read_texture;
 use kiln_render::scene_gpu::GpuScene;
 use kiln_render::{Executor, ExecutorInputs, Gpu, RenderError, kinds};
 use kiln_shader::{MemoryShaderFiles, ShaderLibrary};
-use std::path::{Path, PathBuf};
+use support::{gpu, root};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+/// The chain's graph, compiled at `size` with `files` as the shader folder.
+fn plan_and_shaders(
+    text: &str,
+    size: (u32, u32),
+    files: MemoryShaderFiles,
+) -> (kiln_graph::Plan, GenericShaders) {
+    support::plan_and_shaders(
+        text,
+        &support::options(size, None, &["ldr"]),
+        &mut ShaderLibrary::with_files(files),
+    )
 }
 
-fn gpu() -> Gpu {
-    Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"))
+/// `minimal` at 64x32 for the scene's features, with the shipped shaders.
+fn minimal_plan(scene: &kiln_scene::scene::Scene) -> (kiln_graph::Plan, GenericShaders) {
+    support::plan_and_shaders(
+        &support::shipped_graph("minimal.graph.ron"),
+        &support::options((64, 32), Some(scene), &[]),
+        &mut ShaderLibrary::new(root().join("shaders")),
+    )
 }
 
 const SEED: &str = r#"
@@ -63,28 +78,6 @@ fn chain(steps: usize) -> String {
     format!(
         r#"Graph(name: "chain", output: "ldr", resources: {{{resources}}}, passes: [{passes}])"#
     )
-}
-
-fn plan_and_shaders(
-    text: &str,
-    size: (u32, u32),
-    files: MemoryShaderFiles,
-) -> (kiln_graph::Plan, GenericShaders) {
-    let mut sources = Sources::new();
-    let mut diags = Diagnostics::default();
-    let desc = parse_graph_text("hostile.graph.ron", text, &mut sources, &mut diags)
-        .unwrap_or_else(|| panic!("{diags:#?}"));
-    let options = CompileOptions {
-        width: size.0,
-        height: size.1,
-        read_back: vec!["ldr".into()],
-        ..CompileOptions::default()
-    };
-    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
-    let mut library = ShaderLibrary::with_files(files);
-    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
-    assert!(!diags.has_errors(), "{diags:#?}");
-    (plan, shaders)
 }
 
 fn chain_files() -> MemoryShaderFiles {
@@ -167,27 +160,6 @@ fn a_dispatch_past_the_workgroup_limit_is_refused_by_name() {
     assert!(message.contains("past this device's limit"), "{message}");
 }
 
-fn minimal_plan(
-    gpu_scene: &GpuScene,
-    scene: &kiln_scene::scene::Scene,
-) -> (kiln_graph::Plan, GenericShaders) {
-    let text = std::fs::read_to_string(root().join("graphs/minimal.graph.ron")).unwrap();
-    let mut sources = Sources::new();
-    let mut diags = Diagnostics::default();
-    let desc = parse_graph_text("minimal.graph.ron", &text, &mut sources, &mut diags).unwrap();
-    let options = CompileOptions {
-        width: 64,
-        height: 32,
-        features: scene.features(),
-        ..CompileOptions::default()
-    };
-    let plan = compile(&desc, &options, &mut diags).unwrap();
-    let mut library = ShaderLibrary::new(root().join("shaders"));
-    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
-    let _ = gpu_scene;
-    (plan, shaders)
-}
-
 #[test]
 fn textures_past_the_device_limits_are_listed_before_anything_is_made() {
     // A device that allows less than the plan's default profile: 1024 texels a side and
@@ -200,7 +172,7 @@ fn textures_past_the_device_limits_are_listed_before_anything_is_made() {
     .unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"));
     let scene = kiln_scene::load(&root().join("assets/scenes/courtyard.scene.ron")).unwrap();
     let gpu_scene = GpuScene::new(&gpu, &scene);
-    let (plan, shaders) = minimal_plan(&gpu_scene, &scene);
+    let (plan, shaders) = minimal_plan(&scene);
     let inputs = ExecutorInputs {
         scene: Some(&gpu_scene),
         shaders,
@@ -225,7 +197,7 @@ fn a_plan_wgpu_refuses_is_a_typed_error_not_a_panic() {
     let gpu = gpu();
     let scene = kiln_scene::load(&root().join("assets/scenes/courtyard.scene.ron")).unwrap();
     let gpu_scene = GpuScene::new(&gpu, &scene);
-    let (mut plan, shaders) = minimal_plan(&gpu_scene, &scene);
+    let (mut plan, shaders) = minimal_plan(&scene);
     // Not one the compiler makes: the depth buffer as a 3D texture, which wgpu does not
     // allow for depth formats.
     let depth = plan

@@ -2,24 +2,16 @@
 //! agrees with its schema in `kiln_graph::kinds`, and the prepass writes the view-space
 //! normals the schema lets a graph declare, checked against a ray cast.
 
+mod support;
+
 use glam::{DVec3, Vec2, Vec3};
-use kiln_graph::{CompileOptions, Diagnostics, Sources, compile, parse_graph_text};
 use kiln_reference::camera::Pinhole;
-use kiln_render::generic::GenericShaders;
 use kiln_render::kinds::param::noting_reads;
 use kiln_render::readback::read_texture;
 use kiln_render::scene_gpu::GpuScene;
-use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
+use kiln_render::{Executor, FrameView, Gpu, kinds};
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn gpu() -> Gpu {
-    Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"))
-}
+use support::{gpu, root};
 
 #[test]
 fn every_implementation_supports_no_more_than_its_schema_allows() {
@@ -53,26 +45,7 @@ fn executor(
     size: (u32, u32),
     read_back: &[&str],
 ) -> Executor {
-    let mut sources = Sources::new();
-    let mut diags = Diagnostics::default();
-    let desc = parse_graph_text("contract.graph.ron", text, &mut sources, &mut diags)
-        .unwrap_or_else(|| panic!("{diags:#?}"));
-    let options = CompileOptions {
-        width: size.0,
-        height: size.1,
-        features: scene.map_or(kiln_graph::SceneFeatures::all(), |(s, _)| s.features()),
-        read_back: read_back.iter().map(|s| s.to_string()).collect(),
-        ..CompileOptions::default()
-    };
-    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
-    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
-    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
-    assert!(!diags.has_errors(), "{diags:#?}");
-    let inputs = ExecutorInputs {
-        scene: scene.map(|(_, g)| g),
-        shaders,
-    };
-    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
+    support::executor_reading(gpu, text, scene, size, read_back)
 }
 
 #[test]

@@ -81,6 +81,14 @@ impl Projection {
         }
     }
 
+    /// Whether near maps to depth 1 and far to 0.
+    pub fn reversed_z(&self) -> bool {
+        match *self {
+            Projection::Perspective { reversed_z, .. }
+            | Projection::Orthographic { reversed_z, .. } => reversed_z,
+        }
+    }
+
     pub fn kind_name(&self) -> &'static str {
         match self {
             Projection::Perspective { .. } => "perspective",

@@ -103,5 +103,6 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         pipeline,
         groups: vec![(0, bind_group)],
         target: targets,
+        uses_view: false,
     }))
 }

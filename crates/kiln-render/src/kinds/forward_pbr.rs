@@ -37,7 +37,8 @@ struct ForwardPbr {
     /// The `Shadows` uniform, written each frame from the cascades the shadow pass
     /// published for the map.
     shadows: wgpu::Buffer,
-    /// This frame's draw order: back to front for blended meshes.
+    /// This frame's back-to-front draw order, for a pass of blended meshes; opaque and
+    /// masked meshes draw as stored, the depth test ordering them.
     order: Vec<usize>,
     target: RenderTarget,
 }
@@ -254,17 +255,15 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
     }))
 }
 
-/// The order to draw in: as stored, or back to front from the eye by each box's center
-/// for blended meshes, into `order` (its memory kept from frame to frame).
-fn draw_order(order: &mut Vec<usize>, scene: &GpuScene, eye: glam::Vec3, back_to_front: bool) {
+/// The draws back to front from the eye by each box's center, into `order` (its memory
+/// kept from frame to frame).
+fn back_to_front(order: &mut Vec<usize>, scene: &GpuScene, eye: glam::Vec3) {
     order.clear();
     order.extend(0..scene.draws.len());
-    if back_to_front {
-        let dist = |i: usize| {
-            ((scene.draws[i].bounds_min + scene.draws[i].bounds_max) * 0.5 - eye).length_squared()
-        };
-        order.sort_by(|a, b| dist(*b).total_cmp(&dist(*a)));
-    }
+    let dist = |i: usize| {
+        ((scene.draws[i].bounds_min + scene.draws[i].bounds_max) * 0.5 - eye).length_squared()
+    };
+    order.sort_by(|a, b| dist(*b).total_cmp(&dist(*a)));
 }
 
 impl ForwardPbr {
@@ -309,12 +308,9 @@ impl PassImpl for ForwardPbr {
             0,
             &shadow_uniform(pass, frame.view, cascades),
         );
-        draw_order(
-            &mut self.order,
-            scene,
-            frame.view.position,
-            self.transparent,
-        );
+        if self.transparent {
+            back_to_front(&mut self.order, scene, frame.view.position);
+        }
         Ok(())
     }
 
@@ -337,14 +333,13 @@ impl PassImpl for ForwardPbr {
         out.begin_render(&pass.name, &self.target);
         out.push(Command::BindGroup(0, view_group));
         out.push(Command::BindGroup(2, inputs));
+        let frustum = &frame.view.frustum;
         for set in &self.sets {
-            draw_set(
-                out,
-                scene,
-                set,
-                &frame.view.frustum,
-                self.order.iter().copied(),
-            );
+            if self.transparent {
+                draw_set(out, scene, set, frustum, self.order.iter().copied());
+            } else {
+                draw_set(out, scene, set, frustum, 0..scene.draws.len());
+            }
         }
     }
 }

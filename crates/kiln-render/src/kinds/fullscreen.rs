@@ -2,11 +2,9 @@
 //! entry alone. Bindings follow docs/shader-bindings.md: group 0 holds the pass's resources
 //! by position, group 1 its parameter block, group 2 the shared samplers it uses.
 
-use super::generic_bindings::{
-    GenericBindings, ParamsBlock, bind_view_group, bindings, rewrite_params,
-};
+use super::generic_bindings::{GenericBindings, ParamsBlock, bindings, rewrite_params};
 use super::triangle::{ScreenTriangle, Stage, triangle_pipeline};
-use crate::commands::{Command, Commands};
+use crate::commands::Commands;
 use crate::pass::{CreateContext, PassImpl, RecordContext};
 use kiln_graph::plan::PlannedPass;
 
@@ -56,17 +54,15 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             pipeline,
             groups,
             target: targets,
+            uses_view: interface.uses_view,
         },
         params,
-        uses_view: interface.uses_view,
     }))
 }
 
 struct Fullscreen {
     triangle: ScreenTriangle,
     params: Option<ParamsBlock>,
-    /// The shader reads the view group (`@group(3)`).
-    uses_view: bool,
 }
 
 impl PassImpl for Fullscreen {
@@ -80,16 +76,6 @@ impl PassImpl for Fullscreen {
         frame: &RecordContext<'a>,
         out: &mut Commands<'a>,
     ) {
-        let t = &self.triangle;
-        out.begin_render(&pass.name, &t.target);
-        out.push(Command::RenderPipeline(&t.pipeline));
-        for (index, group) in &t.groups {
-            out.push(Command::BindGroup(*index, group));
-        }
-        bind_view_group(self.uses_view, frame, out);
-        out.push(Command::Draw {
-            vertices: 0..3,
-            instances: 0..1,
-        });
+        self.triangle.record(pass, frame, out);
     }
 }

@@ -14,7 +14,6 @@ pub mod sky;
 mod triangle;
 
 use crate::registry::{Contract, Registry};
-pub use scene_common::projection_reversed_z as scene_reversed_z;
 
 /// The registry with every kind this crate implements, and what each supports.
 pub fn builtin() -> Registry {

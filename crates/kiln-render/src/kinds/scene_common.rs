@@ -201,15 +201,7 @@ pub fn draw_set<'a>(
 /// Whether the scene's camera uses reversed-Z. Pipelines fix their depth test when they are
 /// created, so a frame's view must keep this (`check_depth_direction`).
 pub fn reversed_z(scene: &GpuScene) -> bool {
-    projection_reversed_z(&scene.camera.projection)
-}
-
-/// Whether a projection uses reversed-Z.
-pub fn projection_reversed_z(p: &kiln_scene::camera::Projection) -> bool {
-    match *p {
-        kiln_scene::camera::Projection::Perspective { reversed_z, .. }
-        | kiln_scene::camera::Projection::Orthographic { reversed_z, .. } => reversed_z,
-    }
+    scene.camera.projection.reversed_z()
 }
 
 /// A frame's view may move the camera and change its projection, but not flip the depth

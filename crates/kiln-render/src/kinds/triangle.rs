@@ -11,15 +11,23 @@ pub struct ScreenTriangle {
     pub pipeline: wgpu::RenderPipeline,
     pub groups: Vec<(u32, wgpu::BindGroup)>,
     pub target: RenderTarget,
+    /// A generic shader that reads the view group (`@group(3)`).
+    pub uses_view: bool,
 }
 
 impl PassImpl for ScreenTriangle {
-    fn record<'a>(&'a self, pass: &'a PlannedPass, _: &RecordContext<'a>, out: &mut Commands<'a>) {
+    fn record<'a>(
+        &'a self,
+        pass: &'a PlannedPass,
+        frame: &RecordContext<'a>,
+        out: &mut Commands<'a>,
+    ) {
         out.begin_render(&pass.name, &self.target);
         out.push(Command::RenderPipeline(&self.pipeline));
         for (index, group) in &self.groups {
             out.push(Command::BindGroup(*index, group));
         }
+        super::generic_bindings::bind_view_group(self.uses_view, frame, out);
         out.push(Command::Draw {
             vertices: 0..3,
             instances: 0..1,

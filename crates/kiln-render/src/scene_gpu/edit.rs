@@ -161,10 +161,7 @@ impl GpuScene {
     }
 
     fn follow_bounds(&mut self, scene: &Scene) {
-        let bounds = scene.world_bounds().unwrap_or(kiln_scene::aabb::Aabb {
-            min: glam::Vec3::ZERO,
-            max: glam::Vec3::ZERO,
-        });
+        let bounds = super::drawn_bounds(scene);
         self.bounds_min = bounds.min;
         self.bounds_max = bounds.max;
     }

@@ -7,8 +7,8 @@ use glam::Vec3;
 use kiln_scene::environment::Environment;
 use kiln_scene::light::{Light, LightKind};
 
-/// One `Light` of forward.wgsl.
-pub const LIGHT_BYTES: usize = 64;
+/// One `Light` of forward.wgsl and of common/view.wgsl, which kiln-shader checks against.
+pub const LIGHT_BYTES: usize = kiln_shader::check::LIGHT_BYTES as usize;
 
 /// The sun as the shading passes see it.
 #[derive(Clone, Copy, Debug, PartialEq)]

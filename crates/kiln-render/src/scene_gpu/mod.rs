@@ -191,6 +191,15 @@ fn storage_buffer(device: &wgpu::Device, label: &str, bytes: &[u8]) -> wgpu::Buf
     })
 }
 
+/// The box around everything the scene draws; an empty box at the origin when it draws
+/// nothing.
+fn drawn_bounds(scene: &Scene) -> kiln_scene::aabb::Aabb {
+    scene.world_bounds().unwrap_or(kiln_scene::aabb::Aabb {
+        min: Vec3::ZERO,
+        max: Vec3::ZERO,
+    })
+}
+
 /// The scene's camera, or one looking at the scene's bounding box from the front and
 /// above when it has none.
 fn scene_camera(scene: &Scene) -> SceneCamera {
@@ -315,10 +324,7 @@ impl GpuScene {
             contents: &ibl_bytes(environment.as_ref()).0,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
-        let bounds = scene.world_bounds().unwrap_or(kiln_scene::aabb::Aabb {
-            min: Vec3::ZERO,
-            max: Vec3::ZERO,
-        });
+        let bounds = drawn_bounds(scene);
         GpuScene {
             draws,
             materials,

@@ -51,34 +51,62 @@ pub fn scene_from_text(folder: &str, name: &str, text: &str) -> Scene {
     kiln_scene::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
-/// An executor for the graph `text` at `size`, for the scene's features (every feature
-/// without a scene), with the shipped shaders and `ldr` kept for reading back.
+/// Compile the graph `text` with `options` and check its generic passes' shaders in
+/// `library`; panics on any error.
+pub fn plan_and_shaders(
+    text: &str,
+    options: &CompileOptions,
+    library: &mut kiln_shader::ShaderLibrary,
+) -> (kiln_graph::Plan, GenericShaders) {
+    let mut sources = Sources::new();
+    let mut diags = Diagnostics::default();
+    let desc = parse_graph_text("test.graph.ron", text, &mut sources, &mut diags)
+        .unwrap_or_else(|| panic!("{diags:#?}"));
+    let plan = compile(&desc, options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
+    let shaders = GenericShaders::load(&desc, library, &mut sources, &mut diags);
+    assert!(!diags.has_errors(), "{diags:#?}");
+    (plan, shaders)
+}
+
+/// Compile options at `size` for the scene's features (every feature without a scene),
+/// keeping `read_back` for reading.
+pub fn options(size: (u32, u32), scene: Option<&Scene>, read_back: &[&str]) -> CompileOptions {
+    CompileOptions {
+        width: size.0,
+        height: size.1,
+        features: scene.map_or(kiln_graph::SceneFeatures::all(), |s| s.features()),
+        read_back: read_back.iter().map(|s| s.to_string()).collect(),
+        ..CompileOptions::default()
+    }
+}
+
+/// An executor for the graph `text` at `size` with the shipped shaders, keeping
+/// `read_back` for reading.
+pub fn executor_reading(
+    gpu: &Gpu,
+    text: &str,
+    scene: Option<(&Scene, &GpuScene)>,
+    size: (u32, u32),
+    read_back: &[&str],
+) -> Executor {
+    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
+    let options = options(size, scene.map(|(s, _)| s), read_back);
+    let (plan, shaders) = plan_and_shaders(text, &options, &mut library);
+    let inputs = ExecutorInputs {
+        scene: scene.map(|(_, g)| g),
+        shaders,
+    };
+    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// `executor_reading` that keeps `ldr`.
 pub fn executor(
     gpu: &Gpu,
     text: &str,
     scene: Option<(&Scene, &GpuScene)>,
     size: (u32, u32),
 ) -> Executor {
-    let mut sources = Sources::new();
-    let mut diags = Diagnostics::default();
-    let desc = parse_graph_text("test.graph.ron", text, &mut sources, &mut diags)
-        .unwrap_or_else(|| panic!("{diags:#?}"));
-    let options = CompileOptions {
-        width: size.0,
-        height: size.1,
-        features: scene.map_or(kiln_graph::SceneFeatures::all(), |(s, _)| s.features()),
-        read_back: vec!["ldr".into()],
-        ..CompileOptions::default()
-    };
-    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
-    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
-    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
-    assert!(!diags.has_errors(), "{diags:#?}");
-    let inputs = ExecutorInputs {
-        scene: scene.map(|(_, g)| g),
-        shaders,
-    };
-    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
+    executor_reading(gpu, text, scene, size, &["ldr"])
 }
 
 /// The `ldr` output's bytes.
