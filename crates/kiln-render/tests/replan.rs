@@ -169,3 +169,54 @@ fn a_structural_edit_makes_only_the_passes_whose_inputs_changed() {
     let reuse = replan(&mut rig, &text, &text, (200, 120));
     assert_eq!(reuse.kept, 1, "{reuse:?}");
 }
+
+#[test]
+fn a_shader_edit_makes_only_the_passes_that_use_it_anew() {
+    let mut rig = Rig::new();
+    // A copy of the shaders to edit, as an editor saves a file.
+    let from = root().join("shaders");
+    let dir = std::env::temp_dir().join(format!("kiln-replan-shaders-{}", std::process::id()));
+    let mut stack = vec![from.clone()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            let target = dir.join(path.strip_prefix(&from).unwrap());
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                std::fs::create_dir_all(target.parent().unwrap()).unwrap();
+                std::fs::copy(&path, &target).unwrap();
+            }
+        }
+    }
+    rig.library = kiln_shader::ShaderLibrary::new(&dir);
+    let text = minimal();
+    let mut first = rig.executor(&text, (160, 96), None);
+    let before = rig.frame(&mut first);
+    let tonemap = std::fs::read_to_string(dir.join("tonemap.wgsl")).unwrap();
+    let edited = tonemap.replace(
+        "var hdr = textureLoad(scene, texel, 0).rgb;",
+        "var hdr = textureLoad(scene, texel, 0).rgb * 0.5;",
+    );
+    assert_ne!(edited, tonemap);
+    std::fs::write(dir.join("tonemap.wgsl"), edited).unwrap();
+    rig.library.forget("tonemap.wgsl");
+    let n = first.plan.passes.len();
+    let mut live = rig.executor(&text, (160, 96), Some(first));
+    assert_eq!(
+        live.reuse,
+        PassReuse {
+            kept: n - 1,
+            params_in_place: 0,
+            created: 1
+        }
+    );
+    let got = rig.frame(&mut live);
+    let mut fresh = rig.executor(&text, (160, 96), None);
+    let want = rig.frame(&mut fresh);
+    assert!(
+        got == want,
+        "the re-planned executor and a fresh one disagree"
+    );
+    assert!(got != before, "the shader edit changed nothing on screen");
+}

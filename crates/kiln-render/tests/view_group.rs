@@ -136,5 +136,7 @@ fn a_generic_pass_sees_the_frames_view_and_the_scenes_lights() {
     );
     // The previous frame's matrices are the frame before the move.
     assert!(close(texel(4), first * p), "{}", texel(4));
+    // The bound tells the two apart: the current matrices are not the previous ones.
+    assert!(!close(texel(3), first * p), "the move did not show");
     assert!(close(texel(5), view.position().extend(1.0)), "{}", texel(5));
 }
