@@ -13,7 +13,8 @@
 // The half-resolution texel t stands for the full-resolution pixel 2t: its depth and normal
 // are that pixel's, and so is its position. Coarser levels keep this rule (level m, texel
 // t stands for pixel 2^(m+1) t), so every depth the search reads is a real surface point
-// at a known position. A flat surface therefore occludes nothing, at any angle and level.
+// at a known position, and a sample between texels interpolates inverse depth, which is
+// exact on planes. A flat surface therefore occludes nothing, at any angle and level.
 //
 // Parameters of `main` (the quality knobs a benchmark sweeps):
 // - `slices`: directions searched per pixel (each covers both sides);
@@ -107,17 +108,66 @@ fn texel_uv(half_texel: vec2<f32>) -> vec2<f32> {
     return (half_texel * 2.0 + 0.5) * view.viewport.zw;
 }
 
+fn level_size(level: u32) -> vec2<i32> {
+    switch level {
+        case 0u: {
+            return vec2<i32>(textureDimensions(level0));
+        }
+        case 1u: {
+            return vec2<i32>(textureDimensions(level1));
+        }
+        case 2u: {
+            return vec2<i32>(textureDimensions(level2));
+        }
+        default: {
+            return vec2<i32>(textureDimensions(level3));
+        }
+    }
+}
+
 // The view-space surface point a sample `offset` half-res texels from `center` reads, from
-// the coarsest level whose texels are still small against the offset; w is 0 for the sky.
+// the coarsest level whose texels are still small against the offset; w is 0 where there is
+// no surface to read (the sky, or off the screen).
+//
+// The sample stays exactly on the slice's line: its depth comes from bilinear interpolation
+// of inverse depth, which is exact on any plane, because 1/z of a plane is affine in screen
+// position. Snapping samples to texels instead would move them off the slice, and on a
+// tilted plane half of those land above its tangent and occlude it. Across a depth edge the
+// interpolated point lies on the segment between the texels' points, whose horizon is no
+// higher than theirs, so interpolation invents no occluder there either.
 fn sample_point(center: vec2<i32>, offset: vec2<f32>) -> vec4<f32> {
+    let q = vec2<f32>(center) + offset;
+    let size0 = vec2<f32>(level_size(0u));
+    if any(q < vec2<f32>(0.0)) || any(q > size0 - 1.0) {
+        return vec4<f32>(0.0);
+    }
     let level = u32(clamp(floor(log2(length(offset)) - LEVEL_OFFSET), 0.0, 3.0));
-    let target_texel = vec2<f32>(center) + offset;
-    let stride = f32(1u << level);
-    let coarse = vec2<i32>(floor(target_texel / stride + 0.5));
-    let z = load_level(level, coarse);
-    // The pixel this coarse texel stands for, in half-resolution texels.
-    let snapped = vec2<f32>(coarse) * stride;
-    return vec4<f32>(view_position(texel_uv(snapped), z), select(1.0, 0.0, z >= SKY_DEPTH));
+    // Texel i of this level stands for half-res texel i * stride.
+    let g = q / f32(1u << level);
+    let size = level_size(level);
+    let i0 = min(vec2<i32>(floor(g)), size - 1);
+    let i1 = min(i0 + 1, size - 1);
+    let f = g - vec2<f32>(i0);
+    // The sky's inverse depth is 0: the interpolation runs off to infinity there.
+    let top = mix(inverse_depth(level, i0), inverse_depth(level, vec2<i32>(i1.x, i0.y)), f.x);
+    let bottom = mix(inverse_depth(level, vec2<i32>(i0.x, i1.y)), inverse_depth(level, i1), f.x);
+    let inverse = mix(top, bottom, f.y);
+    if inverse * SKY_DEPTH <= 1.0 {
+        return vec4<f32>(0.0);
+    }
+    return vec4<f32>(view_position(texel_uv(q), 1.0 / inverse), 1.0);
+}
+
+fn inverse_depth(level: u32, texel: vec2<i32>) -> f32 {
+    let z = load_level(level, texel);
+    return select(1.0 / z, 0.0, z >= SKY_DEPTH);
+}
+
+// Where a view-space point lands, in full-resolution pixels (y down).
+fn to_pixel(point: vec3<f32>) -> vec2<f32> {
+    let clip = view.clip_from_view * vec4<f32>(point, 1.0);
+    let ndc = clip.xy / clip.w;
+    return vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * view.viewport.xy;
 }
 
 // Interleaved gradient noise (Jimenez 2014): values that a 3x3 neighbourhood spreads evenly
@@ -160,13 +210,23 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let slices = max(params.slices, 1u);
     let steps = max(params.steps, 1u);
 
-    var visibility = 0.0;
+    // Occlusion is summed rather than visibility: over all slice angles the open arcs
+    // average to exactly 1 (a control variate), but a few slices of them would not, and a
+    // flat surface at a grazing angle would then come out several percent dark. Summing
+    // what the horizons hide makes any unoccluded surface exactly 1 with any slice count.
+    var occlusion = 0.0;
+    // Slices turn evenly about the view vector, as the integral over slice angles assumes.
+    // (Even steps of the screen-space angle would crowd slices together off the screen's
+    // centre, which biases the AO of a flat floor there by 2%.)
+    let helper = select(vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), abs(v.y) > 0.9);
+    let tangent = normalize(cross(helper, v));
+    let bitangent = cross(v, tangent);
+    let p_pixel = to_pixel(p);
     for (var s = 0u; s < slices; s = s + 1u) {
         let phi = (f32(s) + slice_noise) / f32(slices) * PI;
-        // Screen space has y down, view space y up.
-        let omega = vec2<f32>(cos(phi), sin(phi));
-        let direction = vec3<f32>(omega.x, -omega.y, 0.0);
-        let ortho_direction = direction - v * dot(direction, v);
+        let ortho_direction = tangent * cos(phi) + bitangent * sin(phi);
+        // The slice's plane holds the camera, so it is a line on screen: this one.
+        let omega = normalize(to_pixel(p + ortho_direction * (0.01 * z)) - p_pixel);
         let axis = normalize(cross(ortho_direction, v));
         let projected_normal = n - axis * dot(n, axis);
         let projected_length = length(projected_normal);
@@ -191,7 +251,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 let sample = sample_point(center, signed);
                 let delta = sample.xyz - p;
                 let length_delta = length(delta);
-                // The sky occludes nothing; nor does a sample that read the pixel itself.
+                // The sky occludes nothing, nor does the screen's outside or the pixel itself.
                 if sample.w == 0.0 || length_delta < 1e-6 {
                     continue;
                 }
@@ -206,7 +266,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 }
             }
         }
-        // Side 0 runs along +direction, where angles are positive.
+        // Side 0 runs along +omega on screen, +ortho_direction in view space, where angles
+        // are positive.
         var h0 = -fast_acos(horizon1);
         var h1 = fast_acos(horizon0);
         h0 = angle_n + clamp(h0 - angle_n, -HALF_PI, HALF_PI);
@@ -214,8 +275,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let sin_n = sin(angle_n);
         let arc0 = (cos_n + 2.0 * h0 * sin_n - cos(2.0 * h0 - angle_n)) * 0.25;
         let arc1 = (cos_n + 2.0 * h1 * sin_n - cos(2.0 * h1 - angle_n)) * 0.25;
-        visibility = visibility + projected_length * (arc0 + arc1);
+        // What the horizons hide: the slice's open-hemisphere arc minus the visible one.
+        let open_arc = cos_n + angle_n * sin_n;
+        occlusion = occlusion + projected_length * max(open_arc - (arc0 + arc1), 0.0);
     }
-    visibility = clamp(visibility / f32(slices), 0.0, 1.0);
+    let visibility = clamp(1.0 - occlusion / f32(slices), 0.0, 1.0);
     textureStore(ao_out, id.xy, vec4<f32>(visibility));
 }

@@ -71,16 +71,7 @@ pub fn read_texture(gpu: &Gpu, texture: &wgpu::Texture) -> Result<TexelImage, Re
         },
     );
     gpu.queue.submit([encoder.finish()]);
-    let (tx, rx) = std::sync::mpsc::channel();
-    buffer.map_async(wgpu::MapMode::Read, .., move |r| {
-        let _ = tx.send(r);
-    });
-    gpu.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| ReadbackError::Map(e.to_string()))?;
-    rx.recv()
-        .map_err(|e| ReadbackError::Map(e.to_string()))?
-        .map_err(|e| ReadbackError::Map(e.to_string()))?;
+    map_for_reading(gpu, &buffer)?;
     let mapped = buffer
         .get_mapped_range(..)
         .map_err(|e| ReadbackError::Map(e.to_string()))?;
@@ -97,6 +88,50 @@ pub fn read_texture(gpu: &Gpu, texture: &wgpu::Texture) -> Result<TexelImage, Re
         format,
         bytes,
     })
+}
+
+/// Copy `size` bytes from `offset` of a buffer (which needs `COPY_SRC`) into CPU memory.
+pub fn read_buffer(
+    gpu: &Gpu,
+    source: &wgpu::Buffer,
+    offset: u64,
+    size: u64,
+) -> Result<Vec<u8>, ReadbackError> {
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("kiln buffer readback"),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("kiln buffer readback"),
+        });
+    encoder.copy_buffer_to_buffer(source, offset, &buffer, 0, size);
+    gpu.queue.submit([encoder.finish()]);
+    map_for_reading(gpu, &buffer)?;
+    let bytes = buffer
+        .get_mapped_range(..)
+        .map_err(|e| ReadbackError::Map(e.to_string()))?
+        .to_vec();
+    buffer.unmap();
+    Ok(bytes)
+}
+
+/// Map a buffer whose copy was submitted, waiting for the device.
+fn map_for_reading(gpu: &Gpu, buffer: &wgpu::Buffer) -> Result<(), ReadbackError> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+        let _ = tx.send(r);
+    });
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| ReadbackError::Map(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| ReadbackError::Map(e.to_string()))?
+        .map_err(|e| ReadbackError::Map(e.to_string()))?;
+    Ok(())
 }
 
 /// IEEE half to single precision.
