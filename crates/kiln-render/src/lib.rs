@@ -15,6 +15,7 @@ pub mod generic;
 pub mod generic_view;
 pub mod golden;
 pub mod kinds;
+pub mod light_grid;
 pub mod limits_check;
 pub mod module_cache;
 pub mod pass;

@@ -133,8 +133,14 @@ fn a_flat_plane_at_grazing_angles_is_unoccluded() {
         let least_full = frame.full.iter().copied().fold(1.0, f32::min);
         println!("{name}: least AO {least} over {count} half-res texels, {least_full} at full res");
         assert!(count > 1000, "{name}: the plane covers only {count} texels");
-        assert!(least >= 0.99, "{name}: a flat plane occludes itself: AO {least}");
-        assert!(least_full >= 0.99, "{name}: full resolution AO {least_full}");
+        assert!(
+            least >= 0.99,
+            "{name}: a flat plane occludes itself: AO {least}"
+        );
+        assert!(
+            least_full >= 0.99,
+            "{name}: full resolution AO {least_full}"
+        );
     }
 }
 
@@ -169,4 +175,3 @@ fn the_flat_plane_check_fails_where_a_wall_meets_the_ground() {
     assert!(least < 0.8, "the corner should be occluded: AO {least}");
     assert!(frame.full.iter().all(|a| (0.0..=1.0).contains(a)));
 }
-
