@@ -16,12 +16,33 @@ pub struct Pinhole {
 }
 
 impl Pinhole {
+    /// The scene's first camera, seen through a `width` x `height` image: the aspect ratio
+    /// is the camera's own when it has one, else the image's, as the raster pass takes it.
+    /// `None` when the scene has no camera or it is orthographic.
+    pub fn of_scene(scene: &kiln_scene::scene::Scene, width: u32, height: u32) -> Option<Pinhole> {
+        let camera = scene.cameras.first()?;
+        let kiln_scene::camera::Projection::Perspective {
+            fov_y,
+            aspect_ratio,
+            ..
+        } = camera.projection
+        else {
+            return None;
+        };
+        Some(Pinhole {
+            world_from_view: camera.world_from_view.as_dmat4(),
+            fov_y: f64::from(fov_y),
+            aspect: aspect_ratio.map_or(f64::from(width) / f64::from(height), f64::from),
+        })
+    }
+
     pub fn eye(&self) -> DVec3 {
         self.world_from_view.w_axis.truncate()
     }
 
     /// The unit direction through the center of pixel (x, y) of a `width` x `height`
-    /// image, rows from the top.
+    /// image, rows from the top: the center of pixel (x, y) is at (x + 0.5, y + 0.5) in
+    /// image coordinates, where (0, 0) is the top-left corner of the image.
     pub fn ray(&self, x: u32, y: u32, width: u32, height: u32) -> DVec3 {
         let half_h = (self.fov_y * 0.5).tan();
         let half_w = half_h * self.aspect;

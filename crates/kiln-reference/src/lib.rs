@@ -10,10 +10,28 @@
 //! - [`camera`]: primary rays of a pinhole camera, without projection matrices.
 //! - [`exposure`]: exposure from an incident-light meter reading.
 //! - [`quadrature`]: the deterministic integration rules the others use.
+//! - [`triangles`], [`watertight`], [`bvh`], [`surface`]: a scene's triangles in world
+//!   space, and closest-hit and any-hit ray casts against them through a BVH.
+//! - [`ao`]: ray-traced ambient occlusion with XeGTAO's falloff, and its error metrics.
+//! - [`shadows`]: the sun's visibility by shadow rays, with a penumbra band, and the
+//!   misclassification metric.
+//! - [`hemisphere`]: stratified cosine-weighted directions.
+//!
+//! Pixels follow one convention throughout: pixel (x, y) of a `width` x `height` image has
+//! its center at (x + 0.5, y + 0.5), rows from the top, and its primary ray is
+//! [`camera::Pinhole::ray`] through that center.
 
+pub mod ao;
 pub mod brdf;
+pub mod bvh;
 pub mod camera;
 pub mod exposure;
+pub mod hemisphere;
 pub mod irradiance;
+mod parallel;
 pub mod quadrature;
+pub mod shadows;
+pub mod surface;
 pub mod tonemap;
+pub mod triangles;
+pub mod watertight;
