@@ -45,7 +45,7 @@ pub fn corner(size: f64) -> Vec<Triangle> {
 pub fn tilted_corner(size: f64, angle: f64) -> Vec<Triangle> {
     let z0 = DVec3::new(0.0, 0.0, -size / 2.0);
     let along = DVec3::new(0.0, 0.0, size);
-    let out = DVec3::new(-angle.cos(), angle.sin(), 0.0) * size;
+    let out = DVec3::new(angle.cos(), angle.sin(), 0.0) * size;
     let mut t = rectangle(z0, along, DVec3::X * size).to_vec();
     // The wall faces the floor's side.
     t.extend(rectangle(z0, out, along));
