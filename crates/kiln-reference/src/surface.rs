@@ -20,10 +20,16 @@ impl SurfacePoint {
     /// Where secondary rays start: `position` moved off the surface along `normal`, far
     /// enough that the rounding of `position` (relative 2⁻⁵² per coordinate, a few ulps
     /// after the hit's arithmetic) never puts the start behind the surface, and close
-    /// enough to change no distance a reference measures: 1e-9 of the coordinates'
-    /// magnitude, at least 1e-9 m (1 µm at 1 km).
+    /// enough to change no distance a reference measures: 1e-9 of the larger of the
+    /// coordinates' magnitude and the distance from the eye (whose rounding the hit
+    /// inherits), at least 1e-9 m; 1 µm at 1 km.
     pub fn ray_origin(&self) -> DVec3 {
-        let scale = self.position.abs().max_element().max(1.0);
+        let scale = self
+            .position
+            .abs()
+            .max_element()
+            .max(self.distance)
+            .max(1.0);
         self.position + self.normal * (1e-9 * scale)
     }
 }

@@ -83,7 +83,10 @@ const CONVERGED: f64 = 0.002;
 fn the_quadrature_knows_the_closed_cases() {
     // A point beyond the radius sees no wall; at the corner a hard cut is half blocked.
     assert_eq!(corner_ao_by_quadrature(0.6, &FINITE), 1.0);
-    let hard = AoSettings { falloff_range: 1e-9, ..FINITE };
+    let hard = AoSettings {
+        falloff_range: 1e-9,
+        ..FINITE
+    };
     assert!((corner_ao_by_quadrature(1e-12, &hard) - 0.5).abs() < 1e-6);
 }
 
@@ -102,7 +105,10 @@ fn a_point_in_the_corner_with_an_infinite_radius_is_half_occluded() {
     let expected = 1.0 - (1.0 + 100f64.to_radians().cos()) / 2.0;
     println!("100°: AO {ao}, expected {expected}");
     assert!((ao - expected).abs() < TOLERANCE, "{ao} {expected}");
-    assert!((ao - 0.5).abs() > TOLERANCE, "a 100° corner passes for 90°: {ao}");
+    assert!(
+        (ao - 0.5).abs() > TOLERANCE,
+        "a 100° corner passes for 90°: {ao}"
+    );
 }
 
 /// AO by rays with uniform (not cosine-weighted) directions: a wrong estimator.
@@ -115,8 +121,14 @@ fn uniformly_weighted_ao(bvh: &Bvh, p: &SurfacePoint, s: &AoSettings) -> f64 {
             let z = u;
             let r = (1.0 - z * z).sqrt();
             let local = DVec3::new(r * (2.0 * PI * v).cos(), r * (2.0 * PI * v).sin(), z);
-            bvh.closest_hit(p.ray_origin(), about(p.normal, local), 0.0, s.radius, Sides::Both)
-                .map_or(0.0, |h| s.weight(h.t))
+            bvh.closest_hit(
+                p.ray_origin(),
+                about(p.normal, local),
+                0.0,
+                s.radius,
+                Sides::Both,
+            )
+            .map_or(0.0, |h| s.weight(h.t))
         })
         .sum();
     1.0 - occlusion / f64::from(s.rays)
@@ -132,10 +144,16 @@ fn a_point_near_the_wall_with_a_finite_radius_matches_the_quadrature() {
         let ao = ao_at(&bvh, &p, &FINITE, 1);
         let uniform = uniformly_weighted_ao(&bvh, &p, &FINITE);
         println!("d {d}: traced {ao}, quadrature {expected}, uniform {uniform}");
-        assert!((ao - expected).abs() < TOLERANCE, "d {d}: {ao} against {expected}");
+        assert!(
+            (ao - expected).abs() < TOLERANCE,
+            "d {d}: {ao} against {expected}"
+        );
         uniform_worst = uniform_worst.max((uniform - expected).abs());
     }
-    assert!(uniform_worst > TOLERANCE, "uniform weighting passes: {uniform_worst}");
+    assert!(
+        uniform_worst > TOLERANCE,
+        "uniform weighting passes: {uniform_worst}"
+    );
 }
 
 #[test]
@@ -154,7 +172,10 @@ fn five_hundred_and_twelve_stratified_rays_are_within_the_tolerance_of_sixteen_t
             worst[k] = worst[k].max((ao_at(&bvh, &p, &rays(n), seed as u64 + 7) - converged).abs());
         }
     }
-    println!("worst difference from 16384 rays: 512 rays {}, 64 rays {}", worst[0], worst[1]);
+    println!(
+        "worst difference from 16384 rays: 512 rays {}, 64 rays {}",
+        worst[0], worst[1]
+    );
     assert!(worst[0] < CONVERGED, "512 rays: {}", worst[0]);
     // Known-bad: 64 rays.
     assert!(worst[1] > CONVERGED, "64 rays pass: {}", worst[1]);
