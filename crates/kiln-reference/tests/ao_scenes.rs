@@ -115,7 +115,7 @@ fn a_camera_inside_a_closed_box_sees_full_occlusion_within_the_radius() {
     );
     let values: Vec<f64> = ao.iter().flatten().copied().collect();
     assert_eq!(values.len(), ao.len());
-    assert!(values.iter().any(|&a| a == 1.0) && values.iter().any(|&a| a < 0.9));
+    assert!(values.contains(&1.0) && values.iter().any(|&a| a < 0.9));
     // Single-sided faces seen from inside are culled, as the rasterizer culls them: the
     // camera sees no surface at all.
     let culled = traced(

@@ -179,6 +179,7 @@ fn hits_seen_from_1_km_land_on_the_plane_within_a_nanometre() {
             seen > (w * h / 3) as usize,
             "{seen} pixels see the plane from {eye}"
         );
+        println!("from {eye}: f64 hits {worst} m off the plane, f32 {worst_f32} m");
         assert!(worst < 1e-9, "from {eye}: {worst} m off the plane");
         assert!(
             worst_f32 > 1e-9,
