@@ -73,6 +73,9 @@ mod tests {
             dirs.iter()
                 .all(|d| (d.length() - 1.0).abs() < 1e-12 && d.z >= 0.0)
         );
+        // Known-bad: uniform directions over the hemisphere (z = u), E[cos θ] = 1/2.
+        let uniform = (0..n).map(|i| hammersley(i, n)[0]).sum::<f64>() / f64::from(n);
+        assert!((uniform - 2.0 / 3.0).abs() > 1e-4);
     }
 
     #[test]

@@ -187,3 +187,25 @@ fn hits_seen_from_1_km_land_on_the_plane_within_a_nanometre() {
         );
     }
 }
+
+#[test]
+fn the_scene_camera_keeps_its_own_aspect_ratio_or_takes_the_image_s() {
+    let text = |aspect: &str| {
+        format!(
+            r#"Scene(entities: [Entity(name: "c", translation: (1.0, 2.0, 3.0), look_at: (0.0, 0.0, 0.0),
+            camera: Perspective(fov_y_degrees: 40.0, near: 0.1{aspect}))])"#
+        )
+    };
+    let own = Pinhole::of_scene(&scene(&text(", aspect_ratio: 2.0")), 320, 180).unwrap();
+    assert_eq!(own.aspect, 2.0);
+    let image = Pinhole::of_scene(&scene(&text("")), 320, 180).unwrap();
+    assert!((image.aspect - 320.0 / 180.0).abs() < 1e-15);
+    assert!((image.fov_y - 40f64.to_radians()).abs() < 1e-6);
+    assert!((image.eye() - DVec3::new(1.0, 2.0, 3.0)).length() < 1e-6);
+    // The center pixel of an odd image looks at the target.
+    let center = image.ray(160, 90, 321, 181);
+    assert!(
+        (center + DVec3::new(1.0, 2.0, 3.0).normalize()).length() < 1e-6,
+        "{center}"
+    );
+}
