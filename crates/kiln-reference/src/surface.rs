@@ -36,7 +36,8 @@ impl SurfacePoint {
 
 /// The surface at pixel (x, y) of a `width` x `height` image through `camera`, or `None`
 /// where the ray meets nothing the rasterizer draws (single-sided faces seen from behind
-/// are culled, as the raster pipelines cull them).
+/// are culled, as the raster pipelines cull them). The camera's near plane is not applied:
+/// a surface nearer than it shows here, where the raster frame clips it.
 pub fn primary_hit(
     bvh: &Bvh,
     camera: &Pinhole,
