@@ -3,6 +3,8 @@
 
 mod support;
 
+use kiln_reference::ao::AoSettings;
+use kiln_reference::ao::metrics::{AoError, ao_error};
 use kiln_render::FrameView;
 use kiln_render::readback::read_texture;
 use kiln_render::scene_gpu::GpuScene;
@@ -10,8 +12,13 @@ use support::{executor_reading, gpu, scene_from_text};
 
 const SIZE: (u32, u32) = (320, 180);
 
-/// The GTAO passes of `forward_plus`, on their own, with the given parameters of `gtao`.
+/// The GTAO passes of `forward_plus`, on their own, with the given parameters of `gtao` and
+/// XeGTAO's radius multiplier.
 fn gtao_graph(slices: u32, steps: u32, radius_m: f32) -> String {
+    gtao_graph_with_multiplier(slices, steps, radius_m, 1.457)
+}
+
+fn gtao_graph_with_multiplier(slices: u32, steps: u32, radius_m: f32, multiplier: f32) -> String {
     format!(
         r#"Graph(name: "gtao", output: "ao", resources: {{
         "depth": Texture(format: Depth32Float, size: Output),
@@ -35,7 +42,7 @@ fn gtao_graph(slices: u32, steps: u32, radius_m: f32) -> String {
                      "depth_half_2": Sampled(UnfilterableFloat), "depth_half_3": Sampled(UnfilterableFloat),
                      "normals": Sampled}},
              writes: {{"ao_half": StorageWrite}},
-             params: {{"slices": {slices}, "steps": {steps}, "radius_m": {radius_m:?}, "falloff": 0.6, "thickness": 0.0}}),
+             params: {{"slices": {slices}, "steps": {steps}, "radius_m": {radius_m:?}, "radius_multiplier": {multiplier:?}, "falloff": 0.6, "thickness": 0.0}}),
         Pass(name: "gtao_denoise", kind: "compute", shader: "gtao_denoise.wgsl", entry: "main",
              reads: {{"ao_half": Sampled(UnfilterableFloat), "depth_half": Sampled(UnfilterableFloat)}},
              writes: {{"ao_denoised": StorageWrite}}, params: {{"depth_sigma": 0.05}}),
@@ -48,13 +55,20 @@ fn gtao_graph(slices: u32, steps: u32, radius_m: f32) -> String {
 
 /// A scene of `entities` (RON) lit by nothing, seen from `eye` towards `target`.
 fn scene_text(entities: &str, eye: [f32; 3], target: [f32; 3]) -> String {
+    scene_text_with_fov(entities, eye, target, 60.0)
+}
+
+fn scene_text_with_fov(entities: &str, eye: [f32; 3], target: [f32; 3], fov_y: f32) -> String {
     format!(
         r#"Scene(
-    materials: {{"grey": Material(base_color: (0.5, 0.5, 0.5, 1.0), roughness: 0.8)}},
+    materials: {{
+        "grey": Material(base_color: (0.5, 0.5, 0.5, 1.0), roughness: 0.8),
+        "two_sided": Material(base_color: (0.5, 0.5, 0.5, 1.0), roughness: 0.8, double_sided: true),
+    }},
     entities: [
         {entities}
         Entity(name: "camera", translation: ({:?}, {:?}, {:?}), look_at: ({:?}, {:?}, {:?}),
-               camera: Perspective(fov_y_degrees: 60.0, near: 0.05)),
+               camera: Perspective(fov_y_degrees: {fov_y:?}, near: 0.05)),
     ],
 )"#,
         eye[0], eye[1], eye[2], target[0], target[1], target[2]
@@ -174,4 +188,117 @@ fn the_flat_plane_check_fails_where_a_wall_meets_the_ground() {
     println!("corner: least AO {least}");
     assert!(least < 0.8, "the corner should be occluded: AO {least}");
     assert!(frame.full.iter().all(|a| (0.0..=1.0).contains(a)));
+}
+
+/// The pixels the reference traces: every fourth in each direction.
+fn sampled_pixels() -> Vec<(u32, u32)> {
+    (0..SIZE.1)
+        .step_by(4)
+        .flat_map(|y| (0..SIZE.0).step_by(4).map(move |x| (x, y)))
+        .collect()
+}
+
+struct Case {
+    name: &'static str,
+    scene: String,
+    radius_m: f32,
+}
+
+fn hard_cases() -> Vec<Case> {
+    let wall = format!(
+        "{GROUND}\n        Entity(name: \"wall\", translation: (0.0, 1.0, -4.0), mesh: Cube(size: (8.0, 2.0, 0.2)), material: \"grey\"),"
+    );
+    let pillar = format!(
+        "{GROUND}\n        Entity(name: \"far_wall\", translation: (0.0, 2.0, -6.0), mesh: Cube(size: (12.0, 4.0, 0.2)), material: \"grey\"),\n        Entity(name: \"pillar\", translation: (0.0, 1.5, -3.0), mesh: Cube(size: (0.12, 3.0, 0.12)), material: \"grey\"),"
+    );
+    let far_corner = format!(
+        "{GROUND}\n        Entity(name: \"wall\", translation: (0.0, 20.0, 0.0), mesh: Cube(size: (200.0, 40.0, 4.0)), material: \"grey\"),"
+    );
+    let room = r#"Entity(name: "room", translation: (0.0, 1.5, 0.0), mesh: Cube(size: (4.0, 3.0, 4.0)), material: "two_sided"),
+        Entity(name: "block", translation: (0.5, 0.4, -1.2), mesh: Cube(size: (0.8, 0.8, 0.8)), material: "grey"),"#;
+    vec![
+        Case {
+            name: "corner",
+            scene: scene_text(&wall, [0.0, 1.5, 0.0], [0.0, 0.5, -4.0]),
+            radius_m: 0.5,
+        },
+        Case {
+            name: "thin pillar before a far wall",
+            scene: scene_text(&pillar, [0.3, 1.5, 1.0], [0.0, 1.2, -6.0]),
+            radius_m: 0.5,
+        },
+        Case {
+            name: "corner 1 km away",
+            // 1 km from the corner, with a narrow lens so that the corner fills the frame.
+            scene: scene_text_with_fov(&far_corner, [300.0, 200.0, 900.0], [0.0, 10.0, 0.0], 4.0),
+            radius_m: 20.0,
+        },
+        Case {
+            name: "camera inside a room",
+            scene: scene_text(room, [-1.2, 1.2, 1.5], [0.5, 0.4, -1.2]),
+            radius_m: 0.5,
+        },
+    ]
+}
+
+/// GTAO with `multiplier` on `case` against the ray-traced AO at the case's radius and
+/// GTAO's falloff, on every fourth pixel.
+fn compare_with_reference(case: &Case, multiplier: f32) -> AoError {
+    let frame = render_ao(
+        &format!("{}.scene.ron", case.name.replace(' ', "_")),
+        &case.scene,
+        &gtao_graph_with_multiplier(3, 6, case.radius_m, multiplier),
+    );
+    let scene = scene_from_text(
+        "gtao",
+        &format!("{}.scene.ron", case.name.replace(' ', "_")),
+        &case.scene,
+    );
+    let pixels = sampled_pixels();
+    let settings = AoSettings {
+        radius: f64::from(case.radius_m),
+        falloff_range: 0.6,
+        rays: 512,
+    };
+    let reference = kiln_reference::ao::traced(&scene, SIZE.0, SIZE.1, &pixels, &settings);
+    let estimate: Vec<Option<f64>> = pixels
+        .iter()
+        .zip(&reference)
+        .map(|(&(x, y), r)| r.map(|_| f64::from(frame.full[(y * SIZE.0 + x) as usize])))
+        .collect();
+    ao_error(&estimate, &reference)
+}
+
+/// Bounds on (MSE, mean absolute error) against the reference for each hard case: half as
+/// much again as measured on lavapipe at forward_plus's settings (3 slices, 6 steps,
+/// XeGTAO's multiplier), where the frame is deterministic.
+const BOUNDS: &[(&str, f64, f64)] = &[
+    ("corner", 0.0007, 0.009),
+    ("thin pillar before a far wall", 0.001, 0.009),
+    ("corner 1 km away", 0.0024, 0.025),
+    ("camera inside a room", 0.005, 0.03),
+];
+
+#[test]
+fn gtao_against_ray_traced_ao_on_the_hard_cases() {
+    for case in hard_cases() {
+        let e = compare_with_reference(&case, 1.457);
+        println!(
+            "{}: MSE {:.5}, mean |error| {:.4}, p95 {:.4} over {} pixels",
+            case.name, e.mse, e.mean_abs, e.p95_abs, e.pixels
+        );
+        let &(_, mse, mean) = BOUNDS.iter().find(|b| b.0 == case.name).unwrap();
+        assert!(e.mse <= mse && e.mean_abs <= mean, "{}: {e:?}", case.name);
+        // The known-bad input: a search of half the radius it should have fails each bound.
+        let bad = compare_with_reference(&case, 1.457 * 0.5);
+        println!(
+            "{}: at half the radius, MSE {:.5}, mean {:.4}",
+            case.name, bad.mse, bad.mean_abs
+        );
+        assert!(
+            bad.mse > mse,
+            "{}: the bound misses a halved radius: {bad:?}",
+            case.name
+        );
+    }
 }
