@@ -4,6 +4,7 @@
 use kiln_graph::report::{DiagnosticFormat, render_diagnostics};
 use kiln_graph::{CompileOptions, Diagnostics, FsLoader, Sources, compile, load_graph};
 use kiln_render::generic::GenericShaders;
+use kiln_render::light_grid::{light_grid_writers, read_light_grid};
 use kiln_render::readback::read_texture;
 use kiln_render::scene_gpu::GpuScene;
 use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
@@ -69,7 +70,20 @@ pub fn render(args: &RenderArgs) -> ExitCode {
             .collect(),
         ..CompileOptions::default()
     };
-    let plan = compile(&desc, &options, &mut diags);
+    let mut plan = compile(&desc, &options, &mut diags);
+    // Light grids are read back after the frame, to report tiles that overflowed.
+    if let Some(p) = &plan {
+        let grids: Vec<String> = light_grid_writers(p)
+            .into_iter()
+            .map(|(_, grid)| grid)
+            .filter(|g| !options.read_back.contains(g))
+            .collect();
+        if !grids.is_empty() {
+            let mut with_grids = options.clone();
+            with_grids.read_back.extend(grids);
+            plan = compile(&desc, &with_grids, &mut Diagnostics::default());
+        }
+    }
     let mut library = ShaderLibrary::new(&args.shaders);
     let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
     diags.sort();
@@ -119,6 +133,22 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         println!("{pass:<24} {ms:>8.3} ms");
     }
     println!("{:<24} {:>8.3} ms", "total", times.total_ms());
+    for (pass, grid) in light_grid_writers(&exec.plan) {
+        match read_light_grid(&gpu, &exec, &grid) {
+            Ok(g) => {
+                let o = g.overflow();
+                println!(
+                    "{}: {} of {} tiles overflowed ({} light-tile pairs dropped); the fullest is touched by {} lights",
+                    pass.name,
+                    o.tiles,
+                    g.tile_count(),
+                    o.dropped,
+                    o.worst
+                );
+            }
+            Err(e) => return fail(2, e),
+        }
+    }
     let output = desc.output.value.clone();
     if let Err(e) = save_png(&gpu, &exec, &output, &args.output) {
         return fail(2, e);
@@ -194,7 +224,30 @@ fn save_exr(gpu: &Gpu, exec: &Executor, name: &str, path: &Path) -> Result<(), S
         .map_err(|e| format!("cannot write `{}`: {e}", path.display()))
 }
 
+/// A light grid as a heat map: each pixel its tile's count of listed lights, scaled to the
+/// most any tile lists; white where a tile overflowed.
+fn save_light_grid_png(gpu: &Gpu, exec: &Executor, name: &str, path: &Path) -> Result<(), String> {
+    let grid = read_light_grid(gpu, exec, name)?;
+    let most = (0..grid.tile_count())
+        .map(|t| grid.listed(t).len() as u32)
+        .max()
+        .unwrap_or(0);
+    let (width, height) = (exec.plan.width, exec.plan.height);
+    println!("`{name}`: black is no light, red is {most} lights per tile, white an overflow");
+    image::save_buffer(
+        path,
+        &grid.heat_map(width, height, most),
+        width,
+        height,
+        image::ExtendedColorType::Rgba8,
+    )
+    .map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+}
+
 fn save_png(gpu: &Gpu, exec: &Executor, name: &str, path: &Path) -> Result<(), String> {
+    if light_grid_writers(&exec.plan).iter().any(|(_, g)| g == name) {
+        return save_light_grid_png(gpu, exec, name, path);
+    }
     let image = read_texture(gpu, texture(exec, name)?).map_err(|e| e.to_string())?;
     let rgba = image.to_rgba8().map_err(|e| e.to_string())?;
     image::save_buffer(

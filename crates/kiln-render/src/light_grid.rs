@@ -122,3 +122,91 @@ pub fn read_light_grid(gpu: &Gpu, exec: &Executor, name: &str) -> Result<LightGr
     let bytes = read_buffer(gpu, buffer, offset, size).map_err(|e: ReadbackError| e.to_string())?;
     LightGrid::from_bytes(&bytes, exec.plan.width, exec.plan.height)
 }
+
+impl LightGrid {
+    /// The grid as an RGBA8 image of the `width` x `height` frame: each pixel is its tile's
+    /// count of listed lights, from black (none) through blue, green and yellow to red at
+    /// `full` lights; an overflowed tile is white.
+    pub fn heat_map(&self, width: u32, height: u32, full: u32) -> Vec<u8> {
+        let mut rgba = Vec::with_capacity((width * height * 4) as usize);
+        for y in 0..height {
+            for x in 0..width {
+                let tile = self.tile_at(x, y);
+                let listed = self.slot(tile, LISTED_SLOT);
+                let colour = if self.touching(tile) > listed {
+                    [255, 255, 255]
+                } else {
+                    heat(listed as f32 / full.max(1) as f32)
+                };
+                rgba.extend_from_slice(&[colour[0], colour[1], colour[2], 255]);
+            }
+        }
+        rgba
+    }
+}
+
+/// A colour ramp over [0, 1]: black, blue, green, yellow, red.
+fn heat(t: f32) -> [u8; 3] {
+    const STOPS: [[f32; 3]; 5] = [
+        [0.0, 0.0, 0.0],
+        [0.0, 0.2, 1.0],
+        [0.0, 0.9, 0.2],
+        [1.0, 0.9, 0.0],
+        [1.0, 0.0, 0.0],
+    ];
+    let x = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f32;
+    let i = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - i as f32;
+    let mix = |c: usize| ((STOPS[i][c] * (1.0 - f) + STOPS[i + 1][c] * f) * 255.0).round() as u8;
+    [mix(0), mix(1), mix(2)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 2 x 1 tile grid of 4 words per tile: listed, touching, then indices.
+    fn grid(tiles: [(u16, u16, &[u16]); 2]) -> LightGrid {
+        let mut bytes = Vec::new();
+        for (listed, touching, indices) in tiles {
+            let mut slots = vec![listed, touching];
+            slots.extend_from_slice(indices);
+            slots.resize(8, 0);
+            for s in slots {
+                bytes.extend_from_slice(&s.to_le_bytes());
+            }
+        }
+        LightGrid::from_bytes(&bytes, 32, 16).unwrap()
+    }
+
+    #[test]
+    fn slots_decode_low_half_first() {
+        let g = grid([(3, 3, &[1, 4, 9]), (2, 7, &[0, 2])]);
+        assert_eq!(g.listed(0), vec![1, 4, 9]);
+        assert_eq!(g.listed(1), vec![0, 2]);
+        assert_eq!(g.touching(1), 7);
+        assert_eq!(g.tile_at(17, 3), 1);
+        assert_eq!(
+            g.overflow(),
+            Overflow {
+                tiles: 1,
+                dropped: 5,
+                worst: 7
+            }
+        );
+    }
+
+    #[test]
+    fn the_heat_map_shows_counts_and_overflow() {
+        let g = grid([(0, 0, &[]), (2, 7, &[0, 2])]);
+        let image = g.heat_map(32, 16, 4);
+        assert_eq!(&image[..4], &[0, 0, 0, 255]);
+        assert_eq!(&image[16 * 4..16 * 4 + 4], &[255, 255, 255, 255]);
+        assert_eq!(heat(0.5), [0, 230, 51]);
+    }
+
+    #[test]
+    fn a_buffer_too_small_for_the_frame_is_refused() {
+        assert!(LightGrid::from_bytes(&[0; 8], 32, 16).is_err());
+    }
+}
