@@ -161,8 +161,13 @@ pub fn bindings(
                         };
                         (
                             s,
-                            crate::scene_gpu::textures::solid(
-                                device, queue, &r.name, format, texel,
+                            crate::scene_gpu::textures::solid_as(
+                                device,
+                                queue,
+                                &r.name,
+                                format,
+                                texel,
+                                view_dimension(*dimension),
                             ),
                         )
                     }

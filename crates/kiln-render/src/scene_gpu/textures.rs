@@ -113,6 +113,34 @@ pub fn solid(
     format: wgpu::TextureFormat,
     texel: &[u8],
 ) -> wgpu::TextureView {
+    solid_as(
+        device,
+        queue,
+        label,
+        format,
+        texel,
+        wgpu::TextureViewDimension::D2,
+    )
+}
+
+/// A texture of one texel (per layer: 6 for cubes) holding `texel`, viewed as `dimension`:
+/// a stand-in for an input a binding of that dimension lacks.
+pub fn solid_as(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    format: wgpu::TextureFormat,
+    texel: &[u8],
+    dimension: wgpu::TextureViewDimension,
+) -> wgpu::TextureView {
+    use wgpu::TextureViewDimension as V;
+    let (texture_dimension, layers) = match dimension {
+        V::D1 => (wgpu::TextureDimension::D1, 1),
+        V::D3 => (wgpu::TextureDimension::D3, 1),
+        V::Cube | V::CubeArray => (wgpu::TextureDimension::D2, 6),
+        V::D2 | V::D2Array => (wgpu::TextureDimension::D2, 1),
+    };
+    let data: Vec<u8> = texel.repeat(layers as usize);
     device
         .create_texture_with_data(
             queue,
@@ -121,19 +149,22 @@ pub fn solid(
                 size: wgpu::Extent3d {
                     width: 1,
                     height: 1,
-                    depth_or_array_layers: 1,
+                    depth_or_array_layers: layers,
                 },
                 mip_level_count: 1,
                 sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
+                dimension: texture_dimension,
                 format,
                 usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
                 view_formats: &[],
             },
             wgpu::util::TextureDataOrder::LayerMajor,
-            texel,
+            &data,
         )
-        .create_view(&Default::default())
+        .create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(dimension),
+            ..Default::default()
+        })
 }
 
 /// IEEE single to half precision, rounding to nearest; out-of-range values become infinity.
