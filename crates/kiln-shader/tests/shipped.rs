@@ -1,6 +1,6 @@
 //! The shipped shaders against the shipped graphs: `tonemap.wgsl` checks clean against both
-//! graphs that use it, every other generic pass names a shader still to be written and gets
-//! a `missing-shader` warning, and every file in `shaders/` composes and validates.
+//! graphs that use it and `bloom.wgsl` against forward_plus's nine bloom passes, every other
+//! generic pass names a shader still to be written and gets a `missing-shader` warning, and every file in `shaders/` composes and validates.
 
 use kiln_graph::report::{DiagnosticFormat, render_diagnostics};
 use kiln_graph::{Diagnostics, FsLoader, Sources, load_graph};
@@ -86,6 +86,53 @@ fn tonemap_checks_clean_against_forward_plus() {
     assert_eq!(&params.pack(&|_| false)[12..16], &0u32.to_le_bytes());
 }
 
+/// forward_plus's nine bloom passes bind as `shaders/bloom.wgsl` expects: the first
+/// downsample loads its one input (no sampler, so a NaN is dropped before any filter) and
+/// takes `karis`; the others sample through `linear_clamp`; each upsample binds the coarser
+/// level first, then the down level of its own size, and takes `radius`.
+#[test]
+fn bloom_checks_clean_against_forward_plus() {
+    let (interfaces, diags, sources) = check("forward_plus.graph.ron");
+    let bloom_diags: Vec<_> = diags
+        .items
+        .iter()
+        .filter(|d| d.span.is_some_and(|s| sources.slice(s).contains("bloom")))
+        .collect();
+    assert!(bloom_diags.is_empty(), "{}", render(&diags, &sources));
+    let pass = |name: &str| interfaces.iter().find(|i| i.pass == name).unwrap();
+    let bound = |i: &PassInterface| -> Vec<Option<String>> {
+        i.resources.iter().map(|r| r.resource.clone()).collect()
+    };
+    let first = pass("bloom_down_1");
+    assert_eq!(first.entry, "downsample_first");
+    assert_eq!(bound(first), [Some("hdr_final".to_string())]);
+    assert!(first.samplers.is_empty(), "{:?}", first.samplers);
+    assert_eq!(
+        first.params.as_ref().unwrap().member("karis").unwrap().source,
+        ParamSource::Graph(ParamValue::Bool(true))
+    );
+    for level in 2..=5 {
+        let down = pass(&format!("bloom_down_{level}"));
+        assert_eq!(down.entry, "downsample");
+        assert_eq!(bound(down), [Some(format!("bloom_{}", level - 1))]);
+        assert_eq!(down.samplers, ["linear_clamp"]);
+    }
+    for level in 1..=4 {
+        let up = pass(&format!("bloom_up_{level}"));
+        assert_eq!(up.entry, "upsample");
+        let coarser = if level == 4 {
+            "bloom_5".to_string()
+        } else {
+            format!("bloom_up_{}", level + 1)
+        };
+        assert_eq!(bound(up), [Some(coarser), Some(format!("bloom_{level}"))]);
+        assert_eq!(
+            up.params.as_ref().unwrap().member("radius").unwrap().source,
+            ParamSource::Graph(ParamValue::F32(0.85))
+        );
+    }
+}
+
 /// The generic passes of every shipped graph whose shaders come later are warnings, never
 /// errors, and each names its pass's shader.
 #[test]
@@ -114,10 +161,11 @@ fn shaders_still_to_write_are_missing_shader_warnings() {
         assert!(!warned.iter().any(|s| s.contains("tonemap")), "{warned:?}");
         assert!(interfaces.iter().any(|i| i.pass == "tonemap"));
         if graph == "forward_plus.graph.ron" {
-            // Every generic pass but tonemap: two GTAO passes and its upsample, light
-            // culling, two fog passes, clouds, composite and the nine bloom passes.
-            assert_eq!(diags.warning_count(), 17, "{}", render(&diags, &sources));
-            for shader in ["gtao.wgsl", "clouds.wgsl", "froxel_fog.wgsl", "bloom.wgsl"] {
+            // Every generic pass but tonemap and the nine bloom passes: two GTAO passes and
+            // its upsample, light culling, two fog passes, clouds and composite.
+            assert_eq!(diags.warning_count(), 8, "{}", render(&diags, &sources));
+            assert!(!warned.iter().any(|s| s.contains("bloom")), "{warned:?}");
+            for shader in ["gtao.wgsl", "clouds.wgsl", "froxel_fog.wgsl"] {
                 assert!(warned.iter().any(|s| s.contains(shader)), "{shader}");
             }
         }
