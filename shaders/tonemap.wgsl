@@ -7,7 +7,6 @@
 // bloom leave binding 1 out, and `has_bloom` tells the shader so.
 
 #import common::color
-#import common::samplers
 #import common::tonemapping
 
 @group(0) @binding(0) var scene: texture_2d<f32>;
@@ -28,6 +27,25 @@ struct TonemapParams {
 
 @group(1) @binding(0) var<uniform> params: TonemapParams;
 
+// A bloom texel, clamped to the edge, sanitized like the scene color.
+fn bloom_texel(t: vec2<i32>) -> vec3<f32> {
+    let size = vec2<i32>(textureDimensions(bloom));
+    return color::sanitize_hdr(textureLoad(bloom, clamp(t, vec2<i32>(0), size - 1), 0).rgb);
+}
+
+// The bloom (a lower resolution than the target) filtered bilinearly, clamped to the edge,
+// from sanitized texels: a sampler would mix a NaN or inf texel into its neighbors before
+// anything could sanitize it (0 * inf is NaN), and the mix with a NaN makes the pixel black.
+fn sanitized_bloom(uv: vec2<f32>) -> vec3<f32> {
+    let q = uv * vec2<f32>(textureDimensions(bloom)) - 0.5;
+    let base = floor(q);
+    let f = q - base;
+    let t = vec2<i32>(base);
+    let top = mix(bloom_texel(t), bloom_texel(t + vec2<i32>(1, 0)), f.x);
+    let bottom = mix(bloom_texel(t + vec2<i32>(0, 1)), bloom_texel(t + vec2<i32>(1, 1)), f.x);
+    return mix(top, bottom, f.y);
+}
+
 @fragment
 fn fs_main(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {
     // The texel under the pixel, loaded rather than filtered: a filter weighs an inf or NaN
@@ -36,11 +54,11 @@ fn fs_main(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {
     let texel = min(vec2<u32>(uv * vec2<f32>(size)), size - 1u);
     var hdr = textureLoad(scene, texel, 0).rgb;
     if params.has_bloom != 0u {
-        let glow = textureSampleLevel(bloom, samplers::linear_clamp, uv, 0.0).rgb;
-        hdr = mix(hdr, glow, params.bloom_strength);
+        hdr = mix(hdr, sanitized_bloom(uv), params.bloom_strength);
     }
-    // Sanitized after exposure and bloom, so an inf or NaN from any of them (or from a huge
-    // exposure) reaches the curve as a finite value.
+    // Sanitized after exposure and bloom, so an inf or NaN from the scene color (or from a
+    // huge exposure) reaches the curve as a finite value. The bloom is sanitized before the
+    // mix as well: a NaN there would make the mix NaN, and the pixel black.
     let exposed = color::sanitize_hdr(hdr * color::exposure_scale(params.exposure_ev));
     return vec4<f32>(tonemapping::apply(exposed, params.operator_), 1.0);
 }

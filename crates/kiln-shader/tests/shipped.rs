@@ -46,7 +46,8 @@ fn tonemap_checks_clean_against_minimal() {
     assert_eq!(tonemap.resources[0].resource.as_deref(), Some("hdr"));
     // minimal has no bloom: binding 1 gets the default texture.
     assert_eq!(tonemap.resources[1].resource, None);
-    assert_eq!(tonemap.samplers, ["linear_clamp"]);
+    // The bloom is filtered in the shader, from sanitized texels: no sampler.
+    assert!(tonemap.samplers.is_empty(), "{:?}", tonemap.samplers);
     let params = tonemap.params.as_ref().unwrap();
     assert_eq!(
         params.member("operator_").unwrap().source,
@@ -108,7 +109,13 @@ fn bloom_checks_clean_against_forward_plus() {
     assert_eq!(bound(first), [Some("hdr_final".to_string())]);
     assert!(first.samplers.is_empty(), "{:?}", first.samplers);
     assert_eq!(
-        first.params.as_ref().unwrap().member("karis").unwrap().source,
+        first
+            .params
+            .as_ref()
+            .unwrap()
+            .member("karis")
+            .unwrap()
+            .source,
         ParamSource::Graph(ParamValue::Bool(true))
     );
     for level in 2..=5 {
