@@ -26,6 +26,9 @@
 // texel's centre, with offsets in texels of the level read: the chain is symmetric under
 // a mirror of the image at every size, with no half-texel shift.
 //
+// No threshold: with the energy-conserving blend, a threshold would remove
+// `bloom_strength` of the light below it from the frame and give none of it back.
+//
 // Parameters a benchmark can sweep: `radius` (upsample tent spacing, in texels of the
 // coarser level), `karis` (the Karis average on the first downsample, on in
 // forward_plus), and the number of levels, which is the number of passes in the graph.
