@@ -5,21 +5,30 @@
 //
 // Entry points (each level a `fullscreen` pass; forward_plus.graph.ron runs five down and
 // four up):
-// - `downsample_first`: full-resolution HDR to the first level. The 13-tap filter below,
-//   with the texels loaded and filtered here rather than by a sampler, so that a non-finite
-//   texel can be dropped before it is mixed with anything: a NaN, +inf or -inf texel (any
-//   channel) contributes 0, as if it were black, and reaches no other pixel; negative
-//   channels are 0 and finite ones above the half-float maximum that maximum. With
-//   `karis` set, the Karis average: each of the five 2x2 groups is weighted by
-//   1 / (1 + luma), which keeps a single very bright texel (a firefly) from blooming as a
-//   flickering square.
-// - `downsample`: one level to the next, half its size, with the same 13 taps through the
-//   hardware's clamp-to-edge bilinear filter (its inputs are finite: the first level is).
+// - `downsample_first`: full-resolution HDR to the first level, with the 13-tap filter
+//   below. Texels are loaded, never sampled, so that a non-finite texel is dropped before it
+//   is mixed with anything: a NaN, +inf or -inf texel (any channel) contributes 0, as if it
+//   were black, and reaches no other pixel; negative channels are 0 and finite ones above
+//   the half-float maximum that maximum. With `karis`, the Karis average: each of the five
+//   groups is weighted by 1 / (1 + luma), which keeps a single very bright texel (a
+//   firefly) from blooming as a flickering square.
+// - `downsample`: one level to the next, with the same filter (its inputs are finite: the
+//   first level is).
 // - `upsample`: binding 0 is the coarser level (the previous upsample, or the last
 //   downsample), binding 1 the downsampled level of this pass's size. The coarser one is
 //   filtered by a 3x3 tent whose taps lie `radius` texels of the coarser level apart, and
 //   the two are averaged, so the level keeps a DC gain of 1. Down level k (of L) reaches
 //   the last upsample with weight 2^-k, the coarsest 2^-(L-1).
+//
+// The 13 taps: at an exact 2:1 step each bilinear tap of Jimenez's filter lands on a texel
+// corner and averages 2x2 texels, so its five groups of four taps are five boxes of 4x4
+// source texels, two destination texels wide: the inner one centred on the destination
+// texel weighs 1/2, the four centred half a destination texel diagonally off it 1/8 each.
+// Where a level is not half the one before (odd sizes) the taps would land elsewhere, near
+// texel centres, where their kernel is zero at every other texel, and a small light would
+// pass a tenth of its brightness at some positions and all of it at others. So the filter
+// is the boxes, in destination texels: each source texel weighs the area it shares with
+// each box. That is the 13 taps at 2:1, and at any size the boxes tile the source evenly.
 //
 // Sizes: a `Scaled(f)` level is ceil(f * output) texels wide, so at odd sizes a level is
 // not exactly half the one before it. Every tap is placed in uv from the destination
@@ -50,10 +59,7 @@ struct BloomParams {
 
 @group(1) @binding(0) var<uniform> params: BloomParams;
 
-// The 13 taps of the downsample, in texels of the source, as five overlapping 2x2 groups:
-// the inner group (offsets +-1) weighs 1/2, the four outer ones (offsets 0 and +-2) 1/8
-// each. Each tap is a bilinear sample, so at an exact 2:1 ratio the filter covers 6x6
-// source texels.
+// The weights of the inner box and of the four outer ones.
 const INNER_WEIGHT: f32 = 0.5;
 const OUTER_WEIGHT: f32 = 0.125;
 
@@ -71,76 +77,64 @@ fn is_non_finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
 }
 
-// Texel `t` of the first level's source, clamped to the edge, as light to spread: a texel
-// with any non-finite channel is black.
-fn source_light(t: vec2<i32>) -> vec3<f32> {
+// Texel `t` of the source, clamped to the edge. For the first level, as light to spread: a
+// texel with any non-finite channel is black.
+fn source_texel(t: vec2<i32>, first: bool) -> vec3<f32> {
     let size = vec2<i32>(textureDimensions(source));
     let c = textureLoad(source, clamp(t, vec2<i32>(0), size - 1), 0).rgb;
+    if !first {
+        return c;
+    }
     if is_non_finite(c.r) || is_non_finite(c.g) || is_non_finite(c.b) {
         return vec3<f32>(0.0);
     }
     return vec3<f32>(finite_or_zero(c.r), finite_or_zero(c.g), finite_or_zero(c.b));
 }
 
-// Clamp-to-edge bilinear filtering of the source, done here on sanitized texels. `p` is in
-// source texels, with texel centres at half-integers, as in a sampler.
-fn bilinear_source(p: vec2<f32>) -> vec3<f32> {
-    let q = p - 0.5;
-    let base = floor(q);
-    let f = q - base;
-    let t = vec2<i32>(base);
-    let top = mix(source_light(t), source_light(t + vec2<i32>(1, 0)), f.x);
-    let bottom = mix(source_light(t + vec2<i32>(0, 1)), source_light(t + vec2<i32>(1, 1)), f.x);
-    return mix(top, bottom, f.y);
+// The length texel [t, t + 1] shares with [c - h, c + h], along one axis.
+fn overlap(t: f32, c: f32, h: f32) -> f32 {
+    return max(0.0, min(t + 1.0, c + h) - max(t, c - h));
 }
 
-fn hardware_bilinear(p: vec2<f32>, size: vec2<f32>) -> vec3<f32> {
-    return textureSampleLevel(source, samplers::linear_clamp, p / size, 0.0).rgb;
-}
-
-// The five groups' averages, each of four taps around `centre` (in source texels).
+// The five boxes' means around `centre` (in source texels), each box `ratio` source texels
+// (one destination texel) from its centre to its edge.
 struct Groups {
     inner: vec3<f32>,
     outer: array<vec3<f32>, 4>,
 }
 
-fn groups_first(centre: vec2<f32>) -> Groups {
-    let a = bilinear_source(centre + vec2<f32>(-2.0, -2.0));
-    let b = bilinear_source(centre + vec2<f32>(0.0, -2.0));
-    let c = bilinear_source(centre + vec2<f32>(2.0, -2.0));
-    let d = bilinear_source(centre + vec2<f32>(-1.0, -1.0));
-    let e = bilinear_source(centre + vec2<f32>(1.0, -1.0));
-    let f = bilinear_source(centre + vec2<f32>(-2.0, 0.0));
-    let g = bilinear_source(centre);
-    let h = bilinear_source(centre + vec2<f32>(2.0, 0.0));
-    let i = bilinear_source(centre + vec2<f32>(-1.0, 1.0));
-    let j = bilinear_source(centre + vec2<f32>(1.0, 1.0));
-    let k = bilinear_source(centre + vec2<f32>(-2.0, 2.0));
-    let l = bilinear_source(centre + vec2<f32>(0.0, 2.0));
-    let m = bilinear_source(centre + vec2<f32>(2.0, 2.0));
+fn box_means(centre: vec2<f32>, ratio: vec2<f32>, first: bool) -> Groups {
+    let off = 0.5 * ratio;
+    let lo = vec2<i32>(floor(centre - off - ratio));
+    let hi = vec2<i32>(floor(centre + off + ratio));
+    // Sums of differences from the texel under the centre, so that a flat region comes out
+    // exactly flat: the levels round toward zero, where one ulp short in f32 would lose a
+    // half-float step at every level.
+    let pivot = source_texel(vec2<i32>(floor(centre)), first);
+    var inner = vec3<f32>(0.0);
+    var outer = array<vec3<f32>, 4>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+    for (var y = lo.y; y <= hi.y; y++) {
+        let ty = f32(y);
+        let wy = overlap(ty, centre.y, ratio.y);
+        let wy_up = overlap(ty, centre.y - off.y, ratio.y);
+        let wy_down = overlap(ty, centre.y + off.y, ratio.y);
+        for (var x = lo.x; x <= hi.x; x++) {
+            let tx = f32(x);
+            let wx = overlap(tx, centre.x, ratio.x);
+            let wx_left = overlap(tx, centre.x - off.x, ratio.x);
+            let wx_right = overlap(tx, centre.x + off.x, ratio.x);
+            let c = source_texel(vec2<i32>(x, y), first) - pivot;
+            inner += wx * wy * c;
+            outer[0] += wx_left * wy_up * c;
+            outer[1] += wx_right * wy_up * c;
+            outer[2] += wx_left * wy_down * c;
+            outer[3] += wx_right * wy_down * c;
+        }
+    }
+    let area = 4.0 * ratio.x * ratio.y;
     return Groups(
-        (d + e + i + j) * 0.25,
-        array<vec3<f32>, 4>((a + b + f + g) * 0.25, (b + c + g + h) * 0.25, (f + g + k + l) * 0.25, (g + h + l + m) * 0.25),
-    );
-}
-
-fn groups(centre: vec2<f32>, size: vec2<f32>) -> Groups {
-    let a = hardware_bilinear(centre + vec2<f32>(-2.0, -2.0), size);
-    let b = hardware_bilinear(centre + vec2<f32>(0.0, -2.0), size);
-    let c = hardware_bilinear(centre + vec2<f32>(2.0, -2.0), size);
-    let d = hardware_bilinear(centre + vec2<f32>(-1.0, -1.0), size);
-    let e = hardware_bilinear(centre + vec2<f32>(1.0, -1.0), size);
-    let f = hardware_bilinear(centre + vec2<f32>(-2.0, 0.0), size);
-    let g = hardware_bilinear(centre, size);
-    let h = hardware_bilinear(centre + vec2<f32>(2.0, 0.0), size);
-    let i = hardware_bilinear(centre + vec2<f32>(-1.0, 1.0), size);
-    let j = hardware_bilinear(centre + vec2<f32>(1.0, 1.0), size);
-    let k = hardware_bilinear(centre + vec2<f32>(-2.0, 2.0), size);
-    let l = hardware_bilinear(centre + vec2<f32>(0.0, 2.0), size);
-    let m = hardware_bilinear(centre + vec2<f32>(2.0, 2.0), size);
-    return Groups(
-        (d + e + i + j) * 0.25,
-        array<vec3<f32>, 4>((a + b + f + g) * 0.25, (b + c + g + h) * 0.25, (f + g + k + l) * 0.25, (g + h + l + m) * 0.25),
+        pivot + inner / area,
+        array<vec3<f32>, 4>(pivot + outer[0] / area, pivot + outer[1] / area, pivot + outer[2] / area, pivot + outer[3] / area),
     );
 }
 
@@ -152,29 +146,35 @@ fn group_weight(c: vec3<f32>, karis: bool) -> f32 {
     return 1.0;
 }
 
-// The groups combined with their weights, normalised so that the weights sum to 1.
+// The boxes' means combined with their weights, normalised so that the weights sum to 1;
+// as differences from the inner mean, so that equal means give exactly that mean.
 fn combine(gs: Groups, karis: bool) -> vec3<f32> {
-    var w = INNER_WEIGHT * group_weight(gs.inner, karis);
-    var sum = gs.inner * w;
-    var total = w;
+    var sum = vec3<f32>(0.0);
+    var total = INNER_WEIGHT * group_weight(gs.inner, karis);
     for (var n = 0; n < 4; n++) {
-        w = OUTER_WEIGHT * group_weight(gs.outer[n], karis);
-        sum += gs.outer[n] * w;
+        let w = OUTER_WEIGHT * group_weight(gs.outer[n], karis);
+        sum += (gs.outer[n] - gs.inner) * w;
         total += w;
     }
-    return sum / total;
+    return gs.inner + sum / total;
+}
+
+// The filter at the destination texel under `uv`, whose centre is `position`.
+fn downsample_at(uv: vec2<f32>, position: vec2<f32>, first: bool, karis: bool) -> vec3<f32> {
+    // The target's size: the fragment's centre over its uv, (i + 0.5) over (i + 0.5) / n.
+    let target_size = round(position / uv);
+    let ratio = vec2<f32>(textureDimensions(source)) / target_size;
+    return combine(box_means(position * ratio, ratio, first), karis);
 }
 
 @fragment
-fn downsample_first(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {
-    let size = vec2<f32>(textureDimensions(source));
-    return vec4<f32>(combine(groups_first(uv * size), params.karis != 0u), 1.0);
+fn downsample_first(@location(0) uv: vec2<f32>, @builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    return vec4<f32>(downsample_at(uv, position.xy, true, params.karis != 0u), 1.0);
 }
 
 @fragment
-fn downsample(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {
-    let size = vec2<f32>(textureDimensions(source));
-    return vec4<f32>(combine(groups(uv * size, size), false), 1.0);
+fn downsample(@location(0) uv: vec2<f32>, @builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    return vec4<f32>(downsample_at(uv, position.xy, false, false), 1.0);
 }
 
 // The 3x3 tent, weights (1 2 1) x (1 2 1) / 16, taps `radius` coarse texels apart.

@@ -3,11 +3,12 @@
 //! impulse at odd and even sizes, isotropy within a stated bound, and non-finite texels
 //! that reach no other texel. Each bound is shown to catch a chain built wrong.
 
-use kiln_reference::bloom::filters::Group;
+use kiln_reference::bloom::filters::downsample;
 use kiln_reference::bloom::measure::{
-    ANISOTROPY_BOUND, CENTROID_BOUND_TEXELS, DC_GAIN_BOUND, anisotropy, block, centroid_error,
-    dc_gain_error, relative_difference,
+    ANISOTROPY_BOUND, CENTROID_BOUND_TEXELS, DC_GAIN_BOUND, LIGHT_BOUND, anisotropy, block,
+    centroid_error, dc_gain_error, light, relative_difference,
 };
+use kiln_reference::bloom::sampling::{bilinear_clamp, texel_centre_uv};
 use kiln_reference::bloom::{BloomChain, DownFilter, Image, Levels, UpFilter, level_size};
 
 /// Sizes whose levels are odd and even, and one whose last levels are a single texel.
@@ -35,6 +36,92 @@ fn level_sizes_round_up_as_scaled_sizes_do() {
     let levels = BloomChain::forward_plus().run(&Image::constant(97, 75, [1.0; 3]));
     assert_eq!((levels.down[4].width, levels.down[4].height), (4, 3));
     assert_eq!((levels.up[0].width, levels.up[0].height), (49, 38));
+}
+
+/// The 13 bilinear taps of Jimenez's downsample, sampled as a GPU does, at texel (x, y) of
+/// a level `width` x `height`: five groups of four, the inner one 1/2, the others 1/8.
+fn thirteen_taps(source: &Image, width: usize, height: usize, x: usize, y: usize) -> f64 {
+    let cx = texel_centre_uv(x, width) * source.width as f64;
+    let cy = texel_centre_uv(y, height) * source.height as f64;
+    let tap = |dx: f64, dy: f64| bilinear_clamp(source, cx + dx, cy + dy)[0];
+    let group = |x0: f64, y0: f64| {
+        (tap(x0, y0) + tap(x0 + 2.0, y0) + tap(x0, y0 + 2.0) + tap(x0 + 2.0, y0 + 2.0)) / 4.0
+    };
+    0.5 * group(-1.0, -1.0)
+        + 0.125 * (group(-2.0, -2.0) + group(0.0, -2.0) + group(-2.0, 0.0) + group(0.0, 0.0))
+}
+
+fn thirteen_tap_level(source: &Image, width: usize, height: usize) -> Image {
+    let mut out = Image::constant(width, height, [0.0; 3]);
+    for y in 0..height {
+        for x in 0..width {
+            out.set(x, y, [thirteen_taps(source, width, height, x, y); 3]);
+        }
+    }
+    out
+}
+
+#[test]
+fn at_a_2_to_1_step_the_boxes_are_the_13_bilinear_taps() {
+    let input = frame(160, 90);
+    let boxes = downsample(&input, 80, 45, &DownFilter::jimenez(), false);
+    let taps = thirteen_tap_level(&input, 80, 45);
+    let d = boxes
+        .texels
+        .iter()
+        .zip(&taps.texels)
+        .map(|(a, b)| (a[0] - b[0]).abs())
+        .fold(0.0, f64::max);
+    assert!(d <= 1e-12, "{d:e}");
+}
+
+/// The light, at every level, of impulses at 24 positions near the centre, each against
+/// the impulse's: the largest departure.
+fn worst_light_error(chain: &BloomChain, width: usize, height: usize) -> f64 {
+    let mut worst = 0.0f64;
+    for i in 0..24 {
+        let (x, y) = (width / 2 - 12 + i, height / 2 - 12 + (i * 7) % 24);
+        let levels = chain.run(&Image::impulse(width, height, x, y, [0.01; 3]));
+        for level in every_level(&levels) {
+            worst = worst.max((light(level, width, height) / 0.01 - 1.0).abs());
+        }
+    }
+    worst
+}
+
+#[test]
+fn an_impulse_passes_the_same_light_wherever_it_is() {
+    let chain = BloomChain::forward_plus();
+    // Sizes with odd levels, large enough for the coarsest level to stay off the edges.
+    for (w, h) in [(640, 360), (641, 361), (333, 187)] {
+        let error = worst_light_error(&chain, w, h);
+        println!("{w}x{h}: an impulse's light kept within {error:.4}");
+        assert!(error <= LIGHT_BOUND, "{w}x{h}: {error}");
+    }
+}
+
+#[test]
+fn bilinear_taps_at_an_odd_size_fail_the_light_bound() {
+    // The 13 taps sampled as bilinear taps where a level is not half the one before: at the
+    // centre of a 97-texel row they land on texel centres, where their kernel is zero at
+    // every other texel.
+    let (w, h) = (97, 75);
+    let light_at = |x: usize, y: usize| {
+        let input = Image::impulse(w, h, x, y, [1.0; 3]);
+        light(
+            &thirteen_tap_level(&input, level_size(w, 1), level_size(h, 1)),
+            w,
+            h,
+        )
+    };
+    let centre = light_at(w / 2, h / 2);
+    assert!((centre - 1.0).abs() > LIGHT_BOUND, "{centre}");
+    // And it moves with the position (the measure of the GPU test).
+    let beside = light_at(w / 2 + 1, h / 2);
+    assert!(
+        (beside - centre).abs() / beside.max(centre) > LIGHT_BOUND,
+        "{centre} {beside}"
+    );
 }
 
 #[test]
@@ -107,29 +194,27 @@ fn an_impulse_response_is_the_mirror_image_of_the_mirrored_impulse() {
     }
 }
 
-/// Every tap moved by (`dx`, `dy`) source texels.
-fn shifted_taps(dx: f64, dy: f64) -> DownFilter {
+/// Every box moved by (`dx`, `dy`) destination texels.
+fn shifted_boxes(dx: f64, dy: f64) -> DownFilter {
     let mut down = DownFilter::jimenez();
-    for Group { taps, .. } in &mut down.groups {
-        for t in taps.iter_mut() {
-            *t = [t[0] + dx, t[1] + dy];
-        }
+    for group in &mut down.groups {
+        group.centre = [group.centre[0] + dx, group.centre[1] + dy];
     }
     down
 }
 
 #[test]
 fn a_half_texel_shift_fails_the_mirror_test() {
-    // Taps placed from the texel's corner instead of its centre.
+    // Boxes placed from the texel's corner instead of its centre.
     let shifted = BloomChain {
-        down: shifted_taps(0.5, 0.5),
+        down: shifted_boxes(0.25, 0.25),
         ..BloomChain::forward_plus()
     };
     let d = mirror_difference(&shifted, 161, 121, 80, 60);
     assert!(d > 0.1, "{d:e}");
-    // One tap of thirteen moved a quarter texel.
+    // One box of five moved a twentieth of a texel.
     let mut down = DownFilter::jimenez();
-    down.groups[0].taps[0][0] += 0.25;
+    down.groups[1].centre[0] += 0.05;
     let one_tap = BloomChain {
         down,
         ..BloomChain::forward_plus()
@@ -178,13 +263,14 @@ fn a_response_is_centred_on_its_input_at_odd_and_even_sizes() {
 }
 
 #[test]
-fn a_quarter_texel_shift_fails_the_centroid_bound() {
+fn a_tenth_of_a_texel_shift_fails_the_centroid_bound() {
     let shifted = BloomChain {
-        down: shifted_taps(0.25, 0.0),
+        down: shifted_boxes(0.1, 0.0),
         ..BloomChain::forward_plus()
     };
-    let (block_error, _) = centroid_errors(&shifted, 320, 240);
+    let (block_error, impulse_error) = centroid_errors(&shifted, 320, 240);
     assert!(block_error > CENTROID_BOUND_TEXELS, "{block_error}");
+    assert!(impulse_error > CENTROID_BOUND_TEXELS, "{impulse_error}");
 }
 
 fn result_anisotropy(chain: &BloomChain, n: usize, amplitude: f64) -> f64 {
@@ -195,16 +281,20 @@ fn result_anisotropy(chain: &BloomChain, n: usize, amplitude: f64) -> f64 {
 
 #[test]
 fn the_response_is_round_within_the_stated_bound() {
-    let chain = BloomChain::forward_plus();
     let mut worst = 0.0f64;
-    // Odd sizes, so that the impulse sits at the centre of every level; amplitudes from
-    // where the Karis average is linear to where it dims the impulse a hundredfold.
+    // Odd sizes, so that the impulse sits at the centre of every level; amplitudes where the
+    // Karis average is nearly linear, and a bright one without it.
     for n in [257, 321, 513] {
-        for amplitude in [0.01, 1.0, 100.0] {
+        for (amplitude, karis) in [(0.01, true), (1.0, true), (100.0, false)] {
+            let chain = BloomChain {
+                karis,
+                ..BloomChain::forward_plus()
+            };
             worst = worst.max(result_anisotropy(&chain, n, amplitude));
         }
     }
-    println!("anisotropy at most {worst:.4}");
+    let firefly = result_anisotropy(&BloomChain::forward_plus(), 321, 100.0);
+    println!("anisotropy at most {worst:.4}; a firefly of 100 with the Karis average {firefly:.4}");
     assert!(worst <= ANISOTROPY_BOUND, "{worst}");
 }
 

@@ -9,10 +9,9 @@
 
 mod support;
 
-use kiln_reference::bloom::filters::Group;
 use kiln_reference::bloom::measure::{
-    ANISOTROPY_BOUND, CENTROID_BOUND_TEXELS, DC_GAIN_BOUND, anisotropy, block, centroid_error,
-    dc_gain_error, relative_difference,
+    ANISOTROPY_BOUND, CENTROID_BOUND_TEXELS, DC_GAIN_BOUND, LIGHT_BOUND, anisotropy, block,
+    centroid_error, dc_gain_error, light, relative_difference,
 };
 use kiln_reference::bloom::{BloomChain, DownFilter, Image, Levels, level_size};
 use kiln_render::readback::{f16_to_f32, read_texture};
@@ -237,33 +236,91 @@ fn an_impulse_response_is_the_mirror_image_of_the_mirrored_impulse() {
 }
 
 #[test]
-fn a_tap_moved_a_tenth_of_a_texel_fails_the_mirror_bound() {
-    // The GPU's response against the mirrored response of a chain with one tap moved:
-    // the bound is tight enough to see it.
-    let (w, h, x, y) = (97, 75, 48, 37);
-    let mut chain = GpuChain::new(w, h);
-    let (a, b) = impulse_pair(w, h, x, y);
+fn a_box_moved_a_fiftieth_of_a_texel_fails_the_mirror_bound() {
+    // A chain with one of its five boxes moved by 0.02 texels, measured as the GPU's is.
+    let (w, h) = (97, 75);
     let mut down = DownFilter::jimenez();
-    down.groups[0].taps[0][0] += 0.1;
+    down.groups[1].centre[0] += 0.02;
     let moved = BloomChain {
         down,
         ..BloomChain::forward_plus()
     };
-    let d = mirror_difference(&chain.run(&a).0, &moved.run(&b));
-    assert!(d > MIRROR_BOUND, "{d:e}");
+    for (x, y) in [(w / 2, h / 2), (w / 3, h / 4)] {
+        let (a, b) = impulse_pair(w, h, x, y);
+        let d = mirror_difference(&moved.run(&a), &moved.run(&b));
+        println!("one box moved 0.02 texel, impulse at ({x}, {y}): mirror difference {d:.2e}");
+        assert!(d > MIRROR_BOUND, "{d:e}");
+    }
 }
 
 #[test]
-fn a_block_response_is_centred_at_odd_and_even_sizes() {
+fn responses_are_centred_at_odd_and_even_sizes() {
     for (w, h) in [(320, 240), (321, 241), (321, 240), (333, 187)] {
         let mut chain = GpuChain::new(w, h);
         let (input, centre) = block(w, h, w / 2 - 50, h / 2 - 40, 32, [1.0; 3]);
         let (levels, _) = chain.run(&input);
-        let error = every_level(&levels)
+        let block_error = every_level(&levels)
             .map(|l| centroid_error(l, centre))
             .fold(0.0, f64::max);
-        println!("{w}x{h}: block centroid within {error:.4} level texels");
-        assert!(error <= CENTROID_BOUND_TEXELS, "{w}x{h}: {error}");
+        let mut impulse_error = 0.0f64;
+        for i in 0..8 {
+            let (x, y) = (w / 2 - 4 + i, h / 2 - 4 + (i * 3) % 8);
+            let (levels, _) = chain.run(&Image::impulse(w, h, x, y, [1.0; 3]));
+            let uv = [(x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64];
+            for level in every_level(&levels) {
+                impulse_error = impulse_error.max(centroid_error(level, uv));
+            }
+        }
+        println!(
+            "{w}x{h}: block centroid within {block_error:.4} level texels, impulses {impulse_error:.4}"
+        );
+        assert!(
+            block_error <= CENTROID_BOUND_TEXELS,
+            "{w}x{h}: {block_error}"
+        );
+        assert!(
+            impulse_error <= CENTROID_BOUND_TEXELS,
+            "{w}x{h}: {impulse_error}"
+        );
+    }
+}
+
+/// How far the light an impulse passes to each level (see `light`) moves with the impulse's
+/// position: (largest - smallest) / largest, over the positions.
+fn light_spread(lights: &[f64]) -> f64 {
+    let max = lights.iter().cloned().fold(f64::MIN, f64::max);
+    let min = lights.iter().cloned().fold(f64::MAX, f64::min);
+    (max - min) / max
+}
+
+#[test]
+fn an_impulse_passes_the_same_light_wherever_it_is() {
+    // Sizes with odd levels, large enough for the coarsest level to stay off the edges. An
+    // impulse of 1: dimmer ones leave the coarse levels' tails in subnormal halves, where
+    // rounding toward zero loses a visible share. The Karis average dims it by a few
+    // percent, about alike at every position.
+    let reference = BloomChain::forward_plus();
+    for (w, h) in [(640, 360), (641, 361), (333, 187)] {
+        let mut chain = GpuChain::new(w, h);
+        let mut lights = vec![Vec::new(); 2 * LEVELS - 1];
+        let mut worst_against_reference = 0.0f64;
+        for i in 0..8 {
+            let (x, y) = (w / 2 - 8 + 2 * i, h / 2 - 8 + (i * 7) % 16);
+            let input = Image::impulse(w, h, x, y, [1.0; 3]);
+            let (levels, _) = chain.run(&input);
+            let want = reference.run(&input);
+            for (k, (g, r)) in every_level(&levels).zip(every_level(&want)).enumerate() {
+                lights[k].push(light(g, w, h));
+                let d = (light(g, w, h) / light(r, w, h) - 1.0).abs();
+                worst_against_reference = worst_against_reference.max(d);
+            }
+        }
+        let spread = lights.iter().map(|l| light_spread(l)).fold(0.0, f64::max);
+        println!(
+            "{w}x{h}: an impulse's light moves by {spread:.4} with its position, \
+             and is within {worst_against_reference:.4} of the reference's"
+        );
+        assert!(spread <= LIGHT_BOUND, "{w}x{h}: {spread}");
     }
 }
 
@@ -271,7 +328,10 @@ fn a_block_response_is_centred_at_odd_and_even_sizes() {
 fn the_response_is_round_within_the_stated_bound() {
     let n = 321;
     let mut chain = GpuChain::new(n, n);
-    for amplitude in [1.0, 100.0] {
+    // Where the Karis average is nearly linear, the bound; a firefly of 100, which the Karis
+    // average keeps to a nearly single-texel first level, only as the reference has it.
+    // (Dimmer impulses put the faint contours measured in subnormal halves.)
+    for (amplitude, bounded) in [(1.0, true), (100.0, false)] {
         let input = Image::impulse(n, n, n / 2, n / 2, [amplitude; 3]);
         let (levels, _) = chain.run(&input);
         let result = &levels.up[0];
@@ -280,7 +340,9 @@ fn the_response_is_round_within_the_stated_bound() {
         let r = reference.result();
         let want = anisotropy(r, r.width / 2, r.height / 2);
         println!("amplitude {amplitude}: anisotropy {gpu:.4} (reference {want:.4})");
-        assert!(gpu <= ANISOTROPY_BOUND, "{gpu}");
+        if bounded {
+            assert!(gpu <= ANISOTROPY_BOUND, "{gpu}");
+        }
         assert!((gpu - want).abs() <= 0.01, "{gpu} against {want}");
     }
 }
@@ -419,13 +481,11 @@ fn every_level_matches_the_reference_within_half_float_rounding() {
     }
 }
 
-/// Every tap of the downsample moved by (`dx`, `dy`) source texels.
-fn shifted_taps(dx: f64, dy: f64) -> DownFilter {
+/// Every box of the downsample moved by (`dx`, `dy`) destination texels.
+fn shifted_boxes(dx: f64, dy: f64) -> DownFilter {
     let mut down = DownFilter::jimenez();
-    for Group { taps, .. } in &mut down.groups {
-        for t in taps.iter_mut() {
-            *t = [t[0] + dx, t[1] + dy];
-        }
+    for group in &mut down.groups {
+        group.centre = [group.centre[0] + dx, group.centre[1] + dy];
     }
     down
 }
@@ -449,9 +509,9 @@ fn references_built_wrong_fail_the_rounding_bound() {
             },
         ),
         (
-            "taps moved 1/32 texel",
+            "boxes moved 1/64 texel",
             BloomChain {
-                down: shifted_taps(1.0 / 32.0, 0.0),
+                down: shifted_boxes(1.0 / 64.0, 0.0),
                 ..BloomChain::forward_plus()
             },
         ),

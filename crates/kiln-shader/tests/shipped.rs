@@ -87,10 +87,10 @@ fn tonemap_checks_clean_against_forward_plus() {
     assert_eq!(&params.pack(&|_| false)[12..16], &0u32.to_le_bytes());
 }
 
-/// forward_plus's nine bloom passes bind as `shaders/bloom.wgsl` expects: the first
-/// downsample loads its one input (no sampler, so a NaN is dropped before any filter) and
-/// takes `karis`; the others sample through `linear_clamp`; each upsample binds the coarser
-/// level first, then the down level of its own size, and takes `radius`.
+/// forward_plus's nine bloom passes bind as `shaders/bloom.wgsl` expects: the downsamples
+/// load their one input (no sampler: the filter weighs texels itself, and the first drops a
+/// NaN before anything is mixed with it), the first takes `karis`; each upsample binds the
+/// coarser level first, then the down level of its own size, and takes `radius`.
 #[test]
 fn bloom_checks_clean_against_forward_plus() {
     let (interfaces, diags, sources) = check("forward_plus.graph.ron");
@@ -122,7 +122,7 @@ fn bloom_checks_clean_against_forward_plus() {
         let down = pass(&format!("bloom_down_{level}"));
         assert_eq!(down.entry, "downsample");
         assert_eq!(bound(down), [Some(format!("bloom_{}", level - 1))]);
-        assert_eq!(down.samplers, ["linear_clamp"]);
+        assert!(down.samplers.is_empty(), "{:?}", down.samplers);
     }
     for level in 1..=4 {
         let up = pass(&format!("bloom_up_{level}"));

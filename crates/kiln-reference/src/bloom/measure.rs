@@ -5,15 +5,19 @@ use super::image::Image;
 
 /// The DC gain's allowed departure from 1, at every level.
 pub const DC_GAIN_BOUND: f64 = 1e-3;
-/// How far the centroid of a level's response to a 32 x 32 block may lie from the block's
-/// centre, in texels of that level. The block averages the impulse's sub-texel phases: a
-/// single impulse's centroid moves with its phase (aliasing), by up to 0.01 level texels at
-/// exact 2:1 steps but up to 0.4 where a level is not half the one before (an odd size:
-/// the 13 taps' inner and outer groups then meet a texel at other phases), while a shifted
-/// filter moves every phase alike. The chain measures at most 0.036.
+/// How far the centroid of a level's response to an impulse, or to a 32 x 32 block, may lie
+/// from the input's centre, in texels of that level: a filter moved by a tenth of a texel
+/// moves it about that much. The chain measures at most 0.032 (a block at 333x187; a single
+/// impulse at most 0.012), from the aliasing of a sampled kernel and the image's edges.
 pub const CENTROID_BOUND_TEXELS: f64 = 0.05;
-/// The bound on [`anisotropy`] of forward_plus's chain, which measures at most 0.088.
-pub const ANISOTROPY_BOUND: f64 = 0.10;
+/// How far the light of an impulse's response (see [`light`]) may be from the impulse's, at
+/// any level and position away from the edges. The chain measures at most 0.0023.
+pub const LIGHT_BOUND: f64 = 0.01;
+/// The bound on [`anisotropy`] of forward_plus's chain where it is linear (the Karis
+/// average of a light no brighter than 1, or without it), which measures at most 0.048.
+/// The Karis average makes the response of a single texel of 100 a nearly single-texel
+/// first level, square: 0.34.
+pub const ANISOTROPY_BOUND: f64 = 0.06;
 
 /// The largest relative departure of any texel from `value`: 0 for a gain of exactly 1.
 pub fn dc_gain_error(image: &Image, value: f64) -> f64 {
@@ -53,6 +57,15 @@ pub fn centroid_error(image: &Image, uv: [f64; 2]) -> f64 {
     ((u - uv[0]) * image.width as f64)
         .abs()
         .max(((v - uv[1]) * image.height as f64).abs())
+}
+
+/// The light in `image` relative to one texel of value 1 in an input `width` x `height`:
+/// the sum of its texels, each weighted by its area in input texels. A level with a DC
+/// gain of 1 keeps an impulse's light when the light it passes does not depend on where
+/// the impulse is.
+pub fn light(image: &Image, width: usize, height: usize) -> f64 {
+    let area = (width * height) as f64 / (image.width * image.height) as f64;
+    image.texels.iter().map(|t| t[0]).sum::<f64>() * area
 }
 
 /// The response's centre of mass, in uv.
