@@ -31,9 +31,10 @@
 // each box. That is the 13 taps at 2:1, and at any size the boxes tile the source evenly.
 //
 // Sizes: a `Scaled(f)` level is ceil(f * output) texels wide, so at odd sizes a level is
-// not exactly half the one before it. Every tap is placed in uv from the destination
-// texel's centre, with offsets in texels of the level read: the chain is symmetric under
-// a mirror of the image at every size, with no half-texel shift.
+// not exactly half the one before it. The boxes are placed from the destination texel's
+// centre in destination texels, the tent's taps from it in texels of the coarser level:
+// the chain is symmetric under a mirror of the image at every size, with no half-texel
+// shift.
 //
 // No threshold: with the energy-conserving blend, a threshold would remove
 // `bloom_strength` of the light below it from the frame and give none of it back.

@@ -5,11 +5,11 @@
 //!
 //! - [`image`]: f64 RGB images.
 //! - [`sampling`]: clamp-to-edge bilinear filtering, from the tent definition.
-//! - [`filters`]: the 13-tap downsample (with the Karis average) and the tent upsample, their
-//!   taps and weights as data, so a test can move or reweigh one.
+//! - [`filters`]: the 13-tap downsample as its five boxes (with the Karis average) and the
+//!   tent upsample, their places and weights as data, so a test can move or reweigh one.
 //! - [`chain`]: the levels, down then up, and their sizes.
-//! - [`measure`]: the properties the chain must have: DC gain, centroid, mirror symmetry,
-//!   isotropy.
+//! - [`measure`]: the properties the chain must have: DC gain, an impulse's light wherever it
+//!   is, centroid, mirror symmetry, isotropy; and their bounds.
 
 pub mod chain;
 pub mod filters;

@@ -4,7 +4,7 @@
 //! - [`tonemap`]: the display tone curves and the color helpers around them, as the
 //!   tonemap pass applies them.
 //! - [`bloom`]: the bloom chain's downsamples and upsamples, with the GPU's texture
-//!   addressing, and the measures of its DC gain, symmetry and isotropy.
+//!   addressing, and the measures of its DC gain, light, symmetry and isotropy.
 //! - [`brdf`]: the forward pass's Cook-Torrance + Lambert BRDF, and its directional albedo
 //!   by quadrature.
 //! - [`irradiance`]: diffuse irradiance of an equirectangular radiance map, exactly and by

@@ -1,5 +1,6 @@
 //! The f64 bloom chain against the properties the GPU chain is tested for: a DC gain of 1
-//! at every level, impulse responses that are their own mirror images and centred on the
+//! at every level, the 13 bilinear taps at a 2:1 step, an impulse that passes the same light
+//! wherever it is, impulse responses that are their own mirror images and centred on the
 //! impulse at odd and even sizes, isotropy within a stated bound, and non-finite texels
 //! that reach no other texel. Each bound is shown to catch a chain built wrong.
 

@@ -1,8 +1,8 @@
 //! forward_plus's bloom chain (`shaders/bloom.wgsl`) on the GPU, every level read back and
 //! measured against the f64 chain of `kiln_reference::bloom`: a DC gain of 1, responses that
-//! are their own mirror images and centred on their input at odd and even sizes, isotropy,
-//! non-finite texels that reach no other texel, and per-level agreement within the
-//! Rgba16Float rounding of the levels.
+//! are their own mirror images and centred on their input at odd and even sizes, an
+//! impulse's light independent of its position, isotropy, non-finite texels that reach no
+//! other texel, and per-level agreement within the Rgba16Float rounding of the levels.
 //!
 //! The passes are forward_plus's own lines, reading an imported Rgba16Float `hdr` in place of
 //! `hdr_final`, followed by its tonemap.
