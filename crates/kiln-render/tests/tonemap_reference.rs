@@ -241,8 +241,10 @@ fn a_non_finite_bloom_texel_is_sanitized_before_the_mix() {
             );
         }
         if glow.iter().any(|c| c.is_nan()) {
-            // The known-bad order gives black here, which the bound above tells apart.
-            assert_eq!(after_the_mix, [0; 3], "texel {i}");
+            // The known-bad order (black where every channel is NaN) is told apart.
+            if glow.iter().all(|c| c.is_nan()) {
+                assert_eq!(after_the_mix, [0; 3], "texel {i}");
+            }
             let apart = (0..3).map(|c| (want[c] - after_the_mix[c]).abs()).max();
             assert!(
                 apart > Some(1),
