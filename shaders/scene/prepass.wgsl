@@ -5,6 +5,7 @@
 
 #import scene::frame::{view, instances, VertexIn, world_position, clip_position}
 #import scene::material::{material, base_color_at}
+#import scene::octahedral::octahedral
 
 struct PrepassOut {
     @invariant @builtin(position) clip: vec4<f32>,
@@ -32,16 +33,6 @@ fn cut_masked(in: PrepassOut) {
     if alpha < material.emissive_cutoff.a {
         discard;
     }
-}
-
-// A unit vector on the octahedron, unfolded to [-1, 1]^2 (Cigolle et al. 2014).
-fn octahedral(n: vec3<f32>) -> vec2<f32> {
-    let p = n.xy / max(abs(n.x) + abs(n.y) + abs(n.z), 1e-20);
-    if n.z >= 0.0 {
-        return p;
-    }
-    let s = select(vec2<f32>(-1.0), vec2<f32>(1.0), p >= vec2<f32>(0.0));
-    return (1.0 - abs(p.yx)) * s;
 }
 
 fn encoded_normal(in: PrepassOut, front: bool) -> vec4<f32> {

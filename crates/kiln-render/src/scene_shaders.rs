@@ -33,6 +33,30 @@ const FILES: &[(&str, &str)] = &[
         "scene/prefilter.wgsl",
         include_str!("../../../shaders/scene/prefilter.wgsl"),
     ),
+    (
+        "scene/vectors.wgsl",
+        include_str!("../../../shaders/scene/vectors.wgsl"),
+    ),
+    (
+        "scene/octahedral.wgsl",
+        include_str!("../../../shaders/scene/octahedral.wgsl"),
+    ),
+    (
+        "scene/surface.wgsl",
+        include_str!("../../../shaders/scene/surface.wgsl"),
+    ),
+    (
+        "scene/lighting.wgsl",
+        include_str!("../../../shaders/scene/lighting.wgsl"),
+    ),
+    (
+        "scene/gbuffer.wgsl",
+        include_str!("../../../shaders/scene/gbuffer.wgsl"),
+    ),
+    (
+        "scene/deferred_lighting.wgsl",
+        include_str!("../../../shaders/scene/deferred_lighting.wgsl"),
+    ),
 ];
 
 /// A wgpu module for one of the scene shaders. They are tested to compose and validate, so

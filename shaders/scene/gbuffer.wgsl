@@ -1,0 +1,47 @@
+// G-buffer: the opaque and masked surfaces' attributes for deferred lighting, read from the
+// material with the forward pass's code (scene/surface.wgsl), and their emission straight
+// into the HDR target, which deferred lighting then adds its light onto. The position is
+// @invariant and computed by the shared clip_position(), as in every scene pass.
+
+#import scene::frame::{view, VertexIn}
+#import scene::material::material
+#import scene::surface::{SurfaceVarying, surface_varying, surface_at}
+#import scene::octahedral::octahedral
+
+struct GBufferOut {
+    // rgb: base color (stored as sRGB); a: unused.
+    @location(0) albedo: vec4<f32>,
+    // rg: the shading normal in view space, octahedrally encoded, as the prepass writes.
+    @location(1) normal: vec4<f32>,
+    // r: metallic; g: perceptual roughness; b: reflectance; a: the material's occlusion.
+    @location(2) material: vec4<f32>,
+    // rgb: display-referred emission, into the HDR target.
+    @location(3) emission: vec4<f32>,
+};
+
+// glTF's dielectrics reflect 4% at normal incidence: reflectance 0.5 in Filament's
+// f0 = 0.16 reflectance^2.
+const GLTF_REFLECTANCE: f32 = 0.5;
+
+@vertex
+fn vs_main(v: VertexIn) -> SurfaceVarying {
+    return surface_varying(v);
+}
+
+@fragment
+fn fs_main(in: SurfaceVarying, @builtin(front_facing) front: bool) -> GBufferOut {
+    let s = surface_at(in, front);
+    // Masked materials are cut where forward shading cuts them (the cutoff is negative
+    // for the others).
+    if s.base.a < material.emissive_cutoff.a {
+        discard;
+    }
+    var out: GBufferOut;
+    out.albedo = vec4<f32>(s.base.rgb, 1.0);
+    // A rotation keeps the length; the encoding divides by it anyway.
+    let n = (view.view_from_world * vec4<f32>(s.normal, 0.0)).xyz;
+    out.normal = vec4<f32>(octahedral(n), 0.0, 1.0);
+    out.material = vec4<f32>(s.metallic, clamp(s.roughness, 0.0, 1.0), GLTF_REFLECTANCE, s.occlusion);
+    out.emission = vec4<f32>(s.emissive, 1.0);
+    return out;
+}
