@@ -14,7 +14,7 @@ struct GBufferOut {
     // rg: the shading normal in view space, octahedrally encoded, as the prepass writes.
     @location(1) normal: vec4<f32>,
     // r: metallic; g: perceptual roughness; b: reflectance; a: the material's occlusion.
-    @location(2) material: vec4<f32>,
+    @location(2) attributes: vec4<f32>,
     // rgb: display-referred emission, into the HDR target.
     @location(3) emission: vec4<f32>,
 };
@@ -41,7 +41,7 @@ fn fs_main(in: SurfaceVarying, @builtin(front_facing) front: bool) -> GBufferOut
     // A rotation keeps the length; the encoding divides by it anyway.
     let n = (view.view_from_world * vec4<f32>(s.normal, 0.0)).xyz;
     out.normal = vec4<f32>(octahedral(n), 0.0, 1.0);
-    out.material = vec4<f32>(s.metallic, clamp(s.roughness, 0.0, 1.0), GLTF_REFLECTANCE, s.occlusion);
+    out.attributes = vec4<f32>(s.metallic, clamp(s.roughness, 0.0, 1.0), GLTF_REFLECTANCE, s.occlusion);
     out.emission = vec4<f32>(s.emissive, 1.0);
     return out;
 }

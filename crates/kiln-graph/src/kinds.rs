@@ -288,6 +288,14 @@ pub const KINDS: &[KindSchema] = &[
         ],
         params: Some(&[
             num(
+                "min_roughness",
+                F32,
+                0.045,
+                0.0,
+                1.0,
+                "perceptual roughness floor against specular aliasing",
+            ),
+            num(
                 "pcf_radius",
                 F32,
                 1.5,

@@ -3,12 +3,15 @@
 pub mod blit;
 pub mod compute;
 pub mod copy;
+pub mod deferred_lighting;
 pub mod depth_prepass;
 pub mod forward_pbr;
 pub mod fullscreen;
+pub mod gbuffer;
 mod generic_bindings;
 pub mod param;
 mod scene_common;
+mod shading_inputs;
 pub mod shadow_cascades;
 pub mod sky;
 mod triangle;
@@ -32,6 +35,17 @@ pub fn builtin() -> Registry {
         Contract {
             max_colors: 1,
             slots: &["ao", "shadows"],
+        },
+    );
+    // Albedo, normals, material and the HDR target for emission.
+    r.register("gbuffer", gbuffer::create, plain(gbuffer::COLOR_TARGETS));
+    // The `light_grid` slot waits for tiled light culling: every light is shaded.
+    r.register(
+        "deferred_lighting",
+        deferred_lighting::create,
+        Contract {
+            max_colors: 1,
+            slots: &["albedo", "normal", "material", "depth", "ao", "shadows"],
         },
     );
     r.register("fullscreen", fullscreen::create, plain(8));

@@ -49,6 +49,30 @@ pub fn triangle_pipeline(
     color_formats: &[wgpu::TextureFormat],
     depth_stencil: Option<wgpu::DepthStencilState>,
 ) -> wgpu::RenderPipeline {
+    blended_triangle_pipeline(
+        device,
+        label,
+        layouts,
+        vertex,
+        fragment,
+        color_formats,
+        depth_stencil,
+        None,
+    )
+}
+
+/// `triangle_pipeline` whose targets blend with `blend`.
+#[allow(clippy::too_many_arguments)]
+pub fn blended_triangle_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layouts: &[Option<&wgpu::BindGroupLayout>],
+    vertex: Stage<'_>,
+    fragment: Stage<'_>,
+    color_formats: &[wgpu::TextureFormat],
+    depth_stencil: Option<wgpu::DepthStencilState>,
+    blend: Option<wgpu::BlendState>,
+) -> wgpu::RenderPipeline {
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some(label),
         bind_group_layouts: layouts,
@@ -59,7 +83,7 @@ pub fn triangle_pipeline(
         .map(|f| {
             Some(wgpu::ColorTargetState {
                 format: *f,
-                blend: None,
+                blend,
                 write_mask: wgpu::ColorWrites::ALL,
             })
         })

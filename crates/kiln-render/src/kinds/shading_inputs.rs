@@ -1,0 +1,224 @@
+//! Group 2 of `scene/lighting.wgsl`, which forward shading and deferred lighting both bind:
+//! the pass's AO input, the sun's shadow map with its `Shadows` uniform, and the scene's
+//! environment (map, sampler, `Ibl` uniform, irradiance). One layout and one way of filling
+//! it, so the two passes light with the same inputs.
+
+use super::param;
+use crate::bind_groups::{
+    FILTERING_SAMPLER, FLOAT_TEXTURE_2D, UNIFORM_BUFFER, group_for, layout_for,
+};
+use crate::cascades::Cascades;
+use crate::pass::{CreateContext, FrameContext};
+use crate::resources::Bound;
+use crate::scene_gpu::bytes::Bytes;
+use crate::scene_gpu::{GpuScene, textures};
+use crate::view::ViewState;
+use kiln_graph::plan::{Name, PlannedPass};
+
+/// `Shadows` in lighting.wgsl: eight matrices, eight split distances, three vec4s.
+const SHADOW_UNIFORM_BYTES: u64 = 8 * 64 + 8 * 4 + 3 * 16;
+
+pub struct ShadingInputs {
+    pub layout: wgpu::BindGroupLayout,
+    /// Rebuilt when the scene's environment changes (`GpuScene::environment_id`).
+    group: Option<(u64, wgpu::BindGroup)>,
+    ao: wgpu::TextureView,
+    /// The shadow map this pass samples, as a layer array, and its layer count.
+    shadow_map: Option<(Name, u32)>,
+    shadow_view: wgpu::TextureView,
+    compare_sampler: wgpu::Sampler,
+    /// The `Shadows` uniform, written each frame from the cascades the shadow pass
+    /// published for the map.
+    shadows: wgpu::Buffer,
+}
+
+/// The resource bound to the pass's slot `name`.
+pub fn slot<'a>(ctx: &CreateContext<'a>, pass: &PlannedPass, name: &str) -> Option<Bound<'a>> {
+    let (_, resource) = pass.slots.iter().find(|(s, _)| s == name)?;
+    ctx.resource(resource)
+}
+
+/// The shadow uniform (`Shadows` in lighting.wgsl) for fitted cascades, or with no
+/// cascades, which the shader then treats as everywhere lit. It also carries the pass's
+/// `min_roughness` and `exposure_ev`.
+fn shadow_uniform(
+    pass: &PlannedPass,
+    view: &ViewState,
+    cascades: Option<(&Cascades, u32)>,
+) -> Vec<u8> {
+    let (matrices, splits, texel, normal_bias): (&[glam::Mat4], &[f32], f32, f32) = match cascades {
+        Some((c, layers)) => {
+            let count = c.light_from_world.len().min(layers as usize).min(8);
+            (
+                &c.light_from_world[..count],
+                &c.splits[..count],
+                c.texel_size[0],
+                c.normal_bias,
+            )
+        }
+        None => (&[], &[], 0.0, 0.0),
+    };
+    let mut b = Bytes::default();
+    for i in 0..8 {
+        b.mat4(matrices.get(i).copied().unwrap_or(glam::Mat4::IDENTITY));
+    }
+    let mut padded = [0.0f32; 8];
+    padded[..splits.len()].copy_from_slice(splits);
+    b.f32s(&padded);
+    // The normal offset is measured in the first cascade's texels; the shader scales it.
+    b.f32s(&[
+        matrices.len() as f32,
+        texel,
+        param::number(pass, "pcf_radius"),
+        normal_bias,
+    ]);
+    b.f32s(&[view.forward.x, view.forward.y, view.forward.z, 0.0]);
+    b.f32s(&[
+        param::number(pass, "min_roughness"),
+        param::number(pass, "exposure_ev").exp2(),
+        0.0,
+        0.0,
+    ]);
+    debug_assert_eq!(b.0.len() as u64, SHADOW_UNIFORM_BYTES);
+    b.0
+}
+
+impl ShadingInputs {
+    /// The inputs of `pass`: its `ao` slot (white without one) and its `shadows` slot
+    /// (everywhere lit without one).
+    pub fn new(ctx: &CreateContext<'_>, pass: &PlannedPass) -> ShadingInputs {
+        let device = &ctx.gpu.device;
+        let queue = &ctx.gpu.queue;
+        let ao = match slot(ctx, pass, "ao") {
+            Some(Bound::Texture { view, .. }) => view.clone(),
+            _ => textures::solid(device, queue, "no ao", wgpu::TextureFormat::R8Unorm, &[255]),
+        };
+        // Sun shadows: the map bound to the `shadows` slot, whose cascades its writer
+        // publishes each frame.
+        let shadow_input = pass
+            .slots
+            .iter()
+            .find(|(s, _)| s == "shadows")
+            .and_then(|(_, r)| {
+                let Bound::Texture { texture, .. } = ctx.resource(r)? else {
+                    return None;
+                };
+                let view = texture.create_view(&wgpu::TextureViewDescriptor {
+                    dimension: Some(wgpu::TextureViewDimension::D2Array),
+                    ..Default::default()
+                });
+                Some((view, r.clone(), texture.depth_or_array_layers()))
+            });
+        let shadow_view = match &shadow_input {
+            Some((view, _, _)) => view.clone(),
+            None => device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some("no shadows"),
+                    size: wgpu::Extent3d {
+                        width: 1,
+                        height: 1,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Depth32Float,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                })
+                .create_view(&wgpu::TextureViewDescriptor {
+                    dimension: Some(wgpu::TextureViewDimension::D2Array),
+                    ..Default::default()
+                }),
+        };
+        let compare_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow compare"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
+        let shadows = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shadows"),
+            size: SHADOW_UNIFORM_BYTES,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let depth_array = wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Depth,
+            view_dimension: wgpu::TextureViewDimension::D2Array,
+            multisampled: false,
+        };
+        let comparison = wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison);
+        let layout = layout_for(
+            device,
+            "shading inputs",
+            wgpu::ShaderStages::FRAGMENT,
+            [
+                FLOAT_TEXTURE_2D,
+                depth_array,
+                comparison,
+                UNIFORM_BUFFER,
+                FLOAT_TEXTURE_2D,
+                FILTERING_SAMPLER,
+                UNIFORM_BUFFER,
+                FLOAT_TEXTURE_2D,
+            ],
+        );
+        ShadingInputs {
+            layout,
+            group: None,
+            ao,
+            shadow_map: shadow_input.map(|(_, r, layers)| (r, layers)),
+            shadow_view,
+            compare_sampler,
+            shadows,
+        }
+    }
+
+    /// Follow one frame: the group for the scene's environment, and the shadow uniform
+    /// for this frame's cascades and the pass's parameters.
+    pub fn update(&mut self, pass: &PlannedPass, frame: &FrameContext<'_>, scene: &GpuScene) {
+        if self.group.as_ref().map(|(id, _)| *id) != Some(scene.environment_id) {
+            let group = self.group_for(&frame.gpu.device, scene);
+            self.group = Some((scene.environment_id, group));
+        }
+        let cascades = self
+            .shadow_map
+            .as_ref()
+            .and_then(|(map, layers)| Some((frame.derived.cascades(map)?, *layers)));
+        frame.gpu.queue.write_buffer(
+            &self.shadows,
+            0,
+            &shadow_uniform(pass, frame.view, cascades),
+        );
+    }
+
+    /// The group for this frame, once `update` made it.
+    pub fn group(&self) -> Option<&wgpu::BindGroup> {
+        self.group.as_ref().map(|(_, g)| g)
+    }
+
+    fn group_for(&self, device: &wgpu::Device, scene: &GpuScene) -> wgpu::BindGroup {
+        let (environment, irradiance) = match &scene.environment {
+            Some(e) => (&e.view, &e.irradiance),
+            None => (&scene.black, &scene.black),
+        };
+        use wgpu::BindingResource::{Sampler, TextureView};
+        group_for(
+            device,
+            "shading inputs",
+            &self.layout,
+            [
+                TextureView(&self.ao),
+                TextureView(&self.shadow_view),
+                Sampler(&self.compare_sampler),
+                self.shadows.as_entire_binding(),
+                TextureView(environment),
+                Sampler(&scene.environment_sampler),
+                scene.ibl.as_entire_binding(),
+                TextureView(irradiance),
+            ],
+        )
+    }
+}

@@ -1,0 +1,282 @@
+//! Deferred shading against forward shading: the same scene through a G-buffer and one
+//! fullscreen lighting pass, and through the forward pass, gives the same LDR frame within
+//! what the G-buffer rounds away. Both light with `scene/lighting.wgsl`, so the difference
+//! is the G-buffer's precision alone:
+//! - base color in Rgba8UnormSrgb: at most half an sRGB step, below one LDR step after
+//!   lighting for any surface not brighter than white;
+//! - metallic, roughness, reflectance and occlusion in Rgba8Unorm: half of 1/255 each.
+//!   Roughness matters most: on a smooth metal (chrome, roughness 0.05, a = 0.0025) a
+//!   roughness change of 1/510 moves the GGX peak by about 8%, and on its highlights and
+//!   mirrored environment the pixel can move several steps;
+//! - the normal in Rg16Float octahedral: about 5e-4 rad, which moves the narrow sun and
+//!   light highlights of smooth surfaces by a few steps on their rims;
+//! - the depth-reconstructed position (against the interpolated one) and, in the shadow
+//!   lookup's normal offset, the shading normal in place of the geometric one: a few
+//!   pixels along shadow edges.
+//! Each of these touches few pixels and few steps, so the bound is on the mean (1/255) and
+//! the 99th percentile (3/255) of the per-channel difference, as the issue proposes; the
+//! largest difference is reported, not bounded. Two known-bad deferred frames (every light
+//! 7% too bright; roughness floored at 0.15, as a lighting pass decoding roughness wrongly
+//! would) fail the bound, so it is tight enough to see a lighting error.
+//!
+//! `frame_difference` takes any two graph texts, for the shipped `forward_plus` and
+//! `deferred` graphs once their passes render.
+
+mod support;
+
+use kiln_graph::{Diagnostics, Sources, compile, parse_graph_text};
+use kiln_render::generic::GenericShaders;
+use kiln_render::scene_gpu::GpuScene;
+use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
+use kiln_scene::scene::Scene;
+use support::{gpu, root, shipped_graph, shipped_scene};
+
+const SIZE: (u32, u32) = (320, 180);
+
+/// The largest mean difference accepted, in LDR steps of 1/255.
+const MEAN_STEPS: f64 = 1.0;
+/// The largest 99th percentile of the difference accepted, in LDR steps.
+const P99_STEPS: u8 = 3;
+
+/// minimal's prepass and forward pass replaced by a G-buffer and deferred lighting, as
+/// graphs/deferred.graph.ron does to forward_plus.
+const MINIMAL_DEFERRED: &str = r#"Graph(
+    extends: "minimal.graph.ron",
+    name: "minimal_deferred",
+    remove_passes: ["prepass", "forward"],
+    resources: {
+        "gbuffer_albedo": Texture(format: Rgba8UnormSrgb, size: Output),
+        "normals": Texture(format: Rg16Float, size: Output),
+        "gbuffer_material": Texture(format: Rgba8Unorm, size: Output),
+    },
+    overrides: {
+        "sky": Patch(after: ["lighting"]),
+    },
+    passes: [
+        Pass(
+            name: "gbuffer",
+            kind: "gbuffer",
+            writes: {
+                "depth": Depth(Clear(0.0)),
+                "gbuffer_albedo": Color(DontCare),
+                "normals": Color(Clear((0.0, 0.0, 0.0, 0.0))),
+                "gbuffer_material": Color(DontCare),
+                "hdr": Color(Clear((0.0, 0.0, 0.0, 1.0))),
+            },
+        ),
+        Pass(
+            name: "lighting",
+            kind: "deferred_lighting",
+            reads: {
+                "gbuffer_albedo": Sampled,
+                "normals": Sampled,
+                "gbuffer_material": Sampled,
+                "depth": Sampled(Depth),
+                "shadow_map": Optional(Sampled(Depth)),
+            },
+            writes: {"hdr": Color(Load)},
+            slots: {
+                "albedo": "gbuffer_albedo",
+                "normal": "normals",
+                "material": "gbuffer_material",
+                "depth": "depth",
+                "shadows": "shadow_map",
+            },
+            params: {LIGHTING_PARAMS},
+        ),
+    ],
+)"#;
+
+fn minimal_deferred(lighting_params: &str) -> String {
+    MINIMAL_DEFERRED.replace("LIGHTING_PARAMS", lighting_params)
+}
+
+/// An executor for graph `text`, read as a file of `graphs/` so its `extends` finds the
+/// shipped graphs.
+fn executor(gpu: &Gpu, text: &str, scene: &Scene, gpu_scene: &GpuScene) -> Executor {
+    let mut sources = Sources::new();
+    let mut diags = Diagnostics::default();
+    let name = root().join("graphs/under_test.graph.ron");
+    let desc = parse_graph_text(&name.display().to_string(), text, &mut sources, &mut diags)
+        .unwrap_or_else(|| panic!("{diags:#?}"));
+    let options = support::options(SIZE, Some(scene), &["ldr"]);
+    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
+    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
+    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
+    assert!(!diags.has_errors(), "{diags:#?}");
+    let inputs = ExecutorInputs {
+        scene: Some(gpu_scene),
+        shaders,
+    };
+    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn render(gpu: &Gpu, text: &str, scene: &Scene, gpu_scene: &GpuScene) -> Vec<u8> {
+    let mut exec = executor(gpu, text, scene, gpu_scene);
+    let view = FrameView::of_scene(gpu_scene, SIZE.0, SIZE.1);
+    exec.render(gpu, Some(gpu_scene), &view)
+        .unwrap_or_else(|e| panic!("{e}"));
+    support::ldr(gpu, &exec)
+}
+
+/// How two RGBA8 frames differ in their color channels, in steps of 1/255.
+#[derive(Debug)]
+struct Difference {
+    /// Mean absolute difference per channel (R, G, B).
+    mean: [f64; 3],
+    /// 99th percentile of the absolute difference per channel.
+    p99: [u8; 3],
+    /// The largest difference in any channel.
+    max: u8,
+    /// Pixels that differ by more than `P99_STEPS` in some channel.
+    over_p99_bound: usize,
+    /// Each pixel's largest channel difference, for an image of where they are.
+    per_pixel: Vec<u8>,
+}
+
+impl Difference {
+    fn within_bound(&self) -> bool {
+        self.mean.iter().all(|&m| m <= MEAN_STEPS) && self.p99.iter().all(|&p| p <= P99_STEPS)
+    }
+}
+
+fn difference(a: &[u8], b: &[u8]) -> Difference {
+    assert_eq!(a.len(), b.len());
+    let pixels = a.len() / 4;
+    let mut mean = [0.0; 3];
+    let mut p99 = [0; 3];
+    for (c, (m, p)) in mean.iter_mut().zip(&mut p99).enumerate() {
+        let mut d: Vec<u8> = a
+            .chunks_exact(4)
+            .zip(b.chunks_exact(4))
+            .map(|(x, y)| x[c].abs_diff(y[c]))
+            .collect();
+        *m = d.iter().map(|&v| f64::from(v)).sum::<f64>() / pixels as f64;
+        d.sort_unstable();
+        *p = d[(pixels * 99).div_ceil(100) - 1];
+    }
+    let per_pixel: Vec<u8> = a
+        .chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .map(|(x, y)| (0..3).map(|c| x[c].abs_diff(y[c])).max().unwrap())
+        .collect();
+    Difference {
+        mean,
+        p99,
+        max: per_pixel.iter().copied().max().unwrap_or(0),
+        over_p99_bound: per_pixel.iter().filter(|&&d| d > P99_STEPS).count(),
+        per_pixel,
+    }
+}
+
+/// The difference of the frames two graphs render on `scene`.
+fn frame_difference(gpu: &Gpu, forward: &str, deferred: &str, scene: &Scene) -> Difference {
+    let gpu_scene = GpuScene::new(gpu, scene);
+    let a = render(gpu, forward, scene, &gpu_scene);
+    let b = render(gpu, deferred, scene, &gpu_scene);
+    let lit = a.chunks_exact(4).filter(|p| p[..3] != [0, 0, 0]).count();
+    assert!(lit > a.len() / 8, "the forward frame is mostly black");
+    difference(&a, &b)
+}
+
+/// Where the differences lie, as a grey image (16 grey levels a step), kept beside the
+/// test's other output for a look.
+fn save_map(name: &str, d: &Difference) {
+    let dir = std::env::temp_dir().join(format!("kiln-deferred-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let grey: Vec<u8> = d.per_pixel.iter().map(|&v| v.saturating_mul(16)).collect();
+    let path = dir.join(format!("{name}.png"));
+    image::save_buffer(&path, &grey, SIZE.0, SIZE.1, image::ExtendedColorType::L8).unwrap();
+    println!("{name}: difference map at {}", path.display());
+}
+
+fn check_scene(file: &str) {
+    let gpu = gpu();
+    let scene = shipped_scene(file);
+    let d = frame_difference(
+        &gpu,
+        &shipped_graph("minimal.graph.ron"),
+        &minimal_deferred(""),
+        &scene,
+    );
+    println!(
+        "{file}: mean {:.3?} p99 {:?} max {} steps; {} pixels over {P99_STEPS} steps",
+        d.mean, d.p99, d.max, d.over_p99_bound
+    );
+    save_map(file, &d);
+    assert!(
+        d.within_bound(),
+        "{file}: deferred differs from forward beyond the G-buffer's precision: {d:?}",
+        d = (d.mean, d.p99, d.max)
+    );
+}
+
+#[test]
+fn deferred_matches_forward_on_the_courtyard() {
+    check_scene("courtyard.scene.ron");
+}
+
+#[test]
+fn deferred_matches_forward_on_the_helmets() {
+    check_scene("helmets.scene.ron");
+}
+
+#[test]
+fn a_deferred_frame_with_a_lighting_error_fails_the_bound() {
+    let gpu = gpu();
+    let forward = shipped_graph("minimal.graph.ron");
+    // Every light and the ambient 7% too bright: a wrong scale in the lighting.
+    let brighter = ("exposure +0.1 EV", r#""exposure_ev": 0.1"#);
+    // Smooth surfaces shaded as rougher ones, as a lighting pass decoding roughness wrongly
+    // would. On the courtyard only the chrome sphere's highlight shows it (about 20 pixels,
+    // up to 176 steps): the bound, on the mean and the 99th percentile, does not see an
+    // error that small in area, so it is tried on the helmets, where it covers the metals.
+    let rougher = ("roughness floor 0.15", r#""min_roughness": 0.15"#);
+    for (file, cases) in [
+        ("courtyard.scene.ron", vec![brighter]),
+        ("helmets.scene.ron", vec![brighter, rougher]),
+    ] {
+        let scene = shipped_scene(file);
+        for (what, params) in cases {
+            let d = frame_difference(&gpu, &forward, &minimal_deferred(params), &scene);
+            println!(
+                "{file}, {what}: mean {:.3?} p99 {:?} max {}; {} pixels over {P99_STEPS} steps",
+                d.mean, d.p99, d.max, d.over_p99_bound
+            );
+            assert!(
+                !d.within_bound(),
+                "{file}: a deferred frame with {what} passes the bound: {:?}",
+                (d.mean, d.p99, d.max)
+            );
+        }
+    }
+}
+
+#[test]
+fn the_measure_sees_one_step_everywhere_and_a_few_large_ones() {
+    // One step on every channel of every pixel: a mean of exactly 1 and a p99 of 1.
+    let a = vec![100u8; 4 * 1000];
+    let one_up: Vec<u8> = a.iter().map(|v| v + 1).collect();
+    let d = difference(&a, &one_up);
+    assert_eq!((d.mean, d.p99, d.max), ([1.0; 3], [1; 3], 1));
+    assert!(d.within_bound());
+    // Two steps everywhere: over the mean's bound.
+    let two_up: Vec<u8> = a.iter().map(|v| v + 2).collect();
+    assert!(!difference(&a, &two_up).within_bound());
+    // 0.5% of pixels off by 100 in red: under the 99th percentile, seen in the max.
+    let mut spikes = a.clone();
+    for p in spikes.chunks_exact_mut(4).step_by(200) {
+        p[0] = 200;
+    }
+    let d = difference(&a, &spikes);
+    assert_eq!((d.p99[0], d.max, d.over_p99_bound), (0, 100, 5));
+    assert!((d.mean[0] - 0.5).abs() < 1e-12);
+    assert!(d.within_bound());
+    // 2% of them: over the percentile's bound.
+    for p in spikes.chunks_exact_mut(4).step_by(50) {
+        p[0] = 200;
+    }
+    let d = difference(&a, &spikes);
+    assert_eq!(d.p99[0], 100);
+    assert!(!d.within_bound());
+}
