@@ -24,12 +24,10 @@
 
 mod support;
 
-use kiln_graph::{Diagnostics, Sources, compile, parse_graph_text};
-use kiln_render::generic::GenericShaders;
 use kiln_render::scene_gpu::GpuScene;
-use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
+use kiln_render::{FrameView, Gpu};
 use kiln_scene::scene::Scene;
-use support::{gpu, root, shipped_graph, shipped_scene};
+use support::{executor_in_graphs, gpu, minimal_deferred, shipped_graph, shipped_scene};
 
 const SIZE: (u32, u32) = (320, 180);
 
@@ -38,81 +36,8 @@ const MEAN_STEPS: f64 = 1.0;
 /// The largest 99th percentile of the difference accepted, in LDR steps.
 const P99_STEPS: u8 = 3;
 
-/// minimal's prepass and forward pass replaced by a G-buffer and deferred lighting, as
-/// graphs/deferred.graph.ron does to forward_plus.
-const MINIMAL_DEFERRED: &str = r#"Graph(
-    extends: "minimal.graph.ron",
-    name: "minimal_deferred",
-    remove_passes: ["prepass", "forward"],
-    resources: {
-        "gbuffer_albedo": Texture(format: Rgba8UnormSrgb, size: Output),
-        "normals": Texture(format: Rg16Float, size: Output),
-        "gbuffer_material": Texture(format: Rgba8Unorm, size: Output),
-    },
-    overrides: {
-        "sky": Patch(after: ["lighting"]),
-    },
-    passes: [
-        Pass(
-            name: "gbuffer",
-            kind: "gbuffer",
-            writes: {
-                "depth": Depth(Clear(0.0)),
-                "gbuffer_albedo": Color(DontCare),
-                "normals": Color(Clear((0.0, 0.0, 0.0, 0.0))),
-                "gbuffer_material": Color(DontCare),
-                "hdr": Color(Clear((0.0, 0.0, 0.0, 1.0))),
-            },
-        ),
-        Pass(
-            name: "lighting",
-            kind: "deferred_lighting",
-            reads: {
-                "gbuffer_albedo": Sampled,
-                "normals": Sampled,
-                "gbuffer_material": Sampled,
-                "depth": Sampled(Depth),
-                "shadow_map": Optional(Sampled(Depth)),
-            },
-            writes: {"hdr": Color(Load)},
-            slots: {
-                "albedo": "gbuffer_albedo",
-                "normal": "normals",
-                "material": "gbuffer_material",
-                "depth": "depth",
-                "shadows": "shadow_map",
-            },
-            params: {LIGHTING_PARAMS},
-        ),
-    ],
-)"#;
-
-fn minimal_deferred(lighting_params: &str) -> String {
-    MINIMAL_DEFERRED.replace("LIGHTING_PARAMS", lighting_params)
-}
-
-/// An executor for graph `text`, read as a file of `graphs/` so its `extends` finds the
-/// shipped graphs.
-fn executor(gpu: &Gpu, text: &str, scene: &Scene, gpu_scene: &GpuScene) -> Executor {
-    let mut sources = Sources::new();
-    let mut diags = Diagnostics::default();
-    let name = root().join("graphs/under_test.graph.ron");
-    let desc = parse_graph_text(&name.display().to_string(), text, &mut sources, &mut diags)
-        .unwrap_or_else(|| panic!("{diags:#?}"));
-    let options = support::options(SIZE, Some(scene), &["ldr"]);
-    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
-    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
-    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
-    assert!(!diags.has_errors(), "{diags:#?}");
-    let inputs = ExecutorInputs {
-        scene: Some(gpu_scene),
-        shaders,
-    };
-    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
-}
-
 fn render(gpu: &Gpu, text: &str, scene: &Scene, gpu_scene: &GpuScene) -> Vec<u8> {
-    let mut exec = executor(gpu, text, scene, gpu_scene);
+    let mut exec = executor_in_graphs(gpu, text, Some((scene, gpu_scene)), SIZE, &["ldr"]);
     let view = FrameView::of_scene(gpu_scene, SIZE.0, SIZE.1);
     exec.render(gpu, Some(gpu_scene), &view)
         .unwrap_or_else(|e| panic!("{e}"));
@@ -279,4 +204,35 @@ fn the_measure_sees_one_step_everywhere_and_a_few_large_ones() {
     let d = difference(&a, &spikes);
     assert_eq!(d.p99[0], 100);
     assert!(!d.within_bound());
+}
+
+#[test]
+fn the_shipped_deferred_graph_waits_only_for_the_light_grid_in_its_lighting() {
+    let gpu = gpu();
+    let path = support::root().join("graphs/deferred.graph.ron");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (plan, diags, _) = kiln_graph::compile_text(
+        &path.display().to_string(),
+        &text,
+        &support::options(SIZE, None, &[]),
+    );
+    let plan = plan.unwrap_or_else(|| panic!("{:#?}", diags.items));
+    let err = kiln_render::Executor::new(
+        &gpu,
+        plan,
+        &kiln_render::kinds::builtin(),
+        &Default::default(),
+        None,
+    )
+    .err()
+    .expect("forward_plus's techniques are not all written yet");
+    let text = err.to_string();
+    assert!(!text.contains("gbuffer:"), "{text}");
+    // The lighting pass is refused for the tiled light list alone, which no kind reads yet.
+    assert!(
+        text.contains(
+            "lighting: it binds slot(s) `light_grid`, which `deferred_lighting` here does not read yet"
+        ),
+        "{text}"
+    );
 }

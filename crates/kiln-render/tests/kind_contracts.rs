@@ -1,6 +1,6 @@
 //! One kind, one contract: what each built-in kind's implementation supports and reads
-//! agrees with its schema in `kiln_graph::kinds`, and the prepass writes the view-space
-//! normals the schema lets a graph declare, checked against a ray cast.
+//! agrees with its schema in `kiln_graph::kinds`, and the prepass and the G-buffer write the
+//! view-space normals the schema lets a graph declare, checked against a ray cast.
 
 mod support;
 
@@ -11,7 +11,7 @@ use kiln_render::readback::read_texture;
 use kiln_render::scene_gpu::GpuScene;
 use kiln_render::{Executor, FrameView, Gpu, kinds};
 use std::collections::BTreeSet;
-use support::{gpu, root};
+use support::{executor_in_graphs, gpu, minimal_deferred, root};
 
 #[test]
 fn every_implementation_supports_no_more_than_its_schema_allows() {
@@ -63,8 +63,11 @@ fn every_implementation_reads_exactly_the_parameters_its_schema_declares() {
         Pass(name: "present", kind: "copy", reads: {"mid": CopySrc}, writes: {"ldr": CopyDst}),
     ])"#;
     let (_, reads) = noting_reads(|| {
-        let mut e = executor(&gpu, &minimal, Some((&scene, &gpu_scene)), (64, 32), &[]);
         let view = FrameView::of_scene(&gpu_scene, 64, 32);
+        let mut e = executor(&gpu, &minimal, Some((&scene, &gpu_scene)), (64, 32), &[]);
+        e.render(&gpu, Some(&gpu_scene), &view).unwrap();
+        let deferred = minimal_deferred("");
+        let mut e = executor_in_graphs(&gpu, &deferred, Some((&scene, &gpu_scene)), (64, 32), &[]);
         e.render(&gpu, Some(&gpu_scene), &view).unwrap();
         let mut e = executor(&gpu, blit_copy, None, (32, 16), &[]);
         e.render_without_scene(&gpu).unwrap();
@@ -85,7 +88,7 @@ fn every_implementation_reads_exactly_the_parameters_its_schema_declares() {
         assert_eq!(read, declared, "`{kind}`: parameters read and declared");
         checked += 1;
     }
-    assert_eq!(checked, 6, "every built-in kind with a schema was run");
+    assert_eq!(checked, 8, "every built-in kind with a schema was run");
 }
 
 /// A ball on a plane, seen from above and to the side.
@@ -110,13 +113,20 @@ fn decode_octahedral(e: Vec2) -> Vec3 {
     n.normalize()
 }
 
-#[test]
-fn the_prepass_writes_view_space_normals_that_match_a_ray_cast() {
-    let gpu = gpu();
+/// The ball scene, loaded.
+fn ball() -> kiln_scene::scene::Scene {
     let dir = std::env::temp_dir().join(format!("kiln-normals-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("ball.scene.ron"), BALL).unwrap();
-    let scene = kiln_scene::load(&dir.join("ball.scene.ron")).unwrap();
+    kiln_scene::load(&dir.join("ball.scene.ron")).unwrap()
+}
+
+const NORMALS_SIZE: (u32, u32) = (160, 96);
+
+#[test]
+fn the_prepass_writes_view_space_normals_that_match_a_ray_cast() {
+    let gpu = gpu();
+    let scene = ball();
     let gpu_scene = GpuScene::new(&gpu, &scene);
     let graph = std::fs::read_to_string(root().join("graphs/minimal.graph.ron"))
         .unwrap()
@@ -128,17 +138,43 @@ fn the_prepass_writes_view_space_normals_that_match_a_ray_cast() {
             r#"writes: {"depth": Depth(Clear(0.0))}"#,
             r#"writes: {"depth": Depth(Clear(0.0)), "normals": Color(Clear((0.0, 0.0, 0.0, 0.0)))}"#,
         );
-    let (w, h) = (160u32, 96u32);
-    let mut exec = executor(
+    let exec = executor(
         &gpu,
         &graph,
         Some((&scene, &gpu_scene)),
-        (w, h),
+        NORMALS_SIZE,
         &["normals"],
     );
-    let view = FrameView::of_scene(&gpu_scene, w, h);
-    exec.render(&gpu, Some(&gpu_scene), &view).unwrap();
-    let texels = read_texture(&gpu, exec.texture("normals").unwrap())
+    normals_match_a_ray_cast(&gpu, exec, &scene, &gpu_scene);
+}
+
+#[test]
+fn the_gbuffer_writes_view_space_normals_that_match_a_ray_cast() {
+    let gpu = gpu();
+    let scene = ball();
+    let gpu_scene = GpuScene::new(&gpu, &scene);
+    // The ball has no normal map: the shading normal the G-buffer keeps is the geometric one.
+    let exec = executor_in_graphs(
+        &gpu,
+        &minimal_deferred(""),
+        Some((&scene, &gpu_scene)),
+        NORMALS_SIZE,
+        &["normals"],
+    );
+    normals_match_a_ray_cast(&gpu, exec, &scene, &gpu_scene);
+}
+
+/// Render the ball with `exec` and hold its `normals` against a ray cast of the scene.
+fn normals_match_a_ray_cast(
+    gpu: &Gpu,
+    mut exec: Executor,
+    scene: &kiln_scene::scene::Scene,
+    gpu_scene: &GpuScene,
+) {
+    let (w, h) = NORMALS_SIZE;
+    let view = FrameView::of_scene(gpu_scene, w, h);
+    exec.render(gpu, Some(gpu_scene), &view).unwrap();
+    let texels = read_texture(gpu, exec.texture("normals").unwrap())
         .unwrap()
         .to_rgba_f32()
         .unwrap();

@@ -99,6 +99,86 @@ pub fn executor_reading(
     Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// `executor_reading` for graph `text` read as a file of `graphs/`, so its `extends` finds
+/// the shipped graphs.
+pub fn executor_in_graphs(
+    gpu: &Gpu,
+    text: &str,
+    scene: Option<(&Scene, &GpuScene)>,
+    size: (u32, u32),
+    read_back: &[&str],
+) -> Executor {
+    let mut sources = Sources::new();
+    let mut diags = Diagnostics::default();
+    let name = root().join("graphs/under_test.graph.ron");
+    let desc = parse_graph_text(&name.display().to_string(), text, &mut sources, &mut diags)
+        .unwrap_or_else(|| panic!("{diags:#?}"));
+    let options = options(size, scene.map(|(s, _)| s), read_back);
+    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
+    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
+    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
+    assert!(!diags.has_errors(), "{diags:#?}");
+    let inputs = ExecutorInputs {
+        scene: scene.map(|(_, g)| g),
+        shaders,
+    };
+    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// minimal's prepass and forward pass replaced by a G-buffer and deferred lighting, as
+/// graphs/deferred.graph.ron does to forward_plus.
+const MINIMAL_DEFERRED: &str = r#"Graph(
+    extends: "minimal.graph.ron",
+    name: "minimal_deferred",
+    remove_passes: ["prepass", "forward"],
+    resources: {
+        "gbuffer_albedo": Texture(format: Rgba8UnormSrgb, size: Output),
+        "normals": Texture(format: Rg16Float, size: Output),
+        "gbuffer_material": Texture(format: Rgba8Unorm, size: Output),
+    },
+    overrides: {
+        "sky": Patch(after: ["lighting"]),
+    },
+    passes: [
+        Pass(
+            name: "gbuffer",
+            kind: "gbuffer",
+            writes: {
+                "depth": Depth(Clear(0.0)),
+                "gbuffer_albedo": Color(DontCare),
+                "normals": Color(Clear((0.0, 0.0, 0.0, 0.0))),
+                "gbuffer_material": Color(DontCare),
+                "hdr": Color(Clear((0.0, 0.0, 0.0, 1.0))),
+            },
+        ),
+        Pass(
+            name: "lighting",
+            kind: "deferred_lighting",
+            reads: {
+                "gbuffer_albedo": Sampled,
+                "normals": Sampled,
+                "gbuffer_material": Sampled,
+                "depth": Sampled(Depth),
+                "shadow_map": Optional(Sampled(Depth)),
+            },
+            writes: {"hdr": Color(Load)},
+            slots: {
+                "albedo": "gbuffer_albedo",
+                "normal": "normals",
+                "material": "gbuffer_material",
+                "depth": "depth",
+                "shadows": "shadow_map",
+            },
+            params: {LIGHTING_PARAMS},
+        ),
+    ],
+)"#;
+
+/// `MINIMAL_DEFERRED` with `lighting_params` (`"name": value` pairs) for its lighting pass.
+pub fn minimal_deferred(lighting_params: &str) -> String {
+    MINIMAL_DEFERRED.replace("LIGHTING_PARAMS", lighting_params)
+}
+
 /// `executor_reading` that keeps `ldr`.
 pub fn executor(
     gpu: &Gpu,
