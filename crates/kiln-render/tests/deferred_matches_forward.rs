@@ -2,22 +2,23 @@
 //! fullscreen lighting pass, and through the forward pass, gives the same LDR frame within
 //! what the G-buffer rounds away. Both light with `scene/lighting.wgsl`, so the difference
 //! is the G-buffer's precision alone:
-//! - base color in Rgba8UnormSrgb: at most half an sRGB step, below one LDR step after
-//!   lighting for any surface not brighter than white;
+//! - base color in Rgba8UnormSrgb: half an sRGB step of rounding, about half an LDR step
+//!   after lighting and tonemapping, so single steps flip along bands of equal brightness:
+//!   up to 0.5 of the mean;
 //! - metallic, roughness, reflectance and occlusion in Rgba8Unorm: half of 1/255 each.
-//!   Roughness matters most: on a smooth metal (chrome, roughness 0.05, a = 0.0025) a
-//!   roughness change of 1/510 moves the GGX peak by about 8%, and on its highlights and
-//!   mirrored environment the pixel can move several steps;
-//! - the normal in Rg16Float octahedral: about 5e-4 rad, which moves the narrow sun and
-//!   light highlights of smooth surfaces by a few steps on their rims;
-//! - the depth-reconstructed position (against the interpolated one) and, in the shadow
-//!   lookup's normal offset, the shading normal in place of the geometric one: a few
-//!   pixels along shadow edges.
-//! Each of these touches few pixels and few steps, so the bound is on the mean (1/255) and
-//! the 99th percentile (3/255) of the per-channel difference, as the issue proposes; the
-//! largest difference is reported, not bounded. Two known-bad deferred frames (every light
-//! 7% too bright; roughness floored at 0.15, as a lighting pass decoding roughness wrongly
-//! would) fail the bound, so it is tight enough to see a lighting error.
+//!   Roughness matters most: on a smooth metal (roughness 0.05, a = 0.0025) 1/510 of
+//!   roughness changes a by 8% and the GGX peak by 16%, several steps on a highlight's rim;
+//! - the normal in Rg16Float octahedral: about 5e-4 rad, a fifth of that lobe's width;
+//! - the position rebuilt from depth, and the shading normal standing in for the geometric
+//!   one in the shadow lookup's offset: single pixels along shadow edges.
+//!
+//! The last three touch few pixels, so the bound is on the mean (1 step of 1/255) and the
+//! 99th percentile (3 steps) of each channel's difference, as the issue proposes; the
+//! largest difference is reported, not bounded. Measured at 320x180 on lavapipe: courtyard
+//! mean 0.09/0.05/0.15, p99 1, max 2; helmets mean 0.65/0.61/0.52, p99 2, max 9 (five pixels
+//! over 3 steps, all on the normal-mapped DamagedHelmet). Known-bad frames fail the bound:
+//! every light 7% too bright on both scenes, and roughness floored at 0.15 (as a lighting
+//! pass decoding roughness wrongly would) on the helmets.
 //!
 //! `frame_difference` takes any two graph texts, for the shipped `forward_plus` and
 //! `deferred` graphs once their passes render.

@@ -1,13 +1,13 @@
 //! The scene's lights as the shading passes read them: the first directional light is the
 //! sun (in the view uniform); point and spot lights fill the light list, 64 bytes each
-//! (`Light` in forward.wgsl). Exposure and the ambient term follow from the same lights.
+//! (`Light` in scene/lighting.wgsl). Exposure and the ambient term follow from the same lights.
 
 use super::bytes::Bytes;
 use glam::Vec3;
 use kiln_scene::environment::Environment;
 use kiln_scene::light::{Light, LightKind};
 
-/// One `Light` of forward.wgsl and of common/view.wgsl, which kiln-shader checks against.
+/// One `Light` of scene/lighting.wgsl and of common/view.wgsl, which kiln-shader checks against.
 pub const LIGHT_BYTES: usize = kiln_shader::check::LIGHT_BYTES as usize;
 
 /// The sun as the shading passes see it.

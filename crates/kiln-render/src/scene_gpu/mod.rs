@@ -73,7 +73,7 @@ pub struct GpuScene {
     pub environment_sampler: wgpu::Sampler,
     /// A black 1x1 texture, bound where the scene has no environment map.
     pub black: wgpu::TextureView,
-    /// The `Ibl` uniform of forward.wgsl: whether a map is bound, its intensity, rotation
+    /// The `Ibl` uniform of scene/lighting.wgsl: whether a map is bound, its intensity, rotation
     /// and highest specular level.
     pub ibl: wgpu::Buffer,
     /// Analytic sky settings: turbidity, ground albedo and intensity.
@@ -237,7 +237,7 @@ fn upload_environment(gpu: &crate::Gpu, map: &EnvironmentMap) -> GpuEnvironment 
     }
 }
 
-/// The `Ibl` uniform of forward.wgsl.
+/// The `Ibl` uniform of scene/lighting.wgsl.
 fn ibl_bytes(environment: Option<&GpuEnvironment>) -> Bytes {
     let mut b = Bytes::default();
     match environment {
