@@ -232,3 +232,24 @@ fn the_octahedral_decoder_of_this_test_catches_a_wrong_normal() {
     let b = decode_octahedral(Vec2::new(0.3, -0.19));
     assert!((a - b).length() > 5e-3);
 }
+
+#[test]
+fn a_gbuffer_pass_without_its_four_formats_is_refused_with_what_it_needs() {
+    let gpu = gpu();
+    let scene = kiln_scene::load(&root().join("assets/scenes/courtyard.scene.ron")).unwrap();
+    let gpu_scene = GpuScene::new(&gpu, &scene);
+    // The albedo in half floats: two attachments then share the emission's format.
+    let graph = minimal_deferred("").replace(
+        r#""gbuffer_albedo": Texture(format: Rgba8UnormSrgb, size: Output),"#,
+        r#""gbuffer_albedo": Texture(format: Rgba16Float, size: Output),"#,
+    );
+    let err =
+        support::try_executor_in_graphs(&gpu, &graph, Some((&scene, &gpu_scene)), (64, 32), &[])
+            .err()
+            .expect("refused");
+    let text = err.to_string();
+    assert!(
+        text.contains("a G-buffer pass needs exactly one albedo attachment in Rgba8UnormSrgb"),
+        "{text}"
+    );
+}

@@ -108,6 +108,18 @@ pub fn executor_in_graphs(
     size: (u32, u32),
     read_back: &[&str],
 ) -> Executor {
+    try_executor_in_graphs(gpu, text, scene, size, read_back).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// `executor_in_graphs`, or why the executor refuses the plan; panics if the graph does
+/// not compile.
+pub fn try_executor_in_graphs(
+    gpu: &Gpu,
+    text: &str,
+    scene: Option<(&Scene, &GpuScene)>,
+    size: (u32, u32),
+    read_back: &[&str],
+) -> Result<Executor, kiln_render::RenderError> {
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
     let name = root().join("graphs/under_test.graph.ron");
@@ -122,7 +134,7 @@ pub fn executor_in_graphs(
         scene: scene.map(|(_, g)| g),
         shaders,
     };
-    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
+    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None)
 }
 
 /// minimal's prepass and forward pass replaced by a G-buffer and deferred lighting, as
