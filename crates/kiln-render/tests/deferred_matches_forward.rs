@@ -16,9 +16,10 @@
 //! 99th percentile (3 steps) of each channel's difference, as the issue proposes; the
 //! largest difference is reported, not bounded. Measured at 320x180 on lavapipe: courtyard
 //! mean 0.09/0.05/0.15, p99 1, max 2; helmets mean 0.65/0.61/0.52, p99 2, max 9 (five pixels
-//! over 3 steps, all on the normal-mapped DamagedHelmet). Known-bad frames fail the bound:
-//! every light 7% too bright on both scenes, and roughness floored at 0.15 (as a lighting
-//! pass decoding roughness wrongly would) on the helmets.
+//! over 3 steps, all on the normal-mapped DamagedHelmet; with Rg32Float normals the largest
+//! difference is 3 steps, so those five are the half-float normals). Known-bad frames fail
+//! the bound: every light 7% too bright on both scenes, and roughness floored at 0.15 (as a
+//! lighting pass decoding roughness wrongly would) on the helmets.
 //!
 //! `frame_difference` takes any two graph texts, for the shipped `forward_plus` and
 //! `deferred` graphs once their passes render.
