@@ -245,7 +245,10 @@ fn save_light_grid_png(gpu: &Gpu, exec: &Executor, name: &str, path: &Path) -> R
 }
 
 fn save_png(gpu: &Gpu, exec: &Executor, name: &str, path: &Path) -> Result<(), String> {
-    if light_grid_writers(&exec.plan).iter().any(|(_, g)| g == name) {
+    if light_grid_writers(&exec.plan)
+        .iter()
+        .any(|(_, g)| g == name)
+    {
         return save_light_grid_png(gpu, exec, name, path);
     }
     let image = read_texture(gpu, texture(exec, name)?).map_err(|e| e.to_string())?;

@@ -17,9 +17,10 @@
 //! largest difference is reported, not bounded. Measured at 320x180 on lavapipe: courtyard
 //! mean 0.09/0.05/0.15, p99 1, max 2; helmets mean 0.65/0.61/0.52, p99 2, max 9 (five pixels
 //! over 3 steps, all on the normal-mapped DamagedHelmet; with Rg32Float normals the largest
-//! difference is 3 steps, so those five are the half-float normals). Known-bad frames fail
-//! the bound: every light 7% too bright on both scenes, and roughness floored at 0.15 (as a
-//! lighting pass decoding roughness wrongly would) on the helmets.
+//! difference is 3 steps, so those five are the half-float normals); many lights mean
+//! 0.04/0.02/0.07, p99 1, max 3. Known-bad frames fail the bound: every light 7% too bright
+//! on all three scenes, and roughness floored at 0.15 (as a lighting pass decoding
+//! roughness wrongly would) on the helmets.
 //!
 //! `frame_difference` takes any two graph texts, for the shipped `forward_plus` and
 //! `deferred` graphs once their passes render.
@@ -149,6 +150,11 @@ fn deferred_matches_forward_on_the_helmets() {
 }
 
 #[test]
+fn deferred_matches_forward_on_the_many_lights() {
+    check_scene("many_lights.scene.ron");
+}
+
+#[test]
 fn a_deferred_frame_with_a_lighting_error_fails_the_bound() {
     let gpu = gpu();
     let forward = shipped_graph("minimal.graph.ron");
@@ -162,6 +168,7 @@ fn a_deferred_frame_with_a_lighting_error_fails_the_bound() {
     for (file, cases) in [
         ("courtyard.scene.ron", vec![brighter]),
         ("helmets.scene.ron", vec![brighter, rougher]),
+        ("many_lights.scene.ron", vec![brighter]),
     ] {
         let scene = shipped_scene(file);
         for (what, params) in cases {

@@ -144,7 +144,11 @@ fn it_has_256_coloured_point_lights_and_no_sun() {
             .any(|l| matches!(l.kind, LightKind::Directional { .. }))
     );
     // Coloured: no light is grey, and the hues spread over the whole circle.
-    assert!(points.iter().all(|l| l.color.max_element() - l.color.min_element() > 0.5));
+    assert!(
+        points
+            .iter()
+            .all(|l| l.color.max_element() - l.color.min_element() > 0.5)
+    );
     let reds = points.iter().filter(|l| l.color.x > 0.9).count();
     let blues = points.iter().filter(|l| l.color.z > 0.9).count();
     assert!(reds > 40 && blues > 40, "{reds} red, {blues} blue");
