@@ -45,6 +45,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let n = normalize((vec4<f32>(view_normal, 0.0) * view.view_from_world).xyz);
 
     var p: ShadingPoint;
+    p.pixel = frag.xy;
     p.world = h.xyz / h.w;
     // The G-buffer keeps one normal: the shading normal stands in for the geometric one
     // in the shadow lookup's offset.

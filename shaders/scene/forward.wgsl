@@ -15,6 +15,7 @@ fn vs_main(v: VertexIn) -> SurfaceVarying {
 fn shade(in: SurfaceVarying, front: bool) -> vec4<f32> {
     let s = surface_at(in, front);
     var p: ShadingPoint;
+    p.pixel = in.clip.xy;
     p.world = in.world;
     p.geometric = s.geometric;
     p.n = s.normal;

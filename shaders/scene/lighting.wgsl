@@ -11,6 +11,7 @@
 #import scene::frame::view
 #import scene::environment::equirect_uv
 #import scene::vectors::safe_normalize
+#import common::light_grid::{TILE, LISTED_SLOT, FIRST_INDEX_SLOT, tiles_across, tile_of, slot_word, slot_value}
 
 const PI: f32 = 3.14159265359;
 
@@ -33,7 +34,8 @@ struct Shadows {
     // w: normal offset in texels.
     params: vec4<f32>,
     camera_forward: vec4<f32>,
-    // x: minimum perceptual roughness; y: the pass's exposure compensation, 2^exposure_ev.
+    // x: minimum perceptual roughness; y: the pass's exposure compensation, 2^exposure_ev;
+    // z: 1 when a light grid is bound (`light_grid`), 0 to shade every light.
     shading: vec4<f32>,
 };
 
@@ -55,9 +57,13 @@ struct Ibl {
 @group(2) @binding(6) var<uniform> ibl: Ibl;
 // E(n) / π for each normal n, in map space: the map summed against the clamped cosine.
 @group(2) @binding(7) var irradiance_map: texture_2d<f32>;
+// The tiled light grid (common/light_grid.wgsl), when `shadows.shading.z` says one is bound.
+@group(2) @binding(8) var<storage, read> light_grid: array<u32>;
 
 // What lighting needs of a visible surface point.
 struct ShadingPoint {
+    // The pixel it covers (its centre, in target pixels): the light grid's tile.
+    pixel: vec2<f32>,
     world: vec3<f32>,
     // The geometric normal of the side facing the camera, for the shadow lookup's offset.
     geometric: vec3<f32>,
@@ -206,12 +212,25 @@ fn local_light(light: Light, p: ShadingPoint, b: Brdf) -> vec3<f32> {
     return brdf_cos(p.n, b.v, l, b.albedo, b.normal_reflectance, b.a, b.nov) * light.color_intensity.rgb * attenuation;
 }
 
-// `radiance` plus the light of the point and spot lights that reach the point: today every
-// light of the view's list. This loop is the one place that chooses which lights a point
-// sees (a per-tile list would replace it); it adds them one by one onto `radiance`, in the
-// list's order.
+// `radiance` plus the light of the point and spot lights that reach the point: the lights
+// its tile lists when a light grid is bound, otherwise every light of the view's list. The
+// grid lists lights in increasing order and leaves out only lights that add exactly 0 here,
+// so both ways add the same numbers in the same order.
 fn add_local_lights(radiance: vec3<f32>, p: ShadingPoint, b: Brdf) -> vec3<f32> {
     var sum = radiance;
+    if shadows.shading.z > 0.5 {
+        let size = vec2<u32>(view.viewport_exposure_lights.xy);
+        let tiles = tiles_across(size.x) * ((size.y + TILE - 1u) / TILE);
+        let words = arrayLength(&light_grid) / tiles;
+        let tile = tile_of(min(vec2<u32>(p.pixel), size - 1u), size.x);
+        let listed = slot_value(light_grid[slot_word(tile, LISTED_SLOT, words)], LISTED_SLOT);
+        for (var k = 0u; k < listed; k = k + 1u) {
+            let slot = FIRST_INDEX_SLOT + k;
+            let index = slot_value(light_grid[slot_word(tile, slot, words)], slot);
+            sum = sum + local_light(lights[index], p, b);
+        }
+        return sum;
+    }
     let count = u32(view.viewport_exposure_lights.w);
     for (var i = 0u; i < count; i = i + 1u) {
         sum = sum + local_light(lights[i], p, b);

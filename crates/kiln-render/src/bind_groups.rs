@@ -8,6 +8,13 @@ pub const UNIFORM_BUFFER: wgpu::BindingType = wgpu::BindingType::Buffer {
 };
 
 /// A filterable float 2D texture.
+/// A read-only storage buffer of any size.
+pub const READ_ONLY_STORAGE_BUFFER: wgpu::BindingType = wgpu::BindingType::Buffer {
+    ty: wgpu::BufferBindingType::Storage { read_only: true },
+    has_dynamic_offset: false,
+    min_binding_size: None,
+};
+
 pub const FLOAT_TEXTURE_2D: wgpu::BindingType = wgpu::BindingType::Texture {
     sample_type: wgpu::TextureSampleType::Float { filterable: true },
     view_dimension: wgpu::TextureViewDimension::D2,

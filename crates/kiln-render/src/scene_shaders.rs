@@ -46,6 +46,10 @@ const FILES: &[(&str, &str)] = &[
         include_str!("../../../shaders/scene/surface.wgsl"),
     ),
     (
+        "common/light_grid.wgsl",
+        include_str!("../../../shaders/common/light_grid.wgsl"),
+    ),
+    (
         "scene/lighting.wgsl",
         include_str!("../../../shaders/scene/lighting.wgsl"),
     ),

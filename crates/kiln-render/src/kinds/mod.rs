@@ -34,18 +34,25 @@ pub fn builtin() -> Registry {
         forward_pbr::create,
         Contract {
             max_colors: 1,
-            slots: &["ao", "shadows"],
+            slots: &["ao", "shadows", "light_grid"],
         },
     );
     // Albedo, normals, material and the HDR target for emission.
     r.register("gbuffer", gbuffer::create, plain(gbuffer::COLOR_TARGETS));
-    // The `light_grid` slot waits for tiled light culling: every light is shaded.
     r.register(
         "deferred_lighting",
         deferred_lighting::create,
         Contract {
             max_colors: 1,
-            slots: &["albedo", "normal", "material", "depth", "ao", "shadows"],
+            slots: &[
+                "albedo",
+                "normal",
+                "material",
+                "depth",
+                "ao",
+                "shadows",
+                "light_grid",
+            ],
         },
     );
     r.register("fullscreen", fullscreen::create, plain(8));

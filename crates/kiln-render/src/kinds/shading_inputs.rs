@@ -1,11 +1,12 @@
 //! Group 2 of `scene/lighting.wgsl`, which forward shading and deferred lighting both bind:
-//! the pass's AO input, the sun's shadow map with its `Shadows` uniform, and the scene's
-//! environment (map, sampler, `Ibl` uniform, irradiance). One layout and one way of filling
-//! it, so the two passes light with the same inputs.
+//! the pass's AO input, the sun's shadow map with its `Shadows` uniform, the scene's
+//! environment (map, sampler, `Ibl` uniform, irradiance) and the tiled light grid. One
+//! layout and one way of filling it, so the two passes light with the same inputs.
 
 use super::param;
 use crate::bind_groups::{
-    FILTERING_SAMPLER, FLOAT_TEXTURE_2D, UNIFORM_BUFFER, group_for, layout_for,
+    FILTERING_SAMPLER, FLOAT_TEXTURE_2D, READ_ONLY_STORAGE_BUFFER, UNIFORM_BUFFER, group_for,
+    layout_for,
 };
 use crate::cascades::Cascades;
 use crate::pass::{CreateContext, FrameContext};
@@ -30,6 +31,10 @@ pub struct ShadingInputs {
     /// The `Shadows` uniform, written each frame from the cascades the shadow pass
     /// published for the map.
     shadows: wgpu::Buffer,
+    /// The light grid of the `light_grid` slot (buffer, offset, size), or a stand-in that
+    /// the shader does not read when the slot is unbound.
+    light_grid: (wgpu::Buffer, u64, u64),
+    has_light_grid: bool,
 }
 
 /// The resource bound to the pass's slot `name`.
@@ -40,11 +45,12 @@ pub fn slot<'a>(ctx: &CreateContext<'a>, pass: &PlannedPass, name: &str) -> Opti
 
 /// The shadow uniform (`Shadows` in lighting.wgsl) for fitted cascades, or with no
 /// cascades, which the shader then treats as everywhere lit. It also carries the pass's
-/// `min_roughness` and `exposure_ev`.
+/// `min_roughness` and `exposure_ev`, and whether a light grid is bound.
 fn shadow_uniform(
     pass: &PlannedPass,
     view: &ViewState,
     cascades: Option<(&Cascades, u32)>,
+    has_light_grid: bool,
 ) -> Vec<u8> {
     let (matrices, splits, texel, normal_bias): (&[glam::Mat4], &[f32], f32, f32) = match cascades {
         Some((c, layers)) => {
@@ -76,7 +82,7 @@ fn shadow_uniform(
     b.f32s(&[
         param::number(pass, "min_roughness"),
         param::number(pass, "exposure_ev").exp2(),
-        0.0,
+        if has_light_grid { 1.0 } else { 0.0 },
         0.0,
     ]);
     debug_assert_eq!(b.0.len() as u64, SHADOW_UNIFORM_BYTES);
@@ -84,8 +90,8 @@ fn shadow_uniform(
 }
 
 impl ShadingInputs {
-    /// The inputs of `pass`: its `ao` slot (white without one) and its `shadows` slot
-    /// (everywhere lit without one).
+    /// The inputs of `pass`: its `ao` slot (white without one), its `shadows` slot
+    /// (everywhere lit without one) and its `light_grid` slot (every light without one).
     pub fn new(ctx: &CreateContext<'_>, pass: &PlannedPass) -> ShadingInputs {
         let device = &ctx.gpu.device;
         let queue = &ctx.gpu.queue;
@@ -144,6 +150,24 @@ impl ShadingInputs {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        let grid = match slot(ctx, pass, "light_grid") {
+            Some(Bound::Buffer {
+                buffer,
+                offset,
+                size,
+            }) => Some((buffer.clone(), offset, size)),
+            _ => None,
+        };
+        let has_light_grid = grid.is_some();
+        let light_grid = grid.unwrap_or_else(|| {
+            let stand_in = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("no light grid"),
+                size: 16,
+                usage: wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            });
+            (stand_in, 0, 16)
+        });
         let depth_array = wgpu::BindingType::Texture {
             sample_type: wgpu::TextureSampleType::Depth,
             view_dimension: wgpu::TextureViewDimension::D2Array,
@@ -163,6 +187,7 @@ impl ShadingInputs {
                 FILTERING_SAMPLER,
                 UNIFORM_BUFFER,
                 FLOAT_TEXTURE_2D,
+                READ_ONLY_STORAGE_BUFFER,
             ],
         );
         ShadingInputs {
@@ -173,6 +198,8 @@ impl ShadingInputs {
             shadow_view,
             compare_sampler,
             shadows,
+            light_grid,
+            has_light_grid,
         }
     }
 
@@ -190,7 +217,7 @@ impl ShadingInputs {
         frame.gpu.queue.write_buffer(
             &self.shadows,
             0,
-            &shadow_uniform(pass, frame.view, cascades),
+            &shadow_uniform(pass, frame.view, cascades, self.has_light_grid),
         );
     }
 
@@ -204,7 +231,8 @@ impl ShadingInputs {
             Some(e) => (&e.view, &e.irradiance),
             None => (&scene.black, &scene.black),
         };
-        use wgpu::BindingResource::{Sampler, TextureView};
+        use wgpu::BindingResource::{Buffer, Sampler, TextureView};
+        let (grid, offset, size) = &self.light_grid;
         group_for(
             device,
             "shading inputs",
@@ -218,6 +246,11 @@ impl ShadingInputs {
                 Sampler(&scene.environment_sampler),
                 scene.ibl.as_entire_binding(),
                 TextureView(irradiance),
+                Buffer(wgpu::BufferBinding {
+                    buffer: grid,
+                    offset: *offset,
+                    size: std::num::NonZeroU64::new(*size),
+                }),
             ],
         )
     }
