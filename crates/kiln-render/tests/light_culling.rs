@@ -358,3 +358,100 @@ fn an_overfull_tile_is_counted_and_keeps_the_lowest_numbered_lights() {
     }
     assert_eq!(overflow.dropped, dropped);
 }
+
+/// The forward pass over the prepass's depth, shading the tiles' lights (`culled`) or every
+/// light.
+fn shading_graph(culled: bool) -> String {
+    let (cull, grid_read, grid_slot) = if culled {
+        (
+            r#"Pass(name: "light_cull", kind: "compute", shader: "tiled_lights.wgsl", entry: "main",
+             reads: {"depth": Sampled(Depth)}, writes: {"light_grid": StorageWrite},
+             params: {"max_lights_per_tile": 254}, dispatch: PerTile("depth", 16)),"#,
+            r#", "light_grid": Optional(StorageRead)"#,
+            r#""light_grid": "light_grid""#,
+        )
+    } else {
+        ("", "", "")
+    };
+    format!(
+        r#"Graph(name: "shade", output: "hdr", resources: {{
+        "depth": Texture(format: Depth32Float, size: Output),
+        "light_grid": Buffer(size: PerTile(tile: 16, bytes_per_tile: 512)),
+        "hdr": Texture(format: Rgba16Float, size: Output),
+    }}, passes: [
+        Pass(name: "prepass", kind: "depth_prepass", writes: {{"depth": Depth(Clear(0.0))}}),
+        {cull}
+        Pass(name: "forward", kind: "forward_pbr",
+             reads: {{"depth": DepthReadOnly{grid_read}}},
+             writes: {{"hdr": Color(Clear((0.0, 0.0, 0.0, 1.0)))}},
+             slots: {{{grid_slot}}}),
+    ])"#
+    )
+}
+
+fn shaded(scene: &Scene, culled: bool) -> Vec<u8> {
+    let gpu = gpu();
+    let gpu_scene = GpuScene::new(&gpu, scene);
+    let mut exec = executor_reading(
+        &gpu,
+        &shading_graph(culled),
+        Some((scene, &gpu_scene)),
+        SIZE,
+        &["hdr"],
+    );
+    let view = FrameView::of_scene(&gpu_scene, SIZE.0, SIZE.1);
+    exec.render(&gpu, Some(&gpu_scene), &view).unwrap();
+    read_texture(&gpu, exec.texture("hdr").unwrap())
+        .unwrap()
+        .bytes
+}
+
+#[test]
+fn the_frame_with_culling_equals_the_frame_that_shades_every_light() {
+    // Lists keep the lights' order and leave out only lights that add exactly 0, so the
+    // two frames are equal bit for bit: the target's rounding allows nothing more.
+    for count in [1, 64, 256, 1024] {
+        let scene = scene_with_lights(count);
+        let culled = shaded(&scene, true);
+        let every = shaded(&scene, false);
+        let differing = culled
+            .chunks_exact(8)
+            .zip(every.chunks_exact(8))
+            .filter(|(a, b)| a != b)
+            .count();
+        println!(
+            "{count} lights: {differing} of {} pixels differ",
+            SIZE.0 * SIZE.1
+        );
+        assert_eq!(differing, 0, "{count} lights");
+    }
+}
+
+#[test]
+fn a_grid_that_drops_lights_changes_the_frame() {
+    // The known-bad grid: tiles that hold 2 lights drop most of the 64-light scene's, and
+    // the equality check sees it.
+    let scene = scene_with_lights(64);
+    let every = shaded(&scene, false);
+    let starved = {
+        let gpu = gpu();
+        let gpu_scene = GpuScene::new(&gpu, &scene);
+        let text = shading_graph(true).replace(
+            r#""max_lights_per_tile": 254"#,
+            r#""max_lights_per_tile": 2"#,
+        );
+        let mut exec = executor_reading(&gpu, &text, Some((&scene, &gpu_scene)), SIZE, &["hdr"]);
+        let view = FrameView::of_scene(&gpu_scene, SIZE.0, SIZE.1);
+        exec.render(&gpu, Some(&gpu_scene), &view).unwrap();
+        read_texture(&gpu, exec.texture("hdr").unwrap())
+            .unwrap()
+            .bytes
+    };
+    let differing = starved
+        .chunks_exact(8)
+        .zip(every.chunks_exact(8))
+        .filter(|(a, b)| a != b)
+        .count();
+    println!("2 lights a tile: {differing} pixels differ");
+    assert!(differing > 1000);
+}
