@@ -146,15 +146,45 @@ fn minimal_on_helmets_matches_its_golden() {
     golden(&gpu, &exec, "minimal_helmets");
 }
 
+const SCENES: [&str; 3] = ["courtyard", "helmets", "many_lights"];
+
+#[test]
+fn forward_plus_and_deferred_match_their_goldens_on_every_scene() {
+    let gpu = gpu();
+    for graph in ["forward_plus", "deferred"] {
+        let desc = shipped(&format!("{graph}.graph.ron"));
+        for scene in SCENES {
+            let exec = run(
+                &gpu,
+                &desc,
+                &format!("assets/scenes/{scene}.scene.ron"),
+                &[],
+            );
+            golden(&gpu, &exec, &format!("{graph}_{scene}"));
+        }
+    }
+}
+
 #[test]
 fn hdr_targets_hold_no_nan_or_inf() {
     let gpu = gpu();
-    for scene in [
-        "assets/scenes/courtyard.scene.ron",
-        "assets/scenes/helmets.scene.ron",
+    for (graph, scene, target) in [
+        ("minimal", "courtyard", "hdr"),
+        ("minimal", "helmets", "hdr"),
+        ("forward_plus", "courtyard", "hdr_final"),
+        ("forward_plus", "helmets", "hdr_final"),
+        ("forward_plus", "many_lights", "hdr_final"),
+        ("deferred", "helmets", "hdr_final"),
     ] {
-        let exec = run(&gpu, &shipped("minimal.graph.ron"), scene, &["hdr"]);
-        let img = read_texture(&gpu, exec.texture("hdr").unwrap()).unwrap();
+        let scene = format!("assets/scenes/{scene}.scene.ron");
+        let exec = run(
+            &gpu,
+            &shipped(&format!("{graph}.graph.ron")),
+            &scene,
+            &[target],
+        );
+        let scene = format!("{graph} on {scene}");
+        let img = read_texture(&gpu, exec.texture(target).unwrap()).unwrap();
         let bad = img
             .bytes
             .chunks_exact(2)
