@@ -317,10 +317,15 @@ fn render_writes_a_frame_and_prints_pass_times() {
 
 #[test]
 fn render_refuses_graphs_with_unimplemented_passes() {
+    // A foggy scene keeps forward_plus's fog passes, whose shader is not written yet.
+    let scene = scratch(
+        "foggy.scene.ron",
+        br#"Scene(entities: [Entity(name: "camera", camera: Perspective(fov_y_degrees: 50.0, near: 0.1))], fog: Fog())"#,
+    );
     let o = kiln(&[
         "render",
         "graphs/forward_plus.graph.ron",
-        "assets/scenes/courtyard.scene.ron",
+        scene.to_str().unwrap(),
         "-o",
         "/dev/null",
         "--size",
@@ -331,10 +336,72 @@ fn render_refuses_graphs_with_unimplemented_passes() {
     assert!(
         err.contains("this graph cannot run yet")
             && err.contains(
-                "gtao: shader `gtao.wgsl` is missing or does not check against the graph"
+                "fog_inject: shader `froxel_fog.wgsl` is missing or does not check against the graph"
             ),
         "{err}"
     );
+}
+
+#[test]
+fn render_of_forward_plus_times_its_passes_and_dumps_its_intermediates() {
+    let out = std::env::temp_dir().join(format!("kiln-fp-{}.png", std::process::id()));
+    let o = kiln(&[
+        "render",
+        "graphs/forward_plus.graph.ron",
+        "assets/scenes/many_lights.scene.ron",
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "160x90",
+        "--dump",
+        "ao",
+        "--dump",
+        "light_grid",
+        "--dump",
+        "bloom_3",
+        "--dump",
+        "bloom_up_1.exr",
+    ]);
+    let stdout = stdout(&o);
+    assert_eq!(code(&o), 0, "{stdout}{}", stderr(&o));
+    for pass in [
+        "gtao_depth",
+        "gtao",
+        "gtao_denoise",
+        "gtao_upsample",
+        "light_cull",
+        "forward",
+        "composite",
+        "bloom_down_1",
+        "bloom_up_1",
+        "tonemap",
+    ] {
+        assert!(
+            stdout
+                .lines()
+                .any(|l| l.split_whitespace().next() == Some(pass) && l.ends_with(" ms")),
+            "no time for {pass}: {stdout}"
+        );
+    }
+    assert!(
+        stdout.contains("light_cull: 0 of 60 tiles overflowed"),
+        "{stdout}"
+    );
+    let dumped = |name: &str| out.with_file_name(format!("kiln-fp-{}.{name}", std::process::id()));
+    let ao = image::open(dumped("ao.png")).expect("ao").to_luma8();
+    assert_eq!(ao.dimensions(), (160, 90));
+    // Stalls darken the floor at their feet; open floor stays near 1.
+    assert!(ao.pixels().any(|p| p.0[0] < 200) && ao.pixels().any(|p| p.0[0] > 250));
+    // The heat map: the sky's tiles list nothing (black), the floor's list lights.
+    let grid = image::open(dumped("light_grid.png")).expect("grid").to_rgb8();
+    assert_eq!(grid.dimensions(), (160, 90));
+    assert_eq!(grid.get_pixel(0, 0).0, [0, 0, 0]);
+    assert!(grid.pixels().any(|p| p.0 != [0, 0, 0]));
+    let bloom = image::open(dumped("bloom_3.png")).expect("bloom_3");
+    assert_eq!((bloom.width(), bloom.height()), (20, 12));
+    let bloom_up = image::open(dumped("bloom_up_1.exr")).expect("bloom_up_1").to_rgba32f();
+    assert_eq!(bloom_up.dimensions(), (80, 45));
+    assert!(bloom_up.pixels().all(|p| p.0.iter().all(|c| c.is_finite())));
 }
 
 #[test]
