@@ -24,7 +24,8 @@ pub struct RenderArgs {
     /// Output resolution, WIDTHxHEIGHT.
     #[arg(long, default_value = "1280x720", value_parser = crate::parse_size)]
     pub size: (u32, u32),
-    /// Frames to render; the times printed are the last frame's.
+    /// Frames to render; the times printed are each pass's median over the frames after the
+    /// first (which also compiles pipelines), or the first frame's when there is one.
     #[arg(long, default_value = "1")]
     pub frames: u32,
     /// Also write this resource as `<output>.<NAME>.png`; `NAME.exr` writes
@@ -116,16 +117,19 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         Err(e) => return fail(1, e),
     };
     let mut view = FrameView::of_scene(&gpu_scene, exec.plan.width, exec.plan.height);
-    let mut times = Default::default();
+    let mut frames = Vec::new();
     for frame in 0..args.frames.max(1) {
         if frame > 0 {
             view.advance(1.0 / 60.0);
         }
-        times = match exec.render(&gpu, Some(&gpu_scene), &view) {
-            Ok(t) => t,
+        match exec.render(&gpu, Some(&gpu_scene), &view) {
+            Ok(t) => frames.push(t),
             Err(e) => return fail(1, e),
         };
     }
+    // The first frame also pays for compiling pipelines; later ones are the steady state.
+    let steady = if frames.len() > 1 { &frames[1..] } else { &frames[..] };
+    let times = kiln_render::FrameTimes::median(steady);
     if times.passes.is_empty() {
         println!("(this adapter has no timestamp queries: no per-pass times)");
     }

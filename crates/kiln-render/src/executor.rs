@@ -65,6 +65,57 @@ impl FrameTimes {
     pub fn total_ms(&self) -> f64 {
         self.passes.iter().map(|(_, ms)| ms).sum()
     }
+
+    /// Each pass's median over `frames`, in the first frame's order: on a shared machine a
+    /// single frame's times are noisy. Passes missing from some frames take the median of
+    /// the frames that have them.
+    pub fn median(frames: &[FrameTimes]) -> FrameTimes {
+        let Some(first) = frames.first() else {
+            return FrameTimes { passes: Vec::new() };
+        };
+        let passes = first
+            .passes
+            .iter()
+            .map(|(name, _)| {
+                let mut times: Vec<f64> = frames
+                    .iter()
+                    .filter_map(|f| f.passes.iter().find(|(n, _)| n == name).map(|(_, ms)| *ms))
+                    .collect();
+                times.sort_by(f64::total_cmp);
+                let mid = times.len() / 2;
+                let median = if times.len() % 2 == 1 {
+                    times[mid]
+                } else {
+                    (times[mid - 1] + times[mid]) / 2.0
+                };
+                (name.clone(), median)
+            })
+            .collect();
+        FrameTimes { passes }
+    }
+}
+
+#[cfg(test)]
+mod frame_time_tests {
+    use super::FrameTimes;
+
+    fn frame(times: &[(&str, f64)]) -> FrameTimes {
+        FrameTimes {
+            passes: times.iter().map(|(n, ms)| ((*n).into(), *ms)).collect(),
+        }
+    }
+
+    #[test]
+    fn the_median_is_taken_per_pass() {
+        let m = FrameTimes::median(&[
+            frame(&[("a", 1.0), ("b", 10.0)]),
+            frame(&[("a", 3.0), ("b", 30.0)]),
+            frame(&[("a", 2.0), ("b", 90.0)]),
+        ]);
+        assert_eq!(m.passes, frame(&[("a", 2.0), ("b", 30.0)]).passes);
+        let even = FrameTimes::median(&[frame(&[("a", 1.0)]), frame(&[("a", 4.0)])]);
+        assert_eq!(even.passes[0].1, 2.5);
+    }
 }
 
 /// Close an error scope; what it caught becomes an error about `during`.
