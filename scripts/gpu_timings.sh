@@ -2,8 +2,8 @@
 # Per-pass GPU times of forward_plus and deferred at 1920x1080 on whatever adapter wgpu
 # finds, for a machine with a real GPU. One call builds, renders and times: each graph on
 # each shipped scene, 9 frames, each pass's median over the 8 after the first. GTAO's four
-# passes are summed at the end, beside XeGTAO's published 0.56 ms at 1080p on an RTX 2060
-# (its "High" preset, half the work of ours at full resolution).
+# passes are summed at the end, beside the 0.56 ms XeGTAO reports at 1080p on an RTX 2060.
+# Ours runs at half resolution with 3 slices and 6 steps; compare presets before the times.
 #
 #   bash scripts/gpu_timings.sh [WIDTHxHEIGHT] > timings.txt
 set -euo pipefail
@@ -18,7 +18,7 @@ for graph in forward_plus deferred; do
         echo "== $graph on $scene at $size"
         ./target/release/kiln render "graphs/$graph.graph.ron" "assets/scenes/$scene.scene.ron" \
             -o "$out/$graph-$scene.png" --size "$size" --frames 9 | tee "$out/$graph-$scene.txt"
-        awk '/^gtao/ { sum += $2 } END { printf "GTAO, all four passes: %.3f ms (XeGTAO High at 1080p on an RTX 2060: 0.56 ms)\n", sum }' \
+        awk '/^gtao/ { sum += $2 } END { printf "GTAO, all four passes: %.3f ms (XeGTAO at 1080p on an RTX 2060: 0.56 ms)\n", sum }' \
             "$out/$graph-$scene.txt"
     done
 done
