@@ -128,7 +128,11 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         };
     }
     // The first frame also pays for compiling pipelines; later ones are the steady state.
-    let steady = if frames.len() > 1 { &frames[1..] } else { &frames[..] };
+    let steady = if frames.len() > 1 {
+        &frames[1..]
+    } else {
+        &frames[..]
+    };
     let times = kiln_render::FrameTimes::median(steady);
     if times.passes.is_empty() {
         println!("(this adapter has no timestamp queries: no per-pass times)");

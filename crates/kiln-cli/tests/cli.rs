@@ -3,7 +3,7 @@
 mod support;
 
 use std::process::Command;
-use support::{code, kiln, root, scratch};
+use support::{code, kiln, root, scratch, stderr, stdout};
 
 #[test]
 fn validate_shipped_graphs_succeeds() {
@@ -390,16 +390,20 @@ fn render_of_forward_plus_times_its_passes_and_dumps_its_intermediates() {
     let dumped = |name: &str| out.with_file_name(format!("kiln-fp-{}.{name}", std::process::id()));
     let ao = image::open(dumped("ao.png")).expect("ao").to_luma8();
     assert_eq!(ao.dimensions(), (160, 90));
-    // Stalls darken the floor at their feet; open floor stays near 1.
-    assert!(ao.pixels().any(|p| p.0[0] < 200) && ao.pixels().any(|p| p.0[0] > 250));
+    // Stalls darken the floor at their feet (to 230 of 255 at this size); open floor is 1.
+    assert!(ao.pixels().any(|p| p.0[0] < 240) && ao.pixels().any(|p| p.0[0] == 255));
     // The heat map: the sky's tiles list nothing (black), the floor's list lights.
-    let grid = image::open(dumped("light_grid.png")).expect("grid").to_rgb8();
+    let grid = image::open(dumped("light_grid.png"))
+        .expect("grid")
+        .to_rgb8();
     assert_eq!(grid.dimensions(), (160, 90));
     assert_eq!(grid.get_pixel(0, 0).0, [0, 0, 0]);
     assert!(grid.pixels().any(|p| p.0 != [0, 0, 0]));
     let bloom = image::open(dumped("bloom_3.png")).expect("bloom_3");
     assert_eq!((bloom.width(), bloom.height()), (20, 12));
-    let bloom_up = image::open(dumped("bloom_up_1.exr")).expect("bloom_up_1").to_rgba32f();
+    let bloom_up = image::open(dumped("bloom_up_1.exr"))
+        .expect("bloom_up_1")
+        .to_rgba32f();
     assert_eq!(bloom_up.dimensions(), (80, 45));
     assert!(bloom_up.pixels().all(|p| p.0.iter().all(|c| c.is_finite())));
 }

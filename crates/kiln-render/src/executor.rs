@@ -95,29 +95,6 @@ impl FrameTimes {
     }
 }
 
-#[cfg(test)]
-mod frame_time_tests {
-    use super::FrameTimes;
-
-    fn frame(times: &[(&str, f64)]) -> FrameTimes {
-        FrameTimes {
-            passes: times.iter().map(|(n, ms)| ((*n).into(), *ms)).collect(),
-        }
-    }
-
-    #[test]
-    fn the_median_is_taken_per_pass() {
-        let m = FrameTimes::median(&[
-            frame(&[("a", 1.0), ("b", 10.0)]),
-            frame(&[("a", 3.0), ("b", 30.0)]),
-            frame(&[("a", 2.0), ("b", 90.0)]),
-        ]);
-        assert_eq!(m.passes, frame(&[("a", 2.0), ("b", 30.0)]).passes);
-        let even = FrameTimes::median(&[frame(&[("a", 1.0)]), frame(&[("a", 4.0)])]);
-        assert_eq!(even.passes[0].1, 2.5);
-    }
-}
-
 /// Close an error scope; what it caught becomes an error about `during`.
 fn refused(scope: wgpu::ErrorScopeGuard, during: &str) -> Result<(), RenderError> {
     match pollster::block_on(scope.pop()) {
@@ -419,5 +396,28 @@ impl Executor {
             crate::resources::Bound::Texture { texture, .. } => Some(texture),
             crate::resources::Bound::Buffer { .. } => None,
         }
+    }
+}
+
+#[cfg(test)]
+mod frame_time_tests {
+    use super::FrameTimes;
+
+    fn frame(times: &[(&str, f64)]) -> FrameTimes {
+        FrameTimes {
+            passes: times.iter().map(|(n, ms)| ((*n).into(), *ms)).collect(),
+        }
+    }
+
+    #[test]
+    fn the_median_is_taken_per_pass() {
+        let m = FrameTimes::median(&[
+            frame(&[("a", 1.0), ("b", 10.0)]),
+            frame(&[("a", 3.0), ("b", 30.0)]),
+            frame(&[("a", 2.0), ("b", 90.0)]),
+        ]);
+        assert_eq!(m.passes, frame(&[("a", 2.0), ("b", 30.0)]).passes);
+        let even = FrameTimes::median(&[frame(&[("a", 1.0)]), frame(&[("a", 4.0)])]);
+        assert_eq!(even.passes[0].1, 2.5);
     }
 }

@@ -272,7 +272,7 @@ fn every_light_that_lights_a_pixel_is_listed_in_its_tile() {
             missing.len(),
             &missing[..missing.len().min(8)]
         );
-        for tile in 0..culled.grid.tile_count() {
+        for (tile, lights) in lit.iter().enumerate() {
             let listed = culled.grid.listed(tile);
             assert!(
                 listed.windows(2).all(|w| w[0] < w[1]),
@@ -280,7 +280,7 @@ fn every_light_that_lights_a_pixel_is_listed_in_its_tile() {
             );
             assert!(listed.iter().all(|&l| (l as usize) < reaches.len()));
             // Each overflowed tile still counts every light that lights it.
-            assert!(culled.grid.touching(tile) as usize >= lit[tile].len());
+            assert!(culled.grid.touching(tile) as usize >= lights.len());
         }
         // Every hard light lights something in view, so each is a real test.
         for (index, name) in HARD_LIGHTS.iter().enumerate().take(count) {
