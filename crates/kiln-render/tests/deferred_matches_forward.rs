@@ -102,8 +102,12 @@ fn frame_difference(gpu: &Gpu, forward: &str, deferred: &str, scene: &Scene) -> 
     let gpu_scene = GpuScene::new(gpu, scene);
     let a = render(gpu, forward, scene, &gpu_scene);
     let b = render(gpu, deferred, scene, &gpu_scene);
+    // A frame to compare: most of it shows something.
     let lit = a.chunks_exact(4).filter(|p| p[..3] != [0, 0, 0]).count();
-    assert!(lit > a.len() / 8, "the forward frame is mostly black");
+    assert!(
+        lit > a.len() / 4 / 2,
+        "fewer than half the forward frame's pixels are lit"
+    );
     difference(&a, &b)
 }
 
