@@ -3,6 +3,8 @@
 //!
 //! - [`tonemap`]: the display tone curves and the color helpers around them, as the
 //!   tonemap pass applies them.
+//! - [`bloom`]: the bloom chain's downsamples and upsamples, with the GPU's texture
+//!   addressing, and the measures of its DC gain, light, symmetry and isotropy.
 //! - [`brdf`]: the forward pass's Cook-Torrance + Lambert BRDF, and its directional albedo
 //!   by quadrature.
 //! - [`irradiance`]: diffuse irradiance of an equirectangular radiance map, exactly and by
@@ -22,6 +24,7 @@
 //! [`camera::Pinhole::ray`] through that center.
 
 pub mod ao;
+pub mod bloom;
 pub mod brdf;
 pub mod bvh;
 pub mod camera;
