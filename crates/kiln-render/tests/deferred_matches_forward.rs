@@ -22,8 +22,10 @@
 //! on all three scenes, and roughness floored at 0.15 (as a lighting pass decoding
 //! roughness wrongly would) on the helmets.
 //!
-//! `frame_difference` takes any two graph texts, for the shipped `forward_plus` and
-//! `deferred` graphs once their passes render.
+//! `frame_difference` takes any two graph texts; the shipped `deferred` against
+//! `forward_plus` is held to the same bound. There GTAO adds a tail on the helmets (max 19,
+//! 132 pixels over 3 steps, within the bound): it reads the G-buffer's normal-mapped normals
+//! where forward_plus gives it the prepass's geometric ones.
 
 mod support;
 
@@ -220,32 +222,29 @@ fn the_measure_sees_one_step_everywhere_and_a_few_large_ones() {
 }
 
 #[test]
-fn the_shipped_deferred_graph_waits_only_for_the_light_grid_in_its_lighting() {
+fn the_shipped_deferred_graph_matches_forward_plus() {
     let gpu = gpu();
-    let path = support::root().join("graphs/deferred.graph.ron");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let (plan, diags, _) = kiln_graph::compile_text(
-        &path.display().to_string(),
-        &text,
-        &support::options(SIZE, None, &[]),
-    );
-    let plan = plan.unwrap_or_else(|| panic!("{:#?}", diags.items));
-    let err = kiln_render::Executor::new(
-        &gpu,
-        plan,
-        &kiln_render::kinds::builtin(),
-        &Default::default(),
-        None,
-    )
-    .err()
-    .expect("forward_plus's techniques are not all written yet");
-    let text = err.to_string();
-    assert!(!text.contains("gbuffer:"), "{text}");
-    // The lighting pass is refused for the tiled light list alone, which no kind reads yet.
-    assert!(
-        text.contains(
-            "lighting: it binds slot(s) `light_grid`, which `deferred_lighting` here does not read yet"
-        ),
-        "{text}"
-    );
+    for file in [
+        "courtyard.scene.ron",
+        "helmets.scene.ron",
+        "many_lights.scene.ron",
+    ] {
+        let scene = shipped_scene(file);
+        let d = frame_difference(
+            &gpu,
+            &shipped_graph("forward_plus.graph.ron"),
+            &shipped_graph("deferred.graph.ron"),
+            &scene,
+        );
+        println!(
+            "shipped, {file}: mean {:.3?} p99 {:?} max {} steps; {} pixels over {P99_STEPS} steps",
+            d.mean, d.p99, d.max, d.over_p99_bound
+        );
+        save_map(&format!("shipped_{file}"), &d);
+        assert!(
+            d.within_bound(),
+            "{file}: deferred differs from forward_plus beyond the G-buffer's precision: {:?}",
+            (d.mean, d.p99, d.max)
+        );
+    }
 }
