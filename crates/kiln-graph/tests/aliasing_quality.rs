@@ -42,15 +42,15 @@ fn shipped_graphs_place_within_two_percent_of_the_lower_bound() {
 fn forward_plus_heap_saves_against_naive() {
     let m = shipped("forward_plus.graph.ron").memory;
     let saving = 1.0 - m.heap_bytes as f64 / m.naive_bytes as f64;
-    // The measured saving is 43.9% at 1080p: the sun's shadow cascades (32 MiB) are alive
-    // together with depth, HDR color and the light grid while the frame is shaded, and the
-    // lower bound itself saves no more than that.
+    // The measured saving is 35.4% at 1080p: the sun's shadow cascades (64 MiB, 32-bit;
+    // 43.9% when they were 16-bit) are alive together with depth, HDR color and the light
+    // grid while the frame is shaded, and the lower bound itself saves no more than that.
     let lower_bound_saving = 1.0 - m.lower_bound_bytes as f64 / m.naive_bytes as f64;
     assert!(
         (saving - lower_bound_saving).abs() < 1e-9,
         "heap placement reaches the lower bound"
     );
-    assert!(saving >= 0.43, "saving {saving:.3} ({m:?})");
+    assert!(saving >= 0.35, "saving {saving:.3} ({m:?})");
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! The BRDF of the forward pass (`shaders/scene/forward.wgsl`, `brdf_cos`), in f64 from the
+//! The BRDF of the shading passes (`shaders/scene/lighting.wgsl`, `brdf_cos`), in f64 from the
 //! published formulas: a Cook-Torrance specular lobe (Cook and Torrance 1982) with
 //!
 //! - the GGX / Trowbridge-Reitz normal distribution (Walter et al. 2007, "Microfacet Models

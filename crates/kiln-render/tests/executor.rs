@@ -106,22 +106,16 @@ fn unimplemented_kinds_are_refused_with_the_full_list() {
         panic!("{err}")
     };
     let passes: Vec<&str> = missing.iter().map(|(p, _)| p.as_str()).collect();
-    // The prepass (with its normals target), the shadows and the sky run; the rest are
-    // listed, every one of them, the forward passes for the light grid they bind.
-    for implemented in ["prepass", "shadows", "sky"] {
+    // The scene kinds run, the forward passes with their light grid among them; every
+    // generic pass is listed, since no shader was loaded here.
+    for implemented in ["prepass", "shadows", "forward", "sky", "transparent"] {
         assert!(
             !passes.contains(&implemented),
             "{implemented} is implemented: {passes:?}"
         );
     }
-    assert_eq!(missing.len(), 20, "{passes:?}");
+    assert_eq!(missing.len(), 19, "{passes:?}");
     let text = err.to_string();
-    assert!(
-        text.contains(
-            "forward: it binds slot(s) `light_grid`, which `forward_pbr` here does not read yet"
-        ),
-        "{text}"
-    );
     // No shaders were loaded here, so every generic pass is listed with its shader.
     assert!(text.contains("gtao_upsample: shader `bilateral_upsample.wgsl` is missing or does not check against the graph"), "{text}");
     assert!(

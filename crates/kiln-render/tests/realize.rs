@@ -116,7 +116,7 @@ fn realizing_again_keeps_everything_and_a_resize_keeps_fixed_sizes() {
     );
     assert!(
         resized.physical.iter().any(
-            |t| t.key.format == wgpu::TextureFormat::Depth16Unorm && t.key.depth_or_layers == 4
+            |t| t.key.format == wgpu::TextureFormat::Depth32Float && t.key.depth_or_layers == 4
         )
     );
     assert!(expected_kept >= 3 && resized.stats.textures_created > 0);

@@ -168,13 +168,26 @@ fn shaders_still_to_write_are_missing_shader_warnings() {
         assert!(!warned.iter().any(|s| s.contains("tonemap")), "{warned:?}");
         assert!(interfaces.iter().any(|i| i.pass == "tonemap"));
         if graph == "forward_plus.graph.ron" {
-            // Every generic pass but tonemap and the nine bloom passes: two GTAO passes and
-            // its upsample, light culling, two fog passes, clouds and composite.
-            assert_eq!(diags.warning_count(), 8, "{}", render(&diags, &sources));
-            assert!(!warned.iter().any(|s| s.contains("bloom")), "{warned:?}");
-            for shader in ["gtao.wgsl", "clouds.wgsl", "froxel_fog.wgsl"] {
+            // The volumes' passes are still to write: two fog passes and the clouds. GTAO,
+            // light culling, composite and the bloom check clean.
+            assert_eq!(diags.warning_count(), 3, "{}", render(&diags, &sources));
+            for shader in ["clouds.wgsl", "froxel_fog.wgsl"] {
                 assert!(warned.iter().any(|s| s.contains(shader)), "{shader}");
             }
+            for shader in ["bloom", "gtao", "tiled_lights", "composite", "upsample"] {
+                assert!(!warned.iter().any(|s| s.contains(shader)), "{warned:?}");
+            }
+            assert!(
+                [
+                    "gtao",
+                    "gtao_upsample",
+                    "light_cull",
+                    "composite",
+                    "bloom_up_1"
+                ]
+                .iter()
+                .all(|p| interfaces.iter().any(|i| i.pass == *p))
+            );
         }
     }
 }
