@@ -6,7 +6,7 @@
 //! and the aliasing figures. `-- --quick` shortens the criterion part.
 
 use criterion::{BenchmarkId, Criterion};
-use kiln_graph::synthetic::{Defect, SynthOptions, synth_graph};
+use kiln_graph::synthetic::{Defect, Mix, SynthOptions, synth_graph};
 use kiln_graph::{CompileOptions, Diagnostics, GraphLoader, ScheduleStrategy, Sources, compile};
 use std::collections::HashMap;
 use std::hint::black_box;
@@ -73,6 +73,7 @@ fn synthetic_text(passes: usize) -> String {
         seed: 42,
         defect: Defect::None,
         conditional_percent: 0,
+        mix: Mix::NONE,
     })
     .text()
 }
@@ -266,6 +267,7 @@ fn report() {
             seed,
             defect: Defect::None,
             conditional_percent: 0,
+            mix: Mix::NONE,
         })
         .text();
         let m = compile_text(&text).memory;

@@ -1,68 +1,119 @@
-//! Compile and validate time of each `kiln_graph::shapes` shape at two sizes, and the
-//! fitted exponent between them: `cargo run --release -p kiln-graph --example
-//! shape_scaling`. Writers × readers grows in edges as the square of its passes, so it is
-//! measured at 2,000 and 6,000 passes (1 and 9 million edges), the others at 20,000 and
-//! 100,000.
+//! Compile time of each `kiln_graph::shapes` shape at three sizes, stage by stage, with the
+//! fitted exponent of each stage between consecutive sizes, and validate against one
+//! compile: `cargo run --release -p kiln-graph --example shape_scaling [-- RUNS [SHAPE]]`.
+//!
+//! Times are medians of RUNS compiles (default 5), so one slow run on a shared machine does
+//! not move them. Writers × readers grows in edges as the square of its passes, so it is
+//! measured at 600, 2,000 and 6,000 passes and its exponent is in passes plus edges; the
+//! others at 1,000, 10,000 and 100,000 passes.
 
+use kiln_graph::compile::{StageTimes, compile_timed};
 use kiln_graph::shapes::{Shape, shape_graph};
-use kiln_graph::{CompileOptions, Diagnostics, LimitsProfile, Sources, compile};
+use kiln_graph::{CompileOptions, Diagnostics, LimitsProfile, Sources};
 use std::time::Instant;
 
-fn best_of(runs: usize, mut f: impl FnMut()) -> f64 {
-    (0..runs)
-        .map(|_| {
-            let start = Instant::now();
-            f();
-            start.elapsed().as_secs_f64()
-        })
-        .fold(f64::INFINITY, f64::min)
+fn median(mut samples: Vec<f64>) -> f64 {
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
+/// Median seconds of the whole compile and of each stage, and the plan's edge count.
+fn measure(
+    desc: &kiln_graph::desc::GraphDesc,
+    runs: usize,
+) -> (f64, Vec<(&'static str, f64)>, usize) {
+    let options = CompileOptions::default();
+    let mut totals = Vec::new();
+    let mut stages: Vec<(&'static str, Vec<f64>)> = Vec::new();
+    let mut edges = 0;
+    for _ in 0..runs {
+        let mut times = StageTimes::default();
+        let start = Instant::now();
+        let plan = compile_timed(desc, &options, &mut Diagnostics::default(), &mut times)
+            .expect("compiles");
+        totals.push(start.elapsed().as_secs_f64());
+        edges = plan.stats.dependency_edges;
+        drop(std::hint::black_box(plan));
+        for (i, (name, t)) in times.0.iter().enumerate() {
+            if stages.len() <= i {
+                stages.push((name, Vec::new()));
+            }
+            stages[i].1.push(t.as_secs_f64());
+        }
+    }
+    let stages = stages.into_iter().map(|(n, s)| (n, median(s))).collect();
+    (median(totals), stages, edges)
+}
+
+fn validate_median(desc: &kiln_graph::desc::GraphDesc, runs: usize) -> f64 {
+    median(
+        (0..runs)
+            .map(|_| {
+                let start = Instant::now();
+                kiln_graph::validate_for_all_scenes(
+                    desc,
+                    LimitsProfile::Default,
+                    &mut Diagnostics::default(),
+                );
+                start.elapsed().as_secs_f64()
+            })
+            .collect(),
+    )
 }
 
 fn main() {
+    let mut args = std::env::args().skip(1);
+    let runs: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5);
+    let only = args.next();
     for shape in Shape::ALL {
-        let sizes = if shape == Shape::WritersReaders {
-            [2_000, 6_000]
+        if only.as_deref().is_some_and(|o| o != shape.name()) {
+            continue;
+        }
+        let sizes: [usize; 3] = if shape == Shape::WritersReaders {
+            [600, 2_000, 6_000]
         } else {
-            [20_000, 100_000]
+            [1_000, 10_000, 100_000]
         };
-        let mut compile_s = [0.0; 2];
-        let mut validate_s = [0.0; 2];
-        let mut edges = [0; 2];
-        for (k, n) in sizes.into_iter().enumerate() {
+        let mut points = Vec::new();
+        for n in sizes {
             let text = shape_graph(shape, n);
             let mut sources = Sources::new();
             let mut diags = Diagnostics::default();
             let desc = kiln_graph::parse_graph_text("s.graph.ron", &text, &mut sources, &mut diags)
                 .expect("parses");
-            let options = CompileOptions::default();
-            let runs = 3;
-            compile_s[k] = best_of(runs, || {
-                let plan = compile(&desc, &options, &mut Diagnostics::default()).expect("compiles");
-                edges[k] = plan.stats.dependency_edges;
-            });
-            validate_s[k] = best_of(runs, || {
-                kiln_graph::validate_for_all_scenes(
-                    &desc,
-                    LimitsProfile::Default,
-                    &mut Diagnostics::default(),
-                )
-            });
+            let (total, stages, edges) = measure(&desc, runs);
+            let validate = validate_median(&desc, runs.min(3));
+            let work = if shape == Shape::WritersReaders {
+                (n + edges) as f64
+            } else {
+                n as f64
+            };
+            points.push((n, work, total, stages, validate));
         }
-        // The exponent in the number of passes, and in passes plus edges where edges dominate.
-        let growth = |t: [f64; 2], x: [f64; 2]| (t[1] / t[0]).ln() / (x[1] / x[0]).ln();
-        let passes = [sizes[0] as f64, sizes[1] as f64];
-        let work = [passes[0] + edges[0] as f64, passes[1] + edges[1] as f64];
-        println!(
-            "{:>16}: {:>7} passes {:>8.1} ms, {:>7} passes {:>8.1} ms compile (exponent {:.2} in passes, {:.2} in passes + edges); validate {:.2}x and {:.2}x one compile",
-            shape.name(),
-            sizes[0],
-            compile_s[0] * 1e3,
-            sizes[1],
-            compile_s[1] * 1e3,
-            growth(compile_s, passes),
-            growth(compile_s, work),
-            validate_s[0] / compile_s[0],
-            validate_s[1] / compile_s[1],
-        );
+        println!("{}:", shape.name());
+        for (k, (n, _, total, stages, validate)) in points.iter().enumerate() {
+            let exponent = |now: f64, then: f64| {
+                if k == 0 {
+                    String::from("    ")
+                } else {
+                    let (prev_work, work) = (points[k - 1].1, points[k].1);
+                    format!("{:>4.2}", (now / then).ln() / (work / prev_work).ln())
+                }
+            };
+            println!(
+                "  {n:>7} passes: compile {:>9.2} ms (exponent {}), validate {:.2}x one compile",
+                total * 1e3,
+                exponent(*total, points[k.saturating_sub(1)].2),
+                validate / total,
+            );
+            for (i, (stage, t)) in stages.iter().enumerate() {
+                let then = points[k.saturating_sub(1)].3[i].1;
+                println!(
+                    "      {stage:>12} {:>9.3} ms  exponent {}",
+                    t * 1e3,
+                    exponent(*t, then)
+                );
+            }
+        }
     }
 }

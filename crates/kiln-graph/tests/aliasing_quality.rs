@@ -2,7 +2,7 @@
 //! bytes), on the shipped graphs and on 1,000 random ones. These are exact byte counts, not
 //! timings, so they are tests.
 
-use kiln_graph::synthetic::{Defect, SynthOptions, synth_graph};
+use kiln_graph::synthetic::{Defect, Mix, SynthOptions, synth_graph};
 use kiln_graph::{CompileOptions, Diagnostics, FsLoader, Sources, compile, load_graph};
 use std::path::Path;
 
@@ -64,6 +64,7 @@ fn random_graphs_place_within_ten_percent_of_the_lower_bound_on_average() {
             seed,
             defect: Defect::None,
             conditional_percent: 0,
+            mix: Mix::NONE,
         });
         let (plan, diags, _) =
             kiln_graph::compile_text("s.graph.ron", &g.text(), &CompileOptions::default());

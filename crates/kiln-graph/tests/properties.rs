@@ -2,7 +2,7 @@
 
 use kiln_graph::compile::usage::Hazard;
 use kiln_graph::plan::Plan;
-use kiln_graph::synthetic::{Defect, Rng, SynthOptions, synth_graph};
+use kiln_graph::synthetic::{Defect, Mix, Rng, SynthOptions, synth_graph};
 use kiln_graph::{CompileOptions, SceneFeatures, compile_text};
 use proptest::prelude::*;
 use std::collections::{HashMap, HashSet};
@@ -59,7 +59,7 @@ proptest! {
 
     #[test]
     fn schedule_is_topological(seed in any::<u64>(), passes in 2usize..200) {
-        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 20 });
+        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 20, mix: Mix::NONE });
         let plan = plan_of(&g.text(), features_for(seed));
         let mut written_at: HashMap<String, usize> = HashMap::new();
         for (step, (_, acc)) in accesses(&plan).iter().enumerate() {
@@ -81,7 +81,7 @@ proptest! {
 
     #[test]
     fn every_hazard_has_a_transition(seed in any::<u64>(), passes in 2usize..200) {
-        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 20 });
+        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 20, mix: Mix::NONE });
         let plan = plan_of(&g.text(), features_for(seed));
         let acc = accesses(&plan);
         let mut by_resource: HashMap<&str, Vec<(usize, bool)>> = HashMap::new();
@@ -113,7 +113,7 @@ proptest! {
 
     #[test]
     fn live_resources_never_share_memory(seed in any::<u64>(), passes in 2usize..200) {
-        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 20 });
+        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 20, mix: Mix::NONE });
         let plan = plan_of(&g.text(), features_for(seed));
         let rs = &plan.resources;
         for (i, a) in rs.iter().enumerate() {
@@ -140,7 +140,7 @@ proptest! {
 
     #[test]
     fn culling_matches_brute_force_reachability(seed in any::<u64>(), passes in 2usize..120) {
-        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 30 });
+        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 30, mix: Mix::NONE });
         let features = features_for(seed);
         let text = g.text();
         let plan = plan_of(&text, features);
@@ -150,7 +150,7 @@ proptest! {
 
     #[test]
     fn min_memory_never_raises_the_plan_peak(seed in any::<u64>(), passes in 2usize..120) {
-        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 30 });
+        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 30, mix: Mix::NONE });
         let text = g.text();
         let features = features_for(seed);
         let declared = plan_of(&text, features);
@@ -165,7 +165,7 @@ proptest! {
 
     #[test]
     fn same_input_gives_identical_json(seed in any::<u64>(), passes in 2usize..200) {
-        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 20 });
+        let g = synth_graph(&SynthOptions { passes, seed, defect: Defect::None, conditional_percent: 20, mix: Mix::NONE });
         let text = g.text();
         let a = plan_of(&text, features_for(seed)).to_json();
         let b = plan_of(&text, features_for(seed)).to_json();
@@ -175,7 +175,7 @@ proptest! {
     #[test]
     fn shuffling_declarations_keeps_validity(seed in any::<u64>(), passes in 2usize..120, defect in 0usize..4) {
         let defect = [Defect::None, Defect::Cycle, Defect::UnorderedWriters, Defect::ReadNeverWritten][defect];
-        let g = synth_graph(&SynthOptions { passes, seed, defect, conditional_percent: 20 });
+        let g = synth_graph(&SynthOptions { passes, seed, defect, conditional_percent: 20, mix: Mix::NONE });
         let valid = |text: &str| !compile_text("s.graph.ron", text, &CompileOptions::default()).1.has_errors();
         let reference = valid(&g.text());
         let mut order: Vec<usize> = (0..g.passes.len()).collect();

@@ -2,7 +2,7 @@
 //! cull the same passes. It must report exactly what compiling the graph for every one of
 //! the 128 scenes reports.
 
-use kiln_graph::synthetic::{Defect, Rng, SynthOptions, synth_graph};
+use kiln_graph::synthetic::{Defect, Mix, Rng, SynthOptions, synth_graph};
 use kiln_graph::{
     CompileOptions, Diagnostics, LimitsProfile, SceneFeature, SceneFeatures, Sources, compile,
     parse_graph_text, validate_for_all_scenes,
@@ -52,6 +52,7 @@ fn conditional_graph(seed: u64, passes: usize) -> String {
         seed,
         defect: Defect::None,
         conditional_percent: 40,
+        mix: Mix::NONE,
     })
     .text();
     let features = ["Sun", "Fog", "Clouds", "LocalLights"];
