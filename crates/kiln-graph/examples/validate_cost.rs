@@ -1,5 +1,6 @@
 //! How `validate_for_all_scenes` compares with one compile, and with compiling for every
-//! one of the 128 scenes (what it did before): `validate_cost FILE`.
+//! one of the 128 scenes (what it did before): `validate_cost FILE [RUNS]`. Compile and
+//! validate are medians of RUNS runs (default 5), after one run of each to warm up.
 
 use kiln_graph::{
     CompileOptions, Diagnostics, LimitsProfile, SceneFeature, SceneFeatures, Sources, compile,
@@ -13,14 +14,30 @@ fn main() {
     let mut diags = Diagnostics::default();
     let desc =
         kiln_graph::parse_graph_text(&path, &text, &mut sources, &mut diags).expect("parses");
+    let runs: usize = std::env::args()
+        .nth(2)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(5);
     let options = CompileOptions::default();
-    let start = Instant::now();
-    compile(&desc, &options, &mut Diagnostics::default()).expect("compiles");
-    let one = start.elapsed().as_secs_f64();
-    let start = Instant::now();
-    let mut diags = Diagnostics::default();
-    kiln_graph::validate_for_all_scenes(&desc, LimitsProfile::Default, &mut diags);
-    let validate = start.elapsed().as_secs_f64();
+    let median = |f: &mut dyn FnMut()| {
+        f();
+        let mut samples: Vec<f64> = (0..runs)
+            .map(|_| {
+                let start = Instant::now();
+                f();
+                start.elapsed().as_secs_f64()
+            })
+            .collect();
+        samples.sort_by(f64::total_cmp);
+        samples[samples.len() / 2]
+    };
+    let one = median(&mut || {
+        compile(&desc, &options, &mut Diagnostics::default()).expect("compiles");
+    });
+    let validate = median(&mut || {
+        let mut diags = Diagnostics::default();
+        kiln_graph::validate_for_all_scenes(&desc, LimitsProfile::Default, &mut diags);
+    });
     let start = Instant::now();
     compile(&desc, &options, &mut Diagnostics::default());
     for mask in 0u32..128 {

@@ -2,7 +2,7 @@
 //! file being compiled, not from an adversary across a network, so SipHash's protection
 //! against hash flooding buys nothing here and costs a large share of resolve time.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::hash::{BuildHasherDefault, Hasher};
 
 /// FxHash: multiply-rotate over 8-byte words.
@@ -50,3 +50,4 @@ impl FxHasher {
 }
 
 pub type FxHashMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
+pub type FxHashSet<K> = HashSet<K, BuildHasherDefault<FxHasher>>;

@@ -47,13 +47,22 @@ pub fn lower_bound(items: &[HeapItem]) -> u64 {
 /// An order to place items in: larger keys first.
 type SortKey = fn(&HeapItem) -> (u64, u64);
 
-/// Best fit visits, for each item, every item alive with it: past this many visits per
-/// placement order, the sweep of `heap_sweep` places the items in O(n log n) instead.
-const BEST_FIT_BUDGET: u64 = 4_000_000;
+/// Best fit visits, for each item, every item alive with it. It runs while those visits
+/// number at most `BEST_FIT_PAIRS_PER_ITEM` per item on average, or `BEST_FIT_FLOOR` in
+/// all (every graph of a few hundred passes); past that the sweep of `heap_sweep` places
+/// the items in O(n log n) instead. A budget that grows with the items keeps placement
+/// linear in them: a fixed one let best fit take 40 ms on a 10,000-pass frame with 400
+/// resources alive with each.
+const BEST_FIT_PAIRS_PER_ITEM: u64 = 64;
+const BEST_FIT_FLOOR: u64 = 1 << 20;
+
+fn best_fit_budget(items: usize) -> u64 {
+    BEST_FIT_FLOOR.max(BEST_FIT_PAIRS_PER_ITEM * items as u64)
+}
 
 /// Offsets for each item (in input order) and the heap size they reach.
 pub fn place(items: &[HeapItem]) -> (Vec<u64>, u64) {
-    if best_fit_work(items) > BEST_FIT_BUDGET {
+    if best_fit_work(items) > best_fit_budget(items.len()) {
         return super::heap_sweep::place(items);
     }
     let (offsets, heap) = best_fit(items);
@@ -205,6 +214,7 @@ fn place_in_order(items: &[HeapItem], order: &[usize], index: &TimeIndex) -> (Ve
     let mut placed = vec![false; items.len()];
     let mut offsets = vec![0u64; items.len()];
     let mut heap = 0u64;
+    // (start, end) of each placed neighbour.
     let mut neighbours: Vec<(u64, u64)> = Vec::new();
     for &i in order {
         let item = items[i];
@@ -220,7 +230,9 @@ fn place_in_order(items: &[HeapItem], order: &[usize], index: &TimeIndex) -> (Ve
                 neighbours.push((offsets[j], offsets[j] + items[j].bytes));
             }
         }
-        neighbours.sort_unstable();
+        // By start alone: of two neighbours that start together the first sets the cursor
+        // past the start of the second, so their order changes no gap.
+        neighbours.sort_unstable_by_key(|n| n.0);
         // Best fit: the smallest gap between neighbours that holds the item.
         let mut best: Option<(u64, u64)> = None; // (gap size, offset)
         let mut cursor = 0u64;
@@ -258,7 +270,7 @@ mod tests {
         let items: Vec<HeapItem> = (0..20_000u32)
             .map(|i| item(256 * u64::from(1 + i % 7), i, 20_000 + i))
             .collect();
-        assert!(best_fit_work(&items) > BEST_FIT_BUDGET);
+        assert!(best_fit_work(&items) > best_fit_budget(items.len()));
         let (offsets, heap) = place(&items);
         assert_eq!(heap, lower_bound(&items));
         // All of them are alive at step 20,000: no two may share a byte.

@@ -7,12 +7,21 @@
 //! and each scene runs culling alone: the stages after it report nothing a scene can
 //! change. Scenes under which every `when:` comes out the same cull the same passes, so
 //! only the first of them is checked. A graph without conditions costs one compile.
+//!
+//! Which scenes agree is read from each distinct condition's truth table over the 128
+//! scenes, built once with bitwise operations: evaluating every pass's `when:` for every
+//! scene cost as much as a compile on a graph of 20,000 conditional passes.
 
 use super::{CompileOptions, LimitsProfile, StageTimes, back, cull_for_scene, front};
 use crate::desc::GraphDesc;
 use crate::diagnostic::Diagnostics;
-use crate::features::{SceneFeature, SceneFeatures};
+use crate::features::{Condition, SceneFeature, SceneFeatures};
+use crate::hash::FxHashSet;
 use std::collections::HashSet;
+
+/// One bit per scene in a [`truth_table`].
+const SCENES: usize = 1 << SceneFeature::ALL.len();
+const _: () = assert!(SCENES == 128, "a truth table is one u128");
 
 /// Each distinct problem is reported once, with the first feature set that shows it.
 pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &mut Diagnostics) {
@@ -30,19 +39,16 @@ pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &
     if back(&front, &all, &culled, diags, times).is_none() {
         return;
     }
-    let mut checked: HashSet<Vec<bool>> = HashSet::from([conditions(desc, all.features)]);
+    let tables = distinct_truth_tables(desc);
+    let conditions =
+        |mask: usize| -> Vec<bool> { tables.iter().map(|t| (t >> mask) & 1 == 1).collect() };
+    let mut checked: HashSet<Vec<bool>> = HashSet::from([conditions(SCENES - 1)]);
     let mut seen: HashSet<(&'static str, String)> = HashSet::new();
-    let count = SceneFeature::ALL.len();
-    for mask in 0u32..(1 << count) {
-        let features: SceneFeatures = SceneFeature::ALL
-            .into_iter()
-            .enumerate()
-            .filter(|(i, _)| mask & (1 << i) != 0)
-            .map(|(_, f)| f)
-            .collect();
-        if !checked.insert(conditions(desc, features)) {
+    for mask in 0..SCENES {
+        if !checked.insert(conditions(mask)) {
             continue;
         }
+        let features = scene(mask);
         let mut scene_diags = Diagnostics::default();
         cull_for_scene(&front, features, &mut scene_diags, times);
         for mut d in scene_diags.items.into_iter().filter(|d| d.is_error()) {
@@ -55,11 +61,75 @@ pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &
     }
 }
 
-/// Whether each pass's `when:` holds for `features`: all that culling reads of them.
-fn conditions(desc: &GraphDesc, features: SceneFeatures) -> Vec<bool> {
-    desc.passes
+/// The scene whose features are the bits of `mask` (bit i: `SceneFeature::ALL[i]`).
+fn scene(mask: usize) -> SceneFeatures {
+    SceneFeature::ALL
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| mask & (1 << i) != 0)
+        .map(|(_, f)| f)
+        .collect()
+}
+
+/// Each distinct truth table of the graph's `when:` conditions, in a fixed order: two
+/// scenes cull alike when every table has the same bit for both.
+fn distinct_truth_tables(desc: &GraphDesc) -> Vec<u128> {
+    let mut tables: Vec<u128> = desc
+        .passes
         .iter()
         .filter_map(|p| p.when.as_ref())
-        .map(|w| w.value.holds(features))
-        .collect()
+        .map(|w| truth_table(&w.value))
+        .collect::<FxHashSet<u128>>()
+        .into_iter()
+        .collect();
+    tables.sort_unstable();
+    tables
+}
+
+/// Bit `mask` is set when the condition holds for `scene(mask)`.
+fn truth_table(c: &Condition) -> u128 {
+    match c {
+        Condition::Has(f) => {
+            let i = SceneFeature::ALL
+                .iter()
+                .position(|x| x == f)
+                .expect("every feature is in ALL");
+            (0..SCENES)
+                .filter(|m| m & (1 << i) != 0)
+                .fold(0, |t, m| t | 1 << m)
+        }
+        Condition::All(cs) => cs.iter().fold(u128::MAX, |t, c| t & truth_table(c)),
+        Condition::Any(cs) => cs.iter().fold(0, |t, c| t | truth_table(c)),
+        Condition::Not(c) => !truth_table(c),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn truth_tables_agree_with_evaluating_each_scene() {
+        let f = SceneFeature::ALL;
+        let conditions = [
+            Condition::Has(f[4]),
+            Condition::Not(Box::new(Condition::Has(f[0]))),
+            Condition::All(vec![Condition::Has(f[1]), Condition::Has(f[6])]),
+            Condition::Any(vec![
+                Condition::Has(f[2]),
+                Condition::Not(Box::new(Condition::All(vec![
+                    Condition::Has(f[3]),
+                    Condition::Has(f[5]),
+                ]))),
+            ]),
+            Condition::All(vec![]),
+            Condition::Any(vec![]),
+        ];
+        for c in &conditions {
+            let t = truth_table(c);
+            for mask in 0..SCENES {
+                assert_eq!((t >> mask) & 1 == 1, c.holds(scene(mask)), "{c} at {mask}");
+            }
+        }
+    }
 }
