@@ -51,10 +51,19 @@ fn compile_json_has_exactly_the_four_memory_figures() {
             "heap_bytes",
             "lower_bound_bytes",
             "naive_bytes",
-            "physical_bytes"
+            "physical_bytes",
+            "tiled_lower_bound_bytes",
+            "transient_attachment_bytes"
         ]
     );
-    assert!(memory.values().all(|x| x.as_u64().is_some_and(|b| b > 0)));
+    // forward_plus has no transient attachment: every target is stored or sampled.
+    assert_eq!(memory["transient_attachment_bytes"], 0);
+    assert!(
+        memory
+            .iter()
+            .filter(|(k, _)| *k != "transient_attachment_bytes")
+            .all(|(_, x)| x.as_u64().is_some_and(|b| b > 0))
+    );
     // Deterministic across runs.
     let again = kiln(&[
         "compile",

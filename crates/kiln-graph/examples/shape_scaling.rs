@@ -1,6 +1,7 @@
-//! Compile time of each `kiln_graph::shapes` shape at three sizes, stage by stage, with the
-//! fitted exponent of each stage between consecutive sizes, and validate against one
-//! compile: `cargo run --release -p kiln-graph --example shape_scaling [-- RUNS [SHAPE]]`.
+//! Compile time of each `kiln_graph::shapes` shape, and of synthetic frames with each
+//! `kiln_graph::synthetic::Mix` (`synthetic_NAME`, seed 42), at three sizes, stage by stage,
+//! with the fitted exponent of each stage between consecutive sizes, and validate against
+//! one compile: `cargo run --release -p kiln-graph --example shape_scaling [-- RUNS [NAME]]`.
 //!
 //! Times are medians of RUNS compiles (default 5), so one slow run on a shared machine does
 //! not move them. Writers × readers grows in edges as the square of its passes, so it is
@@ -9,6 +10,7 @@
 
 use kiln_graph::compile::{StageTimes, compile_timed};
 use kiln_graph::shapes::{Shape, shape_graph};
+use kiln_graph::synthetic::{Defect, Mix, SynthOptions, synth_graph};
 use kiln_graph::{CompileOptions, Diagnostics, LimitsProfile, Sources};
 use std::time::Instant;
 
@@ -65,32 +67,62 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let runs: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5);
     let only = args.next();
+    // (name, sizes, the graph text at a size, whether edges grow faster than passes)
+    type Gen = Box<dyn Fn(usize) -> String>;
+    let mut cases: Vec<(String, [usize; 3], Gen, bool)> = Vec::new();
     for shape in Shape::ALL {
-        if only.as_deref().is_some_and(|o| o != shape.name()) {
-            continue;
-        }
-        let sizes: [usize; 3] = if shape == Shape::WritersReaders {
+        let quadratic = shape == Shape::WritersReaders;
+        let sizes = if quadratic {
             [600, 2_000, 6_000]
         } else {
             [1_000, 10_000, 100_000]
         };
+        cases.push((
+            shape.name().to_string(),
+            sizes,
+            Box::new(move |n| shape_graph(shape, n)),
+            quadratic,
+        ));
+    }
+    for name in std::iter::once("none").chain(Mix::NAMES) {
+        let mix = Mix::only(name).expect("a known mix");
+        cases.push((
+            format!("synthetic_{name}"),
+            [1_000, 10_000, 100_000],
+            Box::new(move |passes| {
+                synth_graph(&SynthOptions {
+                    passes,
+                    seed: 42,
+                    defect: Defect::None,
+                    conditional_percent: 0,
+                    mix,
+                })
+                .text()
+            }),
+            false,
+        ));
+    }
+    for (name, sizes, generate, quadratic) in cases {
+        if only.as_deref().is_some_and(|o| o != name) {
+            continue;
+        }
         let mut points = Vec::new();
         for n in sizes {
-            let text = shape_graph(shape, n);
+            let text = generate(n);
             let mut sources = Sources::new();
             let mut diags = Diagnostics::default();
             let desc = kiln_graph::parse_graph_text("s.graph.ron", &text, &mut sources, &mut diags)
                 .expect("parses");
             let (total, stages, edges) = measure(&desc, runs);
             let validate = validate_median(&desc, runs.min(3));
-            let work = if shape == Shape::WritersReaders {
+            let work = if quadratic {
                 (n + edges) as f64
             } else {
                 n as f64
             };
             points.push((n, work, total, stages, validate));
         }
-        println!("{}:", shape.name());
+        println!("{name}:");
         for (k, (n, _, total, stages, validate)) in points.iter().enumerate() {
             let exponent = |now: f64, then: f64| {
                 if k == 0 {

@@ -364,6 +364,20 @@ fn assemble(
             }
         })
         .collect();
+    let tiled: Vec<bool> = (0..g.resource_count())
+        .map(|r| usage.transient_attachment[r] && g.origins[r] == Origin::Transient)
+        .collect();
+    let transient_attachment_bytes = used
+        .iter()
+        .filter(|r| tiled[r.index()])
+        .map(|r| aligned[r.index()])
+        .sum();
+    let tiled_lower_bound_bytes = {
+        let outside_tiles: Vec<Option<lifetimes::Lifetime>> = (0..g.resource_count())
+            .map(|r| lifetimes[r].filter(|_| !tiled[r]))
+            .collect();
+        heap::lower_bound(&aliasing::transient_items(g, aligned, &outside_tiles))
+    };
     let persistent_bytes = used
         .iter()
         .filter(|r| g.origins[r.index()] != Origin::Transient)
@@ -441,6 +455,8 @@ fn assemble(
             lower_bound_bytes,
             heap_bytes,
             physical_bytes,
+            transient_attachment_bytes,
+            tiled_lower_bound_bytes,
         },
         stats,
         declared_passes: g.desc.passes.iter().map(|p| p.name.value.clone()).collect(),

@@ -163,8 +163,8 @@ pub enum ResourceShape {
     },
 }
 
-/// The four memory figures, for transients only; imported and history resources are
-/// counted in `Stats::persistent_bytes`.
+/// The memory figures, for transients only; imported and history resources are counted
+/// in `Stats::persistent_bytes`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct Memory {
     /// Every transient in its own allocation.
@@ -175,6 +175,12 @@ pub struct Memory {
     pub heap_bytes: u64,
     /// What physical reuse allocates: shared textures plus the buffer arena.
     pub physical_bytes: u64,
+    /// The transient attachments' share of `naive_bytes`: textures a tile-based GPU keeps
+    /// in tile memory alone (the figures above count them, as other GPUs allocate them).
+    pub transient_attachment_bytes: u64,
+    /// `lower_bound_bytes` with the transient attachments taking no memory: the least a
+    /// tile-based GPU needs.
+    pub tiled_lower_bound_bytes: u64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]

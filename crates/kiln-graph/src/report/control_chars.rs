@@ -1,7 +1,8 @@
 //! Control characters from a graph (a name with ESC, NUL or BEL in it, a stray carriage
 //! return) must not reach a terminal or a CI log as they are: they could clear or recolour
 //! the screen, or forge lines of GitHub annotation output. Text a diagnostic prints is
-//! escaped here; the JSON format needs nothing, as JSON escapes them itself.
+//! escaped here, and so is every name the text and DOT plans print; the JSON formats need
+//! nothing, as JSON escapes them itself.
 
 use std::borrow::Cow;
 
@@ -14,12 +15,22 @@ fn is_hostile(c: char) -> bool {
 
 /// Each hostile character as `\u{1b}`, the way a graph file would write it.
 pub fn escape_controls(text: &str) -> Cow<'_, str> {
-    if !text.chars().any(is_hostile) {
+    escape_where(text, is_hostile)
+}
+
+/// [`escape_controls`] for a name printed inside a line of a plan: a newline is escaped
+/// too, so that a name cannot start a line of its own.
+pub fn escape_name(text: &str) -> Cow<'_, str> {
+    escape_where(text, |c| is_hostile(c) || c == '\n')
+}
+
+fn escape_where(text: &str, escaped: impl Fn(char) -> bool) -> Cow<'_, str> {
+    if !text.chars().any(&escaped) {
         return Cow::Borrowed(text);
     }
     let mut out = String::with_capacity(text.len() + 8);
     for c in text.chars() {
-        if is_hostile(c) {
+        if escaped(c) {
             out.push_str(&format!("\\u{{{:x}}}", c as u32));
         } else {
             out.push(c);
@@ -60,6 +71,7 @@ mod tests {
         assert_eq!(escape_controls("cr\rdel\u{7f}"), "cr\\u{d}del\\u{7f}");
         assert_eq!(escape_controls("\u{202e}txt"), "\\u{202e}txt");
         assert_eq!(escape_controls("tab\tnewline\n"), "tab\tnewline\n");
+        assert_eq!(escape_name("a\nb\u{1b}"), "a\\u{a}b\\u{1b}");
     }
 
     #[test]

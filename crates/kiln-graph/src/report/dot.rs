@@ -4,7 +4,9 @@
 use crate::plan::Plan;
 use std::fmt::Write;
 
+/// A DOT string; control characters in names are escaped as in the text plan.
 fn quote(s: &str) -> String {
+    let s = super::escape_name(s);
     format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
 }
 

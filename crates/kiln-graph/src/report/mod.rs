@@ -5,7 +5,7 @@ mod diagnostics;
 mod dot;
 mod text;
 
-pub use control_chars::{escape_controls, mask_controls};
+pub use control_chars::{escape_controls, escape_name, mask_controls};
 pub use diagnostics::{DiagnosticFormat, JsonDiagnostic, render_diagnostics};
 pub use dot::plan_to_dot;
 pub use text::plan_to_text;

@@ -1,10 +1,12 @@
 //! The plan as deterministic, readable text: what `kiln compile` prints and the snapshot
-//! tests compare.
+//! tests compare. Every name from the graph is printed through `escape_name`, so a name
+//! with ESC, NUL, BEL or a newline in it cannot act on the terminal or forge a line.
 
 use crate::compile::schedule::ScheduleStrategy;
 use crate::compile::usage::{Load, Store};
 use crate::desc::{Access, LoadOp, SampleKind};
 use crate::plan::{Plan, ResourceShape};
+use crate::report::escape_name as shown;
 use std::fmt::Write;
 
 pub fn mib(bytes: u64) -> String {
@@ -34,7 +36,7 @@ pub fn plan_to_text(p: &Plan) -> String {
     } else {
         p.features.join(", ")
     };
-    writeln!(s, "plan `{}` at {}x{}", p.graph, p.width, p.height).ok();
+    writeln!(s, "plan `{}` at {}x{}", shown(&p.graph), p.width, p.height).ok();
     writeln!(s, "features: {features}").ok();
     writeln!(s, "limits: {}, schedule: {:?}", p.limits, p.schedule).ok();
     if let Some(c) = p.schedule_choice {
@@ -62,14 +64,20 @@ pub fn plan_to_text(p: &Plan) -> String {
         let shader = pass
             .shader
             .as_ref()
-            .map(|x| format!(" {x}"))
+            .map(|x| format!(" {}", shown(x)))
             .unwrap_or_default();
         let entry = pass
             .entry
             .as_ref()
-            .map(|x| format!(":{x}"))
+            .map(|x| format!(":{}", shown(x)))
             .unwrap_or_default();
-        writeln!(s, "  {i:>3} {} [{}{shader}{entry}]", pass.name, pass.kind).ok();
+        writeln!(
+            s,
+            "  {i:>3} {} [{}{shader}{entry}]",
+            shown(&pass.name),
+            pass.kind
+        )
+        .ok();
         for t in &pass.transitions {
             let hazard = t
                 .hazard
@@ -78,7 +86,9 @@ pub fn plan_to_text(p: &Plan) -> String {
             writeln!(
                 s,
                 "        barrier {}: {:?} -> {:?}{hazard}",
-                t.resource, t.before, t.after
+                shown(&t.resource),
+                t.before,
+                t.after
             )
             .ok();
         }
@@ -106,19 +116,24 @@ pub fn plan_to_text(p: &Plan) -> String {
             writeln!(
                 s,
                 "        {dir} {} {}{ops}",
-                a.resource,
+                shown(&a.resource),
                 access_text(a.access)
             )
             .ok();
         }
         for d in &pass.defaulted {
-            writeln!(s, "        default {d} (optional input has no producer)").ok();
+            writeln!(
+                s,
+                "        default {} (optional input has no producer)",
+                shown(d)
+            )
+            .ok();
         }
         if !pass.params.is_empty() {
             let params: Vec<String> = pass
                 .params
                 .iter()
-                .map(|(n, v)| format!("{n}={}", param_text(v)))
+                .map(|(n, v)| format!("{}={}", shown(n), param_text(v)))
                 .collect();
             writeln!(s, "        params {}", params.join(" ")).ok();
         }
@@ -136,7 +151,7 @@ pub fn plan_to_text(p: &Plan) -> String {
         writeln!(s).ok();
         writeln!(s, "culled").ok();
         for c in &p.culled {
-            writeln!(s, "  {}: {}", c.pass, c.reason).ok();
+            writeln!(s, "  {}: {}", shown(&c.pass), shown(&c.reason)).ok();
         }
     }
     writeln!(s).ok();
@@ -192,7 +207,7 @@ pub fn plan_to_text(p: &Plan) -> String {
         writeln!(
             s,
             "  {:<22} {:<10} {:<34} {:>9} {:>12} {:>6} {:>12}  {usages}",
-            r.name,
+            shown(&r.name),
             format!("{:?}", r.origin),
             shape,
             life,
@@ -203,57 +218,55 @@ pub fn plan_to_text(p: &Plan) -> String {
         .ok();
     }
     if !p.unused_resources.is_empty() {
-        writeln!(s, "  unused: {}", p.unused_resources.join(", ")).ok();
+        let unused: Vec<_> = p.unused_resources.iter().map(|n| shown(n)).collect();
+        writeln!(s, "  unused: {}", unused.join(", ")).ok();
     }
     writeln!(s).ok();
     let m = p.memory;
     writeln!(s, "memory (transients)").ok();
-    writeln!(
-        s,
-        "  naive_bytes       {:>12}  {}",
-        m.naive_bytes,
-        mib(m.naive_bytes)
-    )
-    .ok();
-    writeln!(
-        s,
-        "  lower_bound_bytes {:>12}  {}",
-        m.lower_bound_bytes,
-        mib(m.lower_bound_bytes)
-    )
-    .ok();
+    let mut figure = |label: &str, bytes: u64, note: String| {
+        writeln!(s, "  {label:<26} {bytes:>12}  {}{note}", mib(bytes)).ok();
+    };
+    figure("naive_bytes", m.naive_bytes, String::new());
+    figure("lower_bound_bytes", m.lower_bound_bytes, String::new());
     let ratio = if m.lower_bound_bytes > 0 {
         m.heap_bytes as f64 / m.lower_bound_bytes as f64
     } else {
         1.0
     };
-    writeln!(
-        s,
-        "  heap_bytes        {:>12}  {}  ({ratio:.3}x lower bound)",
+    figure(
+        "heap_bytes",
         m.heap_bytes,
-        mib(m.heap_bytes)
-    )
-    .ok();
+        format!("  ({ratio:.3}x lower bound)"),
+    );
     let saving = if m.naive_bytes > 0 {
         100.0 * (1.0 - m.physical_bytes as f64 / m.naive_bytes as f64)
     } else {
         0.0
     };
-    writeln!(
-        s,
-        "  physical_bytes    {:>12}  {}  ({} textures, {saving:.1}% below naive)",
+    figure(
+        "physical_bytes",
         m.physical_bytes,
-        mib(m.physical_bytes),
-        p.physical_textures.len()
-    )
-    .ok();
-    writeln!(
-        s,
-        "  persistent_bytes  {:>12}  {}  (imported and history, never aliased)",
+        format!(
+            "  ({} textures, {saving:.1}% below naive)",
+            p.physical_textures.len()
+        ),
+    );
+    figure(
+        "transient_attachment_bytes",
+        m.transient_attachment_bytes,
+        "  (counted above; tile memory alone on a tile-based GPU)".into(),
+    );
+    figure(
+        "tiled_lower_bound_bytes",
+        m.tiled_lower_bound_bytes,
+        "  (the lower bound without them)".into(),
+    );
+    figure(
+        "persistent_bytes",
         p.stats.persistent_bytes,
-        mib(p.stats.persistent_bytes)
-    )
-    .ok();
+        "  (imported and history, never aliased)".into(),
+    );
     s
 }
 
@@ -271,6 +284,6 @@ fn param_text(v: &crate::compile::validate::ParamValue) -> String {
                 .collect::<std::vec::Vec<_>>()
                 .join(", ")
         ),
-        Enum(n) => n.clone(),
+        Enum(n) => shown(n).into_owned(),
     }
 }
