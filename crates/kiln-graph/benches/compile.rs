@@ -3,7 +3,9 @@
 //! `cargo bench -p kiln-graph --bench compile` runs criterion over the shipped graphs and
 //! synthetic graphs of 10 to 10,000 passes, then prints a report: median µs per graph, the
 //! fitted scaling exponent, the cost relative to parsing alone (the in-process baseline),
-//! and the aliasing figures. `-- --quick` shortens the criterion part.
+//! and the aliasing figures. `-- --quick` shortens the criterion part. Groups: `shipped`,
+//! `synthetic` (10 to 10,000 passes), `synthetic_mix` (each `synthetic::Mix` at 1,000 and
+//! 10,000 passes) and `shapes` (each `kiln_graph::shapes` shape).
 
 use criterion::{BenchmarkId, Criterion};
 use kiln_graph::synthetic::{Defect, Mix, SynthOptions, synth_graph};
@@ -129,6 +131,29 @@ fn criterion_benches(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("parse+compile", n), &text, |b, t| {
             b.iter(|| black_box(compile_text(t)))
         });
+    }
+    group.finish();
+    // Synthetic frames with each harder declaration of `synthetic::Mix` (SameAs chains,
+    // mip chains, MSAA with resolves, History, long-lived reads), and all of them together.
+    let mut group = c.benchmark_group("synthetic_mix");
+    group.sample_size(10);
+    for name in Mix::NAMES {
+        let mix = Mix::only(name).expect("a known mix");
+        for n in [1_000, 10_000] {
+            let desc = parse_desc(
+                &synth_graph(&SynthOptions {
+                    passes: n,
+                    seed: 42,
+                    defect: Defect::None,
+                    conditional_percent: 0,
+                    mix,
+                })
+                .text(),
+            );
+            group.bench_with_input(BenchmarkId::new(format!("{name}/compile"), n), &desc, |b, d| {
+                b.iter(|| black_box(compile_desc(d)))
+            });
+        }
     }
     group.finish();
     // The extreme shapes of `kiln_graph::shapes`, compile and validate. Writers x readers

@@ -6,7 +6,6 @@ use super::resolve::{ResolvedGraph, ResourceId};
 use crate::desc::{BufferSize, Mips, ResourceKind, SizeSpec, TextureDesc};
 use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::formats;
-use crate::hash::FxHashMap;
 use crate::source::Spanned;
 use wgpu_types::{Limits, TextureFormat};
 
@@ -78,13 +77,8 @@ pub fn resolve_sizes(
     diags: &mut Diagnostics,
 ) -> Vec<Option<ResourceSize>> {
     let n = g.resource_count();
-    let mut index: FxHashMap<&str, usize> = FxHashMap::default();
-    for (i, r) in g.desc.resources.iter().enumerate() {
-        index.entry(&r.name.value).or_insert(i);
-    }
     let sizes = Sizes {
         g,
-        index,
         out_w: width,
         out_h: height,
         limits,
@@ -118,7 +112,6 @@ pub fn resolve_sizes(
 /// What sizing one resource needs to know.
 struct Sizes<'a, 'd> {
     g: &'a ResolvedGraph<'d>,
-    index: FxHashMap<&'d str, usize>,
     out_w: u32,
     out_h: u32,
     limits: &'a Limits,
@@ -135,7 +128,11 @@ impl Sizes<'_, '_> {
                         ..
                     },
                 ..
-            }) => self.index.get(name.value.as_str()).copied(),
+            }) => self
+                .g
+                .resource_ids
+                .get(name.value.as_str())
+                .map(|r| r.index()),
             _ => None,
         }
     }
@@ -208,7 +205,7 @@ impl Sizes<'_, '_> {
                     SizeSpec::Fixed(w, h) => Some((*w, *h)),
                     SizeSpec::Scaled(f) => scaled(*f, out_w, out_h, t.size.span, diags),
                     SizeSpec::SameAs { name, scale } => {
-                        match self.index.get(name.value.as_str()).copied() {
+                        match self.g.resource_ids.get(name.value.as_str()).map(|r| r.index()) {
                             None => {
                                 let names = g.desc.resources.iter().map(|x| x.name.value.as_ref());
                                 let mut d = Diagnostic::error(

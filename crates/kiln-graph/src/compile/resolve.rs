@@ -31,6 +31,9 @@ pub struct ResolvedGraph<'d> {
     pub passes: Vec<ResolvedPass>,
     /// Effective origin of each resource: the output is always imported.
     pub origins: Vec<Origin>,
+    /// Each resource name's id (the first declaration, when one is declared twice), for
+    /// the later stages that look names up: `SameAs` targets.
+    pub resource_ids: FxHashMap<&'d str, ResourceId>,
 }
 
 pub struct ResolvedPass {
@@ -311,6 +314,7 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         output,
         passes,
         origins,
+        resource_ids,
     }
 }
 
