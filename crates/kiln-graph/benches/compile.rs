@@ -150,9 +150,11 @@ fn criterion_benches(c: &mut Criterion) {
                 })
                 .text(),
             );
-            group.bench_with_input(BenchmarkId::new(format!("{name}/compile"), n), &desc, |b, d| {
-                b.iter(|| black_box(compile_desc(d)))
-            });
+            group.bench_with_input(
+                BenchmarkId::new(format!("{name}/compile"), n),
+                &desc,
+                |b, d| b.iter(|| black_box(compile_desc(d))),
+            );
         }
     }
     group.finish();

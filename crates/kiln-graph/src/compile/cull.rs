@@ -21,21 +21,37 @@ pub fn is_dropped(dropped: &[(PassIndex, ResourceId)], p: PassIndex, r: Resource
     dropped.binary_search(&(p, r)).is_ok()
 }
 
-pub fn cull(
+/// Why a pass is removed before the search for what the output needs.
+#[derive(Clone, Copy)]
+enum Removed {
+    Condition,
+    /// A required input lost its producers; the first of them, for the reason's prose.
+    NoProducer(ResourceId, PassIndex),
+}
+
+/// The passes left after each `when:` is applied and removed producers have removed their
+/// consumers, with the optional reads that this drops (unsorted) and why each pass went.
+/// Everything else culling does keeps or removes passes that write nothing the output
+/// needs, so whether the output is still written is known here.
+fn survivors(
     g: &ResolvedGraph,
     dg: &DepGraph,
     topo: &[PassIndex],
     features: SceneFeatures,
-) -> CullResult {
+) -> (
+    Vec<bool>,
+    Vec<(PassIndex, ResourceId)>,
+    Vec<Option<Removed>>,
+) {
     let n = g.pass_count();
     let mut alive = vec![true; n];
-    let mut reason: Vec<Option<(&'static str, String)>> = vec![None; n];
+    let mut removed: Vec<Option<Removed>> = vec![None; n];
     for (i, p) in g.desc.passes.iter().enumerate() {
         if let Some(w) = &p.when
             && !w.value.holds(features)
         {
             alive[i] = false;
-            reason[i] = Some(("condition", w.value.why_false(features)));
+            removed[i] = Some(Removed::Condition);
         }
     }
     // In dependency order, so a removed producer removes its consumers in the same sweep.
@@ -60,20 +76,63 @@ pub fn cull(
             }
             if a.optional {
                 dropped.push((p, a.resource));
-            } else if let Some(w) = producers.next() {
+            } else if let Some(&w) = producers.next() {
                 alive[p.index()] = false;
-                reason[p.index()] = Some((
-                    "no-producer",
-                    format!(
-                        "input `{}` has no producer (`{}` culled)",
-                        g.resource_name(a.resource),
-                        g.pass_name(*w)
-                    ),
-                ));
+                removed[p.index()] = Some(Removed::NoProducer(a.resource, w));
                 break;
             }
         }
     }
+    (alive, dropped, removed)
+}
+
+/// Whether a pass that writes the output survives culling for `features`: what
+/// `validate` asks of each scene, without the reasons' prose or the search for what the
+/// output needs (an output writer that survives is needed).
+pub fn output_survives(
+    g: &ResolvedGraph,
+    dg: &DepGraph,
+    topo: &[PassIndex],
+    features: SceneFeatures,
+) -> bool {
+    let (alive, _, _) = survivors(g, dg, topo, features);
+    g.output
+        .is_some_and(|out| dg.users.of(out).writers().any(|w| alive[w.index()]))
+}
+
+pub fn cull(
+    g: &ResolvedGraph,
+    dg: &DepGraph,
+    topo: &[PassIndex],
+    features: SceneFeatures,
+) -> CullResult {
+    let n = g.pass_count();
+    let (mut alive, mut dropped, removed) = survivors(g, dg, topo, features);
+    let mut reason: Vec<Option<(&'static str, String)>> = removed
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            r.map(|r| match r {
+                Removed::Condition => (
+                    "condition",
+                    g.desc.passes[i]
+                        .when
+                        .as_ref()
+                        .expect("removed by its condition")
+                        .value
+                        .why_false(features),
+                ),
+                Removed::NoProducer(resource, producer) => (
+                    "no-producer",
+                    format!(
+                        "input `{}` has no producer (`{}` culled)",
+                        g.resource_name(resource),
+                        g.pass_name(producer)
+                    ),
+                ),
+            })
+        })
+        .collect();
     dropped.sort_unstable();
     dropped.dedup();
     // Keep what the output and the side effects need.

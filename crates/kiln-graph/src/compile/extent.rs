@@ -205,7 +205,12 @@ impl Sizes<'_, '_> {
                     SizeSpec::Fixed(w, h) => Some((*w, *h)),
                     SizeSpec::Scaled(f) => scaled(*f, out_w, out_h, t.size.span, diags),
                     SizeSpec::SameAs { name, scale } => {
-                        match self.g.resource_ids.get(name.value.as_str()).map(|r| r.index()) {
+                        match self
+                            .g
+                            .resource_ids
+                            .get(name.value.as_str())
+                            .map(|r| r.index())
+                        {
                             None => {
                                 let names = g.desc.resources.iter().map(|x| x.name.value.as_ref());
                                 let mut d = Diagnostic::error(

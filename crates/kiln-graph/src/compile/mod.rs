@@ -169,7 +169,6 @@ pub(crate) fn cull_for_scene(
     times: &mut StageTimes,
 ) -> Option<cull::CullResult> {
     let (g, dg) = (&front.g, &front.dg);
-    let desc = g.desc;
     let topo = dg.topo.as_ref().expect("no cycle when there are no errors");
     let culled = times.run("cull", || cull::cull(g, dg, topo, features));
     let output = g.output?;
@@ -179,21 +178,43 @@ pub(crate) fn cull_for_scene(
         .writers()
         .any(|w| culled.alive[w.index()])
     {
-        let d = Diagnostic::error(
-            "no-output",
-            desc.output.span,
-            format!("nothing writes the output `{}`", desc.output.value),
-        );
-        diags.push(if dg.users.of(output).writers().next().is_some() {
-            d.with_hint(
-                "every pass that writes it was culled for this scene; see the culled passes",
-            )
-        } else {
-            d.with_hint("add a pass that writes it, e.g. a `tonemap` fullscreen pass")
-        });
+        diags.push(no_output(front));
         return None;
     }
     Some(culled)
+}
+
+/// [`cull_for_scene`]'s error alone, for `validate`'s check of every scene: whether the
+/// output is still written is all a scene can change, and it is known before culling
+/// looks for what the output needs.
+pub(crate) fn check_output_for_scene(
+    front: &Front,
+    features: SceneFeatures,
+    diags: &mut Diagnostics,
+) {
+    let (g, dg) = (&front.g, &front.dg);
+    let topo = dg.topo.as_ref().expect("no cycle when there are no errors");
+    if g.output.is_some() && !cull::output_survives(g, dg, topo, features) {
+        diags.push(no_output(front));
+    }
+}
+
+fn no_output(front: &Front) -> Diagnostic {
+    let (g, dg) = (&front.g, &front.dg);
+    let desc = g.desc;
+    let d = Diagnostic::error(
+        "no-output",
+        desc.output.span,
+        format!("nothing writes the output `{}`", desc.output.value),
+    );
+    let has_writer = g
+        .output
+        .is_some_and(|out| dg.users.of(out).writers().next().is_some());
+    if has_writer {
+        d.with_hint("every pass that writes it was culled for this scene; see the culled passes")
+    } else {
+        d.with_hint("add a pass that writes it, e.g. a `tonemap` fullscreen pass")
+    }
 }
 
 /// Schedule, lifetimes, usages, aliasing and the plan.

@@ -4,15 +4,18 @@
 //! reported too.
 //!
 //! Features change only which passes culling keeps, so the stages before culling run once,
-//! and each scene runs culling alone: the stages after it report nothing a scene can
-//! change. Scenes under which every `when:` comes out the same cull the same passes, so
-//! only the first of them is checked. A graph without conditions costs one compile.
+//! and each scene runs the part of culling that decides whether the output is still
+//! written: the stages after it report nothing a scene can change. Scenes under which
+//! every `when:` comes out the same cull the same passes, so only the first of them is
+//! checked. A graph without conditions costs one compile.
 //!
 //! Which scenes agree is read from each distinct condition's truth table over the 128
 //! scenes, built once with bitwise operations: evaluating every pass's `when:` for every
 //! scene cost as much as a compile on a graph of 20,000 conditional passes.
 
-use super::{CompileOptions, LimitsProfile, StageTimes, back, cull_for_scene, front};
+use super::{
+    CompileOptions, LimitsProfile, StageTimes, back, check_output_for_scene, cull_for_scene, front,
+};
 use crate::desc::GraphDesc;
 use crate::diagnostic::Diagnostics;
 use crate::features::{Condition, SceneFeature, SceneFeatures};
@@ -50,7 +53,7 @@ pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &
         }
         let features = scene(mask);
         let mut scene_diags = Diagnostics::default();
-        cull_for_scene(&front, features, &mut scene_diags, times);
+        check_output_for_scene(&front, features, &mut scene_diags);
         for mut d in scene_diags.items.into_iter().filter(|d| d.is_error()) {
             if !seen.insert((d.code, d.message.clone())) {
                 continue;
