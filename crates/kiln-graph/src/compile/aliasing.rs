@@ -33,6 +33,8 @@ pub struct Aliasing {
     pub physical_bytes: u64,
 }
 
+// A stage: out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
 pub fn alias(
     g: &ResolvedGraph,
     sizes: &[ResourceSize],

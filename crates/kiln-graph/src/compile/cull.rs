@@ -100,6 +100,8 @@ pub fn output_survives(
         .is_some_and(|out| dg.users.of(out).writers().any(|w| alive[w.index()]))
 }
 
+// A stage: out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
 pub fn cull(
     g: &ResolvedGraph,
     dg: &DepGraph,

@@ -122,6 +122,8 @@ pub struct DepGraph {
     pub topo: Option<Vec<PassIndex>>,
 }
 
+// A stage: out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
 pub fn build(g: &ResolvedGraph, diags: &mut Diagnostics) -> DepGraph {
     let n = g.pass_count();
     let users = Users::new(g);

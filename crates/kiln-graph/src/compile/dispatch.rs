@@ -11,6 +11,8 @@ use wgpu_types::Limits;
 
 /// Each pass's dispatch, by declaration index; `None` where the pass gives none (or it
 /// was refused, with a diagnostic).
+// A stage: out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
 pub fn resolve(
     g: &ResolvedGraph,
     sizes: &[Option<ResourceSize>],

@@ -69,6 +69,8 @@ pub fn full_mip_count(width: u32, height: u32) -> u32 {
 /// A `SameAs` size needs its target's first, so each resource's chain of `SameAs` links is
 /// followed to its end and sized back from there, without recursion: a chain may be as
 /// long as the file, and names are looked up in a table, not by scanning.
+// A stage: out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
 pub fn resolve_sizes(
     g: &ResolvedGraph,
     width: u32,

@@ -6,6 +6,8 @@ pub use crate::plan::outcome::Lifetime;
 
 /// `None` for resources no kept pass uses; `dropped` (sorted) reads are no use. Imported and history resources live for the
 /// whole frame: their contents exist before the first pass and after the last.
+// A stage: out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
 pub fn lifetimes(
     g: &ResolvedGraph,
     order: &[PassIndex],

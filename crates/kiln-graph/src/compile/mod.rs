@@ -311,6 +311,8 @@ fn back(
 }
 
 #[allow(clippy::too_many_arguments)]
+// A stage: out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
 fn assemble(
     g: &resolve::ResolvedGraph,
     options: &CompileOptions,

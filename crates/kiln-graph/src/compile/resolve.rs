@@ -89,6 +89,8 @@ impl<'d> ResolvedGraph<'d> {
     }
 }
 
+// A stage: out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
 pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGraph<'d> {
     let mut resource_ids: FxHashMap<&str, ResourceId> = FxHashMap::default();
     resource_ids.reserve(desc.resources.len());

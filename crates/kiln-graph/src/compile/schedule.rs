@@ -19,6 +19,8 @@ pub struct Schedule {
 /// `bytes[r]` is the aligned size of transient resource `r`, or 0 for resources that never
 /// share memory. `plan_peak` measures an order the way the plan will: the most transient
 /// bytes alive at once under that order's lifetimes.
+// A stage: out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
 pub fn schedule(
     g: &ResolvedGraph,
     dg: &DepGraph,

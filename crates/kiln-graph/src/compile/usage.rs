@@ -57,6 +57,8 @@ pub struct UsageResult {
     pub transient_attachment: Vec<bool>,
 }
 
+// A stage: out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
 pub fn derive(
     g: &ResolvedGraph,
     order: &[PassIndex],

@@ -12,6 +12,8 @@ use wgpu_types::{
     Limits, TextureFormat, TextureFormatFeatureFlags, TextureSampleType, TextureUsages,
 };
 
+// A stage: out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
 pub fn validate(
     g: &ResolvedGraph,
     sizes: &[Option<ResourceSize>],
