@@ -33,16 +33,18 @@ enum Removed {
 /// consumers, with the optional reads that this drops (unsorted) and why each pass went.
 /// Everything else culling does keeps or removes passes that write nothing the output
 /// needs, so whether the output is still written is known here.
+struct Survivors {
+    alive: Vec<bool>,
+    dropped: Vec<(PassIndex, ResourceId)>,
+    removed: Vec<Option<Removed>>,
+}
+
 fn survivors(
     g: &ResolvedGraph,
     dg: &DepGraph,
     topo: &[PassIndex],
     features: SceneFeatures,
-) -> (
-    Vec<bool>,
-    Vec<(PassIndex, ResourceId)>,
-    Vec<Option<Removed>>,
-) {
+) -> Survivors {
     let n = g.pass_count();
     let mut alive = vec![true; n];
     let mut removed: Vec<Option<Removed>> = vec![None; n];
@@ -83,7 +85,11 @@ fn survivors(
             }
         }
     }
-    (alive, dropped, removed)
+    Survivors {
+        alive,
+        dropped,
+        removed,
+    }
 }
 
 /// Whether a pass that writes the output survives culling for `features`: what
@@ -95,7 +101,7 @@ pub fn output_survives(
     topo: &[PassIndex],
     features: SceneFeatures,
 ) -> bool {
-    let (alive, _, _) = survivors(g, dg, topo, features);
+    let alive = survivors(g, dg, topo, features).alive;
     g.output
         .is_some_and(|out| dg.users.of(out).writers().any(|w| alive[w.index()]))
 }
@@ -109,7 +115,11 @@ pub fn cull(
     features: SceneFeatures,
 ) -> CullResult {
     let n = g.pass_count();
-    let (mut alive, mut dropped, removed) = survivors(g, dg, topo, features);
+    let Survivors {
+        mut alive,
+        mut dropped,
+        removed,
+    } = survivors(g, dg, topo, features);
     let mut reason: Vec<Option<(&'static str, String)>> = removed
         .iter()
         .enumerate()
