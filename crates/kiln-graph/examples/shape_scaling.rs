@@ -19,15 +19,16 @@ fn median(mut samples: Vec<f64>) -> f64 {
     samples[samples.len() / 2]
 }
 
-/// Median seconds of the whole compile and of each stage, and the plan's edge count.
-fn measure(
-    desc: &kiln_graph::desc::GraphDesc,
-    runs: usize,
-) -> (f64, Vec<(&'static str, f64)>, usize) {
+/// Median seconds of the whole compile and of each stage.
+type Medians = (f64, Vec<(&'static str, f64)>);
+
+/// [`Medians`], the plan's edge count and its heap / lower bound.
+fn measure(desc: &kiln_graph::desc::GraphDesc, runs: usize) -> (Medians, usize, f64) {
     let options = CompileOptions::default();
     let mut totals = Vec::new();
     let mut stages: Vec<(&'static str, Vec<f64>)> = Vec::new();
     let mut edges = 0;
+    let mut heap_ratio = 1.0;
     for _ in 0..runs {
         let mut times = StageTimes::default();
         let start = Instant::now();
@@ -35,6 +36,7 @@ fn measure(
             .expect("compiles");
         totals.push(start.elapsed().as_secs_f64());
         edges = plan.stats.dependency_edges;
+        heap_ratio = plan.memory.heap_bytes as f64 / plan.memory.lower_bound_bytes.max(1) as f64;
         drop(std::hint::black_box(plan));
         for (i, (name, t)) in times.0.iter().enumerate() {
             if stages.len() <= i {
@@ -44,7 +46,7 @@ fn measure(
         }
     }
     let stages = stages.into_iter().map(|(n, s)| (n, median(s))).collect();
-    (median(totals), stages, edges)
+    ((median(totals), stages), edges, heap_ratio)
 }
 
 fn validate_median(desc: &kiln_graph::desc::GraphDesc, runs: usize) -> f64 {
@@ -113,17 +115,17 @@ fn main() {
             let mut diags = Diagnostics::default();
             let desc = kiln_graph::parse_graph_text("s.graph.ron", &text, &mut sources, &mut diags)
                 .expect("parses");
-            let (total, stages, edges) = measure(&desc, runs);
+            let ((total, stages), edges, heap_ratio) = measure(&desc, runs);
             let validate = validate_median(&desc, runs.min(3));
             let work = if quadratic {
                 (n + edges) as f64
             } else {
                 n as f64
             };
-            points.push((n, work, total, stages, validate));
+            points.push((n, work, total, stages, validate, heap_ratio));
         }
         println!("{name}:");
-        for (k, (n, _, total, stages, validate)) in points.iter().enumerate() {
+        for (k, (n, _, total, stages, validate, heap_ratio)) in points.iter().enumerate() {
             let exponent = |now: f64, then: f64| {
                 if k == 0 {
                     String::from("    ")
@@ -133,7 +135,7 @@ fn main() {
                 }
             };
             println!(
-                "  {n:>7} passes: compile {:>9.2} ms (exponent {}), validate {:.2}x one compile",
+                "  {n:>7} passes: compile {:>9.2} ms (exponent {}), validate {:.2}x one compile, heap / lower bound {heap_ratio:.4}",
                 total * 1e3,
                 exponent(*total, points[k.saturating_sub(1)].2),
                 validate / total,

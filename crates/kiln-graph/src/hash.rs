@@ -39,7 +39,18 @@ impl Hasher for FxHasher {
     }
 
     fn finish(&self) -> u64 {
-        self.0
+        // The multiply mixes each word into the high bits only: the low bits of the
+        // product depend on the low bits of the input alone. Hash tables pick the bucket
+        // from the low bits, so names that differ past their first bytes (`r10234_0`,
+        // `r10235_0`) would share buckets and every lookup would walk their cluster:
+        // resolving 100,000 such names cost 1.35 in the exponent. MurmurHash3's final
+        // mix spreads every bit over all of them.
+        let mut x = self.0;
+        x ^= x >> 33;
+        x = x.wrapping_mul(0xff51_afd7_ed55_8ccd);
+        x ^= x >> 33;
+        x = x.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
+        x ^ (x >> 33)
     }
 }
 
@@ -51,3 +62,33 @@ impl FxHasher {
 
 pub type FxHashMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
 pub type FxHashSet<K> = HashSet<K, BuildHasherDefault<FxHasher>>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::hash::{BuildHasher, BuildHasherDefault};
+
+    /// Names of one pattern, as generated graphs have them, must fill a table's buckets
+    /// about as a random hash would (63% of them for as many names as buckets); the
+    /// buckets come from the hash's low bits.
+    #[test]
+    fn names_that_differ_past_their_first_bytes_spread_over_buckets() {
+        let build = BuildHasherDefault::<FxHasher>::default();
+        let buckets = 1usize << 14;
+        for pattern in [
+            |i: usize| format!("r{i:05}_0"),
+            |i: usize| format!("pass_{i}"),
+        ] {
+            let mut used = vec![false; buckets];
+            for i in 0..buckets {
+                used[build.hash_one(pattern(i).as_str()) as usize & (buckets - 1)] = true;
+            }
+            let filled = used.iter().filter(|u| **u).count() as f64 / buckets as f64;
+            assert!(
+                filled > 0.55,
+                "{:?}: {filled:.3} of the buckets used",
+                pattern(0)
+            );
+        }
+    }
+}

@@ -476,7 +476,8 @@ mod tests {
     fn no_mix_leaves_the_plain_graphs_unchanged() {
         // Mix::NONE draws nothing extra from the generator, so the seeds that the tests and
         // benchmarks use give the graphs they gave before mixes existed (the hash was taken
-        // from that generator, which had no `Mix`).
+        // from that generator, which had no `Mix`: 15567720485243240743 before `finish`
+        // gained its final mix).
         let text = synth_graph(&SynthOptions {
             passes: 3000,
             seed: 7,
@@ -487,7 +488,7 @@ mod tests {
         .text();
         let mut h = crate::hash::FxHasher::default();
         std::hash::Hasher::write(&mut h, text.as_bytes());
-        assert_eq!(std::hash::Hasher::finish(&h), 15567720485243240743);
+        assert_eq!(std::hash::Hasher::finish(&h), 15_091_531_788_339_290_558);
     }
 
     #[test]

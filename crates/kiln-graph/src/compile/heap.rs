@@ -9,6 +9,7 @@
 //! `heap_sweep.rs` places them instead, in O(n log n).
 
 use super::lifetimes::Lifetime;
+use std::cmp::Reverse;
 
 /// Heap offsets and sizes are multiples of this.
 pub const HEAP_ALIGNMENT: u64 = 64 * 1024;
@@ -56,6 +57,10 @@ type SortKey = fn(&HeapItem) -> (u64, u64);
 const BEST_FIT_PAIRS_PER_ITEM: u64 = 64;
 const BEST_FIT_FLOOR: u64 = 1 << 20;
 
+/// Up to this many items, placement tries several orders and the sweep, and keeps the
+/// smallest heap.
+const FEW_ITEMS: usize = 4096;
+
 fn best_fit_budget(items: usize) -> u64 {
     BEST_FIT_FLOOR.max(BEST_FIT_PAIRS_PER_ITEM * items as u64)
 }
@@ -66,8 +71,11 @@ pub fn place(items: &[HeapItem]) -> (Vec<u64>, u64) {
         return super::heap_sweep::place(items);
     }
     let (offsets, heap) = best_fit(items);
-    // The sweep is cheap; where best fit misses the lower bound it sometimes does better.
-    if heap > lower_bound(items) {
+    // Where best fit misses the lower bound the sweep sometimes does better, on graphs of
+    // a few hundred passes. Past `FEW_ITEMS` it is not tried: on the large graphs measured
+    // it never won, and trying it made placement cost grow faster than the items (it
+    // runs once best fit starts to miss the bound, which large graphs do more often).
+    if items.len() <= FEW_ITEMS && heap > lower_bound(items) {
         let sweep = super::heap_sweep::place(items);
         if sweep.1 < heap {
             return sweep;
@@ -112,7 +120,7 @@ fn best_fit_work(items: &[HeapItem]) -> u64 {
 fn best_fit(items: &[HeapItem]) -> (Vec<u64>, u64) {
     // Trying several orders costs a few passes over the items; past a few thousand items
     // one order is kept so compile time stays linear in practice.
-    let orders: &[SortKey] = if items.len() <= 4096 {
+    let orders: &[SortKey] = if items.len() <= FEW_ITEMS {
         &[
             |i| (i.bytes, u64::from(i.life.last - i.life.first)),
             |i| {
@@ -135,13 +143,10 @@ fn best_fit(items: &[HeapItem]) -> (Vec<u64>, u64) {
         if best.as_ref().is_some_and(|b| b.1 == bound) {
             break;
         }
+        // Larger keys first, then earlier first steps, then input order: every key is
+        // distinct, so an unstable sort gives the one order.
         let mut idx: Vec<usize> = (0..items.len()).collect();
-        idx.sort_by(|&a, &b| {
-            key(&items[b])
-                .cmp(&key(&items[a]))
-                .then(items[a].life.first.cmp(&items[b].life.first))
-                .then(a.cmp(&b))
-        });
+        idx.sort_unstable_by_key(|&a| (Reverse(key(&items[a])), items[a].life.first, a));
         let placed = place_in_order(items, &idx, &index);
         if best.as_ref().is_none_or(|b| placed.1 < b.1) {
             best = Some(placed);
