@@ -7,10 +7,11 @@
 # Usage (from the repository root, after
 # `cargo build --release -p kiln-graph --examples`):
 #   crates/kiln-graph/benches/stage_instructions.sh CASE SIZE...
+# (KILN_EXAMPLES names another folder of the built examples.)
 # CASE is a `kiln_graph::shapes` name (`chain 1000 10000`) or `synthetic_MIX` with MIX one
 # of `kiln_graph::synthetic::Mix::NAMES` or `none` (`synthetic_all 1000 10000`).
 set -euo pipefail
-bin=target/release/examples
+bin=${KILN_EXAMPLES:-target/release/examples}
 case=$1
 shift
 dir=$(mktemp -d)

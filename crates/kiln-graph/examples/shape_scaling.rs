@@ -3,10 +3,11 @@
 //! with the fitted exponent of each stage between consecutive sizes, and validate against
 //! one compile: `cargo run --release -p kiln-graph --example shape_scaling [-- RUNS [NAME]]`.
 //!
-//! Times are medians of RUNS compiles (default 5), so one slow run on a shared machine does
-//! not move them. Writers × readers grows in edges as the square of its passes, so it is
-//! measured at 600, 2,000 and 6,000 passes and its exponent is in passes plus edges; the
-//! others at 1,000, 10,000 and 100,000 passes.
+//! Times are medians of RUNS compiles (default 5; three times as many up to 10,000 passes),
+//! after one to warm up, so one slow run on a shared machine does not move them. Writers ×
+//! readers grows in edges as the square of its passes, so it is measured at 600, 2,000 and
+//! 6,000 passes and its exponent is in passes plus edges; the others at 1,000, 10,000 and
+//! 100,000 passes.
 
 use kiln_graph::compile::{StageTimes, compile_timed};
 use kiln_graph::shapes::{Shape, shape_graph};
@@ -29,6 +30,12 @@ fn measure(desc: &kiln_graph::desc::GraphDesc, runs: usize) -> (Medians, usize, 
     let mut stages: Vec<(&'static str, Vec<f64>)> = Vec::new();
     let mut edges = 0;
     let mut heap_ratio = 1.0;
+    compile_timed(
+        desc,
+        &options,
+        &mut Diagnostics::default(),
+        &mut StageTimes::default(),
+    );
     for _ in 0..runs {
         let mut times = StageTimes::default();
         let start = Instant::now();
@@ -115,8 +122,11 @@ fn main() {
             let mut diags = Diagnostics::default();
             let desc = kiln_graph::parse_graph_text("s.graph.ron", &text, &mut sources, &mut diags)
                 .expect("parses");
+            // Small graphs compile in milliseconds, where a shared machine's noise is
+            // largest: three times the runs.
+            let runs = if n <= 10_000 { 3 * runs } else { runs };
             let ((total, stages), edges, heap_ratio) = measure(&desc, runs);
-            let validate = validate_median(&desc, runs.min(3));
+            let validate = validate_median(&desc, runs);
             let work = if quadratic {
                 (n + edges) as f64
             } else {
