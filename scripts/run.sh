@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job: validate every shipped graph, print the plan of the default graph, and render
-# the minimal graph on the courtyard scene to frame.png (on the GPU, or on Mesa's software
+# it, forward_plus, on the courtyard scene to frame.png (on the GPU, or on Mesa's software
 # Vulkan driver when there is none).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,4 +17,4 @@ mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
 cargo build --release --locked -p kiln-cli
 ./target/release/kiln validate graphs/
 ./target/release/kiln compile graphs/forward_plus.graph.ron --size 1920x1080
-./target/release/kiln render graphs/minimal.graph.ron assets/scenes/courtyard.scene.ron -o frame.png --size 1280x720 --frames 3 "$@"
+./target/release/kiln render graphs/forward_plus.graph.ron assets/scenes/courtyard.scene.ron -o frame.png --size 1280x720 --frames 3 "$@"
