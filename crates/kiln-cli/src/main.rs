@@ -93,7 +93,8 @@ enum Command {
 
 #[derive(clap::Args)]
 struct Common {
-    /// Device limits to check sizes against.
+    /// The device to check against: every device's defaults, the downlevel ones, or this
+    /// machine's GPU (`adapter`: its limits, features and format table).
     #[arg(long, value_enum, default_value = "default")]
     limits: LimitsArg,
     /// Fail on warnings too.
@@ -164,6 +165,8 @@ enum SummaryFormat {
 enum LimitsArg {
     Default,
     Downlevel,
+    /// The limits, features and format table of the GPU `kiln render` would use here.
+    Adapter,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -198,12 +201,18 @@ impl From<DiagFormatArg> for DiagnosticFormat {
     }
 }
 
-impl From<LimitsArg> for LimitsProfile {
-    fn from(l: LimitsArg) -> Self {
-        match l {
+impl LimitsArg {
+    /// The profile to compile against; `adapter` opens the GPU to read it.
+    fn profile(self) -> Result<LimitsProfile, String> {
+        Ok(match self {
             LimitsArg::Default => LimitsProfile::Default,
             LimitsArg::Downlevel => LimitsProfile::Downlevel,
-        }
+            LimitsArg::Adapter => {
+                let gpu = kiln_render::Gpu::headless()
+                    .map_err(|e| format!("--limits adapter needs a GPU adapter: {e}"))?;
+                LimitsProfile::Adapter(std::sync::Arc::new(gpu.profile()))
+            }
+        })
     }
 }
 
@@ -236,11 +245,18 @@ fn main() -> ExitCode {
                 },
                 None => features,
             };
+            let limits = match common.limits.profile() {
+                Ok(l) => l,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
             let options = CompileOptions {
                 width: size.0,
                 height: size.1,
                 features,
-                limits: common.limits.into(),
+                limits,
                 schedule: match schedule {
                     ScheduleArg::Declaration => ScheduleStrategy::Declaration,
                     ScheduleArg::MinMemory => ScheduleStrategy::MinMemory,
@@ -320,6 +336,13 @@ fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> Exi
             return ExitCode::from(2);
         }
     };
+    let limits = match common.limits.profile() {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
     let mut sources = Sources::new();
     let mut all = Diagnostics::default();
     let mut io_error = false;
@@ -332,7 +355,7 @@ fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> Exi
         if let Some(desc) =
             load_graph_with(file, &mut FsLoader, &load_options, &mut sources, &mut diags)
         {
-            validate_for_all_scenes(&desc, common.limits.into(), &mut diags);
+            validate_for_all_scenes(&desc, limits.clone(), &mut diags);
             let folder = common.shader_folder(file);
             let library = libraries
                 .entry(folder.clone())

@@ -452,3 +452,34 @@ fn a_problem_in_a_file_several_graphs_extend_is_reported_once() {
     );
     assert_eq!(missing[0]["line"], 2);
 }
+
+#[test]
+fn limits_adapter_holds_a_graph_to_this_machine_s_gpu() {
+    // 12,000 texels wide: past `Limits::default()`'s 8,192, within lavapipe's 16,384.
+    let graph = scratch(
+        "wide.graph.ron",
+        br#"Graph(name: "wide", output: "wide", resources: {
+            "wide": Texture(format: Rgba8Unorm, size: Fixed(12000, 16)),
+        }, passes: [
+            Pass(name: "draw", kind: "fullscreen", shader: "d.wgsl", writes: {"wide": Color(DontCare)}),
+        ])"#,
+    );
+    let default = kiln(&["compile", graph.to_str().unwrap()]);
+    assert_eq!(code(&default), 1, "{}", stderr(&default));
+    let adapter = kiln(&[
+        "compile",
+        graph.to_str().unwrap(),
+        "--limits",
+        "adapter",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&adapter), 0, "{}", stderr(&adapter));
+    assert!(
+        stdout(&adapter).contains(r#""limits": "adapter""#),
+        "{}",
+        stdout(&adapter)
+    );
+    let shipped = kiln(&["validate", "--limits", "adapter", "graphs/"]);
+    assert_eq!(code(&shipped), 0, "{}", stderr(&shipped));
+}

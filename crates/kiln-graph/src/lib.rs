@@ -4,6 +4,7 @@ pub mod compile;
 pub mod compose;
 pub mod contained_read;
 pub mod desc;
+pub mod device_profile;
 pub mod diagnostic;
 pub mod features;
 pub mod formats;

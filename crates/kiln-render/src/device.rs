@@ -109,6 +109,23 @@ impl Gpu {
         })
     }
 
+    /// What this device accepts, for compiling against it (`--limits adapter`): its limits,
+    /// its features, and each format's features as wgpu validates them on it. The device
+    /// does not ask for adapter-specific format features, so wgpu holds it to the formats'
+    /// guaranteed features under the device's features, and so does the profile.
+    pub fn profile(&self) -> kiln_graph::device_profile::AdapterProfile {
+        let features = self.device.features();
+        kiln_graph::device_profile::AdapterProfile {
+            name: self.describe(),
+            limits: self.device.limits(),
+            features,
+            formats: kiln_graph::formats::FORMATS
+                .iter()
+                .map(|&f| (f, f.guaranteed_format_features(features)))
+                .collect(),
+        }
+    }
+
     /// "llvmpipe (Vulkan, Cpu)".
     pub fn describe(&self) -> String {
         format!(

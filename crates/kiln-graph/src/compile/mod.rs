@@ -31,26 +31,51 @@ use wgpu_types::Limits;
 /// Buffers in the arena are aligned like storage-buffer binding offsets.
 pub const ARENA_ALIGNMENT: u64 = 256;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum LimitsProfile {
     /// wgpu's `Limits::default()`.
     Default,
     /// wgpu's `Limits::downlevel_defaults()`.
     Downlevel,
+    /// One device's own limits, features and format table (`kiln validate --limits adapter`).
+    Adapter(std::sync::Arc<crate::device_profile::AdapterProfile>),
 }
 
 impl LimitsProfile {
-    pub fn limits(self) -> Limits {
+    pub fn limits(&self) -> Limits {
         match self {
             LimitsProfile::Default => Limits::default(),
             LimitsProfile::Downlevel => Limits::downlevel_defaults(),
+            LimitsProfile::Adapter(a) => a.limits.clone(),
         }
     }
 
-    pub fn name(self) -> &'static str {
+    pub fn name(&self) -> &'static str {
         match self {
             LimitsProfile::Default => "default",
             LimitsProfile::Downlevel => "downlevel",
+            LimitsProfile::Adapter(_) => "adapter",
+        }
+    }
+
+    /// The optional device features plans may use: none but on a given adapter.
+    pub fn features(&self) -> wgpu_types::Features {
+        match self {
+            LimitsProfile::Adapter(a) => a.features,
+            _ => wgpu_types::Features::empty(),
+        }
+    }
+
+    /// What `format` supports under this profile: on any device, what wgpu guarantees with
+    /// no optional feature, which the `default` and `downlevel` profiles share; on an
+    /// adapter, what that device reports.
+    pub fn format_features(
+        &self,
+        format: wgpu_types::TextureFormat,
+    ) -> wgpu_types::TextureFormatFeatures {
+        match self {
+            LimitsProfile::Adapter(a) => a.format_features(format),
+            _ => format.guaranteed_format_features(wgpu_types::Features::empty()),
         }
     }
 }
@@ -140,7 +165,7 @@ pub(crate) fn front<'d>(
         extent::resolve_sizes(&g, options.width, options.height, &limits, diags)
     });
     let params = times.run("validate", || {
-        validate::validate(&g, &sizes, &limits, diags)
+        validate::validate(&g, &sizes, &limits, &options.limits, diags)
     });
     let dispatches = times.run("dispatch", || dispatch::resolve(&g, &sizes, &limits, diags));
     let dg = times.run("dependencies", || deps::build(&g, diags));

@@ -2,10 +2,11 @@
 //! checked at compile time so that a plan that compiles is one wgpu accepts. The rules are
 //! read from wgpu-types' own format table (`guaranteed_format_features`), as wgpu-core
 //! reads them in `create_texture` and in resolve-target validation, not from a list of
-//! formats kept here:
+//! formats kept here; under `--limits adapter`, from the table of one device instead
+//! ([`crate::device_profile`]):
 //!
 //! - a format that needs a device feature (`Rgba16Unorm`, `R64Uint`, `Depth32FloatStencil8`)
-//!   is refused, as plans assume none;
+//!   is refused, as plans assume none (on an adapter: unless the device has it);
 //! - a depth or stencil format is 2D only (`slices` makes a texture 3D);
 //! - a multisampled texture needs a format whose features allow that sample count, and a
 //!   pass that renders to it;
@@ -15,21 +16,21 @@
 //! Usages are the union over every declared pass, like the other checks before culling, so
 //! a graph is held to them for every scene.
 
+use super::LimitsProfile;
 use super::extent::ResourceSize;
 use super::resolve::ResolvedGraph;
 use super::usage::usage_of;
 use crate::desc::{Access, ResourceKind};
 use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::formats::format_name;
-use wgpu_types::{Features, TextureFormat, TextureFormatFeatureFlags, TextureUsages};
+use wgpu_types::{TextureFormatFeatureFlags, TextureUsages};
 
-/// The format's features on any device: no optional features are assumed, so the rules
-/// hold for the `default` and the `downlevel` profile alike.
-fn features_of(format: TextureFormat) -> wgpu_types::TextureFormatFeatures {
-    format.guaranteed_format_features(Features::empty())
-}
-
-pub fn check(g: &ResolvedGraph, sizes: &[Option<ResourceSize>], diags: &mut Diagnostics) {
+pub fn check(
+    g: &ResolvedGraph,
+    sizes: &[Option<ResourceSize>],
+    profile: &LimitsProfile,
+    diags: &mut Diagnostics,
+) {
     let mut usages = vec![TextureUsages::empty(); g.resource_count()];
     for pass in &g.passes {
         for a in &pass.accesses {
@@ -45,14 +46,17 @@ pub fn check(g: &ResolvedGraph, sizes: &[Option<ResourceSize>], diags: &mut Diag
         let format = size.format;
         let fname = format_name(format);
         let name = &res.name.value;
-        let features = features_of(format);
+        let features = profile.format_features(format);
         let needs = format.required_features();
-        if !needs.is_empty() {
+        if !profile.features().contains(needs) {
             diags.push(
                 Diagnostic::error(
                     "format-feature",
                     t.format.span,
-                    format!("`{name}` is `{fname}`, which needs the device feature {needs:?}; plans assume no optional features"),
+                    match profile {
+                        LimitsProfile::Adapter(a) => format!("`{name}` is `{fname}`, which needs the device feature {needs:?}, and {} lacks it", a.name),
+                        _ => format!("`{name}` is `{fname}`, which needs the device feature {needs:?}; plans assume no optional features"),
+                    },
                 )
                 .with_hint("use a format every device has, e.g. Rgba16Float instead of Rgba16Unorm, Depth32Float instead of Depth32FloatStencil8"),
             );
@@ -123,7 +127,7 @@ pub fn check(g: &ResolvedGraph, sizes: &[Option<ResourceSize>], diags: &mut Diag
             let Some(ResourceSize::Texture(size)) = sizes[a.resource.index()] else {
                 continue;
             };
-            let flags = features_of(size.format).flags;
+            let flags = profile.format_features(size.format).flags;
             if !flags.contains(TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE) {
                 let fname = format_name(size.format);
                 diags.push(
@@ -146,6 +150,11 @@ pub fn check(g: &ResolvedGraph, sizes: &[Option<ResourceSize>], diags: &mut Diag
 #[cfg(test)]
 mod tests {
     use super::*;
+    use wgpu_types::TextureFormat;
+
+    fn features_of(format: TextureFormat) -> wgpu_types::TextureFormatFeatures {
+        LimitsProfile::Default.format_features(format)
+    }
 
     #[test]
     fn the_table_says_what_wgpu_refuses() {

@@ -18,14 +18,15 @@ pub fn validate(
     g: &ResolvedGraph,
     sizes: &[Option<ResourceSize>],
     limits: &Limits,
+    profile: &super::LimitsProfile,
     diags: &mut Diagnostics,
 ) -> Vec<Vec<(String, ParamValue)>> {
     let mut params = Vec::with_capacity(g.pass_count());
-    super::texture_rules::check(g, sizes, diags);
+    super::texture_rules::check(g, sizes, profile, diags);
     for (i, pass) in g.passes.iter().enumerate() {
         let desc = &g.desc.passes[i];
         for a in &pass.accesses {
-            check_access(g, a, sizes, diags);
+            check_access(g, a, sizes, profile, diags);
         }
         let Some(kind) = pass.kind else {
             params.push(Vec::new());
@@ -75,6 +76,7 @@ fn check_access(
     g: &ResolvedGraph,
     a: &PassAccess,
     sizes: &[Option<ResourceSize>],
+    profile: &super::LimitsProfile,
     diags: &mut Diagnostics,
 ) {
     let Some(t) = format_of(sizes, a) else { return };
@@ -85,7 +87,12 @@ fn check_access(
     if matches!(a.access, Access::CopySrc | Access::CopyDst) {
         return;
     }
-    let features = format.guaranteed_format_features(wgpu_types::Features::empty());
+    // A format whose device feature is missing is reported once, by the texture rules;
+    // the table then describes the format with the feature, so nothing more follows from it.
+    if !profile.features().contains(format.required_features()) {
+        return;
+    }
+    let features = profile.format_features(format);
     let fname = crate::formats::format_name(format);
     let err =
         |code, msg: String| Diagnostic::error(code, a.span, msg).with_label(decl, "declared here");
