@@ -5,11 +5,15 @@
 //! CPU's share of a frame does not count. Each light count is measured both ways in the same
 //! run, so the two medians make a ratio on one machine state.
 
+#[path = "../tests/support/shading_graph.rs"]
+mod shading_graph;
+
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use kiln_graph::{CompileOptions, Diagnostics, Sources, compile, parse_graph_text};
 use kiln_render::generic::GenericShaders;
 use kiln_render::scene_gpu::GpuScene;
 use kiln_render::{Executor, ExecutorInputs, FrameView, Gpu, kinds};
+use shading_graph::shading_graph;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -18,32 +22,6 @@ const COUNTS: [usize; 4] = [16, 64, 256, 1024];
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn graph(culled: bool) -> String {
-    let (cull, read, slot) = if culled {
-        (
-            r#"Pass(name: "light_cull", kind: "compute", shader: "tiled_lights.wgsl", entry: "main",
-             reads: {"depth": Sampled(Depth)}, writes: {"light_grid": StorageWrite},
-             params: {"max_lights_per_tile": 254}, dispatch: PerTile("depth", 16)),"#,
-            r#", "light_grid": Optional(StorageRead)"#,
-            r#""light_grid": "light_grid""#,
-        )
-    } else {
-        ("", "", "")
-    };
-    format!(
-        r#"Graph(name: "shade", output: "hdr", resources: {{
-        "depth": Texture(format: Depth32Float, size: Output),
-        "light_grid": Buffer(size: PerTile(tile: 16, bytes_per_tile: 512)),
-        "hdr": Texture(format: Rgba16Float, size: Output),
-    }}, passes: [
-        Pass(name: "prepass", kind: "depth_prepass", writes: {{"depth": Depth(Clear(0.0))}}),
-        {cull}
-        Pass(name: "forward", kind: "forward_pbr", reads: {{"depth": DepthReadOnly{read}}},
-             writes: {{"hdr": Color(Clear((0.0, 0.0, 0.0, 1.0)))}}, slots: {{{slot}}}),
-    ])"#
-    )
 }
 
 /// A 40 m floor with a grid of boxes under `count` point lights of 3 m reach, spread evenly.
@@ -87,8 +65,13 @@ fn executor(
 ) -> Executor {
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
-    let desc = parse_graph_text("shade.graph.ron", &graph(culled), &mut sources, &mut diags)
-        .expect("graph");
+    let desc = parse_graph_text(
+        "shade.graph.ron",
+        &shading_graph(culled),
+        &mut sources,
+        &mut diags,
+    )
+    .expect("graph");
     let options = CompileOptions {
         width: SIZE.0,
         height: SIZE.1,

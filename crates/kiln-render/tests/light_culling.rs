@@ -5,6 +5,8 @@
 //! it, and long thin spot cones. The tests also measure how many listed lights light
 //! nothing in their tile, and show that an overfull tile is counted, never silent.
 
+#[path = "support/shading_graph.rs"]
+mod shading_graph;
 mod support;
 
 use glam::{DMat4, DVec3, DVec4};
@@ -14,6 +16,7 @@ use kiln_render::readback::read_texture;
 use kiln_render::scene_gpu::GpuScene;
 use kiln_scene::light::LightKind;
 use kiln_scene::scene::Scene;
+use shading_graph::shading_graph;
 use support::{courtyard_text, executor_reading, gpu, scene_from_text};
 
 const SIZE: (u32, u32) = (320, 180);
@@ -357,36 +360,6 @@ fn an_overfull_tile_is_counted_and_keeps_the_lowest_numbered_lights() {
         );
     }
     assert_eq!(overflow.dropped, dropped);
-}
-
-/// The forward pass over the prepass's depth, shading the tiles' lights (`culled`) or every
-/// light.
-fn shading_graph(culled: bool) -> String {
-    let (cull, grid_read, grid_slot) = if culled {
-        (
-            r#"Pass(name: "light_cull", kind: "compute", shader: "tiled_lights.wgsl", entry: "main",
-             reads: {"depth": Sampled(Depth)}, writes: {"light_grid": StorageWrite},
-             params: {"max_lights_per_tile": 254}, dispatch: PerTile("depth", 16)),"#,
-            r#", "light_grid": Optional(StorageRead)"#,
-            r#""light_grid": "light_grid""#,
-        )
-    } else {
-        ("", "", "")
-    };
-    format!(
-        r#"Graph(name: "shade", output: "hdr", resources: {{
-        "depth": Texture(format: Depth32Float, size: Output),
-        "light_grid": Buffer(size: PerTile(tile: 16, bytes_per_tile: 512)),
-        "hdr": Texture(format: Rgba16Float, size: Output),
-    }}, passes: [
-        Pass(name: "prepass", kind: "depth_prepass", writes: {{"depth": Depth(Clear(0.0))}}),
-        {cull}
-        Pass(name: "forward", kind: "forward_pbr",
-             reads: {{"depth": DepthReadOnly{grid_read}}},
-             writes: {{"hdr": Color(Clear((0.0, 0.0, 0.0, 1.0)))}},
-             slots: {{{grid_slot}}}),
-    ])"#
-    )
 }
 
 fn shaded(scene: &Scene, culled: bool) -> Vec<u8> {

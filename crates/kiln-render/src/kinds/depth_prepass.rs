@@ -3,20 +3,10 @@
 //! With a color attachment it also writes each pixel's view-space normal, octahedrally
 //! encoded (`scene/prepass.wgsl`), for GTAO and other screen-space passes.
 
-use super::scene_common::{
-    DepthOnly, SetPipelines, check_depth_direction, depth_only_sets, draw_set, reversed_z,
-    scene_and_view,
-};
-use crate::attachments::RenderTarget;
-use crate::commands::{Command, Commands};
-use crate::pass::{CreateContext, FrameContext, PassImpl, RecordContext};
+use super::scene_common::{DepthOnly, depth_only_sets, reversed_z};
+use super::scene_draw::SceneDraw;
+use crate::pass::{CreateContext, PassImpl};
 use kiln_graph::plan::PlannedPass;
-
-struct DepthPrepass {
-    sets: Vec<SetPipelines>,
-    reversed_z: bool,
-    target: RenderTarget,
-}
 
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
     let scene = ctx.scene.ok_or("a depth prepass needs a scene")?;
@@ -52,37 +42,9 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             normals,
         },
     );
-    Ok(Box::new(DepthPrepass {
+    Ok(Box::new(SceneDraw {
         sets,
         reversed_z: reversed,
         target: targets,
     }))
-}
-
-impl PassImpl for DepthPrepass {
-    fn update(&mut self, _: &PlannedPass, frame: &mut FrameContext<'_>) -> Result<(), String> {
-        frame.scene()?;
-        check_depth_direction(self.reversed_z, frame.view)
-    }
-
-    fn params_changed(&mut self, _: &CreateContext<'_>, _: &PlannedPass) -> bool {
-        // A prepass has no parameters.
-        true
-    }
-
-    fn record<'a>(
-        &'a self,
-        pass: &'a PlannedPass,
-        frame: &RecordContext<'a>,
-        out: &mut Commands<'a>,
-    ) {
-        let Some((scene, view_group)) = scene_and_view(frame) else {
-            return;
-        };
-        out.begin_render(&pass.name, &self.target);
-        out.push(Command::BindGroup(0, view_group));
-        for set in &self.sets {
-            draw_set(out, scene, set, &frame.view.frustum, 0..scene.draws.len());
-        }
-    }
 }

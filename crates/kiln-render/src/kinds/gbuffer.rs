@@ -13,13 +13,10 @@
 //! With a written depth attachment the nearest surface wins; after a prepass (read-only
 //! depth) the pass tests for equality, as forward shading does.
 
-use super::scene_common::{
-    DrawSet, PipelineSpec, SetPipelines, check_depth_direction, draw_set, pipeline, reversed_z,
-    scene_and_view,
-};
+use super::scene_common::{DrawSet, PipelineSpec, SetPipelines, pipeline, reversed_z};
+use super::scene_draw::SceneDraw;
 use crate::attachments::RenderTarget;
-use crate::commands::{Command, Commands};
-use crate::pass::{CreateContext, FrameContext, PassImpl, RecordContext};
+use crate::pass::{CreateContext, PassImpl};
 use kiln_graph::plan::PlannedPass;
 
 /// The format of each color output of `scene/gbuffer.wgsl`, by location: albedo, normals,
@@ -74,12 +71,6 @@ fn in_output_order(mut targets: RenderTarget) -> Result<RenderTarget, String> {
     Ok(targets)
 }
 
-struct GBuffer {
-    sets: Vec<SetPipelines>,
-    reversed_z: bool,
-    target: RenderTarget,
-}
-
 pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn PassImpl>, String> {
     let scene = ctx.scene.ok_or("a G-buffer pass needs a scene")?;
     let device = &ctx.gpu.device;
@@ -122,37 +113,9 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
             double_sided: make(None),
         })
         .collect();
-    Ok(Box::new(GBuffer {
+    Ok(Box::new(SceneDraw {
         sets,
         reversed_z: reversed,
         target: targets,
     }))
-}
-
-impl PassImpl for GBuffer {
-    fn update(&mut self, _: &PlannedPass, frame: &mut FrameContext<'_>) -> Result<(), String> {
-        frame.scene()?;
-        check_depth_direction(self.reversed_z, frame.view)
-    }
-
-    fn params_changed(&mut self, _: &CreateContext<'_>, _: &PlannedPass) -> bool {
-        // A G-buffer pass has no parameters.
-        true
-    }
-
-    fn record<'a>(
-        &'a self,
-        pass: &'a PlannedPass,
-        frame: &RecordContext<'a>,
-        out: &mut Commands<'a>,
-    ) {
-        let Some((scene, view_group)) = scene_and_view(frame) else {
-            return;
-        };
-        out.begin_render(&pass.name, &self.target);
-        out.push(Command::BindGroup(0, view_group));
-        for set in &self.sets {
-            draw_set(out, scene, set, &frame.view.frustum, 0..scene.draws.len());
-        }
-    }
 }

@@ -11,6 +11,7 @@ pub mod gbuffer;
 mod generic_bindings;
 pub mod param;
 mod scene_common;
+mod scene_draw;
 mod shading_inputs;
 pub mod shadow_cascades;
 pub mod sky;
