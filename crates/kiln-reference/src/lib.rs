@@ -18,6 +18,8 @@
 //! - [`shadows`]: the sun's visibility by shadow rays, with a penumbra band, and the
 //!   misclassification metric.
 //! - [`hemisphere`]: stratified cosine-weighted directions.
+//! - [`fog`]: exponential height fog, its optical depth in closed form, the
+//!   Henyey–Greenstein phase and the single-scattering march of a view ray through it.
 //!
 //! Pixels follow one convention throughout: pixel (x, y) of a `width` x `height` image has
 //! its center at (x + 0.5, y + 0.5), rows from the top, and its primary ray is
@@ -29,6 +31,7 @@ pub mod brdf;
 pub mod bvh;
 pub mod camera;
 pub mod exposure;
+pub mod fog;
 pub mod hemisphere;
 pub mod irradiance;
 mod parallel;
