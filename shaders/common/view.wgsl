@@ -37,6 +37,12 @@ struct View {
     frame_index: u32,
     // How many entries of `lights` are valid.
     light_count: u32,
+    // The scene's height fog (docs/scene-format.md, `Fog(...)`): x its extinction at the
+    // base height (per metre), y the height falloff (per metre), z the base height
+    // (metres), w 1 when the scene has fog (else all 0).
+    fog: vec4<f32>,
+    // rgb: the fog's single-scattering albedo; a: unused.
+    fog_albedo: vec4<f32>,
 };
 
 // A point or spot light, 64 bytes, as the scene passes read them.

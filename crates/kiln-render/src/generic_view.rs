@@ -1,5 +1,5 @@
 //! The view group of generic passes (`@group(3)`, `shaders/common/view.wgsl`): the frame's
-//! matrices, viewport, jitter, time, sun and exposure in a uniform written every frame, and
+//! matrices, viewport, jitter, time, sun, exposure and fog in a uniform written every frame, and
 //! the scene's light list. With it a screen-space technique or a post effect is one WGSL
 //! file and one graph entry.
 
@@ -63,6 +63,12 @@ pub fn uniform(view: &ViewState, scene: Option<&GpuScene>) -> Bytes {
         view.view.frame_index as u32,
         scene.map_or(0, |s| s.light_count),
     ]);
+    match scene.and_then(|s| s.fog) {
+        Some(f) => b
+            .f32s(&[f.density, f.height_falloff, f.base_height, 1.0])
+            .f32s(&[f.albedo.x, f.albedo.y, f.albedo.z, 0.0]),
+        None => b.f32s(&[0.0; 4]).f32s(&[0.0; 4]),
+    };
     debug_assert_eq!(b.0.len(), VIEW_UNIFORM_BYTES as usize);
     b
 }

@@ -168,12 +168,14 @@ fn shaders_still_to_write_are_missing_shader_warnings() {
         assert!(!warned.iter().any(|s| s.contains("tonemap")), "{warned:?}");
         assert!(interfaces.iter().any(|i| i.pass == "tonemap"));
         if graph == "forward_plus.graph.ron" {
-            // Every generic pass but tonemap and the nine bloom passes: two GTAO passes and
-            // its upsample, light culling, two fog passes, clouds and composite.
-            assert_eq!(diags.warning_count(), 8, "{}", render(&diags, &sources));
-            assert!(!warned.iter().any(|s| s.contains("bloom")), "{warned:?}");
-            for shader in ["gtao.wgsl", "clouds.wgsl", "froxel_fog.wgsl"] {
-                assert!(warned.iter().any(|s| s.contains(shader)), "{shader}");
+            // Only the clouds' shader is still to write.
+            assert_eq!(diags.warning_count(), 1, "{}", render(&diags, &sources));
+            assert!(
+                warned.iter().any(|s| s.contains("clouds.wgsl")),
+                "{warned:?}"
+            );
+            for shipped in ["bloom", "gtao", "froxel_fog.wgsl", "composite"] {
+                assert!(!warned.iter().any(|s| s.contains(shipped)), "{warned:?}");
             }
         }
     }

@@ -105,7 +105,10 @@ mod tests {
                         continue;
                     }
                     let err = (closed - numeric).abs() / numeric.abs().max(1e-300);
-                    assert!(err < 1e-9, "k {k} dy {dir_y} D {distance}: {closed} vs {numeric}");
+                    assert!(
+                        err < 1e-9,
+                        "k {k} dy {dir_y} D {distance}: {closed} vs {numeric}"
+                    );
                 }
             }
         }

@@ -79,9 +79,7 @@ pub struct Gathered {
 impl FogScene<'_> {
     /// The fog's lights from a scene: its first directional light and its point and spot
     /// lights.
-    pub fn lights_of(
-        scene: &kiln_scene::scene::Scene,
-    ) -> (Option<Sun>, Vec<LocalLight>) {
+    pub fn lights_of(scene: &kiln_scene::scene::Scene) -> (Option<Sun>, Vec<LocalLight>) {
         use kiln_scene::light::LightKind;
         let mut sun = None;
         let mut lights = Vec::new();
@@ -134,9 +132,8 @@ impl FogScene<'_> {
                 .occluders
                 .is_none_or(|b| !b.any_hit(p, sun.to_sun, 1e-4, f64::INFINITY));
             if tau.is_finite() && seen {
-                light += sun.illuminance
-                    * (-tau).exp()
-                    * henyey_greenstein(dir.dot(sun.to_sun), self.g);
+                light +=
+                    sun.illuminance * (-tau).exp() * henyey_greenstein(dir.dot(sun.to_sun), self.g);
             }
         }
         for l in &self.lights {

@@ -123,7 +123,7 @@ impl GpuScene {
             SceneEdit::Camera => self.camera = scene_camera(scene),
             SceneEdit::Environment => self.follow_environment(gpu, scene),
             // Nothing of the volumes is on the GPU yet; only the features can change.
-            SceneEdit::Volumes => {}
+            SceneEdit::Volumes => self.fog = scene.fog,
             SceneEdit::Entities => self.follow_entities(device, queue, scene)?,
         }
         let features = scene.features();

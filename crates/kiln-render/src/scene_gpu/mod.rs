@@ -83,6 +83,8 @@ pub struct GpuScene {
     pub bounds_max: Vec3,
     pub light_count: u32,
     pub sun: Option<Sun>,
+    /// The scene's height fog, for the view group of generic passes.
+    pub fog: Option<kiln_scene::volumes::Fog>,
     /// The metered exposure: scene-linear radiance times this gives the pre-exposed values
     /// written to HDR targets. A frame's view may choose another.
     pub exposure: f32,
@@ -356,6 +358,7 @@ impl GpuScene {
             bounds_max: bounds.max,
             light_count: light_table.count,
             sun: light_table.sun,
+            fog: scene.fog,
             exposure,
             ambient,
             camera: scene_camera(scene),

@@ -91,8 +91,9 @@ fn check_view_binding(ctx: &PassContext, b: &BindingInfo, out: &mut Vec<ShaderDi
     }
 }
 
-/// `View` in common/view.wgsl: nine matrices, five vec4s and four scalars.
-pub const VIEW_UNIFORM_BYTES: u32 = 9 * 64 + 5 * 16 + 16;
+/// `View` in common/view.wgsl: nine matrices, five vec4s, four scalars and the fog's two
+/// vec4s.
+pub const VIEW_UNIFORM_BYTES: u32 = 9 * 64 + 5 * 16 + 16 + 2 * 16;
 /// `Light` in common/view.wgsl.
 pub const LIGHT_BYTES: u32 = 64;
 pub const VIEW_NAME: &str = "view";

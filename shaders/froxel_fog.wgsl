@@ -1,0 +1,140 @@
+// Froxel volumetric fog: the scene's height fog, lit by the sun and the local lights, in a
+// grid of froxels over the view (Wronski 2014, "Volumetric Fog", Assassin's Creed IV), then
+// integrated front to back with the energy-conserving step of Hillaire 2015 ("Physically
+// Based and Unified Volumetric Rendering in Frostbite"). `composite.wgsl` applies the result.
+//
+// The grid covers the screen in x and y (texel centres at the centres of the screen's
+// cells) and view distance in z: w (0 to 1) is at distance d(w) = (1 + far_m)^w - 1, the
+// same mapping as composite's `froxel_w`. Texel k of N sits at w_k = (k + 0.5) / N, where
+// composite's linear filter takes it whole, so:
+// - `froxel_light` texel k holds the fog between the camera and d(w_k), the last one up to
+//   `far_m` (where composite clamps);
+// - `froxel_media` texel k describes the segment that integration step k crosses, from
+//   d(w_(k-1)) (0 for k = 0) to d(w_k), sampled at its midpoint in w, d(k / N).
+//
+// Bindings by position (docs/shader-bindings.md): `inject` 0 `froxel_media`; `integrate`
+// 0 `froxel_media`, 1 `froxel_light`.
+
+#import common::view::{view, lights, Light}
+#import common::height_fog
+#import common::phase::henyey_greenstein
+
+struct FogParams {
+    // The far end of the grid in metres; composite's `fog_far_m`.
+    far_m: f32,
+    // Henyey–Greenstein anisotropy g of the fog's phase function (inject only).
+    anisotropy: f32,
+}
+
+@group(1) @binding(0) var<uniform> params: FogParams;
+
+// View distance of slice coordinate w.
+fn slice_distance(w: f32) -> f32 {
+    return exp2(w * log2(1.0 + params.far_m)) - 1.0;
+}
+
+// Unit world direction from the camera through screen position `uv` (0 to 1, rows down).
+fn view_ray(uv: vec2<f32>) -> vec3<f32> {
+    let ndc = vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 1.0, 1.0);
+    let p = view.world_from_clip * ndc;
+    return normalize(p.xyz / p.w - view.camera_position.xyz);
+}
+
+fn fog_extinction(h: f32) -> f32 {
+    return height_fog::extinction(view.fog.x, view.fog.y, view.fog.z, h);
+}
+
+// Intensity of `light` reaching distance² `d2` along unit `from_light`: inverse square with
+// the range window and a spot's cone, as scene/lighting.wgsl's `local_light` applies them.
+fn light_attenuation(light: Light, d2: f32, from_light: vec3<f32>) -> f32 {
+    var window = 1.0;
+    let range = light.position_range.w;
+    if range > 0.0 {
+        let ratio = d2 / (range * range);
+        let s = clamp(1.0 - ratio * ratio, 0.0, 1.0);
+        window = s * s;
+    }
+    var attenuation = window / max(d2, 1e-4);
+    if light.direction_kind.w > 0.5 {
+        let axis = light.direction_kind.xyz * inverseSqrt(max(dot(light.direction_kind.xyz, light.direction_kind.xyz), 1e-20));
+        let s = clamp((dot(axis, from_light) - light.cone.x) * light.cone.y, 0.0, 1.0);
+        attenuation = attenuation * s * s;
+    }
+    return attenuation;
+}
+
+// Radiance scattered towards the camera per metre at `p`, seen along `dir`, before the
+// transmittance back to the camera: scattering (extinction times albedo) times the sun's
+// light through the fog above `p` and each local light's through the fog between.
+fn in_scattering(p: vec3<f32>, dir: vec3<f32>, sigma_t: f32) -> vec3<f32> {
+    let fog = view.fog;
+    var light = vec3<f32>(0.0);
+    if view.sun_direction.w > 0.5 {
+        let to_sun = view.sun_direction.xyz;
+        let tau = height_fog::optical_depth_to_infinity(fog.x, fog.y, fog.z, p.y, to_sun.y);
+        light = light + view.sun_illuminance.rgb * exp(-tau) * henyey_greenstein(dot(dir, to_sun), params.anisotropy);
+    }
+    for (var i = 0u; i < view.light_count; i = i + 1u) {
+        let l = lights[i];
+        let to_light = l.position_range.xyz - p;
+        let d2 = dot(to_light, to_light);
+        let d = sqrt(d2);
+        let towards = to_light / max(d, 1e-20);
+        let tau = height_fog::optical_depth(fog.x, fog.y, fog.z, l.position_range.y, -towards.y, d);
+        light = light + l.color_intensity.rgb * light_attenuation(l, d2, -towards) * exp(-tau) * henyey_greenstein(dot(dir, towards), params.anisotropy);
+    }
+    return sigma_t * view.fog_albedo.rgb * light;
+}
+
+@group(0) @binding(0) var media_out: texture_storage_3d<rgba16float, write>;
+
+// One froxel: rgb its in-scattered radiance per metre times the view's exposure (so it fits
+// f16 and composite adds it to `hdr` as it is), a its extinction per metre.
+@compute @workgroup_size(8, 8, 1)
+fn inject(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = textureDimensions(media_out);
+    if any(id >= size) {
+        return;
+    }
+    let uv = (vec2<f32>(id.xy) + 0.5) / vec2<f32>(size.xy);
+    let dir = view_ray(uv);
+    let p = view.camera_position.xyz + dir * slice_distance(f32(id.z) / f32(size.z));
+    var media = vec4<f32>(0.0);
+    if view.fog.w > 0.5 {
+        let sigma_t = fog_extinction(p.y);
+        media = vec4<f32>(in_scattering(p, dir, sigma_t) * view.exposure, sigma_t);
+    }
+    textureStore(media_out, id, media);
+}
+
+@group(0) @binding(0) var media_in: texture_3d<f32>;
+@group(0) @binding(1) var light_out: texture_storage_3d<rgba16float, write>;
+
+// One column of froxels, front to back. Over a segment of length dt with constant
+// extinction sigma_t and source S, Hillaire's step adds T * S * (1 - e^(-sigma_t dt)) /
+// sigma_t, the exact integral of S e^(-sigma_t t) over the segment, rather than S * dt,
+// which adds more light than the segment lets through once it is optically thick.
+@compute @workgroup_size(8, 8, 1)
+fn integrate(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = textureDimensions(light_out);
+    if any(id.xy >= size.xy) {
+        return;
+    }
+    let n = f32(size.z);
+    var transmittance = 1.0;
+    var radiance = vec3<f32>(0.0);
+    var near = 0.0;
+    for (var k = 0u; k < size.z; k = k + 1u) {
+        var far = params.far_m;
+        if k + 1u < size.z {
+            far = slice_distance((f32(k) + 0.5) / n);
+        }
+        let media = textureLoad(media_in, vec3<u32>(id.xy, k), 0);
+        let dt = far - near;
+        let optical = media.a * dt;
+        radiance = radiance + transmittance * media.rgb * dt * height_fog::one_minus_exp_neg_over(optical);
+        transmittance = transmittance * exp(-optical);
+        textureStore(light_out, vec3<u32>(id.xy, k), vec4<f32>(radiance, transmittance));
+        near = far;
+    }
+}
