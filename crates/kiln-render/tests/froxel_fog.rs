@@ -1,0 +1,269 @@
+//! The froxel fog passes (`shaders/froxel_fog.wgsl`: inject, then integrate) seen through
+//! composite, against kiln-reference's f64 single-scattering march of each pixel's ray
+//! through the same fog and lights, up to the surface the ray hits (an exact BVH cast) or
+//! the grid's far end, with exact shadow rays towards the sun.
+//!
+//! Each frame is rendered twice over an uploaded `hdr`: black, so composite gives the
+//! in-scattered light alone, then white, which adds the transmittance.
+
+mod support;
+
+use glam::DVec3;
+use kiln_reference::bvh::{Bvh, Sides};
+use kiln_reference::camera::Pinhole;
+use kiln_reference::fog::height::HeightFog;
+use kiln_reference::fog::march::FogScene;
+use kiln_render::FrameView;
+use kiln_render::readback::{f16_to_f32, read_texture};
+use kiln_render::scene_gpu::GpuScene;
+use kiln_render::scene_gpu::textures::f32_to_f16;
+use kiln_scene::scene::Scene;
+use support::{executor_reading, gpu, scene_from_text};
+
+const SIZE: (u32, u32) = (320, 180);
+const FAR_M: f64 = 200.0;
+const ANISOTROPY: f64 = 0.5;
+/// The reference is marched at every `STRIDE`-th pixel in x and y.
+const STRIDE: u32 = 4;
+
+/// The fog passes and composite as forward_plus runs them, at `slices` slices, with the
+/// inject pass's anisotropy `g`.
+fn graph(slices: u32, g: f64) -> String {
+    format!(
+        r#"Graph(name: "froxel_fog", output: "hdr_final", resources: {{
+        "depth": Texture(format: Depth32Float, size: Output),
+        "hdr": Texture(format: Rgba16Float, size: Output, origin: Imported),
+        "clouds_half": Texture(format: Rgba16Float, size: Scaled(0.5)),
+        "froxel_media": Texture(format: Rgba16Float, size: Fixed(160, 90), slices: {slices}),
+        "froxel_light": Texture(format: Rgba16Float, size: Fixed(160, 90), slices: {slices}),
+        "hdr_final": Texture(format: Rgba16Float, size: Output),
+    }}, passes: [
+        Pass(name: "prepass", kind: "depth_prepass", writes: {{"depth": Depth(Clear(0.0))}}),
+        Pass(name: "fog_inject", kind: "compute", shader: "froxel_fog.wgsl", entry: "inject",
+             when: Has(Fog), writes: {{"froxel_media": StorageWrite}},
+             params: {{"far_m": {FAR_M:?}, "anisotropy": {g:?}}}),
+        Pass(name: "fog_integrate", kind: "compute", shader: "froxel_fog.wgsl", entry: "integrate",
+             when: Has(Fog), reads: {{"froxel_media": Sampled}}, writes: {{"froxel_light": StorageWrite}},
+             params: {{"far_m": {FAR_M:?}}}, dispatch: Fixed(20, 12)),
+        Pass(name: "composite", kind: "fullscreen", shader: "composite.wgsl", entry: "fs_main",
+             reads: {{"hdr": Sampled, "depth": Sampled(Depth), "clouds_half": Optional(Sampled),
+                     "froxel_light": Optional(Sampled)}},
+             writes: {{"hdr_final": Color(DontCare)}}, params: {{"fog_far_m": {FAR_M:?}}}),
+    ])"#
+    )
+}
+
+/// A ground plane seen from `camera_y` metres, looking a little down, under `fog` and
+/// `lights` (scene-file entities).
+fn scene(name: &str, camera_y: f64, fog: &str, lights: &str) -> Scene {
+    let text = format!(
+        r#"Scene(
+    materials: {{"grey": Material(base_color: (0.5, 0.5, 0.5, 1.0))}},
+    entities: [
+        Entity(name: "ground", mesh: Plane(size: (600.0, 600.0)), material: "grey"),
+        Entity(name: "camera", translation: (0.0, {camera_y:?}, 0.0), look_at: (0.0, {:?}, -10.0),
+               camera: Perspective(fov_y_degrees: 60.0, near: 0.1)),
+        {lights}
+    ],
+    {fog}
+)"#,
+        camera_y - 0.4
+    );
+    scene_from_text("froxel_fog", &format!("{name}.scene.ron"), &text)
+}
+
+const SUN: &str = r#"Entity(name: "sun", translation: (10.0, 8.0, -30.0), look_at: (0.0, 0.0, 0.0),
+               light: Directional(illuminance: 20000.0)),"#;
+const BULB: &str = r#"Entity(name: "bulb", translation: (0.5, 1.2, -6.0),
+               light: Point(color: (1.0, 0.8, 0.6), intensity: 3000.0, range: 15.0)),"#;
+
+struct Case {
+    name: &'static str,
+    scene: Scene,
+}
+
+fn cases() -> Vec<Case> {
+    vec![
+        Case {
+            name: "sun through height fog",
+            scene: scene(
+                "sun",
+                2.0,
+                "fog: Fog(density: 0.02, height_falloff: 0.05, base_height: 0.0, albedo: (0.9, 0.85, 0.8)),",
+                SUN,
+            ),
+        },
+        Case {
+            name: "bright point light inside the fog",
+            scene: scene(
+                "bulb",
+                2.0,
+                "fog: Fog(density: 0.05, height_falloff: 0.1, base_height: 0.0),",
+                BULB,
+            ),
+        },
+        Case {
+            name: "layer thinner than a slice",
+            scene: scene(
+                "layer",
+                2.0,
+                "fog: Fog(density: 0.5, height_falloff: 4.0, base_height: 0.0),",
+                SUN,
+            ),
+        },
+        Case {
+            name: "camera at fog height",
+            scene: scene(
+                "at_height",
+                2.0,
+                "fog: Fog(density: 0.05, height_falloff: 0.5, base_height: 2.0),",
+                &format!("{SUN}\n{BULB}"),
+            ),
+        },
+    ]
+}
+
+/// Composite's output over a black and then a white `hdr`: per pixel, the in-scattered
+/// light (rgb) and the transmittance.
+struct Froxels {
+    light: Vec<[f64; 3]>,
+    transmittance: Vec<f64>,
+    exposure: f64,
+}
+
+fn upload_constant(gpu: &kiln_render::Gpu, texture: &wgpu::Texture, value: f32) {
+    let size = texture.size();
+    let texel: Vec<u8> = [value, value, value, 1.0]
+        .iter()
+        .flat_map(|c| f32_to_f16(*c).to_le_bytes())
+        .collect();
+    let bytes = texel.repeat((size.width * size.height) as usize);
+    gpu.queue.write_texture(
+        texture.as_image_copy(),
+        &bytes,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(size.width * 8),
+            rows_per_image: Some(size.height),
+        },
+        size,
+    );
+}
+
+fn render(scene: &Scene, slices: u32, g: f64) -> Froxels {
+    let gpu = gpu();
+    let gpu_scene = GpuScene::new(&gpu, scene);
+    let mut exec = executor_reading(
+        &gpu,
+        &graph(slices, g),
+        Some((scene, &gpu_scene)),
+        SIZE,
+        &["hdr_final"],
+    );
+    let view = FrameView::of_scene(&gpu_scene, SIZE.0, SIZE.1);
+    let mut frame = |value: f32| -> Vec<[f64; 3]> {
+        upload_constant(&gpu, exec.texture("hdr").unwrap(), value);
+        exec.render(&gpu, Some(&gpu_scene), &view).unwrap();
+        read_texture(&gpu, exec.texture("hdr_final").unwrap())
+            .unwrap()
+            .bytes
+            .chunks_exact(8)
+            .map(|t| {
+                std::array::from_fn(|c| {
+                    f64::from(f16_to_f32(u16::from_le_bytes([t[2 * c], t[2 * c + 1]])))
+                })
+            })
+            .collect()
+    };
+    let light = frame(0.0);
+    let white = frame(1.0);
+    Froxels {
+        transmittance: white.iter().zip(&light).map(|(w, l)| w[1] - l[1]).collect(),
+        light,
+        exposure: f64::from(view.exposure),
+    }
+}
+
+/// The reference at the sampled pixels: (pixel index, exposed in-scattered light,
+/// transmittance).
+fn reference(scene: &Scene, g: f64) -> Vec<(usize, DVec3, f64)> {
+    let bvh = Bvh::of_scene(scene);
+    let camera = Pinhole::of_scene(scene, SIZE.0, SIZE.1).unwrap();
+    let (sun, lights) = FogScene::lights_of(scene);
+    let fog = FogScene {
+        fog: HeightFog::of_scene(scene.fog.as_ref().unwrap()),
+        sun,
+        lights,
+        g,
+        occluders: Some(&bvh),
+        order: 6,
+    };
+    let eye = camera.eye();
+    let mut out = Vec::new();
+    for y in (STRIDE / 2..SIZE.1).step_by(STRIDE as usize) {
+        for x in (STRIDE / 2..SIZE.0).step_by(STRIDE as usize) {
+            let dir = camera.ray(x, y, SIZE.0, SIZE.1);
+            let hit = bvh
+                .closest_hit(eye, dir, 0.0, f64::INFINITY, Sides::Both)
+                .map_or(f64::INFINITY, |h| h.t);
+            let gathered = fog.gather(eye, dir, hit.min(FAR_M));
+            let i = (y * SIZE.0 + x) as usize;
+            out.push((i, gathered.inscattered, gathered.transmittance));
+        }
+    }
+    out
+}
+
+fn luminance(c: DVec3) -> f64 {
+    c.dot(DVec3::new(0.2126, 0.7152, 0.0722))
+}
+
+struct Error {
+    /// Mean over the sampled pixels of |ΔY| / Y of the in-scattered light.
+    mean_relative: f64,
+    /// Largest |ΔT|.
+    transmittance: f64,
+}
+
+fn error(f: &Froxels, reference: &[(usize, DVec3, f64)]) -> Error {
+    let mut sum = 0.0;
+    let mut n = 0.0;
+    let mut worst_t: f64 = 0.0;
+    for (i, light, t) in reference {
+        let want = luminance(*light * f.exposure);
+        let got = luminance(DVec3::from_array(f.light[*i]));
+        if want > 1e-6 {
+            sum += (got - want).abs() / want;
+            n += 1.0;
+        }
+        worst_t = worst_t.max((f.transmittance[*i] - t).abs());
+    }
+    Error {
+        mean_relative: sum / n,
+        transmittance: worst_t,
+    }
+}
+
+/// Target of the issue: at most 1% mean relative error at the default 64 slices.
+const MEAN_RELATIVE: f64 = 0.01;
+/// Half floats hold 11 significant bits; the transmittance must hold within 1%.
+const TRANSMITTANCE: f64 = 0.01;
+
+#[test]
+fn froxel_fog_against_the_f64_march() {
+    let mut failures = Vec::new();
+    for case in cases() {
+        let reference = reference(&case.scene, ANISOTROPY);
+        for slices in [16, 32, 64, 128] {
+            let e = error(&render(&case.scene, slices, ANISOTROPY), &reference);
+            println!(
+                "{}: {slices} slices: mean relative error {:.3e}, worst transmittance error {:.3e}",
+                case.name, e.mean_relative, e.transmittance
+            );
+            if slices == 64 && (e.mean_relative > MEAN_RELATIVE || e.transmittance > TRANSMITTANCE) {
+                failures.push(case.name);
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:?}");
+}
