@@ -10,7 +10,8 @@
 // - `froxel_light` texel k holds the fog between the camera and d(w_k), the last one up to
 //   `far_m` (where composite clamps);
 // - `froxel_media` texel k describes the segment that integration step k crosses, from
-//   d(w_(k-1)) (0 for k = 0) to d(w_k), sampled at its midpoint in w, d(k / N).
+//   d(w_(k-1)) (0 for k = 0) to d(w_k): its mean extinction, exact from the closed-form
+//   optical depth, and its in-scattering, lit at its midpoint in w, d(k / N).
 //
 // Bindings by position (docs/shader-bindings.md): `inject` 0 `froxel_media`; `integrate`
 // 0 `froxel_media`, 1 `froxel_light`.
@@ -40,8 +41,20 @@ fn view_ray(uv: vec2<f32>) -> vec3<f32> {
     return normalize(p.xyz / p.w - view.camera_position.xyz);
 }
 
-fn fog_extinction(h: f32) -> f32 {
-    return height_fog::extinction(view.fog.x, view.fog.y, view.fog.z, h);
+// The segment that integration step k of n crosses: from the previous texel's distance (0
+// for the first) to this texel's (`far_m` for the last).
+fn segment_near(k: u32, n: u32) -> f32 {
+    if k == 0u {
+        return 0.0;
+    }
+    return slice_distance((f32(k) - 0.5) / f32(n));
+}
+
+fn segment_far(k: u32, n: u32) -> f32 {
+    if k + 1u >= n {
+        return params.far_m;
+    }
+    return slice_distance((f32(k) + 0.5) / f32(n));
 }
 
 // Intensity of `light` reaching distance² `d2` along unit `from_light`: inverse square with
@@ -98,10 +111,18 @@ fn inject(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let uv = (vec2<f32>(id.xy) + 0.5) / vec2<f32>(size.xy);
     let dir = view_ray(uv);
-    let p = view.camera_position.xyz + dir * slice_distance(f32(id.z) / f32(size.z));
+    let camera = view.camera_position.xyz;
+    let p = camera + dir * slice_distance(f32(id.z) / f32(size.z));
     var media = vec4<f32>(0.0);
     if view.fog.w > 0.5 {
-        let sigma_t = fog_extinction(p.y);
+        // The segment's mean extinction from the closed-form optical depth, so the
+        // transmittance along the froxel's ray is exact however fast the density changes
+        // within a slice (a layer thinner than a slice); the light is taken at the middle.
+        let near = segment_near(id.z, size.z);
+        let far = segment_far(id.z, size.z);
+        let fog = view.fog;
+        let tau = height_fog::optical_depth(fog.x, fog.y, fog.z, camera.y + dir.y * near, dir.y, far - near);
+        let sigma_t = tau / max(far - near, 1e-20);
         media = vec4<f32>(in_scattering(p, dir, sigma_t) * view.exposure, sigma_t);
     }
     textureStore(media_out, id, media);
@@ -120,21 +141,14 @@ fn integrate(@builtin(global_invocation_id) id: vec3<u32>) {
     if any(id.xy >= size.xy) {
         return;
     }
-    let n = f32(size.z);
     var transmittance = 1.0;
     var radiance = vec3<f32>(0.0);
-    var near = 0.0;
     for (var k = 0u; k < size.z; k = k + 1u) {
-        var far = params.far_m;
-        if k + 1u < size.z {
-            far = slice_distance((f32(k) + 0.5) / n);
-        }
         let media = textureLoad(media_in, vec3<u32>(id.xy, k), 0);
-        let dt = far - near;
+        let dt = segment_far(k, size.z) - segment_near(k, size.z);
         let optical = media.a * dt;
         radiance = radiance + transmittance * media.rgb * dt * height_fog::one_minus_exp_neg_over(optical);
         transmittance = transmittance * exp(-optical);
         textureStore(light_out, vec3<u32>(id.xy, k), vec4<f32>(radiance, transmittance));
-        near = far;
     }
 }
