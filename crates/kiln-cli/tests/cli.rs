@@ -317,10 +317,10 @@ fn render_writes_a_frame_and_prints_pass_times() {
 
 #[test]
 fn render_refuses_graphs_with_unimplemented_passes() {
-    // A foggy scene keeps forward_plus's fog passes, whose shader is not written yet.
+    // A cloudy scene keeps forward_plus's cloud pass, whose shader is not written yet.
     let scene = scratch(
-        "foggy.scene.ron",
-        br#"Scene(entities: [Entity(name: "camera", camera: Perspective(fov_y_degrees: 50.0, near: 0.1))], fog: Fog())"#,
+        "cloudy.scene.ron",
+        br#"Scene(entities: [Entity(name: "camera", camera: Perspective(fov_y_degrees: 50.0, near: 0.1))], clouds: Clouds())"#,
     );
     let o = kiln(&[
         "render",
@@ -336,7 +336,7 @@ fn render_refuses_graphs_with_unimplemented_passes() {
     assert!(
         err.contains("this graph cannot run yet")
             && err.contains(
-                "fog_inject: shader `froxel_fog.wgsl` is missing or does not check against the graph"
+                "clouds: shader `clouds.wgsl` is missing or does not check against the graph"
             ),
         "{err}"
     );
