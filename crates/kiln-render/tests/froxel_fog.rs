@@ -351,3 +351,27 @@ fn fog_of_density_zero_renders_the_frame_without_fog() {
     assert!(step_zero <= 1, "{step_zero}");
     assert!(step_some > 1, "{step_some}");
 }
+
+/// The froxels' far end is written three times in forward_plus (inject, integrate and
+/// composite's `fog_far_m`); the slice mapping holds only where they agree.
+#[test]
+fn forward_plus_fog_passes_and_composite_share_the_far_end() {
+    let mut library = kiln_shader::ShaderLibrary::new(support::root().join("shaders"));
+    let (plan, _) = support::plan_and_shaders(
+        &support::shipped_graph("forward_plus.graph.ron"),
+        &support::options((320, 180), None, &[]),
+        &mut library,
+    );
+    let param = |pass: &str, name: &str| {
+        plan.passes
+            .iter()
+            .find(|p| &*p.name == pass)
+            .and_then(|p| p.number(name))
+            .unwrap_or_else(|| panic!("{pass}.{name}"))
+    };
+    let far = param("composite", "fog_far_m");
+    assert_eq!(f64::from(far), FAR_M);
+    assert_eq!(param("fog_inject", "far_m"), far);
+    assert_eq!(param("fog_integrate", "far_m"), far);
+    assert_eq!(f64::from(param("fog_inject", "anisotropy")), ANISOTROPY);
+}
