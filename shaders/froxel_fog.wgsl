@@ -13,10 +13,12 @@
 //   d(w_(k-1)) (0 for k = 0) to d(w_k): its mean extinction, exact from the closed-form
 //   optical depth, and its in-scattering, lit at its midpoint in w, d(k / N).
 //
-// Bindings by position (docs/shader-bindings.md): `inject` 0 `froxel_media`; `integrate`
-// 0 `froxel_media`, 1 `froxel_light`.
+// Bindings by position (docs/shader-bindings.md): `inject` 0 the sun's shadow map, 1
+// `froxel_media`; `integrate` 0 `froxel_media`, 1 `froxel_light`.
 
 #import common::view::{view, lights, Light}
+#import common::cascades::sun_visibility
+#import common::samplers::shadow_compare
 #import common::height_fog
 #import common::phase::henyey_greenstein
 
@@ -78,14 +80,30 @@ fn light_attenuation(light: Light, d2: f32, from_light: vec3<f32>) -> f32 {
 
 // Radiance scattered towards the camera per metre at `p`, seen along `dir`, before the
 // transmittance back to the camera: scattering (extinction times albedo) times the sun's
-// light through the fog above `p` and each local light's through the fog between.
-fn in_scattering(p: vec3<f32>, dir: vec3<f32>, sigma_t: f32) -> vec3<f32> {
+// light through the fog above `p`, times the fraction `lit` of the segment that the shadow
+// cascades see lit, and each local light's through the fog between.
+// How many points of a froxel's segment look up the sun's shadow: a shaft narrower than
+// the segment is then seen in proportion, not all or nothing.
+const SHADOW_TAPS: u32 = 8u;
+
+// The fraction of the segment [near, far] along `dir` from the camera that sees the sun.
+fn segment_sun_visibility(dir: vec3<f32>, near: f32, far: f32) -> f32 {
+    let camera = view.camera_position.xyz;
+    var lit = 0.0;
+    for (var i = 0u; i < SHADOW_TAPS; i = i + 1u) {
+        let t = mix(near, far, (f32(i) + 0.5) / f32(SHADOW_TAPS));
+        lit = lit + sun_visibility(shadow_map, shadow_compare, camera + dir * t, camera);
+    }
+    return lit / f32(SHADOW_TAPS);
+}
+
+fn in_scattering(p: vec3<f32>, dir: vec3<f32>, sigma_t: f32, lit: f32) -> vec3<f32> {
     let fog = view.fog;
     var light = vec3<f32>(0.0);
     if view.sun_direction.w > 0.5 {
         let to_sun = view.sun_direction.xyz;
         let tau = height_fog::optical_depth_to_infinity(fog.x, fog.y, fog.z, p.y, to_sun.y);
-        light = light + view.sun_illuminance.rgb * exp(-tau) * henyey_greenstein(dot(dir, to_sun), params.anisotropy);
+        light = light + view.sun_illuminance.rgb * (lit * exp(-tau)) * henyey_greenstein(dot(dir, to_sun), params.anisotropy);
     }
     for (var i = 0u; i < view.light_count; i = i + 1u) {
         let l = lights[i];
@@ -99,7 +117,8 @@ fn in_scattering(p: vec3<f32>, dir: vec3<f32>, sigma_t: f32) -> vec3<f32> {
     return sigma_t * view.fog_albedo.rgb * light;
 }
 
-@group(0) @binding(0) var media_out: texture_storage_3d<rgba16float, write>;
+@group(0) @binding(0) var shadow_map: texture_depth_2d_array;
+@group(0) @binding(1) var media_out: texture_storage_3d<rgba16float, write>;
 
 // One froxel: rgb its in-scattered radiance per metre times the view's exposure (so it fits
 // f16 and composite adds it to `hdr` as it is), a its extinction per metre.
@@ -123,7 +142,8 @@ fn inject(@builtin(global_invocation_id) id: vec3<u32>) {
         let fog = view.fog;
         let tau = height_fog::optical_depth(fog.x, fog.y, fog.z, camera.y + dir.y * near, dir.y, far - near);
         let sigma_t = tau / max(far - near, 1e-20);
-        media = vec4<f32>(in_scattering(p, dir, sigma_t) * view.exposure, sigma_t);
+        let lit = segment_sun_visibility(dir, near, far);
+        media = vec4<f32>(in_scattering(p, dir, sigma_t, lit) * view.exposure, sigma_t);
     }
     textureStore(media_out, id, media);
 }

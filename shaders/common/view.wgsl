@@ -4,7 +4,8 @@
 //     #import common::view::{view, lights}
 //
 // and read `view.clip_from_world`, `view.viewport`, `lights[i]` and so on. A pass that
-// imports nothing from here gets no group 3. See docs/shader-bindings.md.
+// imports nothing from here gets no group 3. The sun's shadow cascades are binding 2,
+// `common/cascades.wgsl`. See docs/shader-bindings.md.
 
 struct View {
     // With the frame's jitter: what the scene passes rasterized with.

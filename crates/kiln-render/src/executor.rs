@@ -267,6 +267,9 @@ impl Executor {
                     message,
                 })?;
         }
+        if let Some(g) = &self.generic_view {
+            g.write_cascades(gpu, &state, self.derived.first_cascades());
+        }
         self.state = Some(state);
         Ok(())
     }

@@ -1,12 +1,13 @@
 //! The view group of generic passes (`@group(3)`, `shaders/common/view.wgsl`): the frame's
-//! matrices, viewport, jitter, time, sun, exposure and fog in a uniform written every frame, and
+//! matrices, viewport, jitter, time, sun, exposure and fog in a uniform, the sun's shadow
+//! cascades in another, written every frame, and
 //! the scene's light list. With it a screen-space technique or a post effect is one WGSL
 //! file and one graph entry.
 
 use crate::scene_gpu::GpuScene;
 use crate::scene_gpu::bytes::Bytes;
 use crate::view::ViewState;
-use kiln_shader::check::{LIGHT_BYTES, VIEW_UNIFORM_BYTES};
+use kiln_shader::check::{CASCADES_UNIFORM_BYTES, LIGHT_BYTES, VIEW_UNIFORM_BYTES};
 
 /// The group's layout: the same descriptor everywhere, so wgpu gives every pipeline and
 /// group one layout.
@@ -27,6 +28,7 @@ pub fn layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
         entries: &[
             buffer(0, wgpu::BufferBindingType::Uniform),
             buffer(1, wgpu::BufferBindingType::Storage { read_only: true }),
+            buffer(2, wgpu::BufferBindingType::Uniform),
         ],
     })
 }
@@ -73,11 +75,36 @@ pub fn uniform(view: &ViewState, scene: Option<&GpuScene>) -> Bytes {
     b
 }
 
-/// The group of one executor: its uniform, and the scene's lights (or one empty light
+/// The `Cascades` uniform (common/cascades.wgsl) of the sun's shadow cascades this frame,
+/// or with a count of 0 when no shadow pass drew any.
+pub fn cascades_uniform(view: &ViewState, cascades: Option<&crate::cascades::Cascades>) -> Bytes {
+    let (matrices, splits) = cascades.map_or((&[][..], &[][..]), |c| {
+        let count = c.light_from_world.len().min(8);
+        (&c.light_from_world[..count], &c.splits[..count])
+    });
+    let mut b = Bytes::default();
+    for i in 0..8 {
+        b.mat4(matrices.get(i).copied().unwrap_or(glam::Mat4::IDENTITY));
+    }
+    let mut padded = [0.0f32; 8];
+    padded[..splits.len()].copy_from_slice(splits);
+    b.f32s(&padded);
+    b.f32s(&[
+        matrices.len() as f32,
+        view.forward.x,
+        view.forward.y,
+        view.forward.z,
+    ]);
+    debug_assert_eq!(b.0.len(), CASCADES_UNIFORM_BYTES as usize);
+    b
+}
+
+/// The group of one executor: its uniforms, and the scene's lights (or one empty light
 /// without a scene).
 pub struct GenericView {
     layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
+    cascades: wgpu::Buffer,
     no_lights: wgpu::Buffer,
     /// The group, for the scene buffers it points at (`GpuScene::buffers_id`; 0 without a
     /// scene).
@@ -91,6 +118,12 @@ impl GenericView {
             uniform: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("generic view"),
                 size: u64::from(VIEW_UNIFORM_BYTES),
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            cascades: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("generic view cascades"),
+                size: u64::from(CASCADES_UNIFORM_BYTES),
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
@@ -122,10 +155,25 @@ impl GenericView {
                         binding: 1,
                         resource: lights.as_entire_binding(),
                     },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: self.cascades.as_entire_binding(),
+                    },
                 ],
             });
             self.group = Some((id, group));
         }
+    }
+
+    /// After the passes' updates, once the shadow pass has fitted this frame's cascades.
+    pub fn write_cascades(
+        &self,
+        gpu: &crate::Gpu,
+        view: &ViewState,
+        cascades: Option<&crate::cascades::Cascades>,
+    ) {
+        gpu.queue
+            .write_buffer(&self.cascades, 0, &cascades_uniform(view, cascades).0);
     }
 
     pub fn group(&self) -> Option<&wgpu::BindGroup> {

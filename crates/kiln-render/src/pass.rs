@@ -58,6 +58,12 @@ impl Derived {
             .find(|(r, _)| &**r == resource)
             .map(|(_, c)| c)
     }
+
+    /// The cascades published first this frame: the sun's, for the view group of generic
+    /// passes (a frame draws one sun shadow map).
+    pub fn first_cascades(&self) -> Option<&Cascades> {
+        self.cascades.first().map(|(_, c)| c)
+    }
 }
 
 /// What a pass sees while it follows one frame: the view, the scene, and the data derived

@@ -34,13 +34,18 @@ fn graph(slices: u32, g: f64) -> String {
         "depth": Texture(format: Depth32Float, size: Output),
         "hdr": Texture(format: Rgba16Float, size: Output, origin: Imported),
         "clouds_half": Texture(format: Rgba16Float, size: Scaled(0.5)),
+        "shadow_map": Texture(format: Depth32Float, size: Fixed(2048, 2048), layers: 4),
         "froxel_media": Texture(format: Rgba16Float, size: Fixed(160, 90), slices: {slices}),
         "froxel_light": Texture(format: Rgba16Float, size: Fixed(160, 90), slices: {slices}),
         "hdr_final": Texture(format: Rgba16Float, size: Output),
     }}, passes: [
         Pass(name: "prepass", kind: "depth_prepass", writes: {{"depth": Depth(Clear(0.0))}}),
+        Pass(name: "shadows", kind: "shadow_cascades", when: Has(SunShadows),
+             writes: {{"shadow_map": Depth(Clear(1.0))}},
+             params: {{"cascades": 4, "split_lambda": 0.75, "max_distance": 150.0}}),
         Pass(name: "fog_inject", kind: "compute", shader: "froxel_fog.wgsl", entry: "inject",
-             when: Has(Fog), writes: {{"froxel_media": StorageWrite}},
+             when: Has(Fog), reads: {{"shadow_map": Optional(Sampled(Depth))}},
+             writes: {{"froxel_media": StorageWrite}},
              params: {{"far_m": {FAR_M:?}, "anisotropy": {g:?}}}),
         Pass(name: "fog_integrate", kind: "compute", shader: "froxel_fog.wgsl", entry: "integrate",
              when: Has(Fog), reads: {{"froxel_media": Sampled}}, writes: {{"froxel_light": StorageWrite}},
@@ -74,10 +79,17 @@ fn scene(name: &str, camera_y: f64, fog: &str, lights: &str) -> Scene {
 
 const SUN: &str = r#"Entity(name: "sun", translation: (10.0, 8.0, -30.0), look_at: (0.0, 0.0, 0.0),
                light: Directional(illuminance: 20000.0)),"#;
+/// A roof over the camera 6 m up, with a 2 m slit across the view 10 m ahead, under a
+/// high sun from behind: a sheet of sunlight through the fog.
+const ROOF: &str = r#"Entity(name: "sun", translation: (0.0, 10.0, 6.0), look_at: (0.0, 0.0, 0.0),
+               light: Directional(illuminance: 20000.0, shadows: Shadows(cascades: 4, max_distance: 150.0))),
+        Entity(name: "roof_far", translation: (0.0, 6.0, -37.0), mesh: Cube(size: (60.0, 0.5, 50.0)), material: "grey"),
+        Entity(name: "roof_near", translation: (0.0, 6.0, -2.0), mesh: Cube(size: (60.0, 0.5, 16.0)), material: "grey"),"#;
 const BULB: &str = r#"Entity(name: "bulb", translation: (0.5, 1.2, -6.0),
                light: Point(color: (1.0, 0.8, 0.6), intensity: 3000.0, range: 15.0)),"#;
 
 const LAYER: &str = "layer thinner than a slice";
+const SHAFT: &str = "sun shaft through a gap";
 
 struct Case {
     name: &'static str,
@@ -111,6 +123,15 @@ fn cases() -> Vec<Case> {
                 2.0,
                 "fog: Fog(density: 0.5, height_falloff: 4.0, base_height: 0.0),",
                 SUN,
+            ),
+        },
+        Case {
+            name: SHAFT,
+            scene: scene(
+                "shaft",
+                2.0,
+                "fog: Fog(density: 0.05, height_falloff: 0.1, base_height: 0.0),",
+                ROOF,
             ),
         },
         Case {
@@ -257,6 +278,10 @@ const TRANSMITTANCE: f64 = 0.01;
 /// mean, 0.21 in transmittance at grazing pixels) against regressions.
 const LAYER_MEAN_RELATIVE: f64 = 0.03;
 const LAYER_TRANSMITTANCE: f64 = 0.25;
+/// The shaft misses the target too: its 2 m sheet of light is found by eight shadow taps
+/// per froxel segment, through 2x2 PCF on the cascades, and its edges cross the 160x90
+/// columns at other places than the pixels' rays do. This bound holds its 2.3% now.
+const SHAFT_MEAN_RELATIVE: f64 = 0.03;
 
 /// Every case at 16 to 128 slices, bound at the default 64.
 #[test]
@@ -264,10 +289,10 @@ fn froxel_fog_against_the_f64_march() {
     let mut failures = Vec::new();
     for case in cases() {
         let reference = reference(&case.scene, ANISOTROPY);
-        let (mean_bound, t_bound) = if case.name == LAYER {
-            (LAYER_MEAN_RELATIVE, LAYER_TRANSMITTANCE)
-        } else {
-            (MEAN_RELATIVE, TRANSMITTANCE)
+        let (mean_bound, t_bound) = match case.name {
+            LAYER => (LAYER_MEAN_RELATIVE, LAYER_TRANSMITTANCE),
+            SHAFT => (SHAFT_MEAN_RELATIVE, TRANSMITTANCE),
+            _ => (MEAN_RELATIVE, TRANSMITTANCE),
         };
         for slices in [16, 32, 64, 128] {
             let e = error(&render(&case.scene, slices, ANISOTROPY), &reference);
@@ -284,10 +309,29 @@ fn froxel_fog_against_the_f64_march() {
 }
 
 /// Known-bad inputs of those bounds: the sun case with the phase's anisotropy off by 0.2,
-/// and the thin layer at 16 slices, must each fail their bound.
+/// the thin layer at 16 slices, and the shaft without its shadow map (the sun then lights
+/// the fog under the roof) must each fail their bound.
 #[test]
-fn the_bounds_catch_a_wrong_phase_and_too_few_slices() {
+fn the_bounds_catch_a_wrong_phase_too_few_slices_and_no_shadows() {
     let cases = cases();
+    let shaft = &cases[3].scene;
+    assert_eq!(cases[3].name, SHAFT);
+    let unshadowed = scene(
+        "shaft_unshadowed",
+        2.0,
+        "fog: Fog(density: 0.05, height_falloff: 0.1, base_height: 0.0),",
+        &ROOF.replace(", shadows: Shadows(cascades: 4, max_distance: 150.0)", ""),
+    );
+    assert!(unshadowed.lights[0].kind != shaft.lights[0].kind);
+    let no_shadows = error(
+        &render(&unshadowed, 64, ANISOTROPY),
+        &reference(shaft, ANISOTROPY),
+    );
+    println!(
+        "shaft without shadows: mean relative error {:.3e}",
+        no_shadows.mean_relative
+    );
+    assert!(no_shadows.mean_relative > SHAFT_MEAN_RELATIVE);
     let sun = &cases[0].scene;
     let wrong_g = error(
         &render(sun, 64, ANISOTROPY - 0.2),

@@ -1,7 +1,8 @@
 //! Bind groups of generic passes, built from the shader's checked interface: group 0 holds
 //! the pass's resources by position, group 1 its parameter block, group 2 the shared
 //! samplers it uses (docs/shader-bindings.md). Defaulted or absent sampled inputs get a 1x1
-//! zero texture, and the parameter block's `has_` flags say so.
+//! zero texture (a zeroed depth texture for depth bindings), and the parameter block's
+//! `has_` flags say so.
 
 use crate::pass::CreateContext;
 use crate::resources::Bound;
@@ -149,27 +150,46 @@ pub fn bindings(
                             SampleType::Float => (wgpu::TextureFormat::Rgba8Unorm, &[0; 4]),
                         };
                         if *sample_type == SampleType::Depth {
-                            return Err(format!(
-                                "binding `{}` is a depth texture with no resource this frame",
-                                r.name
-                            ));
-                        }
-                        let s = if *sample_type == SampleType::Float {
-                            wgpu::TextureSampleType::Float { filterable: true }
+                            // A depth texture cannot be written from the CPU: this one is
+                            // wgpu's zeroed 1x1. A shader learns from elsewhere that it has
+                            // no map (common/cascades.wgsl: no cascades this frame).
+                            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                                label: Some(&r.name),
+                                size: wgpu::Extent3d {
+                                    width: 1,
+                                    height: 1,
+                                    depth_or_array_layers: 1,
+                                },
+                                mip_level_count: 1,
+                                sample_count: 1,
+                                dimension: wgpu::TextureDimension::D2,
+                                format: wgpu::TextureFormat::Depth32Float,
+                                usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                                view_formats: &[],
+                            });
+                            let view = texture.create_view(&wgpu::TextureViewDescriptor {
+                                dimension: Some(view_dimension(*dimension)),
+                                ..Default::default()
+                            });
+                            (wgpu::TextureSampleType::Depth, view)
                         } else {
-                            wgpu::TextureSampleType::Uint
-                        };
-                        (
-                            s,
-                            crate::scene_gpu::textures::solid_as(
-                                device,
-                                queue,
-                                &r.name,
-                                format,
-                                texel,
-                                view_dimension(*dimension),
-                            ),
-                        )
+                            let s = if *sample_type == SampleType::Float {
+                                wgpu::TextureSampleType::Float { filterable: true }
+                            } else {
+                                wgpu::TextureSampleType::Uint
+                            };
+                            (
+                                s,
+                                crate::scene_gpu::textures::solid_as(
+                                    device,
+                                    queue,
+                                    &r.name,
+                                    format,
+                                    texel,
+                                    view_dimension(*dimension),
+                                ),
+                            )
+                        }
                     }
                 };
                 (

@@ -60,8 +60,9 @@ pub(super) fn check_groups(
     }
 }
 
-/// Group 3 is `common/view.wgsl`'s: `view` at binding 0, `lights` at binding 1, with its
-/// layouts, which the executor fills.
+/// Group 3 is `common/view.wgsl`'s: `view` at binding 0, `lights` at binding 1, and
+/// `common/cascades.wgsl`'s `cascades` at binding 2, with their layouts, which the executor
+/// fills.
 fn check_view_binding(ctx: &PassContext, b: &BindingInfo, out: &mut Vec<ShaderDiagnostic>) {
     let fits = match (b.binding, &b.kind) {
         (0, BindingKind::UniformBuffer { min_size }) => {
@@ -74,6 +75,9 @@ fn check_view_binding(ctx: &PassContext, b: &BindingInfo, out: &mut Vec<ShaderDi
                 min_size,
             },
         ) => b.name == LIGHTS_NAME && *min_size == LIGHT_BYTES,
+        (2, BindingKind::UniformBuffer { min_size }) => {
+            b.name == CASCADES_NAME && *min_size == CASCADES_UNIFORM_BYTES
+        }
         _ => false,
     };
     if !fits {
@@ -82,7 +86,7 @@ fn check_view_binding(ctx: &PassContext, b: &BindingInfo, out: &mut Vec<ShaderDi
                 "binding-group",
                 ctx.binding_place(b),
                 format!(
-                    "`{}` is `@group(3) @binding({})`, but group 3 holds only the view: `view` at binding 0 and `lights` at binding 1, as `common/view.wgsl` declares them",
+                    "`{}` is `@group(3) @binding({})`, but group 3 holds only the view: `view` at binding 0, `lights` at binding 1 and `cascades` at binding 2, as `common/view.wgsl` and `common/cascades.wgsl` declare them",
                     b.name, b.binding
                 ),
             )
@@ -97,6 +101,10 @@ pub const VIEW_UNIFORM_BYTES: u32 = 9 * 64 + 5 * 16 + 16 + 2 * 16;
 /// `Light` in common/view.wgsl.
 pub const LIGHT_BYTES: u32 = 64;
 pub const VIEW_NAME: &str = "view";
+/// `Cascades` in common/cascades.wgsl: eight matrices, two vec4s of splits and one of
+/// counts.
+pub const CASCADES_UNIFORM_BYTES: u32 = 8 * 64 + 2 * 16 + 16;
+pub const CASCADES_NAME: &str = "cascades";
 pub const LIGHTS_NAME: &str = "lights";
 
 fn check_params_binding(ctx: &PassContext, b: &BindingInfo, out: &mut Vec<ShaderDiagnostic>) {
