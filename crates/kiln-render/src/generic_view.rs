@@ -1,8 +1,8 @@
 //! The view group of generic passes (`@group(3)`, `shaders/common/view.wgsl`): the frame's
-//! matrices, viewport, jitter, time, sun, exposure and fog in a uniform, the sun's shadow
-//! cascades in another, written every frame, and
-//! the scene's light list. With it a screen-space technique or a post effect is one WGSL
-//! file and one graph entry.
+//! matrices, viewport, jitter, time, sun, exposure and fog in a uniform written every frame,
+//! the scene's light list, and the sun's shadow cascades in a second uniform
+//! (`shaders/common/cascades.wgsl`). With it a screen-space technique or a post effect is
+//! one WGSL file and one graph entry.
 
 use crate::scene_gpu::GpuScene;
 use crate::scene_gpu::bytes::Bytes;

@@ -1,7 +1,9 @@
 //! The froxel fog passes (`shaders/froxel_fog.wgsl`: inject, then integrate) seen through
 //! composite, against kiln-reference's f64 single-scattering march of each pixel's ray
 //! through the same fog and lights, up to the surface the ray hits (an exact BVH cast) or
-//! the grid's far end, with exact shadow rays towards the sun.
+//! the grid's far end, with exact shadow rays towards the sun. Hard cases: a bright point
+//! light inside the fog, a layer thinner than a slice, a sun shaft through a gap in a roof
+//! (cascaded shadows in the froxels) and a camera at the fog's base height.
 //!
 //! Each frame is rendered twice over an uploaded `hdr`: black, so composite gives the
 //! in-scattered light alone, then white, which adds the transmittance.
