@@ -4,7 +4,8 @@
 //     #import common::view::{view, lights}
 //
 // and read `view.clip_from_world`, `view.viewport`, `lights[i]` and so on. A pass that
-// imports nothing from here gets no group 3. See docs/shader-bindings.md.
+// imports nothing from here gets no group 3. The sun's shadow cascades are binding 2,
+// `common/cascades.wgsl`. See docs/shader-bindings.md.
 
 struct View {
     // With the frame's jitter: what the scene passes rasterized with.
@@ -37,6 +38,12 @@ struct View {
     frame_index: u32,
     // How many entries of `lights` are valid.
     light_count: u32,
+    // The scene's height fog (docs/scene-format.md, `Fog(...)`): x its extinction at the
+    // base height (per metre), y the height falloff (per metre), z the base height
+    // (metres), w 1 when the scene has fog (else all 0).
+    fog: vec4<f32>,
+    // rgb: the fog's single-scattering albedo; a: unused.
+    fog_albedo: vec4<f32>,
 };
 
 // A point or spot light, 64 bytes, as the scene passes read them.

@@ -168,13 +168,21 @@ fn shaders_still_to_write_are_missing_shader_warnings() {
         assert!(!warned.iter().any(|s| s.contains("tonemap")), "{warned:?}");
         assert!(interfaces.iter().any(|i| i.pass == "tonemap"));
         if graph == "forward_plus.graph.ron" {
-            // The volumes' passes are still to write: two fog passes and the clouds. GTAO,
-            // light culling, composite and the bloom check clean.
-            assert_eq!(diags.warning_count(), 3, "{}", render(&diags, &sources));
-            for shader in ["clouds.wgsl", "froxel_fog.wgsl"] {
-                assert!(warned.iter().any(|s| s.contains(shader)), "{shader}");
-            }
-            for shader in ["bloom", "gtao", "tiled_lights", "composite", "upsample"] {
+            // Only the clouds' shader is still to write; GTAO, light culling, the fog,
+            // composite and the bloom check clean.
+            assert_eq!(diags.warning_count(), 1, "{}", render(&diags, &sources));
+            assert!(
+                warned.iter().any(|s| s.contains("clouds.wgsl")),
+                "{warned:?}"
+            );
+            for shader in [
+                "bloom",
+                "gtao",
+                "tiled_lights",
+                "froxel_fog",
+                "composite",
+                "upsample",
+            ] {
                 assert!(!warned.iter().any(|s| s.contains(shader)), "{warned:?}");
             }
             assert!(
@@ -182,6 +190,7 @@ fn shaders_still_to_write_are_missing_shader_warnings() {
                     "gtao",
                     "gtao_upsample",
                     "light_cull",
+                    "fog_inject",
                     "composite",
                     "bloom_up_1"
                 ]
