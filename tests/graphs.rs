@@ -88,7 +88,7 @@ fn shipped_graphs_compile_for_every_scene_and_profile() {
                             width,
                             height,
                             features,
-                            limits,
+                            limits: limits.clone(),
                             ..CompileOptions::default()
                         },
                     );
