@@ -11,7 +11,7 @@ use kiln_render::readback::read_texture;
 use kiln_render::scene_gpu::GpuScene;
 use kiln_render::{Executor, FrameView, Gpu, kinds};
 use std::collections::BTreeSet;
-use support::{executor_in_graphs, gpu, minimal_deferred, root};
+use support::{executor_in_graphs, gpu, minimal_deferred, root, scene_from_text};
 
 #[test]
 fn every_implementation_supports_no_more_than_its_schema_allows() {
@@ -113,12 +113,9 @@ fn decode_octahedral(e: Vec2) -> Vec3 {
     n.normalize()
 }
 
-/// The ball scene, loaded.
+/// The ball scene, loaded (from a file of its own per call: two tests load it at once).
 fn ball() -> kiln_scene::scene::Scene {
-    let dir = std::env::temp_dir().join(format!("kiln-normals-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("ball.scene.ron"), BALL).unwrap();
-    kiln_scene::load(&dir.join("ball.scene.ron")).unwrap()
+    scene_from_text("normals", "ball.scene.ron", BALL)
 }
 
 const NORMALS_SIZE: (u32, u32) = (160, 96);

@@ -42,9 +42,13 @@ pub fn courtyard_text() -> String {
         )
 }
 
-/// Write `text` as `name` in a folder of this test process, and load it.
+/// Write `text` as `name` in a folder of its own, and load it. Each call has its own folder
+/// because tests run in parallel threads of one process: two tests writing the same name in
+/// one folder would read each other's half-written files.
 pub fn scene_from_text(folder: &str, name: &str, text: &str) -> Scene {
-    let dir = std::env::temp_dir().join(format!("kiln-{folder}-{}", std::process::id()));
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("kiln-{folder}-{}-{call}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
