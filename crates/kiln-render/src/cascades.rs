@@ -153,6 +153,22 @@ pub fn fit(scene: &GpuScene, settings: &CascadeSettings, view: &ViewState) -> Op
     Some(out)
 }
 
+/// Up to eight cascades as the shaders' uniforms hold them (`Shadows` in
+/// scene/lighting.wgsl, `Cascades` in common/cascades.wgsl): eight matrices, the identity past
+/// the last cascade, then eight far splits, 0 past it.
+pub fn write_matrices_and_splits(
+    b: &mut crate::scene_gpu::bytes::Bytes,
+    matrices: &[Mat4],
+    splits: &[f32],
+) {
+    for i in 0..8 {
+        b.mat4(matrices.get(i).copied().unwrap_or(Mat4::IDENTITY));
+    }
+    let mut padded = [0.0f32; 8];
+    padded[..splits.len().min(8)].copy_from_slice(&splits[..splits.len().min(8)]);
+    b.f32s(&padded);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

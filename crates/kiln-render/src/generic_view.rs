@@ -83,12 +83,7 @@ pub fn cascades_uniform(view: &ViewState, cascades: Option<&crate::cascades::Cas
         (&c.light_from_world[..count], &c.splits[..count])
     });
     let mut b = Bytes::default();
-    for i in 0..8 {
-        b.mat4(matrices.get(i).copied().unwrap_or(glam::Mat4::IDENTITY));
-    }
-    let mut padded = [0.0f32; 8];
-    padded[..splits.len()].copy_from_slice(splits);
-    b.f32s(&padded);
+    crate::cascades::write_matrices_and_splits(&mut b, matrices, splits);
     b.f32s(&[
         matrices.len() as f32,
         view.forward.x,

@@ -3,17 +3,12 @@
 //! values, each next to ordinary ones so that a bad texel cannot leak into its neighbors;
 //! in the scene color, and in the bloom it mixes in.
 
-use kiln_graph::{CompileOptions, Diagnostics, Sources, compile, parse_graph_text};
+mod support;
+
 use kiln_reference::tonemap::{Operator, sanitize_hdr, srgb_encode, tonemap};
-use kiln_render::generic::GenericShaders;
 use kiln_render::readback::read_texture;
 use kiln_render::scene_gpu::textures::f32_to_f16;
-use kiln_render::{Executor, ExecutorInputs, Gpu, kinds};
-use std::path::Path;
-
-fn gpu() -> Gpu {
-    Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"))
-}
+use support::{executor_reading, gpu};
 
 /// Inputs, all exactly representable as halves (or special), in the order written.
 const INPUTS: &[[f32; 3]] = &[
@@ -46,26 +41,8 @@ fn run(operator: u32, exposure_ev: f32) -> Vec<u8> {
             params: {{"operator": U32({operator}), "exposure_ev": {exposure_ev:?}}}),
     ])"#
     );
-    let mut sources = Sources::new();
-    let mut diags = Diagnostics::default();
-    let desc = parse_graph_text("t.graph.ron", &text, &mut sources, &mut diags).unwrap();
-    let options = CompileOptions {
-        width: INPUTS.len() as u32,
-        height: 1,
-        ..CompileOptions::default()
-    };
-    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{:#?}", diags));
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders");
-    let mut library = kiln_shader::ShaderLibrary::new(root);
-    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
-    assert!(!diags.has_errors(), "{:#?}", diags.items);
     let gpu = gpu();
-    let inputs = ExecutorInputs {
-        scene: None,
-        shaders,
-    };
-    let mut exec = Executor::new(&gpu, plan, &kinds::builtin(), &inputs, None)
-        .unwrap_or_else(|e| panic!("{e}"));
+    let mut exec = executor_reading(&gpu, &text, None, (INPUTS.len() as u32, 1), &["ldr"]);
     let mut texels = Vec::new();
     for rgb in INPUTS {
         for c in [rgb[0], rgb[1], rgb[2], 1.0] {
@@ -170,27 +147,9 @@ fn run_with_bloom(strength: f32) -> Vec<u8> {
             params: {{"operator": U32(1), "exposure_ev": 0.0, "bloom_strength": {strength:?}}}),
     ])"#
     );
-    let mut sources = Sources::new();
-    let mut diags = Diagnostics::default();
-    let desc = parse_graph_text("t.graph.ron", &text, &mut sources, &mut diags).unwrap();
     let width = BLOOM.len() as u32;
-    let options = CompileOptions {
-        width,
-        height: 1,
-        ..CompileOptions::default()
-    };
-    let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{:#?}", diags));
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders");
-    let mut library = kiln_shader::ShaderLibrary::new(root);
-    let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
-    assert!(!diags.has_errors(), "{:#?}", diags.items);
     let gpu = gpu();
-    let inputs = ExecutorInputs {
-        scene: None,
-        shaders,
-    };
-    let mut exec = Executor::new(&gpu, plan, &kinds::builtin(), &inputs, None)
-        .unwrap_or_else(|e| panic!("{e}"));
+    let mut exec = executor_reading(&gpu, &text, None, (width, 1), &["ldr"]);
     for (name, rows) in [("hdr", BLOOM_SCENE), ("glow", BLOOM)] {
         gpu.queue.write_texture(
             exec.texture(name).unwrap().as_image_copy(),

@@ -143,52 +143,37 @@ pub fn bindings(
                     }
                     _ => {
                         defaulted.push(r.name.clone());
-                        let (format, texel): (wgpu::TextureFormat, &[u8]) = match sample_type {
-                            SampleType::Depth => (wgpu::TextureFormat::R32Float, &[0, 0, 128, 63]),
-                            SampleType::Uint => (wgpu::TextureFormat::R32Uint, &[0; 4]),
-                            SampleType::Sint => (wgpu::TextureFormat::R32Sint, &[0; 4]),
-                            SampleType::Float => (wgpu::TextureFormat::Rgba8Unorm, &[0; 4]),
+                        let stand_in = |format, texel: &[u8]| {
+                            crate::scene_gpu::textures::solid_as(
+                                device,
+                                queue,
+                                &r.name,
+                                format,
+                                texel,
+                                view_dimension(*dimension),
+                            )
                         };
-                        if *sample_type == SampleType::Depth {
-                            // A depth texture cannot be written from the CPU: this one is
-                            // wgpu's zeroed 1x1. A shader learns from elsewhere that it has
-                            // no map (common/cascades.wgsl: no cascades this frame).
-                            let texture = device.create_texture(&wgpu::TextureDescriptor {
-                                label: Some(&r.name),
-                                size: wgpu::Extent3d {
-                                    width: 1,
-                                    height: 1,
-                                    depth_or_array_layers: 1,
-                                },
-                                mip_level_count: 1,
-                                sample_count: 1,
-                                dimension: wgpu::TextureDimension::D2,
-                                format: wgpu::TextureFormat::Depth32Float,
-                                usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                                view_formats: &[],
-                            });
-                            let view = texture.create_view(&wgpu::TextureViewDescriptor {
-                                dimension: Some(view_dimension(*dimension)),
-                                ..Default::default()
-                            });
-                            (wgpu::TextureSampleType::Depth, view)
-                        } else {
-                            let s = if *sample_type == SampleType::Float {
-                                wgpu::TextureSampleType::Float { filterable: true }
-                            } else {
-                                wgpu::TextureSampleType::Uint
-                            };
-                            (
-                                s,
-                                crate::scene_gpu::textures::solid_as(
+                        match sample_type {
+                            SampleType::Depth => (
+                                wgpu::TextureSampleType::Depth,
+                                crate::scene_gpu::textures::blank_depth(
                                     device,
-                                    queue,
                                     &r.name,
-                                    format,
-                                    texel,
                                     view_dimension(*dimension),
                                 ),
-                            )
+                            ),
+                            SampleType::Uint => (
+                                wgpu::TextureSampleType::Uint,
+                                stand_in(wgpu::TextureFormat::R32Uint, &[0; 4]),
+                            ),
+                            SampleType::Sint => (
+                                wgpu::TextureSampleType::Sint,
+                                stand_in(wgpu::TextureFormat::R32Sint, &[0; 4]),
+                            ),
+                            SampleType::Float => (
+                                wgpu::TextureSampleType::Float { filterable: true },
+                                stand_in(wgpu::TextureFormat::Rgba8Unorm, &[0; 4]),
+                            ),
                         }
                     }
                 };

@@ -65,12 +65,7 @@ fn shadow_uniform(
         None => (&[], &[], 0.0, 0.0),
     };
     let mut b = Bytes::default();
-    for i in 0..8 {
-        b.mat4(matrices.get(i).copied().unwrap_or(glam::Mat4::IDENTITY));
-    }
-    let mut padded = [0.0f32; 8];
-    padded[..splits.len()].copy_from_slice(splits);
-    b.f32s(&padded);
+    crate::cascades::write_matrices_and_splits(&mut b, matrices, splits);
     // The normal offset is measured in the first cascade's texels; the shader scales it.
     b.f32s(&[
         matrices.len() as f32,
@@ -117,25 +112,9 @@ impl ShadingInputs {
             });
         let shadow_view = match &shadow_input {
             Some((view, _, _)) => view.clone(),
-            None => device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some("no shadows"),
-                    size: wgpu::Extent3d {
-                        width: 1,
-                        height: 1,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: wgpu::TextureFormat::Depth32Float,
-                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                })
-                .create_view(&wgpu::TextureViewDescriptor {
-                    dimension: Some(wgpu::TextureViewDimension::D2Array),
-                    ..Default::default()
-                }),
+            None => {
+                textures::blank_depth(device, "no shadows", wgpu::TextureViewDimension::D2Array)
+            }
         };
         let compare_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("shadow compare"),

@@ -123,6 +123,35 @@ pub fn solid(
     )
 }
 
+/// A 1x1 depth texture viewed as `dimension`, for a depth binding with no map. A depth
+/// texture cannot be written from the CPU, so it holds what wgpu zeroes it to; a shader
+/// learns from elsewhere that there is no map (a cascade count of 0).
+pub fn blank_depth(
+    device: &wgpu::Device,
+    label: &str,
+    dimension: wgpu::TextureViewDimension,
+) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Depth32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        })
+        .create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(dimension),
+            ..Default::default()
+        })
+}
+
 /// A texture of one texel (per layer: 6 for cubes) holding `texel`, viewed as `dimension`:
 /// a stand-in for an input a binding of that dimension lacks.
 pub fn solid_as(
