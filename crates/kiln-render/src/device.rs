@@ -5,6 +5,9 @@ use std::fmt;
 
 /// A device and its queue, with what was learnt about the adapter.
 pub struct Gpu {
+    /// The instance the adapter came from: a window's surface (the editor's) is made from it
+    /// so that the window and the executor share one device.
+    pub instance: wgpu::Instance,
     pub adapter: wgpu::Adapter,
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
@@ -98,6 +101,7 @@ impl Gpu {
             .map_err(|e| GpuError::Device(e.to_string()))?;
         let health = crate::device_health::DeviceHealth::watch(&device);
         Ok(Gpu {
+            instance,
             adapter,
             device,
             queue,

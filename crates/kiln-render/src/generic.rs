@@ -22,7 +22,7 @@ pub fn shader_module(
 
 /// The checked interface of each generic pass, by its index in the composed graph: the
 /// executor finds a planned pass's shader through `PlannedPass::declared_index`.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub struct GenericShaders {
     /// Per pass of the graph, in declaration order; `None` for passes that are not generic
     /// or whose shader did not check.

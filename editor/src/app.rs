@@ -1,0 +1,251 @@
+//! The editor window: the session stepped once per UI frame, the docked panels, the
+//! shortcuts (Ctrl+Z, Ctrl+Shift+Z, Ctrl+S), the recovery offer, and the screenshot mode of
+//! the smoke test.
+
+use crate::dock::{self, Panel};
+use crate::panels::{canvas, inspector, log_panel, outliner, profiler, timeline, viewport};
+use crate::session::Session;
+use egui_dock::{DockArea, DockState, TabViewer};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Take a screenshot of the window after this many rendered frames, write it, and close.
+#[derive(Clone, Debug)]
+pub struct ScreenshotRequest {
+    pub path: PathBuf,
+    pub after_frames: u64,
+}
+
+pub struct EditorApp {
+    pub session: Session,
+    pub dock: DockState<Panel>,
+    dock_file: Option<PathBuf>,
+    pub panels: PanelStates,
+    screenshot: Option<ScreenshotRequest>,
+    screenshot_taken: Arc<AtomicBool>,
+    screenshot_asked: bool,
+    started: Instant,
+    last_frame_ms: f64,
+}
+
+#[derive(Default)]
+pub struct PanelStates {
+    pub canvas: canvas::CanvasState,
+    pub viewport: viewport::ViewportState,
+    pub outliner: outliner::OutlinerState,
+    /// Panels that drew this frame, for the smoke test.
+    pub drawn: Vec<Panel>,
+}
+
+impl EditorApp {
+    pub fn new(session: Session, screenshot: Option<ScreenshotRequest>, dock_file: Option<PathBuf>) -> EditorApp {
+        EditorApp {
+            session,
+            dock: dock::load(dock_file.as_deref()),
+            dock_file,
+            panels: PanelStates::default(),
+            screenshot,
+            screenshot_taken: Arc::new(AtomicBool::new(false)),
+            screenshot_asked: false,
+            started: Instant::now(),
+            last_frame_ms: 0.0,
+        }
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        let redo = KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+        let save = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
+        if ctx.input_mut(|i| i.consume_shortcut(&redo)) {
+            self.session.redo();
+        } else if ctx.input_mut(|i| i.consume_shortcut(&undo)) {
+            self.session.undo();
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&save)) {
+            let _ = self.session.save(false);
+        }
+    }
+
+    /// Copy the frame where the viewport shows it.
+    fn show_frame(&mut self, frame: &eframe::Frame) {
+        let Some(render_state) = frame.wgpu_render_state() else {
+            self.panels.viewport.message = Some("this window has no wgpu renderer".into());
+            return;
+        };
+        let Some(executor) = self.session.live.executor() else { return };
+        let output = executor.plan.graph.clone();
+        let _ = output;
+        let name = self
+            .session
+            .compiled
+            .as_ref()
+            .and_then(|c| c.desc.as_ref())
+            .map(|d| d.output.value.clone());
+        let Some(texture) = name.as_deref().and_then(|n| executor.texture(n)) else { return };
+        let mut renderer = render_state.renderer.write();
+        match crate::display::Display::show(&mut self.panels.viewport.display, &mut renderer, &self.session.live.gpu, texture) {
+            Ok(_) => self.panels.viewport.message = None,
+            Err(e) => self.panels.viewport.message = Some(e),
+        }
+    }
+
+    fn dialogs(&mut self, ctx: &egui::Context) {
+        if self.session.recovery_offer.is_some() {
+            egui::Window::new("Recover unsaved edits?").collapsible(false).show(ctx, |ui| {
+                ui.label(format!(
+                    "{} has unsaved edits from a session that did not close.",
+                    self.session.files.graph.display()
+                ));
+                ui.horizontal(|ui| {
+                    if ui.button("Recover").clicked() {
+                        self.session.recover();
+                    }
+                    if ui.button("Discard").clicked() {
+                        self.session.discard_recovery();
+                    }
+                });
+            });
+        }
+        if self.session.confirm_invalid_save {
+            egui::Window::new("Save a graph with errors?").collapsible(false).show(ctx, |ui| {
+                ui.label("The graph parses but does not compile. Save it anyway?");
+                ui.horizontal(|ui| {
+                    if ui.button("Save anyway").clicked() {
+                        let _ = self.session.save(true);
+                    }
+                    if ui.button("Cancel").clicked() {
+                        self.session.confirm_invalid_save = false;
+                    }
+                });
+            });
+        }
+    }
+
+    fn screenshot(&mut self, ctx: &egui::Context) {
+        let Some(request) = &self.screenshot else { return };
+        if self.screenshot_taken.load(Ordering::SeqCst) {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            return;
+        }
+        if self.session.frames >= request.after_frames && !self.screenshot_asked {
+            self.screenshot_asked = true;
+            let path = request.path.clone();
+            let taken = self.screenshot_taken.clone();
+            let ctx2 = ctx.clone();
+            ctx.request_screenshot(move |image| {
+                let [w, h] = image.size;
+                let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+                match image::save_buffer(&path, &bytes, w as u32, h as u32, image::ColorType::Rgba8) {
+                    Ok(()) => eprintln!("screenshot written to {}", path.display()),
+                    Err(e) => eprintln!("error: screenshot not written to {}: {e}", path.display()),
+                }
+                taken.store(true, Ordering::SeqCst);
+                ctx2.request_repaint();
+            });
+        }
+        ctx.request_repaint();
+    }
+}
+
+struct Viewer<'a> {
+    session: &'a mut Session,
+    panels: &'a mut PanelStates,
+}
+
+impl TabViewer for Viewer<'_> {
+    type Tab = Panel;
+
+    fn id(&mut self, tab: &mut Panel) -> egui::Id {
+        egui::Id::new(("kiln panel", tab.title()))
+    }
+
+    fn title(&mut self, tab: &mut Panel) -> egui::WidgetText {
+        tab.title().into()
+    }
+
+    fn is_closeable(&self, _tab: &Panel) -> bool {
+        false
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, tab: &mut Panel) {
+        let session = &mut *self.session;
+        let panels = &mut *self.panels;
+        // A panel that panics is reported and skipped; the document is autosaved first.
+        let drawn = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match tab {
+            Panel::Viewport => viewport::show(ui, session, &mut panels.viewport),
+            Panel::Canvas => canvas::show(ui, session, &mut panels.canvas),
+            Panel::Inspector => inspector::show(ui, session),
+            Panel::Outliner => outliner::show(ui, session, &mut panels.outliner),
+            Panel::Timeline => timeline::show(ui, session),
+            Panel::Profiler => profiler::show(ui, session),
+            Panel::Log => log_panel::show(ui, session),
+        }));
+        match drawn {
+            Ok(()) => panels.drawn.push(*tab),
+            Err(panic) => {
+                session.autosave_now();
+                let why = panic
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_default();
+                session.log(crate::log::Level::Error, format!("the {} panel failed: {why} (edits autosaved)", tab.title()));
+            }
+        }
+    }
+}
+
+impl eframe::App for EditorApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let frame_start = Instant::now();
+        let ctx = ui.ctx().clone();
+        self.shortcuts(&ctx);
+        let now = self.started.elapsed().as_secs_f64();
+        self.session.step(now, self.last_frame_ms);
+        self.show_frame(frame);
+        self.panels.drawn.clear();
+        egui::Panel::top("menu").show_inside(ui, |ui| {
+            ui.horizontal(|ui| {
+                let dirty = if self.session.is_dirty() { " •" } else { "" };
+                ui.label(format!("{}{dirty}", self.session.files.graph.display()));
+                if ui.button("Save").clicked() {
+                    let _ = self.session.save(false);
+                }
+                if ui.add_enabled(self.session.undo.has_undo(&self.session.doc), egui::Button::new("Undo")).clicked() {
+                    self.session.undo();
+                }
+                if ui.add_enabled(self.session.undo.has_redo(&self.session.doc), egui::Button::new("Redo")).clicked() {
+                    self.session.redo();
+                }
+                if let Some(e) = self.session.log.last_error() {
+                    ui.colored_label(egui::Color32::LIGHT_RED, &e.text);
+                }
+            });
+        });
+        let mut viewer = Viewer {
+            session: &mut self.session,
+            panels: &mut self.panels,
+        };
+        DockArea::new(&mut self.dock)
+            .show_close_buttons(false)
+            .show_leaf_close_all_buttons(false)
+            .show_inside(ui, &mut viewer);
+        self.dialogs(&ctx);
+        self.screenshot(&ctx);
+        // The viewport is live: the next frame follows edits and the camera.
+        ctx.request_repaint();
+        self.last_frame_ms = frame_start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    fn on_exit(&mut self) {
+        self.session.autosave_now();
+        if let Some(path) = &self.dock_file
+            && let Err(e) = dock::save(path, &self.dock)
+        {
+            eprintln!("warning: the panel layout was not saved to {}: {e}", path.display());
+        }
+    }
+}

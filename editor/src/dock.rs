@@ -1,0 +1,79 @@
+//! The docked layout: which panels exist and where they sit. It is saved when the editor
+//! closes and restored when it opens.
+
+use egui_dock::DockState;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Panel {
+    Viewport,
+    Canvas,
+    Inspector,
+    Outliner,
+    Timeline,
+    Profiler,
+    Log,
+}
+
+impl Panel {
+    pub const ALL: [Panel; 7] = [
+        Panel::Viewport,
+        Panel::Canvas,
+        Panel::Inspector,
+        Panel::Outliner,
+        Panel::Timeline,
+        Panel::Profiler,
+        Panel::Log,
+    ];
+
+    pub fn title(self) -> &'static str {
+        match self {
+            Panel::Viewport => "Viewport",
+            Panel::Canvas => "Graph",
+            Panel::Inspector => "Inspector",
+            Panel::Outliner => "Outliner",
+            Panel::Timeline => "Resources",
+            Panel::Profiler => "Profiler",
+            Panel::Log => "Log",
+        }
+    }
+}
+
+/// Viewport and graph side by side, the outliner and inspector on the right, and the
+/// timeline, profiler and log below.
+pub fn default_layout() -> DockState<Panel> {
+    let mut state = DockState::new(vec![Panel::Viewport]);
+    let tree = state.main_surface_mut();
+    let [main, _right] = tree.split_right(egui_dock::NodeIndex::root(), 0.78, vec![Panel::Outliner, Panel::Inspector]);
+    let [main, _bottom] = tree.split_below(main, 0.66, vec![Panel::Timeline, Panel::Profiler, Panel::Log]);
+    let [_viewport, _canvas] = tree.split_right(main, 0.5, vec![Panel::Canvas]);
+    state
+}
+
+/// Where the layout is kept: the user's configuration folder.
+pub fn layout_file() -> Option<PathBuf> {
+    let base = std::env::var_os("XDG_CONFIG_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".config")))?;
+    Some(base.join("kiln").join("dock.ron"))
+}
+
+pub fn load(path: Option<&std::path::Path>) -> DockState<Panel> {
+    let restored = path
+        .and_then(|p| std::fs::read_to_string(p).ok())
+        .and_then(|t| ron::from_str::<DockState<Panel>>(&t).ok());
+    match restored {
+        // A saved layout that lost a panel (closed by hand) still gets every panel back.
+        Some(state) if Panel::ALL.iter().all(|p| state.find_tab(p).is_some()) => state,
+        _ => default_layout(),
+    }
+}
+
+pub fn save(path: &std::path::Path, state: &DockState<Panel>) -> std::io::Result<()> {
+    if let Some(folder) = path.parent() {
+        std::fs::create_dir_all(folder)?;
+    }
+    let text = ron::to_string(state).map_err(std::io::Error::other)?;
+    crate::save::write_atomic(path, text.as_bytes())
+}

@@ -1,0 +1,140 @@
+//! The GPU side of the editor: the scene on the device, the executor of the last graph that
+//! compiled, and the frame copied where egui can show it. A graph or scene that fails
+//! keeps the last good one running, so the viewport never goes blank on a typo.
+
+use kiln_graph::Plan;
+use kiln_render::generic::GenericShaders;
+use kiln_render::scene_gpu::GpuScene;
+use kiln_render::scene_gpu::edit::SceneEdit;
+use kiln_render::{Executor, ExecutorInputs, FrameTimes, FrameView, Gpu, PassReuse, Registry};
+use kiln_scene::Scene;
+
+/// What the running executor was made from, to make it again after a failed re-plan.
+struct Running {
+    plan: Plan,
+    shaders: GenericShaders,
+}
+
+pub struct Live {
+    pub gpu: Gpu,
+    registry: Registry,
+    /// The last scene that loaded, as the document describes it.
+    pub scene: Option<Scene>,
+    pub gpu_scene: Option<GpuScene>,
+    executor: Option<Executor>,
+    running: Option<Running>,
+    /// How the last re-plan came by its passes.
+    pub reuse: PassReuse,
+}
+
+impl Live {
+    pub fn new(gpu: Gpu) -> Live {
+        Live {
+            gpu,
+            registry: kiln_render::kinds::builtin(),
+            scene: None,
+            gpu_scene: None,
+            executor: None,
+            running: None,
+            reuse: PassReuse::default(),
+        }
+    }
+
+    /// Upload a scene in place of the current one. The executor's passes were made against
+    /// the old scene's layouts, so they are made again.
+    pub fn set_scene(&mut self, scene: Scene) -> Result<(), String> {
+        self.gpu_scene = Some(GpuScene::new(&self.gpu, &scene));
+        self.scene = Some(scene);
+        self.remake()
+    }
+
+    /// Follow an edit of the loaded scene in place: only the GPU data it touches is
+    /// written. Returns whether the scene's features changed (the graph must be compiled
+    /// again).
+    pub fn edit_scene(&mut self, edit: impl FnOnce(&mut Scene) -> Option<SceneEdit>) -> Result<bool, String> {
+        let (Some(scene), Some(gpu_scene)) = (&mut self.scene, &mut self.gpu_scene) else {
+            return Err("no scene is loaded".into());
+        };
+        let Some(what) = edit(scene) else { return Ok(false) };
+        scene.update_world_transforms().map_err(|e| e.to_string())?;
+        let outcome = gpu_scene
+            .apply(&self.gpu, scene, &what)
+            .map_err(|e| e.to_string())?;
+        Ok(outcome.replan)
+    }
+
+    pub fn plan(&self) -> Option<&Plan> {
+        self.executor.as_ref().map(|e| &e.plan)
+    }
+
+    pub fn executor(&self) -> Option<&Executor> {
+        self.executor.as_ref()
+    }
+
+    /// Run `plan` from the next frame on. The previous executor lends its objects, so a
+    /// parameter edit is written in place. When the new plan fails (a shader that does not
+    /// compile, a GPU validation error), the last good plan is made again and keeps
+    /// running, and the error is returned.
+    pub fn set_plan(&mut self, plan: Plan, shaders: GenericShaders) -> Result<PassReuse, String> {
+        let inputs = ExecutorInputs {
+            scene: self.gpu_scene.as_ref(),
+            shaders,
+        };
+        let previous = self.executor.take();
+        match Executor::new(&self.gpu, plan.clone(), &self.registry, &inputs, previous) {
+            Ok(e) => {
+                self.reuse = e.reuse;
+                self.executor = Some(e);
+                self.running = Some(Running {
+                    plan,
+                    shaders: inputs.shaders,
+                });
+                Ok(self.reuse)
+            }
+            Err(e) => {
+                let _ = self.remake();
+                Err(e.to_string())
+            }
+        }
+    }
+
+    /// Make the running executor again from what it was made from.
+    fn remake(&mut self) -> Result<(), String> {
+        let Some(running) = &self.running else {
+            return Ok(());
+        };
+        let inputs = ExecutorInputs {
+            scene: self.gpu_scene.as_ref(),
+            shaders: running.shaders.clone(),
+        };
+        let made = Executor::new(&self.gpu, running.plan.clone(), &self.registry, &inputs, None);
+        match made {
+            Ok(e) => {
+                self.executor = Some(e);
+                Ok(())
+            }
+            Err(e) => {
+                self.executor = None;
+                Err(e.to_string())
+            }
+        }
+    }
+
+    /// Render one frame from `view`, which must be at the plan's size.
+    pub fn render(&mut self, view: &FrameView) -> Result<FrameTimes, String> {
+        let Some(executor) = &mut self.executor else {
+            return Err("no graph is running".into());
+        };
+        executor
+            .render(&self.gpu, self.gpu_scene.as_ref(), view)
+            .map_err(|e| e.to_string())
+    }
+
+    /// The scene's view at the plan's size, for the first frame.
+    pub fn scene_view(&self, width: u32, height: u32) -> FrameView {
+        match &self.gpu_scene {
+            Some(s) => FrameView::of_scene(s, width, height),
+            None => FrameView::without_scene(width, height),
+        }
+    }
+}

@@ -1,0 +1,140 @@
+//! The outliner: the scene's entity tree. Select, rename, add (a primitive, a light, a glTF
+//! file) and delete; edits go to the scene text.
+
+use crate::scene_text_edit;
+use crate::session::{Selection, Session};
+
+#[derive(Default)]
+pub struct OutlinerState {
+    pub renaming: Option<(usize, String)>,
+    pub model_path: String,
+}
+
+pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut OutlinerState) {
+    let Some(scene) = &session.live.scene else {
+        ui.label(session.scene_error.clone().unwrap_or_else(|| "no scene".into()));
+        return;
+    };
+    if let Some(e) = &session.scene_error {
+        ui.colored_label(egui::Color32::LIGHT_RED, e);
+    }
+    let paths = session
+        .doc
+        .scene
+        .as_deref()
+        .map(|t| scene_text_edit::entity_paths(t, scene))
+        .unwrap_or_default();
+    let mut select = None;
+    let mut delete = None;
+    let mut rename = None;
+    let roots: Vec<usize> = (0..scene.entities.len()).filter(|&i| scene.entities[i].parent.is_none()).collect();
+    egui::ScrollArea::vertical().auto_shrink([false, true]).max_height(ui.available_height() - 60.0).show(ui, |ui| {
+        for root in roots {
+            tree(ui, session, state, scene, &paths, root, &mut select, &mut delete, &mut rename);
+        }
+    });
+    ui.separator();
+    ui.horizontal(|ui| {
+        if ui.button("+ Cube").clicked() {
+            add(session, "Entity(\n    name: \"cube\",\n    translation: (0.0, 0.5, 0.0),\n    mesh: Cube(size: (1.0, 1.0, 1.0)),\n)");
+        }
+        if ui.button("+ Sphere").clicked() {
+            add(session, "Entity(\n    name: \"sphere\",\n    translation: (0.0, 1.0, 0.0),\n    mesh: Sphere(radius: 0.5),\n)");
+        }
+        if ui.button("+ Point light").clicked() {
+            add(session, "Entity(\n    name: \"light\",\n    translation: (0.0, 2.0, 0.0),\n    light: Point(color: (1.0, 1.0, 1.0), intensity: 100.0, range: 10.0),\n)");
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.add(egui::TextEdit::singleline(&mut state.model_path).hint_text("path/to/model.gltf"));
+        if ui.button("+ glTF").clicked() && !state.model_path.is_empty() {
+            let model = kiln_graph::syntax::literal::string_literal(&state.model_path);
+            add(session, &format!("Entity(\n    name: \"model\",\n    model: {model},\n)"));
+        }
+    });
+    if let Some(i) = select {
+        session.selection = Selection::Entity(i);
+    }
+    if let Some(path) = delete {
+        session.edit_scene_text(|t| scene_text_edit::delete_entity(t, &path));
+        session.selection = Selection::Nothing;
+    }
+    if let Some((path, name)) = rename {
+        session.edit_scene_text(|t| scene_text_edit::rename_entity(t, &path, &name));
+    }
+}
+
+fn add(session: &mut Session, entity: &str) {
+    session.edit_scene_text(|t| scene_text_edit::add_entity(t, entity));
+}
+
+type Path = Vec<kiln_graph::syntax::rewrite::Step>;
+
+#[allow(clippy::too_many_arguments)]
+fn tree(
+    ui: &mut egui::Ui,
+    session: &Session,
+    state: &mut OutlinerState,
+    scene: &kiln_scene::Scene,
+    paths: &[Option<Path>],
+    i: usize,
+    select: &mut Option<usize>,
+    delete: &mut Option<Path>,
+    rename: &mut Option<(Path, String)>,
+) {
+    let e = &scene.entities[i];
+    let selected = session.selection == Selection::Entity(i);
+    let path = paths.get(i).cloned().flatten();
+    let mut label = e.name.clone();
+    if e.light.is_some() {
+        label.push_str("  💡");
+    }
+    if e.camera.is_some() {
+        label.push_str("  🎥");
+    }
+    let body = |ui: &mut egui::Ui, state: &mut OutlinerState| {
+        if let Some((at, name)) = &mut state.renaming
+            && *at == i
+        {
+            let r = ui.text_edit_singleline(name);
+            if r.lost_focus() {
+                if let Some(p) = &path {
+                    *rename = Some((p.clone(), name.clone()));
+                }
+                state.renaming = None;
+            }
+            return;
+        }
+        let r = ui.selectable_label(selected, &label);
+        if r.clicked() {
+            *select = Some(i);
+        }
+        if path.is_some() {
+            r.context_menu(|ui| {
+                if ui.button("Rename").clicked() {
+                    state.renaming = Some((i, e.name.clone()));
+                    ui.close();
+                }
+                if ui.button("Delete").clicked() {
+                    *delete = path.clone();
+                    ui.close();
+                }
+            });
+        }
+    };
+    if e.children.is_empty() {
+        body(ui, state);
+    } else {
+        egui::CollapsingHeader::new("")
+            .id_salt(("entity", i))
+            .default_open(false)
+            .show_unindented(ui, |ui| {
+                body(ui, state);
+                ui.indent(("children", i), |ui| {
+                    for &c in &e.children {
+                        tree(ui, session, state, scene, paths, c, select, delete, rename);
+                    }
+                });
+            });
+    }
+}

@@ -1,0 +1,143 @@
+//! Edits of the scene document, made on its text like the graph's: an entity's transform
+//! or light rewrites only those values. Entities of the scene that a glTF model brought in
+//! are not in the scene file, so they cannot be edited here.
+
+use kiln_graph::source::FileId;
+use kiln_graph::syntax::literal::float_literal;
+use kiln_graph::syntax::parser::parse;
+use kiln_graph::syntax::rewrite::{self, Step};
+use kiln_graph::syntax::value::{Value, ValueKind};
+use kiln_scene::Scene;
+
+fn field<'v>(value: &'v Value, name: &str) -> Option<&'v Value> {
+    match &value.kind {
+        ValueKind::Struct { fields, .. } => fields
+            .iter()
+            .find(|f| f.name.value == name)
+            .map(|f| &f.value),
+        _ => None,
+    }
+}
+
+fn list(value: Option<&Value>) -> &[Value] {
+    match value.map(|v| &v.kind) {
+        Some(ValueKind::List(items)) => items,
+        _ => &[],
+    }
+}
+
+fn name_of(value: &Value) -> Option<&str> {
+    match field(value, "name").map(|n| &n.kind) {
+        Some(ValueKind::Str(s)) => Some(s),
+        _ => None,
+    }
+}
+
+/// For each entity of `scene`, the path of its `Entity(...)` in the scene text, or `None`
+/// for entities a model brought in. The loader adds a file entity, then what its model
+/// imports, then its children, so a file entity is the first scene entity after the last
+/// one matched with its name and its parent.
+pub fn entity_paths(text: &str, scene: &Scene) -> Vec<Option<Vec<Step>>> {
+    let mut paths = vec![None; scene.entities.len()];
+    let Ok(root) = parse(text, FileId(0)) else {
+        return paths;
+    };
+    let mut cursor = 0;
+    walk(
+        list(field(&root, "entities")),
+        vec![Step::Field("entities".into())],
+        None,
+        scene,
+        &mut cursor,
+        &mut paths,
+    );
+    paths
+}
+
+fn walk(
+    entities: &[Value],
+    at: Vec<Step>,
+    parent: Option<usize>,
+    scene: &Scene,
+    cursor: &mut usize,
+    paths: &mut [Option<Vec<Step>>],
+) {
+    for (i, e) in entities.iter().enumerate() {
+        let Some(name) = name_of(e) else { continue };
+        let Some(found) = (*cursor..scene.entities.len())
+            .find(|&s| scene.entities[s].name == name && scene.entities[s].parent == parent)
+        else {
+            continue;
+        };
+        *cursor = found + 1;
+        let mut path = at.clone();
+        path.push(Step::Index(i));
+        paths[found] = Some(path.clone());
+        let mut children = path;
+        children.push(Step::Field("children".into()));
+        walk(list(field(e, "children")), children, Some(found), scene, cursor, paths);
+    }
+}
+
+fn vector_text(v: &[f32]) -> Result<String, String> {
+    let items: Result<Vec<String>, String> = v
+        .iter()
+        .map(|&x| float_literal(x as f64).ok_or_else(|| format!("{x} is not finite")))
+        .collect();
+    Ok(format!("({})", items?.join(", ")))
+}
+
+/// Write one field of an entity (`translation`, `scale`) as a vector.
+pub fn set_entity_vector(text: &str, entity: &[Step], name: &str, value: &[f32]) -> Result<String, String> {
+    let mut path = entity.to_vec();
+    path.push(Step::Field(name.into()));
+    rewrite::set(text, &path, &vector_text(value)?).map_err(|e| e.to_string())
+}
+
+/// Write an entity's rotation as yaw, pitch and roll in degrees; a `look_at` it had gives
+/// way, since an entity has one or the other.
+pub fn set_entity_rotation(text: &str, entity: &[Step], yaw_pitch_roll: [f32; 3]) -> Result<String, String> {
+    let [yaw, pitch, roll] = yaw_pitch_roll.map(|d| float_literal(d as f64).unwrap_or_else(|| "0.0".into()));
+    let mut text = text.to_string();
+    let mut look_at = entity.to_vec();
+    look_at.push(Step::Field("look_at".into()));
+    if let Ok(without) = rewrite::remove(&text, &look_at) {
+        text = without;
+    }
+    let mut path = entity.to_vec();
+    path.push(Step::Field("rotation".into()));
+    rewrite::set(&text, &path, &format!("Euler(yaw: {yaw}, pitch: {pitch}, roll: {roll})")).map_err(|e| e.to_string())
+}
+
+/// Write a field of an entity's light (`intensity`, `illuminance`, `range`: a number).
+pub fn set_light_number(text: &str, entity: &[Step], name: &str, value: f32) -> Result<String, String> {
+    let mut path = entity.to_vec();
+    path.extend([Step::Field("light".into()), Step::Field(name.into())]);
+    let v = float_literal(value as f64).ok_or_else(|| format!("{value} is not finite"))?;
+    rewrite::set(text, &path, &v).map_err(|e| e.to_string())
+}
+
+/// Write a light's colour.
+pub fn set_light_color(text: &str, entity: &[Step], color: [f32; 3]) -> Result<String, String> {
+    let mut path = entity.to_vec();
+    path.extend([Step::Field("light".into()), Step::Field("color".into())]);
+    rewrite::set(text, &path, &vector_text(&color)?).map_err(|e| e.to_string())
+}
+
+/// Rename an entity.
+pub fn rename_entity(text: &str, entity: &[Step], name: &str) -> Result<String, String> {
+    let mut path = entity.to_vec();
+    path.push(Step::Field("name".into()));
+    rewrite::set(text, &path, &kiln_graph::syntax::literal::string_literal(name)).map_err(|e| e.to_string())
+}
+
+pub fn delete_entity(text: &str, entity: &[Step]) -> Result<String, String> {
+    rewrite::remove(text, entity).map_err(|e| e.to_string())
+}
+
+/// Add an entity at the end of the scene's top-level `entities`.
+pub fn add_entity(text: &str, entity_text: &str) -> Result<String, String> {
+    let root = parse(text, FileId(0)).map_err(|d| d.message)?;
+    let count = list(field(&root, "entities")).len();
+    rewrite::insert(text, &[Step::Field("entities".into())], count, entity_text).map_err(|e| e.to_string())
+}
