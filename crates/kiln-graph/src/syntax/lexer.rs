@@ -370,7 +370,7 @@ impl<'a> Lexer<'a> {
 
 /// In a line that starts with `#![`, the index of the `]` that closes it: the first one
 /// outside parentheses.
-fn attribute_end(line: &[u8]) -> Option<usize> {
+pub(super) fn attribute_end(line: &[u8]) -> Option<usize> {
     let mut depth = 0usize;
     for (i, &c) in line.iter().enumerate().skip(3) {
         match c {
