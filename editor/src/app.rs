@@ -40,7 +40,11 @@ pub struct PanelStates {
 }
 
 impl EditorApp {
-    pub fn new(session: Session, screenshot: Option<ScreenshotRequest>, dock_file: Option<PathBuf>) -> EditorApp {
+    pub fn new(
+        session: Session,
+        screenshot: Option<ScreenshotRequest>,
+        dock_file: Option<PathBuf>,
+    ) -> EditorApp {
         EditorApp {
             session,
             dock: dock::load(dock_file.as_deref()),
@@ -75,7 +79,9 @@ impl EditorApp {
             self.panels.viewport.message = Some("this window has no wgpu renderer".into());
             return;
         };
-        let Some(executor) = self.session.live.executor() else { return };
+        let Some(executor) = self.session.live.executor() else {
+            return;
+        };
         let output = executor.plan.graph.clone();
         let _ = output;
         let name = self
@@ -84,9 +90,16 @@ impl EditorApp {
             .as_ref()
             .and_then(|c| c.desc.as_ref())
             .map(|d| d.output.value.clone());
-        let Some(texture) = name.as_deref().and_then(|n| executor.texture(n)) else { return };
+        let Some(texture) = name.as_deref().and_then(|n| executor.texture(n)) else {
+            return;
+        };
         let mut renderer = render_state.renderer.write();
-        match crate::display::Display::show(&mut self.panels.viewport.display, &mut renderer, &self.session.live.gpu, texture) {
+        match crate::display::Display::show(
+            &mut self.panels.viewport.display,
+            &mut renderer,
+            &self.session.live.gpu,
+            texture,
+        ) {
             Ok(_) => self.panels.viewport.message = None,
             Err(e) => self.panels.viewport.message = Some(e),
         }
@@ -94,38 +107,44 @@ impl EditorApp {
 
     fn dialogs(&mut self, ctx: &egui::Context) {
         if self.session.recovery_offer.is_some() {
-            egui::Window::new("Recover unsaved edits?").collapsible(false).show(ctx, |ui| {
-                ui.label(format!(
-                    "{} has unsaved edits from a session that did not close.",
-                    self.session.files.graph.display()
-                ));
-                ui.horizontal(|ui| {
-                    if ui.button("Recover").clicked() {
-                        self.session.recover();
-                    }
-                    if ui.button("Discard").clicked() {
-                        self.session.discard_recovery();
-                    }
+            egui::Window::new("Recover unsaved edits?")
+                .collapsible(false)
+                .show(ctx, |ui| {
+                    ui.label(format!(
+                        "{} has unsaved edits from a session that did not close.",
+                        self.session.files.graph.display()
+                    ));
+                    ui.horizontal(|ui| {
+                        if ui.button("Recover").clicked() {
+                            self.session.recover();
+                        }
+                        if ui.button("Discard").clicked() {
+                            self.session.discard_recovery();
+                        }
+                    });
                 });
-            });
         }
         if self.session.confirm_invalid_save {
-            egui::Window::new("Save a graph with errors?").collapsible(false).show(ctx, |ui| {
-                ui.label("The graph parses but does not compile. Save it anyway?");
-                ui.horizontal(|ui| {
-                    if ui.button("Save anyway").clicked() {
-                        let _ = self.session.save(true);
-                    }
-                    if ui.button("Cancel").clicked() {
-                        self.session.confirm_invalid_save = false;
-                    }
+            egui::Window::new("Save a graph with errors?")
+                .collapsible(false)
+                .show(ctx, |ui| {
+                    ui.label("The graph parses but does not compile. Save it anyway?");
+                    ui.horizontal(|ui| {
+                        if ui.button("Save anyway").clicked() {
+                            let _ = self.session.save(true);
+                        }
+                        if ui.button("Cancel").clicked() {
+                            self.session.confirm_invalid_save = false;
+                        }
+                    });
                 });
-            });
         }
     }
 
     fn screenshot(&mut self, ctx: &egui::Context) {
-        let Some(request) = &self.screenshot else { return };
+        let Some(request) = &self.screenshot else {
+            return;
+        };
         if self.screenshot_taken.load(Ordering::SeqCst) {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             return;
@@ -138,7 +157,8 @@ impl EditorApp {
             ctx.request_screenshot(move |image| {
                 let [w, h] = image.size;
                 let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-                match image::save_buffer(&path, &bytes, w as u32, h as u32, image::ColorType::Rgba8) {
+                match image::save_buffer(&path, &bytes, w as u32, h as u32, image::ColorType::Rgba8)
+                {
                     Ok(()) => eprintln!("screenshot written to {}", path.display()),
                     Err(e) => eprintln!("error: screenshot not written to {}: {e}", path.display()),
                 }
@@ -159,7 +179,7 @@ impl TabViewer for Viewer<'_> {
     type Tab = Panel;
 
     fn id(&mut self, tab: &mut Panel) -> egui::Id {
-        egui::Id::new(("kiln panel", tab.title()))
+        egui::Id::unique(("kiln panel", tab.title()))
     }
 
     fn title(&mut self, tab: &mut Panel) -> egui::WidgetText {
@@ -192,7 +212,10 @@ impl TabViewer for Viewer<'_> {
                     .cloned()
                     .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
                     .unwrap_or_default();
-                session.log(crate::log::Level::Error, format!("the {} panel failed: {why} (edits autosaved)", tab.title()));
+                session.log(
+                    crate::log::Level::Error,
+                    format!("the {} panel failed: {why} (edits autosaved)", tab.title()),
+                );
             }
         }
     }
@@ -207,17 +230,29 @@ impl eframe::App for EditorApp {
         self.session.step(now, self.last_frame_ms);
         self.show_frame(frame);
         self.panels.drawn.clear();
-        egui::Panel::top("menu").show_inside(ui, |ui| {
+        egui::Panel::top("menu").show(ui, |ui| {
             ui.horizontal(|ui| {
                 let dirty = if self.session.is_dirty() { " •" } else { "" };
                 ui.label(format!("{}{dirty}", self.session.files.graph.display()));
                 if ui.button("Save").clicked() {
                     let _ = self.session.save(false);
                 }
-                if ui.add_enabled(self.session.undo.has_undo(&self.session.doc), egui::Button::new("Undo")).clicked() {
+                if ui
+                    .add_enabled(
+                        self.session.undo.has_undo(&self.session.doc),
+                        egui::Button::new("Undo"),
+                    )
+                    .clicked()
+                {
                     self.session.undo();
                 }
-                if ui.add_enabled(self.session.undo.has_redo(&self.session.doc), egui::Button::new("Redo")).clicked() {
+                if ui
+                    .add_enabled(
+                        self.session.undo.has_redo(&self.session.doc),
+                        egui::Button::new("Redo"),
+                    )
+                    .clicked()
+                {
                     self.session.redo();
                 }
                 if let Some(e) = self.session.log.last_error() {
@@ -245,7 +280,10 @@ impl eframe::App for EditorApp {
         if let Some(path) = &self.dock_file
             && let Err(e) = dock::save(path, &self.dock)
         {
-            eprintln!("warning: the panel layout was not saved to {}: {e}", path.display());
+            eprintln!(
+                "warning: the panel layout was not saved to {}: {e}",
+                path.display()
+            );
         }
     }
 }

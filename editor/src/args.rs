@@ -18,7 +18,11 @@ pub const USAGE: &str = "usage: kiln-editor [GRAPH.graph.ron] [SCENE.scene.ron|.
 /// The default graph: `forward_plus` where the scene can run it, else `minimal`; the
 /// caller checks which. Both are found from the working folder, the repository root.
 pub fn default_graph(root: &Path, forward_plus_runs: bool) -> PathBuf {
-    root.join("graphs").join(if forward_plus_runs { "forward_plus.graph.ron" } else { "minimal.graph.ron" })
+    root.join("graphs").join(if forward_plus_runs {
+        "forward_plus.graph.ron"
+    } else {
+        "minimal.graph.ron"
+    })
 }
 
 pub fn default_scene(root: &Path) -> PathBuf {
@@ -33,17 +37,24 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<EditorArgs, Strin
     let mut size = (1600, 900);
     let mut args = args.into_iter();
     while let Some(a) = args.next() {
-        let mut value = |name: &str| args.next().ok_or_else(|| format!("{name} needs a value\n{USAGE}"));
+        let mut value = |name: &str| {
+            args.next()
+                .ok_or_else(|| format!("{name} needs a value\n{USAGE}"))
+        };
         match a.as_str() {
             "--shaders" => shaders = Some(PathBuf::from(value("--shaders")?)),
             "--screenshot" => screenshot = Some(PathBuf::from(value("--screenshot")?)),
             "--exit-after-frames" => {
                 let v = value("--exit-after-frames")?;
-                exit_after_frames = Some(v.parse().map_err(|_| format!("--exit-after-frames: `{v}` is not a count"))?);
+                exit_after_frames = Some(
+                    v.parse()
+                        .map_err(|_| format!("--exit-after-frames: `{v}` is not a count"))?,
+                );
             }
             "--size" => {
                 let v = value("--size")?;
-                size = parse_size(&v).ok_or_else(|| format!("--size: `{v}` is not WIDTHxHEIGHT"))?;
+                size =
+                    parse_size(&v).ok_or_else(|| format!("--size: `{v}` is not WIDTHxHEIGHT"))?;
             }
             "-h" | "--help" => return Err(USAGE.to_string()),
             s if s.starts_with('-') => return Err(format!("unknown option `{s}`\n{USAGE}")),
@@ -54,8 +65,14 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<EditorArgs, Strin
         return Err(format!("at most a graph and a scene\n{USAGE}"));
     }
     let root = PathBuf::from(".");
-    let scene = positional.get(1).cloned().unwrap_or_else(|| default_scene(&root));
-    let graph = positional.first().cloned().unwrap_or_else(|| default_graph(&root, true));
+    let scene = positional
+        .get(1)
+        .cloned()
+        .unwrap_or_else(|| default_scene(&root));
+    let graph = positional
+        .first()
+        .cloned()
+        .unwrap_or_else(|| default_graph(&root, true));
     Ok(EditorArgs {
         graph,
         scene,

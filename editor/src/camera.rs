@@ -96,15 +96,22 @@ mod tests {
 
     #[test]
     fn a_scene_camera_comes_back_as_it_was() {
-        let world_from_view = Mat4::look_at_rh(Vec3::new(3.0, 2.0, 5.0), Vec3::ZERO, Vec3::Y).inverse();
+        let world_from_view =
+            Mat4::look_at_rh(Vec3::new(3.0, 2.0, 5.0), Vec3::ZERO, Vec3::Y).inverse();
         let camera = ViewportCamera::from_world_from_view(world_from_view, 6.0);
         let back = camera.world_from_view();
-        assert!(back.abs_diff_eq(world_from_view, 1e-5), "{back} != {world_from_view}");
+        assert!(
+            back.abs_diff_eq(world_from_view, 1e-5),
+            "{back} != {world_from_view}"
+        );
     }
 
     #[test]
     fn orbiting_keeps_the_target() {
-        let mut camera = ViewportCamera::from_world_from_view(Mat4::from_translation(Vec3::new(0.0, 1.0, 4.0)), 4.0);
+        let mut camera = ViewportCamera::from_world_from_view(
+            Mat4::from_translation(Vec3::new(0.0, 1.0, 4.0)),
+            4.0,
+        );
         let target = camera.target();
         camera.turn(0.7, -0.3);
         assert!(camera.target().abs_diff_eq(target, 1e-4));

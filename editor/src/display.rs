@@ -27,14 +27,22 @@ impl Display {
     ) -> Result<egui::TextureId, String> {
         let format = source.format();
         if !shows_directly(format) {
-            return Err(format!("a {format:?} texture needs the preview conversion to be shown"));
+            return Err(format!(
+                "a {format:?} texture needs the preview conversion to be shown"
+            ));
         }
         let size = (source.width(), source.height());
-        let stale = slot.as_ref().is_none_or(|d| d.size != size || d.format != format);
+        let stale = slot
+            .as_ref()
+            .is_none_or(|d| d.size != size || d.format != format);
         if stale {
             let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
                 label: Some("editor viewport"),
-                size: wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 },
+                size: wgpu::Extent3d {
+                    width: size.0,
+                    height: size.1,
+                    depth_or_array_layers: 1,
+                },
                 mip_level_count: 1,
                 sample_count: 1,
                 dimension: wgpu::TextureDimension::D2,
@@ -45,19 +53,40 @@ impl Display {
             let view = texture.create_view(&Default::default());
             let id = match slot.take() {
                 Some(old) => {
-                    renderer.update_egui_texture_from_wgpu_texture(&gpu.device, &view, wgpu::FilterMode::Nearest, old.id);
+                    renderer.update_egui_texture_from_wgpu_texture(
+                        &gpu.device,
+                        &view,
+                        wgpu::FilterMode::Nearest,
+                        old.id,
+                    );
                     old.id
                 }
-                None => renderer.register_native_texture(&gpu.device, &view, wgpu::FilterMode::Nearest),
+                None => {
+                    renderer.register_native_texture(&gpu.device, &view, wgpu::FilterMode::Nearest)
+                }
             };
-            *slot = Some(Display { texture, view, id, size, format });
+            *slot = Some(Display {
+                texture,
+                view,
+                id,
+                size,
+                format,
+            });
         }
         let display = slot.as_ref().expect("made above");
-        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("editor viewport copy") });
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("editor viewport copy"),
+            });
         encoder.copy_texture_to_texture(
             source.as_image_copy(),
             display.texture.as_image_copy(),
-            wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 },
+            wgpu::Extent3d {
+                width: size.0,
+                height: size.1,
+                depth_or_array_layers: 1,
+            },
         );
         gpu.queue.submit([encoder.finish()]);
         let _ = &display.view;

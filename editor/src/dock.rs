@@ -45,8 +45,16 @@ impl Panel {
 pub fn default_layout() -> DockState<Panel> {
     let mut state = DockState::new(vec![Panel::Viewport]);
     let tree = state.main_surface_mut();
-    let [main, _right] = tree.split_right(egui_dock::NodeIndex::root(), 0.78, vec![Panel::Outliner, Panel::Inspector]);
-    let [main, _bottom] = tree.split_below(main, 0.66, vec![Panel::Timeline, Panel::Profiler, Panel::Log]);
+    let [main, _right] = tree.split_right(
+        egui_dock::NodeIndex::root(),
+        0.78,
+        vec![Panel::Outliner, Panel::Inspector],
+    );
+    let [main, _bottom] = tree.split_below(
+        main,
+        0.66,
+        vec![Panel::Timeline, Panel::Profiler, Panel::Log],
+    );
     let [_viewport, _canvas] = tree.split_right(main, 0.5, vec![Panel::Canvas]);
     state
 }

@@ -4,7 +4,7 @@
 
 use crate::scene_text_edit as text;
 use glam::{Mat4, Vec3};
-use kiln_graph::syntax::rewrite::Step;
+use kiln_graph::syntax::Step;
 use kiln_render::scene_gpu::edit::SceneEdit;
 use kiln_scene::Scene;
 
@@ -22,13 +22,20 @@ pub enum EntityEdit {
 impl EntityEdit {
     pub fn on_text(&self, scene_text: &str, path: &[Step], is_sun: bool) -> Result<String, String> {
         match *self {
-            EntityEdit::Translation(t) => text::set_entity_vector(scene_text, path, "translation", &t.to_array()),
-            EntityEdit::Rotation(r) => text::set_entity_rotation(scene_text, path, r),
-            EntityEdit::Scale(s) => text::set_entity_vector(scene_text, path, "scale", &s.to_array()),
-            EntityEdit::LightColor(c) => text::set_light_color(scene_text, path, c.to_array()),
-            EntityEdit::LightIntensity(v) => {
-                text::set_light_number(scene_text, path, if is_sun { "illuminance" } else { "intensity" }, v)
+            EntityEdit::Translation(t) => {
+                text::set_entity_vector(scene_text, path, "translation", &t.to_array())
             }
+            EntityEdit::Rotation(r) => text::set_entity_rotation(scene_text, path, r),
+            EntityEdit::Scale(s) => {
+                text::set_entity_vector(scene_text, path, "scale", &s.to_array())
+            }
+            EntityEdit::LightColor(c) => text::set_light_color(scene_text, path, c.to_array()),
+            EntityEdit::LightIntensity(v) => text::set_light_number(
+                scene_text,
+                path,
+                if is_sun { "illuminance" } else { "intensity" },
+                v,
+            ),
         }
     }
 

@@ -5,9 +5,9 @@
 use kiln_graph::desc::{ParamLiteral, ParamType};
 use kiln_graph::source::FileId;
 use kiln_graph::syntax::literal::float_literal;
-use kiln_graph::syntax::parser::parse;
-use kiln_graph::syntax::rewrite::{self, Step};
-use kiln_graph::syntax::value::{Value, ValueKind};
+use kiln_graph::syntax::parse;
+use kiln_graph::syntax::{self as rewrite, Step};
+use kiln_graph::syntax::{Value, ValueKind};
 
 /// Which list of a pass an access goes in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,7 +51,9 @@ pub fn pass_index(text: &str, pass: &str) -> Result<usize, String> {
         .position(|p| {
             field(p, "name").is_some_and(|n| matches!(&n.kind, ValueKind::Str(s) if s == pass))
         })
-        .ok_or_else(|| format!("pass `{pass}` is not declared in this file (a base graph may declare it)"))
+        .ok_or_else(|| {
+            format!("pass `{pass}` is not declared in this file (a base graph may declare it)")
+        })
 }
 
 fn pass_path(text: &str, pass: &str) -> Result<Vec<Step>, String> {
@@ -92,7 +94,12 @@ pub fn param_text(value: &ParamLiteral) -> Result<String, String> {
 }
 
 /// Set (or add) one parameter of a pass.
-pub fn set_param(text: &str, pass: &str, param: &str, value: &ParamLiteral) -> Result<String, String> {
+pub fn set_param(
+    text: &str,
+    pass: &str,
+    param: &str,
+    value: &ParamLiteral,
+) -> Result<String, String> {
     let value = param_text(value)?;
     let mut path = pass_path(text, pass)?;
     let root = parse(text, FileId(0)).map_err(|d| d.message)?;
@@ -106,7 +113,10 @@ pub fn set_param(text: &str, pass: &str, param: &str, value: &ParamLiteral) -> R
         rewrite::set(text, &path, &value).map_err(|e| e.to_string())
     } else {
         path.push(Step::Field("params".into()));
-        let map = format!("{{{}: {value}}}", kiln_graph::syntax::literal::string_literal(param));
+        let map = format!(
+            "{{{}: {value}}}",
+            kiln_graph::syntax::literal::string_literal(param)
+        );
         rewrite::set(text, &path, &map).map_err(|e| e.to_string())
     }
 }
@@ -153,7 +163,13 @@ pub fn add_pass(text: &str, new: &NewPass) -> Result<String, String> {
 
 /// Let `pass` read or write `resource` with `access` (RON text such as `Sampled` or
 /// `Color(Clear((0.0, 0.0, 0.0, 1.0)))`).
-pub fn connect(text: &str, pass: &str, direction: Direction, resource: &str, access: &str) -> Result<String, String> {
+pub fn connect(
+    text: &str,
+    pass: &str,
+    direction: Direction,
+    resource: &str,
+    access: &str,
+) -> Result<String, String> {
     let mut path = pass_path(text, pass)?;
     let root = parse(text, FileId(0)).map_err(|d| d.message)?;
     let index = pass_index(text, pass)?;
@@ -168,11 +184,17 @@ pub fn connect(text: &str, pass: &str, direction: Direction, resource: &str, acc
         rewrite::set(text, &path, access).map_err(|e| e.to_string())
     } else {
         let quote = kiln_graph::syntax::literal::string_literal;
-        rewrite::set(text, &path, &format!("{{{}: {access}}}", quote(resource))).map_err(|e| e.to_string())
+        rewrite::set(text, &path, &format!("{{{}: {access}}}", quote(resource)))
+            .map_err(|e| e.to_string())
     }
 }
 
-pub fn disconnect(text: &str, pass: &str, direction: Direction, resource: &str) -> Result<String, String> {
+pub fn disconnect(
+    text: &str,
+    pass: &str,
+    direction: Direction,
+    resource: &str,
+) -> Result<String, String> {
     let mut path = pass_path(text, pass)?;
     path.push(Step::Field(direction.field().into()));
     path.push(Step::Key(resource.into()));

@@ -36,12 +36,8 @@ impl NodeLayout {
     }
 
     pub fn parse(text: &str) -> Result<NodeLayout, String> {
-        let layout: NodeLayout = ron::from_str(text).map_err(|e| {
-            format!(
-                "{}:{}: {}",
-                e.span.start.line, e.span.start.col, e.code
-            )
-        })?;
+        let layout: NodeLayout = ron::from_str(text)
+            .map_err(|e| format!("{}:{}: {}", e.span.start.line, e.span.start.col, e.code))?;
         if let Some((name, _)) = layout
             .nodes
             .iter()

@@ -51,11 +51,16 @@ impl Live {
     /// Follow an edit of the loaded scene in place: only the GPU data it touches is
     /// written. Returns whether the scene's features changed (the graph must be compiled
     /// again).
-    pub fn edit_scene(&mut self, edit: impl FnOnce(&mut Scene) -> Option<SceneEdit>) -> Result<bool, String> {
+    pub fn edit_scene(
+        &mut self,
+        edit: impl FnOnce(&mut Scene) -> Option<SceneEdit>,
+    ) -> Result<bool, String> {
         let (Some(scene), Some(gpu_scene)) = (&mut self.scene, &mut self.gpu_scene) else {
             return Err("no scene is loaded".into());
         };
-        let Some(what) = edit(scene) else { return Ok(false) };
+        let Some(what) = edit(scene) else {
+            return Ok(false);
+        };
         scene.update_world_transforms().map_err(|e| e.to_string())?;
         let outcome = gpu_scene
             .apply(&self.gpu, scene, &what)
@@ -107,7 +112,13 @@ impl Live {
             scene: self.gpu_scene.as_ref(),
             shaders: running.shaders.clone(),
         };
-        let made = Executor::new(&self.gpu, running.plan.clone(), &self.registry, &inputs, None);
+        let made = Executor::new(
+            &self.gpu,
+            running.plan.clone(),
+            &self.registry,
+            &inputs,
+            None,
+        );
         match made {
             Ok(e) => {
                 self.executor = Some(e);

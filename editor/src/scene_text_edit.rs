@@ -4,9 +4,9 @@
 
 use kiln_graph::source::FileId;
 use kiln_graph::syntax::literal::float_literal;
-use kiln_graph::syntax::parser::parse;
-use kiln_graph::syntax::rewrite::{self, Step};
-use kiln_graph::syntax::value::{Value, ValueKind};
+use kiln_graph::syntax::parse;
+use kiln_graph::syntax::{self as rewrite, Step};
+use kiln_graph::syntax::{Value, ValueKind};
 use kiln_scene::Scene;
 
 fn field<'v>(value: &'v Value, name: &str) -> Option<&'v Value> {
@@ -75,7 +75,14 @@ fn walk(
         paths[found] = Some(path.clone());
         let mut children = path;
         children.push(Step::Field("children".into()));
-        walk(list(field(e, "children")), children, Some(found), scene, cursor, paths);
+        walk(
+            list(field(e, "children")),
+            children,
+            Some(found),
+            scene,
+            cursor,
+            paths,
+        );
     }
 }
 
@@ -88,7 +95,12 @@ fn vector_text(v: &[f32]) -> Result<String, String> {
 }
 
 /// Write one field of an entity (`translation`, `scale`) as a vector.
-pub fn set_entity_vector(text: &str, entity: &[Step], name: &str, value: &[f32]) -> Result<String, String> {
+pub fn set_entity_vector(
+    text: &str,
+    entity: &[Step],
+    name: &str,
+    value: &[f32],
+) -> Result<String, String> {
     let mut path = entity.to_vec();
     path.push(Step::Field(name.into()));
     rewrite::set(text, &path, &vector_text(value)?).map_err(|e| e.to_string())
@@ -96,8 +108,13 @@ pub fn set_entity_vector(text: &str, entity: &[Step], name: &str, value: &[f32])
 
 /// Write an entity's rotation as yaw, pitch and roll in degrees; a `look_at` it had gives
 /// way, since an entity has one or the other.
-pub fn set_entity_rotation(text: &str, entity: &[Step], yaw_pitch_roll: [f32; 3]) -> Result<String, String> {
-    let [yaw, pitch, roll] = yaw_pitch_roll.map(|d| float_literal(d as f64).unwrap_or_else(|| "0.0".into()));
+pub fn set_entity_rotation(
+    text: &str,
+    entity: &[Step],
+    yaw_pitch_roll: [f32; 3],
+) -> Result<String, String> {
+    let [yaw, pitch, roll] =
+        yaw_pitch_roll.map(|d| float_literal(d as f64).unwrap_or_else(|| "0.0".into()));
     let mut text = text.to_string();
     let mut look_at = entity.to_vec();
     look_at.push(Step::Field("look_at".into()));
@@ -106,11 +123,21 @@ pub fn set_entity_rotation(text: &str, entity: &[Step], yaw_pitch_roll: [f32; 3]
     }
     let mut path = entity.to_vec();
     path.push(Step::Field("rotation".into()));
-    rewrite::set(&text, &path, &format!("Euler(yaw: {yaw}, pitch: {pitch}, roll: {roll})")).map_err(|e| e.to_string())
+    rewrite::set(
+        &text,
+        &path,
+        &format!("Euler(yaw: {yaw}, pitch: {pitch}, roll: {roll})"),
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// Write a field of an entity's light (`intensity`, `illuminance`, `range`: a number).
-pub fn set_light_number(text: &str, entity: &[Step], name: &str, value: f32) -> Result<String, String> {
+pub fn set_light_number(
+    text: &str,
+    entity: &[Step],
+    name: &str,
+    value: f32,
+) -> Result<String, String> {
     let mut path = entity.to_vec();
     path.extend([Step::Field("light".into()), Step::Field(name.into())]);
     let v = float_literal(value as f64).ok_or_else(|| format!("{value} is not finite"))?;
@@ -128,7 +155,12 @@ pub fn set_light_color(text: &str, entity: &[Step], color: [f32; 3]) -> Result<S
 pub fn rename_entity(text: &str, entity: &[Step], name: &str) -> Result<String, String> {
     let mut path = entity.to_vec();
     path.push(Step::Field("name".into()));
-    rewrite::set(text, &path, &kiln_graph::syntax::literal::string_literal(name)).map_err(|e| e.to_string())
+    rewrite::set(
+        text,
+        &path,
+        &kiln_graph::syntax::literal::string_literal(name),
+    )
+    .map_err(|e| e.to_string())
 }
 
 pub fn delete_entity(text: &str, entity: &[Step]) -> Result<String, String> {
@@ -139,5 +171,6 @@ pub fn delete_entity(text: &str, entity: &[Step]) -> Result<String, String> {
 pub fn add_entity(text: &str, entity_text: &str) -> Result<String, String> {
     let root = parse(text, FileId(0)).map_err(|d| d.message)?;
     let count = list(field(&root, "entities")).len();
-    rewrite::insert(text, &[Step::Field("entities".into())], count, entity_text).map_err(|e| e.to_string())
+    rewrite::insert(text, &[Step::Field("entities".into())], count, entity_text)
+        .map_err(|e| e.to_string())
 }

@@ -79,7 +79,8 @@ impl Session {
     /// Open a graph and a scene. The files are read here; they must exist. A graph or
     /// scene that fails to compile or load still opens, with its error shown.
     pub fn open(gpu: Gpu, files: DocumentFiles, shaders: &Path) -> Result<Session, String> {
-        let read = |p: &Path| std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()));
+        let read =
+            |p: &Path| std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()));
         let graph = read(&files.graph)?;
         let scene = if files.scene_is_text() {
             Some(read(&files.scene)?)
@@ -92,11 +93,19 @@ impl Session {
         let layout = match NodeLayout::read(&files.layout()) {
             Ok(l) => l,
             Err(e) => {
-                log.push(0.0, Level::Warning, format!("layout not read, laid out afresh: {e}"));
+                log.push(
+                    0.0,
+                    Level::Warning,
+                    format!("layout not read, laid out afresh: {e}"),
+                );
                 NodeLayout::default()
             }
         };
-        let doc = Document { graph, scene, layout };
+        let doc = Document {
+            graph,
+            scene,
+            layout,
+        };
         let recovery_offer = match crate::recovery::read(&files) {
             Some(Ok(r)) if r != doc => Some(r),
             Some(Err(e)) => {
@@ -138,12 +147,15 @@ impl Session {
             confirm_invalid_save: false,
             recovery_offer,
         };
-        session.log(Level::Info, format!(
-            "opened {} on {} ({})",
-            session.files.graph.display(),
-            session.files.scene.display(),
-            session.live.gpu.describe()
-        ));
+        session.log(
+            Level::Info,
+            format!(
+                "opened {} on {} ({})",
+                session.files.graph.display(),
+                session.files.scene.display(),
+                session.live.gpu.describe()
+            ),
+        );
         Ok(session)
     }
 
@@ -185,7 +197,10 @@ impl Session {
     /// Apply an edit of the scene text.
     pub fn edit_scene_text(&mut self, edit: impl FnOnce(&str) -> Result<String, String>) -> bool {
         let Some(text) = &self.doc.scene else {
-            self.log(Level::Error, "a glTF scene is shown, not edited; open a *.scene.ron to edit");
+            self.log(
+                Level::Error,
+                "a glTF scene is shown, not edited; open a *.scene.ron to edit",
+            );
             return false;
         };
         match edit(text) {
@@ -205,9 +220,14 @@ impl Session {
     /// Edit an entity: its text, and in place the scene on the GPU when that is the scene
     /// of the text before the edit.
     pub fn edit_entity(&mut self, entity: usize, edit: crate::entity_edit::EntityEdit) {
-        let Some(scene) = &self.live.scene else { return };
+        let Some(scene) = &self.live.scene else {
+            return;
+        };
         let Some(text) = self.doc.scene.clone() else {
-            self.log(Level::Error, "a glTF scene is shown, not edited; open a *.scene.ron to edit");
+            self.log(
+                Level::Error,
+                "a glTF scene is shown, not edited; open a *.scene.ron to edit",
+            );
             return;
         };
         let Some(path) = crate::scene_text_edit::entity_paths(&text, scene)
@@ -215,13 +235,16 @@ impl Session {
             .cloned()
             .flatten()
         else {
-            self.log(Level::Error, "this entity comes from a model and is not in the scene file");
+            self.log(
+                Level::Error,
+                "this entity comes from a model and is not in the scene file",
+            );
             return;
         };
         let is_sun = scene.entities[entity]
             .light
             .and_then(|l| scene.lights.get(l))
-            .is_some_and(|l| matches!(l.kind, kiln_scene::LightKind::Directional));
+            .is_some_and(|l| matches!(l.kind, kiln_scene::LightKind::Directional { .. }));
         let before = self.doc.scene.clone();
         if !self.edit_scene_text(|t| edit.on_text(t, &path, is_sun)) {
             return;
@@ -229,7 +252,10 @@ impl Session {
         if self.scene_loaded.as_ref() == Some(&before) {
             match self.live.edit_scene(|s| edit.on_scene(s, entity)) {
                 Ok(_) => self.scene_loaded = Some(self.doc.scene.clone()),
-                Err(e) => self.log(Level::Warning, format!("scene reloaded, the in-place edit failed: {e}")),
+                Err(e) => self.log(
+                    Level::Warning,
+                    format!("scene reloaded, the in-place edit failed: {e}"),
+                ),
             }
         }
     }
@@ -263,7 +289,7 @@ impl Session {
 
     /// Whether the graph text parses: a file that fails to parse is never written.
     pub fn graph_parses(&self) -> bool {
-        kiln_graph::syntax::parser::parse(&self.doc.graph, kiln_graph::source::FileId(0)).is_ok()
+        kiln_graph::syntax::parse(&self.doc.graph, kiln_graph::source::FileId(0)).is_ok()
     }
 
     pub fn graph_compiles(&self) -> bool {
@@ -318,7 +344,10 @@ impl Session {
     pub fn recover(&mut self) {
         if let Some(doc) = self.recovery_offer.take() {
             self.commit(doc);
-            self.log(Level::Info, "recovered the unsaved edits of the last session");
+            self.log(
+                Level::Info,
+                "recovered the unsaved edits of the last session",
+            );
         }
     }
 
@@ -396,7 +425,10 @@ impl Session {
         if others {
             self.library.reload();
             self.files_generation += 1;
-            self.log(Level::Info, "a file the graph reads changed: compiling again");
+            self.log(
+                Level::Info,
+                "a file the graph reads changed: compiling again",
+            );
         }
     }
 
@@ -422,7 +454,10 @@ impl Session {
         doc.graph = text.clone();
         self.commit(doc);
         self.saved.graph = text;
-        self.log(Level::Info, format!("reloaded {}", self.files.graph.display()));
+        self.log(
+            Level::Info,
+            format!("reloaded {}", self.files.graph.display()),
+        );
     }
 
     fn reload_scene(&mut self) {
@@ -437,7 +472,13 @@ impl Session {
             return;
         }
         if self.doc.scene != self.saved.scene {
-            self.log(Level::Warning, format!("{} changed on disk while it has unsaved edits here; the edits are kept", self.files.scene.display()));
+            self.log(
+                Level::Warning,
+                format!(
+                    "{} changed on disk while it has unsaved edits here; the edits are kept",
+                    self.files.scene.display()
+                ),
+            );
             self.saved.scene = Some(text);
             return;
         }
@@ -445,7 +486,10 @@ impl Session {
         doc.scene = Some(text.clone());
         self.commit(doc);
         self.saved.scene = Some(text);
-        self.log(Level::Info, format!("reloaded {}", self.files.scene.display()));
+        self.log(
+            Level::Info,
+            format!("reloaded {}", self.files.scene.display()),
+        );
     }
 
     // ----- the frame -----
@@ -465,7 +509,10 @@ impl Session {
                 self.scene_error = None;
                 let fresh = self.live.scene.is_none();
                 if let Err(e) = self.live.set_scene(scene) {
-                    self.log(Level::Error, format!("the scene's passes could not be made: {e}"));
+                    self.log(
+                        Level::Error,
+                        format!("the scene's passes could not be made: {e}"),
+                    );
                 }
                 if fresh || !self.camera_set {
                     self.reset_camera();
@@ -494,7 +541,11 @@ impl Session {
     }
 
     pub fn features(&self) -> SceneFeatures {
-        self.live.scene.as_ref().map(|s| s.features()).unwrap_or_else(SceneFeatures::none)
+        self.live
+            .scene
+            .as_ref()
+            .map(|s| s.features())
+            .unwrap_or_else(SceneFeatures::none)
     }
 
     /// Compile the graph text when it, the scene's features, the size or a file it reads
@@ -529,7 +580,10 @@ impl Session {
             match self.live.set_plan(plan, compiled.shaders.clone()) {
                 Ok(_) => self.plan_error = None,
                 Err(e) => {
-                    self.log(Level::Error, format!("{e}; the last good graph keeps running"));
+                    self.log(
+                        Level::Error,
+                        format!("{e}; the last good graph keeps running"),
+                    );
                     self.plan_error = Some(e);
                 }
             }
@@ -557,13 +611,19 @@ impl Session {
         self.follow_graph();
         self.undo.feed_state(now, &self.doc);
         self.autosave();
-        let Some(view) = self.frame_view() else { return };
+        let Some(view) = self.frame_view() else {
+            return;
+        };
         match self.live.render(&view) {
             Ok(times) => {
                 self.frames += 1;
                 self.profile.push(FrameSample {
                     cpu_ms,
-                    passes: times.passes.iter().map(|(n, ms)| (n.to_string(), *ms)).collect(),
+                    passes: times
+                        .passes
+                        .iter()
+                        .map(|(n, ms)| (n.to_string(), *ms))
+                        .collect(),
                 });
             }
             Err(e) => self.log(Level::Error, format!("frame failed: {e}")),

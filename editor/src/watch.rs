@@ -35,7 +35,12 @@ impl FileWatch {
             .filter_map(|f| absolute(f).parent().map(Path::to_path_buf))
             .collect();
         let mut problems = Vec::new();
-        for gone in self.folders.difference(&wanted).cloned().collect::<Vec<_>>() {
+        for gone in self
+            .folders
+            .difference(&wanted)
+            .cloned()
+            .collect::<Vec<_>>()
+        {
             let _ = self.debouncer.unwatch(&gone);
             self.folders.remove(&gone);
         }

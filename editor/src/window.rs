@@ -26,13 +26,20 @@ pub fn has_display() -> bool {
 pub fn run(args: EditorArgs) -> Result<(), String> {
     let gpu = Gpu::headless().map_err(|e| e.to_string())?;
     let setup = wgpu_setup(&gpu);
-    let files = DocumentFiles { graph: args.graph.clone(), scene: args.scene.clone() };
+    let files = DocumentFiles {
+        graph: args.graph.clone(),
+        scene: args.scene.clone(),
+    };
     let session = Session::open(gpu, files, &args.shaders)?;
     let screenshot = args.screenshot.clone().map(|path| ScreenshotRequest {
         path,
         after_frames: args.exit_after_frames.unwrap_or(3),
     });
-    let dock_file = if screenshot.is_some() { None } else { crate::dock::layout_file() };
+    let dock_file = if screenshot.is_some() {
+        None
+    } else {
+        crate::dock::layout_file()
+    };
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("Kiln")

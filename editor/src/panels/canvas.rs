@@ -4,14 +4,17 @@
 //! connects, shift-drag on the background selects a box, Delete removes the selection.
 
 use crate::graph_edit::{self, Direction, NewPass};
-use crate::graph_view::{GraphView, HEADER_HEIGHT, NODE_WIDTH, PIN_SPACING, access_rgb, node_height};
+use crate::graph_view::{
+    GraphView, HEADER_HEIGHT, NODE_WIDTH, PIN_SPACING, access_rgb, node_height,
+};
 use crate::session::{Selection, Session};
 use egui::{Color32, Pos2, Rect, Sense, Stroke, StrokeKind, Vec2, pos2, vec2};
 use std::collections::BTreeSet;
 
 #[derive(Default)]
 pub struct CanvasState {
-    pub scene_rect: Rect,
+    /// `None` until the first frame fits the graph in view.
+    pub scene_rect: Option<Rect>,
     pub selected: BTreeSet<String>,
     /// An output pin being dragged to a reader: (node, pin).
     wire_from: Option<(usize, usize)>,
@@ -20,8 +23,15 @@ pub struct CanvasState {
 }
 
 fn pin_pos(origin: [f32; 2], index: usize, output: bool) -> Pos2 {
-    let x = if output { origin[0] + NODE_WIDTH } else { origin[0] };
-    pos2(x, origin[1] + HEADER_HEIGHT + PIN_SPACING * (index as f32 + 0.5))
+    let x = if output {
+        origin[0] + NODE_WIDTH
+    } else {
+        origin[0]
+    };
+    pos2(
+        x,
+        origin[1] + HEADER_HEIGHT + PIN_SPACING * (index as f32 + 0.5),
+    )
 }
 
 fn color(rgb: [u8; 3]) -> Color32 {
@@ -43,24 +53,35 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
     let view = GraphView::of(desc, compiled);
     ui.horizontal(|ui| {
         palette(ui, session, state, &view);
+        if ui.button("Fit").clicked() {
+            state.scene_rect = None;
+        }
         if ui.button("Auto layout").clicked() {
             let mut doc = session.doc.clone();
             doc.layout = view.auto_layout();
             session.commit(doc);
         }
-        ui.label(format!("{} passes, {} culled", view.nodes.len(), view.nodes.iter().filter(|n| n.culled.is_some()).count()));
+        ui.label(format!(
+            "{} passes, {} culled",
+            view.nodes.len(),
+            view.nodes.iter().filter(|n| n.culled.is_some()).count()
+        ));
     });
     let positions = view.positions(&session.doc.layout);
+    if state.scene_rect.is_none() {
+        state.scene_rect = Some(bounds(&view, &positions));
+    }
     let mut actions: Vec<Action> = Vec::new();
     let scene = egui::Scene::new().zoom_range(0.1..=4.0);
-    let mut scene_rect = state.scene_rect;
+    let mut scene_rect = state.scene_rect.unwrap_or(Rect::ZERO);
     scene.show(ui, &mut scene_rect, |ui| {
         let painter = ui.painter().clone();
         for w in &view.wires {
             let from = pin_pos(positions[w.from.0], w.from.1, true);
             let to = pin_pos(positions[w.to.0], w.to.1, false);
             let access = view.nodes[w.to.0].inputs[w.to.1].access;
-            let culled = view.nodes[w.from.0].culled.is_some() || view.nodes[w.to.0].culled.is_some();
+            let culled =
+                view.nodes[w.from.0].culled.is_some() || view.nodes[w.to.0].culled.is_some();
             let mut c = color(access_rgb(access));
             if culled {
                 c = c.gamma_multiply(0.3);
@@ -76,8 +97,11 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
         }
         for (i, node) in view.nodes.iter().enumerate() {
             let origin = positions[i];
-            let rect = Rect::from_min_size(pos2(origin[0], origin[1]), vec2(NODE_WIDTH, node_height(node)));
-            let id = ui.id().with(("node", &node.pass));
+            let rect = Rect::from_min_size(
+                pos2(origin[0], origin[1]),
+                vec2(NODE_WIDTH, node_height(node)),
+            );
+            let id = ui.scope_id().with(("node", &node.pass));
             let response = ui.interact(rect, id, Sense::click_and_drag());
             let selected = state.selected.contains(&node.pass);
             let has_error = node.diagnostics.iter().any(|(e, _)| *e);
@@ -94,7 +118,11 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
                 Stroke::new(1.0, Color32::from_gray(120))
             };
             painter.rect(rect, 4.0, fill, outline, StrokeKind::Inside);
-            let text_color = if node.culled.is_some() { Color32::from_gray(130) } else { Color32::WHITE };
+            let text_color = if node.culled.is_some() {
+                Color32::from_gray(130)
+            } else {
+                Color32::WHITE
+            };
             painter.text(
                 rect.min + vec2(6.0, 4.0),
                 egui::Align2::LEFT_TOP,
@@ -115,24 +143,62 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
                 let dangling = view.dangling.contains(&(i, p));
                 painter.circle_filled(at, 4.5, color(access_rgb(pin.access)));
                 if dangling {
-                    painter.circle_stroke(at, 7.0, Stroke::new(2.0, Color32::from_rgb(255, 80, 80)));
+                    painter.circle_stroke(
+                        at,
+                        7.0,
+                        Stroke::new(2.0, Color32::from_rgb(255, 80, 80)),
+                    );
                 }
-                painter.text(at + vec2(8.0, 0.0), egui::Align2::LEFT_CENTER, &pin.resource, egui::FontId::proportional(10.0), text_color);
-                let pin_response = ui.interact(Rect::from_center_size(at, Vec2::splat(12.0)), id.with(("in", p)), Sense::click());
+                painter.text(
+                    at + vec2(8.0, 0.0),
+                    egui::Align2::LEFT_CENTER,
+                    &pin.resource,
+                    egui::FontId::proportional(10.0),
+                    text_color,
+                );
+                let pin_response = ui.interact(
+                    Rect::from_center_size(at, Vec2::splat(12.0)),
+                    id.with(("in", p)),
+                    Sense::click(),
+                );
                 if pin_response.secondary_clicked() {
-                    actions.push(Action::Disconnect(node.pass.clone(), Direction::Reads, pin.resource.clone()));
+                    actions.push(Action::Disconnect(
+                        node.pass.clone(),
+                        Direction::Reads,
+                        pin.resource.clone(),
+                    ));
                 }
-                pin_response.on_hover_text(format!("{} reads `{}` ({}); right-click to disconnect", node.pass, pin.resource, pin.access.name()));
+                pin_response.on_hover_text(format!(
+                    "{} reads `{}` ({}); right-click to disconnect",
+                    node.pass,
+                    pin.resource,
+                    pin.access.name()
+                ));
             }
             for (p, pin) in node.outputs.iter().enumerate() {
                 let at = pin_pos(origin, p, true);
                 painter.circle_filled(at, 4.5, color(access_rgb(pin.access)));
-                painter.text(at - vec2(8.0, 0.0), egui::Align2::RIGHT_CENTER, &pin.resource, egui::FontId::proportional(10.0), text_color);
-                let pin_response = ui.interact(Rect::from_center_size(at, Vec2::splat(12.0)), id.with(("out", p)), Sense::drag());
+                painter.text(
+                    at - vec2(8.0, 0.0),
+                    egui::Align2::RIGHT_CENTER,
+                    &pin.resource,
+                    egui::FontId::proportional(10.0),
+                    text_color,
+                );
+                let pin_response = ui.interact(
+                    Rect::from_center_size(at, Vec2::splat(12.0)),
+                    id.with(("out", p)),
+                    Sense::drag(),
+                );
                 if pin_response.drag_started() {
                     state.wire_from = Some((i, p));
                 }
-                pin_response.on_hover_text(format!("{} writes `{}` ({}); drag to a pass to connect", node.pass, pin.resource, pin.access.name()));
+                pin_response.on_hover_text(format!(
+                    "{} writes `{}` ({}); drag to a pass to connect",
+                    node.pass,
+                    pin.resource,
+                    pin.access.name()
+                ));
             }
             let mut hover = String::new();
             if let Some(why) = &node.culled {
@@ -142,7 +208,11 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
                 hover.push_str(d);
                 hover.push('\n');
             }
-            let response = if hover.is_empty() { response } else { response.on_hover_text(hover.trim_end()) };
+            let response = if hover.is_empty() {
+                response
+            } else {
+                response.on_hover_text(hover.trim_end())
+            };
             if response.drag_started() {
                 session.undo.add_undo(&session.doc);
             }
@@ -165,11 +235,18 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
         if let Some((from, pin)) = state.wire_from {
             let start = pin_pos(positions[from], pin, true);
             if let Some(pointer) = ui.ctx().pointer_latest_pos() {
-                let pointer = ui.ctx().layer_transform_from_global(ui.layer_id()).map_or(pointer, |t| t * pointer);
+                let pointer = ui
+                    .ctx()
+                    .layer_transform_from_global(ui.layer_id())
+                    .map_or(pointer, |t| t * pointer);
                 painter.line_segment([start, pointer], Stroke::new(2.0, Color32::WHITE));
                 if ui.input(|i| i.pointer.any_released()) {
                     let target = view.nodes.iter().enumerate().find(|(i, n)| {
-                        Rect::from_min_size(pos2(positions[*i][0], positions[*i][1]), vec2(NODE_WIDTH, node_height(n))).contains(pointer)
+                        Rect::from_min_size(
+                            pos2(positions[*i][0], positions[*i][1]),
+                            vec2(NODE_WIDTH, node_height(n)),
+                        )
+                        .contains(pointer)
                     });
                     if let Some((t, target)) = target
                         && t != from
@@ -182,13 +259,22 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
             }
         }
         // Box selection with shift-drag on the background.
-        let background = ui.interact(ui.clip_rect(), ui.id().with("canvas-background"), Sense::click_and_drag());
+        let background = ui.interact(
+            ui.clip_rect(),
+            ui.scope_id().with("canvas-background"),
+            Sense::click_and_drag(),
+        );
         if background.drag_started() && ui.input(|i| i.modifiers.shift) {
             state.box_from = background.interact_pointer_pos();
         }
         if let (Some(from), Some(now)) = (state.box_from, background.interact_pointer_pos()) {
             let rect = Rect::from_two_pos(from, now);
-            painter.rect_stroke(rect, 0.0, Stroke::new(1.0, Color32::from_rgb(255, 210, 90)), StrokeKind::Inside);
+            painter.rect_stroke(
+                rect,
+                0.0,
+                Stroke::new(1.0, Color32::from_rgb(255, 210, 90)),
+                StrokeKind::Inside,
+            );
             if background.drag_stopped() {
                 state.selected = view
                     .nodes
@@ -204,8 +290,11 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
             state.selected.clear();
         }
     });
-    state.scene_rect = scene_rect;
-    if ui.input(|i| i.key_pressed(egui::Key::Delete)) && !state.selected.is_empty() && !ui.ctx().egui_wants_keyboard_input() {
+    state.scene_rect = Some(scene_rect);
+    if ui.input(|i| i.key_pressed(egui::Key::Delete))
+        && !state.selected.is_empty()
+        && !ui.ctx().egui_wants_keyboard_input()
+    {
         for pass in std::mem::take(&mut state.selected) {
             actions.push(Action::Delete(pass));
         }
@@ -213,7 +302,9 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
     for action in actions {
         match action {
             Action::Connect(pass, resource) => {
-                session.edit_graph(|t| graph_edit::connect(t, &pass, Direction::Reads, &resource, "Sampled"));
+                session.edit_graph(|t| {
+                    graph_edit::connect(t, &pass, Direction::Reads, &resource, "Sampled")
+                });
             }
             Action::Disconnect(pass, direction, resource) => {
                 session.edit_graph(|t| graph_edit::disconnect(t, &pass, direction, &resource));
@@ -227,6 +318,22 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
     }
 }
 
+/// The rectangle that holds every node, with a margin: the view a graph opens in.
+fn bounds(view: &GraphView, positions: &[[f32; 2]]) -> Rect {
+    let mut rect = Rect::NOTHING;
+    for (n, p) in view.nodes.iter().zip(positions) {
+        rect = rect.union(Rect::from_min_size(
+            pos2(p[0], p[1]),
+            vec2(NODE_WIDTH, node_height(n)),
+        ));
+    }
+    if rect.is_positive() {
+        rect.expand(40.0)
+    } else {
+        Rect::from_min_size(Pos2::ZERO, vec2(800.0, 600.0))
+    }
+}
+
 enum Action {
     Connect(String, String),
     Disconnect(String, Direction, String),
@@ -236,37 +343,56 @@ enum Action {
 /// The searchable palette of kinds and shaders; choosing one appends a pass.
 fn palette(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState, view: &GraphView) {
     ui.menu_button("Add pass", |ui| {
-        ui.add(egui::TextEdit::singleline(&mut state.palette_query).hint_text("search kinds and shaders"));
+        ui.add(
+            egui::TextEdit::singleline(&mut state.palette_query)
+                .hint_text("search kinds and shaders"),
+        );
         let query = state.palette_query.to_lowercase();
         let taken: Vec<String> = view.nodes.iter().map(|n| n.pass.clone()).collect();
         let mut choice = None;
-        egui::ScrollArea::vertical().max_height(300.0).show(ui, |ui| {
-            for kind in kiln_graph::kinds::kind_names() {
-                let schema = kiln_graph::kinds::kind(kind);
-                if schema.is_some_and(|s| s.needs_shader) || !kind.contains(&query) {
-                    continue;
-                }
-                if ui.button(format!("kind: {kind}")).clicked() {
-                    choice = Some(NewPass { name: graph_edit::unused_name(&taken, kind), kind: kind.to_string(), shader: None });
-                }
-            }
-            let shaders = session.library.shader_paths().unwrap_or_default();
-            for shader in shaders.iter().filter(|s| !s.starts_with("common/") && !s.starts_with("scene/")) {
-                if !shader.to_lowercase().contains(&query) {
-                    continue;
-                }
-                for kind in ["fullscreen", "compute"] {
-                    if ui.button(format!("{kind}: {shader}")).clicked() {
-                        let stem = shader.trim_end_matches(".wgsl").replace('/', "_");
-                        choice = Some(NewPass { name: graph_edit::unused_name(&taken, &stem), kind: kind.to_string(), shader: Some(shader.clone()) });
+        egui::ScrollArea::vertical()
+            .max_height(300.0)
+            .show(ui, |ui| {
+                for kind in kiln_graph::kinds::kind_names() {
+                    let schema = kiln_graph::kinds::kind(kind);
+                    if schema.is_some_and(|s| s.needs_shader) || !kind.contains(&query) {
+                        continue;
+                    }
+                    if ui.button(format!("kind: {kind}")).clicked() {
+                        choice = Some(NewPass {
+                            name: graph_edit::unused_name(&taken, kind),
+                            kind: kind.to_string(),
+                            shader: None,
+                        });
                     }
                 }
-            }
-        });
+                let shaders = session.library.shader_paths().unwrap_or_default();
+                for shader in shaders
+                    .iter()
+                    .filter(|s| !s.starts_with("common/") && !s.starts_with("scene/"))
+                {
+                    if !shader.to_lowercase().contains(&query) {
+                        continue;
+                    }
+                    for kind in ["fullscreen", "compute"] {
+                        if ui.button(format!("{kind}: {shader}")).clicked() {
+                            let stem = shader.trim_end_matches(".wgsl").replace('/', "_");
+                            choice = Some(NewPass {
+                                name: graph_edit::unused_name(&taken, &stem),
+                                kind: kind.to_string(),
+                                shader: Some(shader.clone()),
+                            });
+                        }
+                    }
+                }
+            });
         if let Some(new) = choice {
             if session.edit_graph(|t| graph_edit::add_pass(t, &new)) {
                 session.selection = Selection::Pass(new.name.clone());
-                session.log(crate::log::Level::Info, format!("added pass `{}`", new.name));
+                session.log(
+                    crate::log::Level::Info,
+                    format!("added pass `{}`", new.name),
+                );
             }
             ui.close();
         }

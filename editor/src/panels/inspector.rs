@@ -3,8 +3,8 @@
 //! selected entity's transform and light. Every edit goes into the document, so it reaches
 //! the next frame and the undo history.
 
-use crate::graph_edit;
 use crate::entity_edit::EntityEdit;
+use crate::graph_edit;
 use crate::scene_text_edit;
 use crate::session::{Selection, Session};
 use kiln_graph::desc::ParamLiteral;
@@ -33,8 +33,15 @@ fn literal_of(value: &ParamValue) -> ParamLiteral {
 }
 
 fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
-    let Some(compiled) = &session.compiled else { return };
-    let Some(desc) = compiled.desc.as_ref().and_then(|d| d.passes.iter().find(|p| &*p.name.value == pass)) else {
+    let Some(compiled) = &session.compiled else {
+        return;
+    };
+    let Some(desc) = compiled
+        .desc
+        .as_ref()
+        .and_then(|d| d.passes.iter().find(|p| &*p.name.value == pass))
+        .cloned()
+    else {
         ui.label(format!("`{pass}` is not in the graph any more"));
         return;
     };
@@ -57,7 +64,11 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
         ui.colored_label(egui::Color32::GRAY, format!("culled: {why}"));
     }
     let schema = kiln_graph::kinds::kind(&desc.kind.value).and_then(|k| k.params);
-    let written: Vec<(String, ParamLiteral)> = desc.params.iter().map(|p| (p.name.value.clone(), p.value.value.clone())).collect();
+    let written: Vec<(String, ParamLiteral)> = desc
+        .params
+        .iter()
+        .map(|p| (p.name.value.clone(), p.value.value.clone()))
+        .collect();
     let mut names: Vec<String> = match schema {
         Some(s) => s.iter().map(|p| p.name.to_string()).collect(),
         None => planned.iter().flatten().map(|(n, _)| n.clone()).collect(),
@@ -75,13 +86,24 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
                 .iter()
                 .find(|(n, _)| n == name)
                 .map(|(_, v)| v.clone())
-                .or_else(|| planned.iter().flatten().find(|(n, _)| n == name).map(|(_, v)| literal_of(v)))
                 .or_else(|| {
-                    schema?.iter().find(|p| p.name == name).map(|p| match p.default {
-                        kiln_graph::kinds::ParamDefault::Bool(b) => ParamLiteral::Bool(b),
-                        kiln_graph::kinds::ParamDefault::Number(x) => ParamLiteral::Float(x),
-                        kiln_graph::kinds::ParamDefault::Name(n) => ParamLiteral::Name(n.to_string()),
-                    })
+                    planned
+                        .iter()
+                        .flatten()
+                        .find(|(n, _)| n == name)
+                        .map(|(_, v)| literal_of(v))
+                })
+                .or_else(|| {
+                    schema?
+                        .iter()
+                        .find(|p| p.name == name)
+                        .map(|p| match p.default {
+                            kiln_graph::kinds::ParamDefault::Bool(b) => ParamLiteral::Bool(b),
+                            kiln_graph::kinds::ParamDefault::Number(x) => ParamLiteral::Float(x),
+                            kiln_graph::kinds::ParamDefault::Name(n) => {
+                                ParamLiteral::Name(n.to_string())
+                            }
+                        })
                 });
             let Some(current) = current else { continue };
             let info = schema.and_then(|s| s.iter().find(|p| p.name == name));
@@ -90,17 +112,30 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
                 label.on_hover_text(info.doc);
             }
             let ty = info.map(|i| i.ty);
-            let integer = matches!(ty, Some(kiln_graph::desc::ParamType::U32 | kiln_graph::desc::ParamType::I32));
+            let integer = matches!(
+                ty,
+                Some(kiln_graph::desc::ParamType::U32 | kiln_graph::desc::ParamType::I32)
+            );
             let changed = match current.clone() {
-                ParamLiteral::Bool(mut b) => ui.checkbox(&mut b, "").changed().then(|| (ParamLiteral::Bool(b), true)),
-                ParamLiteral::Int(i) | ParamLiteral::Typed(_, _) if integer || matches!(current, ParamLiteral::Int(_)) => {
-                    let mut v = match current { ParamLiteral::Int(i) => i, ParamLiteral::Typed(_, x) => x as i64, _ => i };
+                ParamLiteral::Bool(mut b) => ui
+                    .checkbox(&mut b, "")
+                    .changed()
+                    .then(|| (ParamLiteral::Bool(b), true)),
+                ParamLiteral::Int(_) | ParamLiteral::Typed(_, _)
+                    if integer || matches!(current, ParamLiteral::Int(_)) =>
+                {
+                    let mut v = match current {
+                        ParamLiteral::Int(i) => i,
+                        ParamLiteral::Typed(_, x) => x as i64,
+                        _ => 0,
+                    };
                     let mut drag = egui::DragValue::new(&mut v);
                     if let Some((lo, hi)) = info.and_then(|i| i.range) {
                         drag = drag.range(lo as i64..=hi as i64);
                     }
                     let r = ui.add(drag);
-                    r.changed().then(|| (ParamLiteral::Int(v), r.drag_started() || !r.dragged()))
+                    r.changed()
+                        .then(|| (ParamLiteral::Int(v), r.drag_started() || !r.dragged()))
                 }
                 ParamLiteral::Float(x) | ParamLiteral::Typed(_, x) => {
                     let mut v = x;
@@ -114,11 +149,13 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
                 ParamLiteral::Name(n) => {
                     let mut chosen = n.clone();
                     let choices = info.map(|i| i.choices).unwrap_or(&[]);
-                    egui::ComboBox::from_id_salt(("enum", name)).selected_text(&chosen).show_ui(ui, |ui| {
-                        for c in choices {
-                            ui.selectable_value(&mut chosen, c.to_string(), *c);
-                        }
-                    });
+                    egui::ComboBox::from_id_salt(("enum", name))
+                        .selected_text(&chosen)
+                        .show_ui(ui, |ui| {
+                            for c in choices {
+                                ui.selectable_value(&mut chosen, c.to_string(), *c);
+                            }
+                        });
                     (chosen != n).then(|| (ParamLiteral::Name(chosen), true))
                 }
                 ParamLiteral::Vector(items) => {
@@ -142,24 +179,34 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
             ui.end_row();
         }
     });
-    if let Some((name, value, _discrete)) = edit {
-        let pass = pass.to_string();
-        session.edit_graph(|t| graph_edit::set_param(t, &pass, &name, &value));
-    }
     ui.separator();
     ui.label("reads:");
     for a in &desc.reads {
-        ui.label(format!("  {} ({})", a.resource.value, a.access.value.name()));
+        ui.label(format!(
+            "  {} ({})",
+            a.resource.value,
+            a.access.value.name()
+        ));
     }
     ui.label("writes:");
     for a in &desc.writes {
-        ui.label(format!("  {} ({})", a.resource.value, a.access.value.name()));
+        ui.label(format!(
+            "  {} ({})",
+            a.resource.value,
+            a.access.value.name()
+        ));
+    }
+    if let Some((name, value, _discrete)) = edit {
+        let pass = pass.to_string();
+        session.edit_graph(|t| graph_edit::set_param(t, &pass, &name, &value));
     }
 }
 
 fn resource_inspector(ui: &mut egui::Ui, session: &mut Session, name: &str) {
     ui.heading(name);
-    let Some(plan) = session.live.plan() else { return };
+    let Some(plan) = session.live.plan() else {
+        return;
+    };
     let Some(r) = plan.resources.iter().find(|r| &*r.name == name) else {
         ui.label("not in the running plan (unused or culled)");
         return;
@@ -167,7 +214,10 @@ fn resource_inspector(ui: &mut egui::Ui, session: &mut Session, name: &str) {
     ui.label(format!("origin: {:?}", r.origin));
     ui.label(format!("shape: {:?}", r.desc));
     ui.label(format!("usages: {:?}", r.usages));
-    ui.label(format!("lifetime: passes {}..={}", r.lifetime.first, r.lifetime.last));
+    ui.label(format!(
+        "lifetime: passes {}..={}",
+        r.lifetime.first, r.lifetime.last
+    ));
     ui.label(format!("{} bytes ({} in the heap)", r.bytes, r.heap_bytes));
     if let Some(offset) = r.heap_offset {
         ui.label(format!("heap offset: {offset}"));
@@ -175,7 +225,9 @@ fn resource_inspector(ui: &mut egui::Ui, session: &mut Session, name: &str) {
 }
 
 fn entity_inspector(ui: &mut egui::Ui, session: &mut Session, entity: usize) {
-    let Some(scene) = &session.live.scene else { return };
+    let Some(scene) = &session.live.scene else {
+        return;
+    };
     let Some(e) = scene.entities.get(entity) else {
         ui.label("no such entity");
         return;
@@ -184,11 +236,11 @@ fn entity_inspector(ui: &mut egui::Ui, session: &mut Session, entity: usize) {
     let (scale, rotation, translation) = e.local.to_scale_rotation_translation();
     let (yaw, pitch, roll) = rotation.to_euler(glam::EulerRot::YXZ);
     let light = e.light.and_then(|l| scene.lights.get(l)).cloned();
-    let editable = session
-        .doc
-        .scene
-        .as_deref()
-        .is_some_and(|t| scene_text_edit::entity_paths(t, scene).get(entity).is_some_and(|p| p.is_some()));
+    let editable = session.doc.scene.as_deref().is_some_and(|t| {
+        scene_text_edit::entity_paths(t, scene)
+            .get(entity)
+            .is_some_and(|p| p.is_some())
+    });
     if !editable {
         ui.label("This entity comes from a model (or a glTF scene): it is shown, not edited.");
     }
@@ -220,9 +272,23 @@ fn entity_inspector(ui: &mut egui::Ui, session: &mut Session, entity: usize) {
                     edit = Some(EntityEdit::LightColor(c.into()));
                 }
                 ui.end_row();
-                ui.label(if matches!(light.kind, kiln_scene::LightKind::Directional) { "illuminance (lux)" } else { "intensity (cd)" });
+                ui.label(
+                    if matches!(light.kind, kiln_scene::LightKind::Directional { .. }) {
+                        "illuminance (lux)"
+                    } else {
+                        "intensity (cd)"
+                    },
+                );
                 let mut v = light.intensity;
-                if ui.add(egui::DragValue::new(&mut v).speed((v * 0.01).max(0.01)).range(0.0..=f32::MAX)).changed() {
+                let speed = (v * 0.01).max(0.01);
+                if ui
+                    .add(
+                        egui::DragValue::new(&mut v)
+                            .speed(speed)
+                            .range(0.0..=f32::MAX),
+                    )
+                    .changed()
+                {
                     edit = Some(EntityEdit::LightIntensity(v));
                 }
                 ui.end_row();

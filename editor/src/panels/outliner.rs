@@ -12,7 +12,12 @@ pub struct OutlinerState {
 
 pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut OutlinerState) {
     let Some(scene) = &session.live.scene else {
-        ui.label(session.scene_error.clone().unwrap_or_else(|| "no scene".into()));
+        ui.label(
+            session
+                .scene_error
+                .clone()
+                .unwrap_or_else(|| "no scene".into()),
+        );
         return;
     };
     if let Some(e) = &session.scene_error {
@@ -24,15 +29,18 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut OutlinerState)
         .as_deref()
         .map(|t| scene_text_edit::entity_paths(t, scene))
         .unwrap_or_default();
-    let mut select = None;
-    let mut delete = None;
-    let mut rename = None;
-    let roots: Vec<usize> = (0..scene.entities.len()).filter(|&i| scene.entities[i].parent.is_none()).collect();
-    egui::ScrollArea::vertical().auto_shrink([false, true]).max_height(ui.available_height() - 60.0).show(ui, |ui| {
-        for root in roots {
-            tree(ui, session, state, scene, &paths, root, &mut select, &mut delete, &mut rename);
-        }
-    });
+    let mut actions = TreeActions::default();
+    let roots: Vec<usize> = (0..scene.entities.len())
+        .filter(|&i| scene.entities[i].parent.is_none())
+        .collect();
+    egui::ScrollArea::vertical()
+        .auto_shrink([false, true])
+        .max_height(ui.available_height() - 60.0)
+        .show(ui, |ui| {
+            for root in roots {
+                tree(ui, session, state, scene, &paths, root, &mut actions);
+            }
+        });
     ui.separator();
     ui.horizontal(|ui| {
         if ui.button("+ Cube").clicked() {
@@ -49,9 +57,17 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut OutlinerState)
         ui.add(egui::TextEdit::singleline(&mut state.model_path).hint_text("path/to/model.gltf"));
         if ui.button("+ glTF").clicked() && !state.model_path.is_empty() {
             let model = kiln_graph::syntax::literal::string_literal(&state.model_path);
-            add(session, &format!("Entity(\n    name: \"model\",\n    model: {model},\n)"));
+            add(
+                session,
+                &format!("Entity(\n    name: \"model\",\n    model: {model},\n)"),
+            );
         }
     });
+    let TreeActions {
+        select,
+        delete,
+        rename,
+    } = actions;
     if let Some(i) = select {
         session.selection = Selection::Entity(i);
     }
@@ -68,9 +84,63 @@ fn add(session: &mut Session, entity: &str) {
     session.edit_scene_text(|t| scene_text_edit::add_entity(t, entity));
 }
 
-type Path = Vec<kiln_graph::syntax::rewrite::Step>;
+type Path = Vec<kiln_graph::syntax::Step>;
 
-#[allow(clippy::too_many_arguments)]
+/// What a click in the tree asked for.
+#[derive(Default)]
+struct TreeActions {
+    select: Option<usize>,
+    delete: Option<Path>,
+    rename: Option<(Path, String)>,
+}
+
+fn row(
+    ui: &mut egui::Ui,
+    selected: bool,
+    state: &mut OutlinerState,
+    scene: &kiln_scene::Scene,
+    path: Option<&Path>,
+    i: usize,
+    out: &mut TreeActions,
+) {
+    let e = &scene.entities[i];
+    if let Some((at, name)) = &mut state.renaming
+        && *at == i
+    {
+        let r = ui.text_edit_singleline(name);
+        if r.lost_focus() {
+            if let Some(p) = path {
+                out.rename = Some((p.clone(), name.clone()));
+            }
+            state.renaming = None;
+        }
+        return;
+    }
+    let mut label = e.name.clone();
+    if e.light.is_some() {
+        label.push_str("  (light)");
+    }
+    if e.camera.is_some() {
+        label.push_str("  (camera)");
+    }
+    let r = ui.selectable_label(selected, &label);
+    if r.clicked() {
+        out.select = Some(i);
+    }
+    if let Some(path) = path {
+        r.context_menu(|ui| {
+            if ui.button("Rename").clicked() {
+                state.renaming = Some((i, e.name.clone()));
+                ui.close();
+            }
+            if ui.button("Delete").clicked() {
+                out.delete = Some(path.clone());
+                ui.close();
+            }
+        });
+    }
+}
+
 fn tree(
     ui: &mut egui::Ui,
     session: &Session,
@@ -78,63 +148,17 @@ fn tree(
     scene: &kiln_scene::Scene,
     paths: &[Option<Path>],
     i: usize,
-    select: &mut Option<usize>,
-    delete: &mut Option<Path>,
-    rename: &mut Option<(Path, String)>,
+    out: &mut TreeActions,
 ) {
     let e = &scene.entities[i];
     let selected = session.selection == Selection::Entity(i);
     let path = paths.get(i).cloned().flatten();
-    let mut label = e.name.clone();
-    if e.light.is_some() {
-        label.push_str("  💡");
-    }
-    if e.camera.is_some() {
-        label.push_str("  🎥");
-    }
-    let body = |ui: &mut egui::Ui, state: &mut OutlinerState| {
-        if let Some((at, name)) = &mut state.renaming
-            && *at == i
-        {
-            let r = ui.text_edit_singleline(name);
-            if r.lost_focus() {
-                if let Some(p) = &path {
-                    *rename = Some((p.clone(), name.clone()));
-                }
-                state.renaming = None;
+    row(ui, selected, state, scene, path.as_ref(), i, out);
+    if !e.children.is_empty() {
+        ui.indent(("children", i), |ui| {
+            for &c in &e.children {
+                tree(ui, session, state, scene, paths, c, out);
             }
-            return;
-        }
-        let r = ui.selectable_label(selected, &label);
-        if r.clicked() {
-            *select = Some(i);
-        }
-        if path.is_some() {
-            r.context_menu(|ui| {
-                if ui.button("Rename").clicked() {
-                    state.renaming = Some((i, e.name.clone()));
-                    ui.close();
-                }
-                if ui.button("Delete").clicked() {
-                    *delete = path.clone();
-                    ui.close();
-                }
-            });
-        }
-    };
-    if e.children.is_empty() {
-        body(ui, state);
-    } else {
-        egui::CollapsingHeader::new("")
-            .id_salt(("entity", i))
-            .default_open(false)
-            .show_unindented(ui, |ui| {
-                body(ui, state);
-                ui.indent(("children", i), |ui| {
-                    for &c in &e.children {
-                        tree(ui, session, state, scene, paths, c, select, delete, rename);
-                    }
-                });
-            });
+        });
     }
 }

@@ -11,13 +11,26 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session) {
         return;
     };
     let gpu: f64 = last.passes.iter().map(|(_, ms)| ms).sum();
-    ui.label(format!("last frame: GPU {gpu:.2} ms over {} passes, CPU {:.2} ms", last.passes.len(), last.cpu_ms));
-    Plot::new("pass times").legend(Legend::default()).height(ui.available_height() * 0.6).show(ui, |plot| {
-        for pass in profile.pass_names() {
-            plot.line(Line::new(pass.clone(), PlotPoints::from(profile.series(&pass))));
-        }
-        plot.line(Line::new("CPU frame", PlotPoints::from(profile.cpu_series())));
-    });
+    ui.label(format!(
+        "last frame: GPU {gpu:.2} ms over {} passes, CPU {:.2} ms",
+        last.passes.len(),
+        last.cpu_ms
+    ));
+    Plot::new("pass times")
+        .legend(Legend::default())
+        .height(ui.available_height() * 0.6)
+        .show(ui, |plot| {
+            for pass in profile.pass_names() {
+                plot.line(Line::new(
+                    pass.clone(),
+                    PlotPoints::from(profile.series(&pass)),
+                ));
+            }
+            plot.line(Line::new(
+                "CPU frame",
+                PlotPoints::from(profile.cpu_series()),
+            ));
+        });
     egui::Grid::new("last frame").striped(true).show(ui, |ui| {
         for (pass, ms) in &last.passes {
             ui.label(pass);

@@ -26,7 +26,8 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState)
             ui.label(format!("{} at {}x{}", plan.graph, plan.width, plan.height));
         }
         if let Some(e) = session.plan_error.as_ref().or(session.scene_error.as_ref()) {
-            ui.colored_label(egui::Color32::LIGHT_RED, "⚠").on_hover_text(e);
+            ui.colored_label(egui::Color32::LIGHT_RED, "⚠")
+                .on_hover_text(e);
         }
     });
     let available = ui.available_size();
@@ -37,7 +38,12 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState)
     );
     session.size = want;
     let Some(id) = state.display.as_ref().map(|d| d.id) else {
-        ui.label(state.message.clone().unwrap_or_else(|| "no frame yet".into()));
+        ui.label(
+            state
+                .message
+                .clone()
+                .unwrap_or_else(|| "no frame yet".into()),
+        );
         return;
     };
     let size = state.display.as_ref().map_or((1, 1), |d| d.size);
@@ -61,8 +67,8 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState)
     }
     if session.camera.mode == CameraMode::Fly && !ui.ctx().egui_wants_keyboard_input() {
         let dt = ui.input(|i| i.stable_dt).min(0.1);
-        let key = |k| ui.input(|i| i.key_down(k)) as i32 as f32;
-        use egui::Key::*;
+        let key = |k: egui::Key| ui.input(|i| i.key_down(k)) as i32 as f32;
+        use egui::Key::{A, D, E, Q, S, W};
         let local = glam::Vec3::new(key(D) - key(A), key(E) - key(Q), key(S) - key(W));
         if local != glam::Vec3::ZERO {
             session.camera.fly(local, dt);
