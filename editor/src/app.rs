@@ -35,8 +35,8 @@ pub struct PanelStates {
     pub canvas: canvas::CanvasState,
     pub viewport: viewport::ViewportState,
     pub outliner: outliner::OutlinerState,
-    /// Panels that drew this frame, for the smoke test.
-    pub drawn: Vec<Panel>,
+    /// Panels that drew this frame and where, for the smoke test.
+    pub drawn: Vec<(Panel, egui::Rect)>,
 }
 
 impl EditorApp {
@@ -152,6 +152,20 @@ impl EditorApp {
         if self.session.frames >= request.after_frames && !self.screenshot_asked {
             self.screenshot_asked = true;
             let path = request.path.clone();
+            let ppp = ctx.pixels_per_point();
+            let drawn: String = self
+                .panels
+                .drawn
+                .iter()
+                .map(|(p, r)| {
+                    let r = *r * ppp;
+                    format!("{} {} {} {} {}\n", p.title(), r.min.x as i32, r.min.y as i32, r.max.x as i32, r.max.y as i32)
+                })
+                .collect();
+            let panels_file = panels_path(&path);
+            if let Err(e) = std::fs::write(&panels_file, drawn) {
+                eprintln!("error: {}: {e}", panels_file.display());
+            }
             let taken = self.screenshot_taken.clone();
             let ctx2 = ctx.clone();
             ctx.request_screenshot(move |image| {
@@ -168,6 +182,14 @@ impl EditorApp {
         }
         ctx.request_repaint();
     }
+}
+
+/// Beside a screenshot, the panels that drew in that frame, a line each:
+/// `TITLE MIN_X MIN_Y MAX_X MAX_Y` in pixels.
+pub fn panels_path(screenshot: &std::path::Path) -> PathBuf {
+    let mut name = screenshot.as_os_str().to_owned();
+    name.push(".panels");
+    PathBuf::from(name)
 }
 
 struct Viewer<'a> {
@@ -204,7 +226,7 @@ impl TabViewer for Viewer<'_> {
             Panel::Log => log_panel::show(ui, session),
         }));
         match drawn {
-            Ok(()) => panels.drawn.push(*tab),
+            Ok(()) => panels.drawn.push((*tab, ui.clip_rect())),
             Err(panic) => {
                 session.autosave_now();
                 let why = panic

@@ -40,22 +40,17 @@ impl Panel {
     }
 }
 
-/// Viewport and graph side by side, the outliner and inspector on the right, and the
-/// timeline, profiler and log below.
+/// Every panel in view at once: viewport and graph side by side over the timeline,
+/// profiler and log, with the outliner above the inspector on the right.
 pub fn default_layout() -> DockState<Panel> {
     let mut state = DockState::new(vec![Panel::Viewport]);
     let tree = state.main_surface_mut();
-    let [main, _right] = tree.split_right(
-        egui_dock::NodeIndex::root(),
-        0.78,
-        vec![Panel::Outliner, Panel::Inspector],
-    );
-    let [main, _bottom] = tree.split_below(
-        main,
-        0.66,
-        vec![Panel::Timeline, Panel::Profiler, Panel::Log],
-    );
-    let [_viewport, _canvas] = tree.split_right(main, 0.5, vec![Panel::Canvas]);
+    let [main, right] = tree.split_right(egui_dock::NodeIndex::root(), 0.76, vec![Panel::Outliner]);
+    tree.split_below(right, 0.4, vec![Panel::Inspector]);
+    let [top, bottom] = tree.split_below(main, 0.62, vec![Panel::Timeline]);
+    tree.split_right(top, 0.5, vec![Panel::Canvas]);
+    let [_timeline, rest] = tree.split_right(bottom, 0.4, vec![Panel::Profiler]);
+    tree.split_right(rest, 0.5, vec![Panel::Log]);
     state
 }
 

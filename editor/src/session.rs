@@ -598,7 +598,9 @@ impl Session {
         let mut view = self.live.scene_view(plan.width, plan.height);
         view.world_from_view = self.camera.world_from_view();
         view.frame_index = self.frames;
-        view.time = self.now as f32;
+        // Time advances by frames, not by the clock, so that a frame is the same on every
+        // run (tests and snapshots compare them).
+        view.time = self.frames as f32 / 60.0;
         Some(view)
     }
 
