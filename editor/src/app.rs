@@ -159,7 +159,14 @@ impl EditorApp {
                 .iter()
                 .map(|(p, r)| {
                     let r = *r * ppp;
-                    format!("{} {} {} {} {}\n", p.title(), r.min.x as i32, r.min.y as i32, r.max.x as i32, r.max.y as i32)
+                    format!(
+                        "{} {} {} {} {}\n",
+                        p.title(),
+                        r.min.x as i32,
+                        r.min.y as i32,
+                        r.max.x as i32,
+                        r.max.y as i32
+                    )
                 })
                 .collect();
             let panels_file = panels_path(&path);
@@ -255,7 +262,14 @@ impl eframe::App for EditorApp {
         egui::Panel::top("menu").show(ui, |ui| {
             ui.horizontal(|ui| {
                 let dirty = if self.session.is_dirty() { " •" } else { "" };
-                ui.label(format!("{}{dirty}", self.session.files.graph.display()));
+                // The file's name; its folder on hover (it differs machine to machine).
+                let graph = &self.session.files.graph;
+                let name = graph
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                ui.label(format!("{name}{dirty}"))
+                    .on_hover_text(graph.display().to_string());
                 if ui.button("Save").clicked() {
                     let _ = self.session.save(false);
                 }

@@ -25,6 +25,9 @@ pub struct Live {
     running: Option<Running>,
     /// How the last re-plan came by its passes.
     pub reuse: PassReuse,
+    /// Scenes uploaded whole, and executors made, so far: an in-place edit makes neither.
+    pub scenes_uploaded: u64,
+    pub executors_made: u64,
 }
 
 impl Live {
@@ -37,6 +40,8 @@ impl Live {
             executor: None,
             running: None,
             reuse: PassReuse::default(),
+            scenes_uploaded: 0,
+            executors_made: 0,
         }
     }
 
@@ -44,6 +49,7 @@ impl Live {
     /// the old scene's layouts, so they are made again.
     pub fn set_scene(&mut self, scene: Scene) -> Result<(), String> {
         self.gpu_scene = Some(GpuScene::new(&self.gpu, &scene));
+        self.scenes_uploaded += 1;
         self.scene = Some(scene);
         self.remake()
     }
@@ -86,6 +92,7 @@ impl Live {
             shaders,
         };
         let previous = self.executor.take();
+        self.executors_made += 1;
         match Executor::new(&self.gpu, plan.clone(), &self.registry, &inputs, previous) {
             Ok(e) => {
                 self.reuse = e.reuse;

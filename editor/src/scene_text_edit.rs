@@ -86,11 +86,18 @@ fn walk(
     }
 }
 
+/// The shortest text that reads back as this `f32` (0.2, not 0.20000000298023224): scene
+/// values are `f32`s, and the file should say what the user typed.
+fn f32_literal(x: f32) -> Result<String, String> {
+    let shortest: f64 = x
+        .to_string()
+        .parse()
+        .map_err(|_| format!("{x} is not a number"))?;
+    float_literal(shortest).ok_or_else(|| format!("{x} is not finite"))
+}
+
 fn vector_text(v: &[f32]) -> Result<String, String> {
-    let items: Result<Vec<String>, String> = v
-        .iter()
-        .map(|&x| float_literal(x as f64).ok_or_else(|| format!("{x} is not finite")))
-        .collect();
+    let items: Result<Vec<String>, String> = v.iter().map(|&x| f32_literal(x)).collect();
     Ok(format!("({})", items?.join(", ")))
 }
 
@@ -140,7 +147,7 @@ pub fn set_light_number(
 ) -> Result<String, String> {
     let mut path = entity.to_vec();
     path.extend([Step::Field("light".into()), Step::Field(name.into())]);
-    let v = float_literal(value as f64).ok_or_else(|| format!("{value} is not finite"))?;
+    let v = f32_literal(value)?;
     rewrite::set(text, &path, &v).map_err(|e| e.to_string())
 }
 

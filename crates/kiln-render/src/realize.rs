@@ -99,7 +99,11 @@ pub fn realize(device: &wgpu::Device, plan: &Plan, previous: Option<Realization>
         let texture = device.create_texture(&key.descriptor(label));
         RealizedTexture { key, texture }
     };
-    let physical: Vec<RealizedTexture> = plan
+    // A slot takes back its own texture first; only then do the slots left take any
+    // texture of their key. With several textures of one key, taking any of them would
+    // swap objects between slots, and every pass bound to a swapped slot would have to be
+    // made again.
+    let keys: Vec<TextureKey> = plan
         .physical_textures
         .iter()
         .map(|p| {
@@ -107,7 +111,7 @@ pub fn realize(device: &wgpu::Device, plan: &Plan, previous: Option<Realization>
             if p.transient_attachment {
                 usage |= wgpu::TextureUsages::TRANSIENT_ATTACHMENT;
             }
-            let key = TextureKey {
+            TextureKey {
                 format: p.format,
                 width: p.width,
                 height: p.height,
@@ -116,9 +120,39 @@ pub fn realize(device: &wgpu::Device, plan: &Plan, previous: Option<Realization>
                 mips: p.mips,
                 samples: p.samples,
                 usage,
+            }
+        })
+        .collect();
+    let mut old_by_slot: Vec<Option<RealizedTexture>> = std::mem::take(&mut old_physical)
+        .into_iter()
+        .map(Some)
+        .collect();
+    let mut own: Vec<Option<RealizedTexture>> = keys
+        .iter()
+        .enumerate()
+        .map(|(slot, key)| {
+            old_by_slot
+                .get_mut(slot)
+                .and_then(|t| t.take_if(|t| t.key == *key))
+        })
+        .collect();
+    old_physical.extend(old_by_slot.into_iter().flatten());
+    let physical: Vec<RealizedTexture> = plan
+        .physical_textures
+        .iter()
+        .zip(keys)
+        .zip(own.iter_mut())
+        .map(|((p, key), own)| {
+            let t = match own.take() {
+                Some(t) => {
+                    stats.textures_kept += 1;
+                    t
+                }
+                None => {
+                    let label = format!("kiln physical t{} ({})", p.slot, p.resources.join(", "));
+                    take_or_create(key, &label, &mut old_physical, &mut stats)
+                }
             };
-            let label = format!("kiln physical t{} ({})", p.slot, p.resources.join(", "));
-            let t = take_or_create(key, &label, &mut old_physical, &mut stats);
             stats.transient_bytes += texture_bytes(&t.texture);
             t
         })

@@ -1,0 +1,459 @@
+//! The real editor driven through egui_kittest on lavapipe: opening, parameter and entity
+//! edits reaching the next frame, the palette, deleting with undo, hot reload of a broken
+//! file, saving, and recovery.
+
+mod support;
+
+use egui_kittest::kittest::Queryable;
+use kiln_editor::dock::Panel;
+use kiln_editor::entity_edit::EntityEdit;
+use kiln_editor::graph_edit::{self, Direction};
+use kiln_editor::graph_view::GraphView;
+use kiln_editor::session::Selection;
+use kiln_graph::desc::ParamLiteral;
+use support::*;
+
+#[test]
+fn opens_a_graph_and_draws_every_panel_with_a_frame() {
+    let dir = scratch("open");
+    let mut h = editor(&dir.join("graphs/forward_plus.graph.ron"), &courtyard());
+    steps(&mut h, 2);
+    let app = h.state();
+    assert!(
+        app.session.frames >= 3,
+        "frames rendered: {}",
+        app.session.frames
+    );
+    assert!(
+        app.session
+            .compiled
+            .as_ref()
+            .is_some_and(|c| c.plan.is_some()),
+        "forward_plus compiles"
+    );
+    for panel in Panel::ALL {
+        assert!(
+            app.panels.drawn.iter().any(|(p, _)| *p == panel),
+            "{} did not draw",
+            panel.title()
+        );
+    }
+    let frame = frame_bytes(app);
+    let m = mean(&frame);
+    assert!(m > 20.0 && m < 235.0, "the frame is blank (mean {m})");
+    // The panels whose contents change run to run (GPU times, the log's clock) are masked.
+    let masked: Vec<egui::Rect> = app
+        .panels
+        .drawn
+        .iter()
+        .filter(|(p, _)| matches!(p, Panel::Profiler | Panel::Log))
+        .map(|(_, r)| *r)
+        .collect();
+    for r in masked {
+        h.mask(r);
+    }
+    h.snapshot("open_forward_plus_courtyard");
+}
+
+#[test]
+fn a_parameter_edit_is_in_the_next_frame_and_equals_a_fresh_open() {
+    let dir = scratch("param");
+    let graph = dir.join("graphs/forward_plus.graph.ron");
+    let mut h = editor(&graph, &courtyard());
+    h.state_mut().session.selection = Selection::Pass("tonemap".into());
+    steps(&mut h, 1);
+    let before = frame_bytes(h.state());
+    let edited = h.state_mut().session.edit_graph(|t| {
+        graph_edit::set_param(t, "tonemap", "exposure_ev", &ParamLiteral::Float(1.5))
+    });
+    assert!(edited);
+    // One frame: the edit is in it.
+    steps(&mut h, 1);
+    let after = frame_bytes(h.state());
+    assert!(
+        mean(&after) > mean(&before) + 5.0,
+        "exposure +1.5 EV brightens: {} -> {}",
+        mean(&before),
+        mean(&after)
+    );
+    let reuse = h.state().session.live.reuse;
+    assert_eq!(
+        reuse.created, 0,
+        "a parameter edit makes no pass anew: {reuse:?}"
+    );
+    assert!(reuse.params_in_place >= 1, "{reuse:?}");
+    // The same text opened afresh renders the same frame.
+    let text = h.state().session.doc.graph.clone();
+    let fresh_graph = dir.join("graphs/fresh.graph.ron");
+    std::fs::write(&fresh_graph, &text).unwrap();
+    let mut fresh = editor(&fresh_graph, &courtyard());
+    steps(&mut fresh, 1);
+    // Both viewports have the same size, so the plans match.
+    assert_eq!(
+        frame_bytes(fresh.state()),
+        after,
+        "a live edit renders what a fresh open renders"
+    );
+}
+
+#[test]
+fn a_pass_added_from_the_palette_and_connected_reaches_the_plan() {
+    let dir = scratch("palette");
+    let graph = dir.join("graphs/minimal.graph.ron");
+    let mut h = editor(&graph, &courtyard());
+    h.get_by_label("Add pass").click();
+    steps(&mut h, 2);
+    h.get_by_label("kind: copy").click();
+    steps(&mut h, 2);
+    let app = h.state();
+    let desc = app
+        .session
+        .compiled
+        .as_ref()
+        .and_then(|c| c.desc.as_ref())
+        .expect("parses");
+    assert!(
+        desc.passes
+            .iter()
+            .any(|p| &*p.name.value == "copy" && p.kind.value == "copy"),
+        "the palette added a copy pass"
+    );
+    assert_eq!(app.session.selection, Selection::Pass("copy".into()));
+    // Connect it: it reads the HDR target, as a drag from `hdr`'s output pin does.
+    h.state_mut()
+        .session
+        .edit_graph(|t| graph_edit::connect(t, "copy", Direction::Reads, "hdr", "CopySrc"));
+    steps(&mut h, 1);
+    let app = h.state();
+    let desc = app
+        .session
+        .compiled
+        .as_ref()
+        .and_then(|c| c.desc.as_ref())
+        .unwrap();
+    let copy = desc
+        .passes
+        .iter()
+        .find(|p| &*p.name.value == "copy")
+        .unwrap();
+    assert_eq!(copy.reads.len(), 1);
+    assert_eq!(copy.reads[0].resource.value, "hdr");
+    let view = GraphView::of(desc, app.session.compiled.as_ref().unwrap());
+    assert!(
+        view.wires
+            .iter()
+            .any(|w| view.nodes[w.to.0].pass == "copy" && w.resource == "hdr"),
+        "the canvas draws the new wire"
+    );
+}
+
+#[test]
+fn deleting_a_pass_marks_its_dangling_consumer_and_undo_restores_it() {
+    let dir = scratch("delete");
+    let graph = dir.join("graphs/minimal.graph.ron");
+    let mut h = editor(&graph, &courtyard());
+    let original = h.state().session.doc.graph.clone();
+    h.state_mut()
+        .panels
+        .canvas
+        .selected
+        .insert("forward".into());
+    h.key_press(egui::Key::Delete);
+    steps(&mut h, 2);
+    let app = h.state();
+    let compiled = app.session.compiled.as_ref().unwrap();
+    let desc = compiled.desc.as_ref().unwrap();
+    assert!(
+        !desc.passes.iter().any(|p| &*p.name.value == "forward"),
+        "the pass is gone"
+    );
+    let view = GraphView::of(desc, compiled);
+    let marked: Vec<&str> = view
+        .dangling
+        .iter()
+        .map(|(n, _)| view.nodes[*n].pass.as_str())
+        .chain(
+            view.nodes
+                .iter()
+                .filter(|n| n.diagnostics.iter().any(|(e, _)| *e))
+                .map(|n| n.pass.as_str()),
+        )
+        .collect();
+    assert!(
+        !marked.is_empty(),
+        "a consumer of what `forward` wrote is marked on the canvas"
+    );
+    // The frame goes on with the last good plan.
+    assert!(
+        app.session
+            .live
+            .plan()
+            .is_some_and(|p| p.passes.iter().any(|pp| &*pp.name == "forward"))
+    );
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    steps(&mut h, 2);
+    assert_eq!(
+        h.state().session.doc.graph,
+        original,
+        "undo restores the pass, byte for byte"
+    );
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    steps(&mut h, 1);
+    assert!(
+        !h.state().session.doc.graph.contains("name: \"forward\""),
+        "redo deletes it again"
+    );
+}
+
+#[test]
+fn entity_transform_and_light_edits_are_in_the_next_frame_in_place() {
+    let dir = scratch("entity");
+    let scene = dir.join("small.scene.ron");
+    std::fs::write(&scene, SMALL_SCENE).unwrap();
+    let mut h = editor(&dir.join("graphs/minimal.graph.ron"), &scene);
+    let before = frame_bytes(h.state());
+    let made = (
+        h.state().session.live.scenes_uploaded,
+        h.state().session.live.executors_made,
+    );
+    let cube = h
+        .state()
+        .session
+        .live
+        .scene
+        .as_ref()
+        .unwrap()
+        .entities
+        .iter()
+        .position(|e| e.name == "cube")
+        .unwrap();
+    h.state_mut().session.selection = Selection::Entity(cube);
+    h.state_mut().session.edit_entity(
+        cube,
+        EntityEdit::Translation(glam::Vec3::new(1.0, 0.5, 0.0)),
+    );
+    steps(&mut h, 1);
+    let moved = frame_bytes(h.state());
+    assert_ne!(moved, before, "the moved cube is in the next frame");
+    let text = h.state().session.doc.scene.clone().unwrap();
+    let changed: Vec<(&str, &str)> = SMALL_SCENE
+        .lines()
+        .zip(text.lines())
+        .filter(|(a, b)| a != b)
+        .collect();
+    assert_eq!(
+        changed,
+        vec![(
+            "            translation: (0.0, 0.5, 0.0),",
+            "            translation: (1.0, 0.5, 0.0),"
+        )]
+    );
+    let lamp = h
+        .state()
+        .session
+        .live
+        .scene
+        .as_ref()
+        .unwrap()
+        .entities
+        .iter()
+        .position(|e| e.name == "lamp")
+        .unwrap();
+    // Exposure is metered from the brightest light, so a brighter lamp alone leaves the
+    // frame as it was; a bluer one shows.
+    h.state_mut()
+        .session
+        .edit_entity(lamp, EntityEdit::LightColor(glam::Vec3::new(0.2, 0.3, 1.0)));
+    steps(&mut h, 1);
+    let bluer = frame_bytes(h.state());
+    let blue_minus_red = |f: &[u8]| {
+        f.chunks(4).map(|p| p[2] as f64 - p[0] as f64).sum::<f64>() / (f.len() / 4) as f64
+    };
+    assert!(
+        blue_minus_red(&bluer) > blue_minus_red(&moved) + 5.0,
+        "a bluer lamp: blue - red {} -> {}",
+        blue_minus_red(&moved),
+        blue_minus_red(&bluer)
+    );
+    assert!(
+        h.state()
+            .session
+            .doc
+            .scene
+            .as_ref()
+            .unwrap()
+            .contains("color: (0.2, 0.3, 1.0)")
+    );
+    // The edits reached the GPU in place: no scene upload, no new executor.
+    assert_eq!(
+        (
+            h.state().session.live.scenes_uploaded,
+            h.state().session.live.executors_made
+        ),
+        made
+    );
+}
+
+#[test]
+fn a_broken_graph_file_keeps_the_last_frame_and_fixing_it_recovers() {
+    let dir = scratch("reload");
+    let graph = dir.join("graphs/minimal.graph.ron");
+    let good = std::fs::read_to_string(&graph).unwrap();
+    let mut h = editor(&graph, &courtyard());
+    let frames = h.state().session.frames;
+    std::fs::write(
+        &graph,
+        good.replace("kind: \"depth_prepass\"", "kind: \"depth_prepass\",,"),
+    )
+    .unwrap();
+    assert!(
+        until(&mut h, |a| a
+            .session
+            .compiled
+            .as_ref()
+            .is_some_and(|c| c.errors().next().is_some())),
+        "the broken file is reloaded and its error reported"
+    );
+    let app = h.state();
+    let compiled = app.session.compiled.as_ref().unwrap();
+    let error = compiled.describe(compiled.errors().next().unwrap());
+    assert!(
+        error.contains("minimal.graph.ron:14:"),
+        "the error is spanned at file:line:col: {error}"
+    );
+    assert!(app.session.frames > frames, "frames go on");
+    assert!(
+        app.session.live.plan().is_some(),
+        "the last good graph keeps running"
+    );
+    std::fs::write(&graph, &good).unwrap();
+    assert!(
+        until(&mut h, |a| a.session.compiled.as_ref().is_some_and(|c| c
+            .errors()
+            .next()
+            .is_none()
+            && c.plan.is_some())),
+        "fixing the file recovers"
+    );
+    // Undo goes back across the reloads.
+    assert_eq!(h.state().session.doc.graph, good);
+}
+
+#[test]
+fn saving_with_no_edit_leaves_the_file_and_one_edit_is_a_one_line_diff() {
+    let dir = scratch("save");
+    let graph = dir.join("graphs/forward_plus.graph.ron");
+    let original = std::fs::read_to_string(&graph).unwrap();
+    let mut h = editor(&graph, &courtyard());
+    h.get_by_label("Save").click();
+    steps(&mut h, 1);
+    assert_eq!(std::fs::read_to_string(&graph).unwrap(), original);
+    // An edit made and taken back by hand is no edit: the same bytes.
+    let s = &mut h.state_mut().session;
+    s.edit_graph(|t| {
+        graph_edit::set_param(t, "shadows", "split_lambda", &ParamLiteral::Float(0.5))
+    });
+    s.edit_graph(|t| {
+        graph_edit::set_param(t, "shadows", "split_lambda", &ParamLiteral::Float(0.75))
+    });
+    assert_eq!(s.doc.graph, original);
+    s.edit_graph(|t| {
+        graph_edit::set_param(t, "shadows", "split_lambda", &ParamLiteral::Float(0.5))
+    });
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+    steps(&mut h, 2);
+    let saved = std::fs::read_to_string(&graph).unwrap();
+    let diff: Vec<(&str, &str)> = original
+        .lines()
+        .zip(saved.lines())
+        .filter(|(a, b)| a != b)
+        .collect();
+    assert_eq!(original.lines().count(), saved.lines().count());
+    assert_eq!(diff.len(), 1, "one line changed: {diff:?}");
+    assert!(diff[0].1.contains("\"split_lambda\": 0.5"), "{diff:?}");
+    assert!(!h.state().session.is_dirty());
+    // The editor's own save is no reload: no new undo step, no log of a reload.
+    steps(&mut h, 5);
+    assert!(
+        !h.state()
+            .session
+            .log
+            .entries
+            .iter()
+            .any(|e| e.text.starts_with("reloaded"))
+    );
+}
+
+#[test]
+fn a_graph_that_does_not_parse_is_never_written() {
+    let dir = scratch("unparsable");
+    let graph = dir.join("graphs/minimal.graph.ron");
+    let original = std::fs::read_to_string(&graph).unwrap();
+    let mut h = editor(&graph, &courtyard());
+    let s = &mut h.state_mut().session;
+    let mut doc = s.doc.clone();
+    doc.graph.push_str(")))");
+    s.commit(doc);
+    assert!(s.save(true).is_err());
+    assert_eq!(std::fs::read_to_string(&graph).unwrap(), original);
+    // A graph that parses but does not compile asks first.
+    let s = &mut h.state_mut().session;
+    s.undo();
+    s.edit_graph(|t| graph_edit::delete_pass(t, "prepass"));
+    steps(&mut h, 1);
+    assert!(h.state_mut().session.save(false).is_err());
+    assert!(
+        h.state().session.confirm_invalid_save,
+        "the save asks first"
+    );
+    steps(&mut h, 3);
+    h.get_by_label("Save anyway").click();
+    steps(&mut h, 1);
+    assert!(
+        !std::fs::read_to_string(&graph)
+            .unwrap()
+            .contains("name: \"prepass\"")
+    );
+}
+
+#[test]
+fn unsaved_edits_are_recovered_after_the_editor_dies() {
+    let dir = scratch("recover");
+    let graph = dir.join("graphs/minimal.graph.ron");
+    let edited = {
+        let mut h = editor(&graph, &courtyard());
+        let s = &mut h.state_mut().session;
+        s.edit_graph(|t| {
+            graph_edit::set_param(t, "shadows", "split_lambda", &ParamLiteral::Float(0.25))
+        });
+        s.autosave_now();
+        let doc = s.doc.clone();
+        // Killed: nothing saved, the harness dropped without closing.
+        std::mem::forget(h);
+        doc
+    };
+    // A kill in the middle of the next autosave leaves a half-written temporary file; the
+    // recovery file itself is whole.
+    let recovery = kiln_editor::recovery::recovery_path(&graph);
+    std::fs::write(
+        kiln_editor::save::temporary_path(&recovery),
+        b"(graph_path: \"trunc",
+    )
+    .unwrap();
+    let mut h = editor(&graph, &courtyard());
+    assert_eq!(
+        h.state().session.recovery_offer.as_ref(),
+        Some(&edited),
+        "the editor offers the unsaved edits"
+    );
+    h.get_by_label("Recover").click();
+    steps(&mut h, 2);
+    assert_eq!(h.state().session.doc, edited);
+    assert!(
+        h.state().session.is_dirty(),
+        "recovered edits are unsaved until saved"
+    );
+}
