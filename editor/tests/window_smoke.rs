@@ -1,0 +1,67 @@
+//! The editor in a real window (under Xvfb in CI): it starts on the default graph and
+//! scene, renders frames, writes the window's pixels, and every panel drew something.
+
+mod support;
+
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+#[test]
+fn the_editor_opens_the_defaults_in_a_window_and_every_panel_draws() {
+    assert!(
+        kiln_editor::window::has_display(),
+        "this test needs a display: scripts/test.sh starts Xvfb and sets DISPLAY"
+    );
+    let out = support::workspace().join("target/editor-tests/window.png");
+    let _ = std::fs::remove_file(&out);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kiln-editor"))
+        .current_dir(support::workspace())
+        .args(["--size", "1600x900", "--screenshot"])
+        .arg(&out)
+        .args(["--exit-after-frames", "5"])
+        .spawn()
+        .expect("the editor starts");
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > Duration::from_secs(180) {
+            let _ = child.kill();
+            panic!("the editor did not exit within 180 s");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    assert!(status.success(), "the editor exited with {status}");
+    let shot = image::open(&out).expect("the screenshot was written").to_rgba8();
+    assert_eq!(shot.dimensions(), (1600, 900));
+    let panels = std::fs::read_to_string(kiln_editor::app::panels_path(&out)).expect("the panels were listed");
+    let mut drawn = Vec::new();
+    for line in panels.lines() {
+        let parts: Vec<&str> = line.split_whitespace().collect();
+        let [title, x0, y0, x1, y1] = parts[..] else { panic!("bad line `{line}`") };
+        let [x0, y0, x1, y1] = [x0, y0, x1, y1].map(|v| v.parse::<u32>().unwrap());
+        // Something drew in the panel: its pixels are not all one colour.
+        let mut seen = std::collections::BTreeSet::new();
+        for y in (y0..y1.min(shot.height())).step_by(3) {
+            for x in (x0..x1.min(shot.width())).step_by(3) {
+                seen.insert(shot.get_pixel(x, y).0);
+            }
+        }
+        assert!(seen.len() > 8, "panel {title} is blank ({} colours)", seen.len());
+        drawn.push(title.to_string());
+    }
+    for panel in kiln_editor::dock::Panel::ALL {
+        assert!(drawn.iter().any(|t| t == panel.title()), "{} did not draw: {drawn:?}", panel.title());
+    }
+    // The viewport holds a rendered frame, not the panel's background: many colours.
+    let viewport = panels.lines().find(|l| l.starts_with("Viewport ")).unwrap();
+    let v: Vec<u32> = viewport.split_whitespace().skip(1).map(|s| s.parse().unwrap()).collect();
+    let mut colours = std::collections::BTreeSet::new();
+    for y in (v[1] + 40..v[3] - 10).step_by(2) {
+        for x in (v[0] + 10..v[2] - 10).step_by(2) {
+            colours.insert(shot.get_pixel(x, y).0);
+        }
+    }
+    assert!(colours.len() > 500, "the viewport shows no frame ({} colours)", colours.len());
+}
