@@ -163,7 +163,10 @@ fn span_of(v: &Value) -> Range<usize> {
 /// The start of the line holding `pos`.
 pub fn line_start(text: &str, pos: usize) -> usize {
     let before = text.as_bytes().get(..pos).unwrap_or(text.as_bytes());
-    before.iter().rposition(|&c| c == b'\n').map_or(0, |i| i + 1)
+    before
+        .iter()
+        .rposition(|&c| c == b'\n')
+        .map_or(0, |i| i + 1)
 }
 
 /// Whether only blanks stand between the start of the line and `pos`.
@@ -220,7 +223,11 @@ pub fn reindent(value: &str, indent: &str, line_break: &str) -> String {
     let mut lines = Vec::with_capacity(cuts.len() + 1);
     let mut from = 0;
     for &cut in &cuts {
-        lines.push(value[from..cut].strip_suffix('\r').unwrap_or(&value[from..cut]));
+        lines.push(
+            value[from..cut]
+                .strip_suffix('\r')
+                .unwrap_or(&value[from..cut]),
+        );
         from = cut + 1;
     }
     lines.push(&value[from..]);

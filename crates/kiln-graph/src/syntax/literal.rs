@@ -43,9 +43,7 @@ pub fn is_field_name(name: &str) -> bool {
     let mut lexer = Lexer::new(name, FileId(0));
     match lexer.next_token() {
         Ok((Token::Ident(read), span)) => {
-            read == name
-                && span.start == 0
-                && matches!(lexer.next_token(), Ok((Token::Eof, _)))
+            read == name && span.start == 0 && matches!(lexer.next_token(), Ok((Token::Eof, _)))
         }
         _ => false,
     }
@@ -62,7 +60,17 @@ mod tests {
 
     #[test]
     fn floats_stay_floats_and_round_trip() {
-        for x in [1.0, 0.25, 1e-7, -0.0, 1e300, 5e-324, f64::MAX, 0.1 + 0.2, -150.0] {
+        for x in [
+            1.0,
+            0.25,
+            1e-7,
+            -0.0,
+            1e300,
+            5e-324,
+            f64::MAX,
+            0.1 + 0.2,
+            -150.0,
+        ] {
             let text = float_literal(x).unwrap();
             let ValueKind::Float(back) = read(&text) else {
                 panic!("{text} is not read as a float")
@@ -77,7 +85,14 @@ mod tests {
 
     #[test]
     fn strings_round_trip_through_escapes() {
-        for s in ["plain", "quote \" and \\ back", "line\nbreak\r\t\0", "\u{7}bell", "ünï 😀", ""] {
+        for s in [
+            "plain",
+            "quote \" and \\ back",
+            "line\nbreak\r\t\0",
+            "\u{7}bell",
+            "ünï 😀",
+            "",
+        ] {
             assert_eq!(read(&string_literal(s)), ValueKind::Str(s.into()));
         }
     }

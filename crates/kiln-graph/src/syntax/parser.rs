@@ -115,14 +115,16 @@ impl Parser<'_> {
 
     /// After an item inside brackets: `,` continues, `close` ends (left for the caller).
     fn separator(&mut self, open: Span, close: char) -> ParseResult<()> {
-        let (tok, span) = self.peek(0)?.clone();
-        if tok == Token::Punct(',') {
+        // Compared in place: cloning the token would copy every string and name.
+        let (tok, _) = self.peek(0)?;
+        if *tok == Token::Punct(',') {
             self.next()?;
             return Ok(());
         }
-        if tok == Token::Punct(close) {
+        if *tok == Token::Punct(close) {
             return Ok(());
         }
+        let (tok, span) = self.peek(0)?.clone();
         let d = if tok == Token::Eof {
             unexpected_eof(span, &format!("`,` or `{close}`"))
         } else {

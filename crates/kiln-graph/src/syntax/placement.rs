@@ -48,8 +48,7 @@ pub fn insertion(text: &str, c: &Container, index: usize, entry: &str) -> Option
         }
     } else {
         let last = n - 1;
-        if let (Some(_), Some(after)) = (c.block_start(text, last), c.line_end_after(text, last))
-        {
+        if let (Some(_), Some(after)) = (c.block_start(text, last), c.line_end_after(text, last)) {
             let end = c.entries[last].end;
             let indent = indent_at(text, c.entries[last].start);
             let laid_out = reindent(entry, indent, nl);

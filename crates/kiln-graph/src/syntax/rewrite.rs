@@ -40,7 +40,11 @@ pub enum RewriteError {
     /// An index past the end of its list or tuple.
     IndexOutOfRange { path: String, len: usize },
     /// An insertion into a list past one after its end.
-    InsertOutOfRange { path: String, index: usize, len: usize },
+    InsertOutOfRange {
+        path: String,
+        index: usize,
+        len: usize,
+    },
     /// [`remove`] with an empty path: the document itself cannot be removed.
     EmptyPath,
     /// The edited text would read back as something else than the edit: a new value whose
@@ -58,7 +62,10 @@ impl fmt::Display for RewriteError {
             }
             RewriteError::BadValue(why) => write!(f, "the new value is not one RON value: {why}"),
             RewriteError::BadFieldName(name) => {
-                write!(f, "`{name}` cannot be a field name: it is not an identifier")
+                write!(
+                    f,
+                    "`{name}` cannot be a field name: it is not an identifier"
+                )
             }
             RewriteError::NotFound { path } => write!(f, "nothing at `{path}`"),
             RewriteError::WrongKind {
@@ -104,9 +111,10 @@ pub fn set(text: &str, path: &[Step], new_value: &str) -> Result<String, Rewrite
         }
         None => {
             let (entry_text, entry) = match last {
-                Step::Field(name) if is_field_name(name) => {
-                    (format!("{name}: {value_text}"), NewEntry::Field(name.clone(), value))
-                }
+                Step::Field(name) if is_field_name(name) => (
+                    format!("{name}: {value_text}"),
+                    NewEntry::Field(name.clone(), value),
+                ),
                 Step::Field(name) => return Err(RewriteError::BadFieldName(name.clone())),
                 Step::Key(key) => (
                     format!("{}: {value_text}", string_literal(key)),
@@ -219,7 +227,10 @@ fn not_found(path: &[Step]) -> RewriteError {
 
 /// The container's text did not read as the parser read it; not expected from parsed text.
 fn odd(path: &[Step]) -> RewriteError {
-    RewriteError::WouldNotReadBack(format!("the text around `{}` is unexpected", path_text(path)))
+    RewriteError::WouldNotReadBack(format!(
+        "the text around `{}` is unexpected",
+        path_text(path)
+    ))
 }
 
 /// Apply `edits` to `text`, read the result back and hold it to `expected`.
@@ -239,7 +250,8 @@ fn finish(text: &str, edits: &[Edit], expected: &Value) -> Result<String, Rewrit
 fn splice(text: &str, edits: &[Edit]) -> Result<String, RewriteError> {
     let mut sorted: Vec<&Edit> = edits.iter().collect();
     sorted.sort_by_key(|(range, _)| (range.start, range.end));
-    let mut out = String::with_capacity(text.len() + edits.iter().map(|e| e.1.len()).sum::<usize>());
+    let mut out =
+        String::with_capacity(text.len() + edits.iter().map(|e| e.1.len()).sum::<usize>());
     let mut at = 0;
     for (range, with) in sorted {
         let kept = text
@@ -252,4 +264,190 @@ fn splice(text: &str, edits: &[Edit]) -> Result<String, RewriteError> {
     }
     out.push_str(&text[at..]);
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field(name: &str) -> Step {
+        Step::Field(name.into())
+    }
+
+    fn key(k: &str) -> Step {
+        Step::Key(k.into())
+    }
+
+    #[test]
+    fn set_replaces_only_the_value() {
+        let text = "(a: 1, // one\n b: [2, 3])";
+        assert_eq!(
+            set(text, &[field("b"), Step::Index(1)], "4.5").unwrap(),
+            "(a: 1, // one\n b: [2, 4.5])"
+        );
+        assert_eq!(set(text, &[], "7").unwrap(), "7");
+    }
+
+    #[test]
+    fn single_line_containers_gain_entries_on_their_line() {
+        let text = "(m: {\"a\": 1, \"b\": 2})";
+        assert_eq!(
+            set(text, &[field("m"), key("c")], "3").unwrap(),
+            "(m: {\"a\": 1, \"b\": 2, \"c\": 3})"
+        );
+        assert_eq!(
+            set("(m: {\"a\": 1,})", &[field("m"), key("c")], "3").unwrap(),
+            "(m: {\"a\": 1, \"c\": 3,})"
+        );
+        assert_eq!(
+            insert("[1, 2]", &[], 0, "0").unwrap(),
+            "[0, 1, 2]",
+            "before the first element"
+        );
+        assert_eq!(insert("[1, 2]", &[], 1, "9").unwrap(), "[1, 9, 2]");
+        assert_eq!(insert("[1, 2]", &[], 2, "9").unwrap(), "[1, 2, 9]");
+    }
+
+    #[test]
+    fn empty_containers_gain_their_first_entry() {
+        assert_eq!(
+            set("(m: {})", &[field("m"), key("k")], "1").unwrap(),
+            "(m: {\"k\": 1})"
+        );
+        assert_eq!(insert("[]", &[], 0, "1").unwrap(), "[1]");
+        assert_eq!(
+            set(
+                "(mesh: Cube())",
+                &[field("mesh"), field("size")],
+                "(1.0, 2.0, 3.0)"
+            )
+            .unwrap(),
+            "(mesh: Cube(size: (1.0, 2.0, 3.0)))"
+        );
+        assert_eq!(
+            insert("(l: [\n    // none yet\n  ])", &[field("l")], 0, "1").unwrap(),
+            "(l: [\n    // none yet\n      1,\n  ])"
+        );
+    }
+
+    #[test]
+    fn multi_line_containers_gain_a_line_like_their_siblings() {
+        let text = "Pass(\n    name: \"a\",\n    kind: \"b\",\n)\n";
+        assert_eq!(
+            set(text, &[field("group")], "\"g\"").unwrap(),
+            "Pass(\n    name: \"a\",\n    kind: \"b\",\n    group: \"g\",\n)\n"
+        );
+        let bare = "Pass(\n    name: \"a\",\n    kind: \"b\" // no comma\n)";
+        assert_eq!(
+            set(bare, &[field("group")], "\"g\"").unwrap(),
+            "Pass(\n    name: \"a\",\n    kind: \"b\", // no comma\n    group: \"g\"\n)",
+            "no trailing comma: the old last entry gains one, the new one has none"
+        );
+        let list = "[\n  1,\n  // two\n  2,\n]";
+        assert_eq!(
+            insert(list, &[], 1, "9").unwrap(),
+            "[\n  1,\n  9,\n  // two\n  2,\n]",
+            "above the comment attached to the entry it goes before"
+        );
+    }
+
+    #[test]
+    fn multi_line_values_take_the_indentation_of_their_place() {
+        let text = "(\n    passes: [\n        A(x: 1),\n    ],\n)";
+        let pass = "B(\n    x: 2,\n    y: [\n        3,\n    ],\n)";
+        assert_eq!(
+            insert(text, &[field("passes")], 1, pass).unwrap(),
+            "(\n    passes: [\n        A(x: 1),\n        B(\n            x: 2,\n            y: [\n                3,\n            ],\n        ),\n    ],\n)"
+        );
+    }
+
+    #[test]
+    fn crlf_files_gain_crlf_lines() {
+        let text = "[\r\n    1,\r\n]\r\n";
+        assert_eq!(
+            insert(text, &[], 1, "(\n  a: 2,\n)").unwrap(),
+            "[\r\n    1,\r\n    (\r\n      a: 2,\r\n    ),\r\n]\r\n"
+        );
+    }
+
+    #[test]
+    fn removal_takes_the_lines_and_comments_of_an_entry_alone_on_them() {
+        let text = "[\n    1,\n\n    // about two\n    2, // two\n    3,\n]";
+        assert_eq!(
+            remove(text, &[Step::Index(1)]).unwrap(),
+            "[\n    1,\n\n    3,\n]"
+        );
+        let bare = "[\n    1,\n    2\n]";
+        assert_eq!(remove(bare, &[Step::Index(1)]).unwrap(), "[\n    1\n]");
+    }
+
+    #[test]
+    fn removal_inline_takes_one_comma() {
+        assert_eq!(remove("[1, 2, 3]", &[Step::Index(0)]).unwrap(), "[2, 3]");
+        assert_eq!(remove("[1, 2, 3]", &[Step::Index(1)]).unwrap(), "[1, 3]");
+        assert_eq!(remove("[1, 2, 3]", &[Step::Index(2)]).unwrap(), "[1, 2]");
+        assert_eq!(remove("[1, 2, 3,]", &[Step::Index(2)]).unwrap(), "[1, 2,]");
+        assert_eq!(remove("[1]", &[Step::Index(0)]).unwrap(), "[]");
+        assert_eq!(remove("[1,]", &[Step::Index(0)]).unwrap(), "[]");
+        assert_eq!(remove("P(a: 1, b: 2)", &[field("a")]).unwrap(), "P(b: 2)");
+        assert_eq!(remove("P(a: 1)", &[field("a")]).unwrap(), "P()");
+        assert_eq!(
+            remove("{\"a\": 1, \"b\": 2}", &[key("b")]).unwrap(),
+            "{\"a\": 1}"
+        );
+    }
+
+    #[test]
+    fn refusals_say_why() {
+        let text = "(a: [1], m: {\"k\": 1})";
+        assert_eq!(
+            set(text, &[field("a"), Step::Index(3)], "1"),
+            Err(RewriteError::IndexOutOfRange {
+                path: ".a[3]".into(),
+                len: 1
+            })
+        );
+        assert!(matches!(
+            set(text, &[field("nope"), field("x")], "1"),
+            Err(RewriteError::NotFound { .. })
+        ));
+        assert!(matches!(
+            set(text, &[field("m"), Step::Index(0)], "1"),
+            Err(RewriteError::WrongKind { .. })
+        ));
+        assert!(matches!(
+            set(text, &[field("a")], "1 2"),
+            Err(RewriteError::BadValue(_))
+        ));
+        assert!(matches!(
+            set(text, &[field("a")], ""),
+            Err(RewriteError::BadValue(_))
+        ));
+        assert!(matches!(
+            set(text, &[field("b c")], "1"),
+            Err(RewriteError::BadFieldName(_))
+        ));
+        assert!(matches!(
+            insert(text, &[field("a")], 2, "1"),
+            Err(RewriteError::InsertOutOfRange { .. })
+        ));
+        assert!(matches!(
+            insert(text, &[field("m")], 0, "1"),
+            Err(RewriteError::WrongKind { .. })
+        ));
+        assert_eq!(remove(text, &[]), Err(RewriteError::EmptyPath));
+        assert!(matches!(
+            set("(a: ", &[], "1"),
+            Err(RewriteError::Unreadable { .. })
+        ));
+        // A trailing comment in the new value would swallow `, m: ...`.
+        assert!(matches!(
+            set(text, &[field("a")], "[2] // c"),
+            Err(RewriteError::WouldNotReadBack(_))
+        ));
+        let shown = set(text, &[field("a"), Step::Index(3)], "1")
+            .unwrap_err()
+            .to_string();
+        assert!(shown.contains(".a[3]"), "{shown}");
+    }
 }

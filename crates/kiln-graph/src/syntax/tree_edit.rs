@@ -121,9 +121,8 @@ pub fn same(a: &Value, b: &Value) -> bool {
     let same_name = |x: &Option<Spanned<String>>, y: &Option<Spanned<String>>| {
         x.as_ref().map(|n| &n.value) == y.as_ref().map(|n| &n.value)
     };
-    let same_items = |x: &[Value], y: &[Value]| {
-        x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same(p, q))
-    };
+    let same_items =
+        |x: &[Value], y: &[Value]| x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same(p, q));
     match (&a.kind, &b.kind) {
         (ValueKind::Bool(x), ValueKind::Bool(y)) => x == y,
         (ValueKind::Int(x), ValueKind::Int(y)) => x == y,
@@ -155,8 +154,7 @@ pub fn same(a: &Value, b: &Value) -> bool {
         (ValueKind::List(x), ValueKind::List(y)) => same_items(x, y),
         (ValueKind::Map(x), ValueKind::Map(y)) => {
             x.len() == y.len()
-                && x
-                    .iter()
+                && x.iter()
                     .zip(y)
                     .all(|((k, v), (k2, v2))| same(k, k2) && same(v, v2))
         }

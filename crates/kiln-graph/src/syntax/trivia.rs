@@ -46,8 +46,7 @@ pub fn pieces(text: &str, range: Range<usize>) -> Option<Vec<Piece>> {
                     .iter()
                     .enumerate()
                     .take_while(|&(i, &c)| {
-                        matches!(c, b' ' | b'\t')
-                            || (c == b'\r' && rest.get(i + 1) != Some(&b'\n'))
+                        matches!(c, b' ' | b'\t') || (c == b'\r' && rest.get(i + 1) != Some(&b'\n'))
                     })
                     .count();
                 (PieceKind::Blank, n)
@@ -66,9 +65,10 @@ pub fn pieces(text: &str, range: Range<usize>) -> Option<Vec<Piece>> {
                 let line = rest.iter().position(|&c| c == b'\n').unwrap_or(rest.len());
                 (PieceKind::Attribute, attribute_end(&rest[..line])? + 1)
             }
-            [c @ (b',' | b':' | b'(' | b')' | b'[' | b']' | b'{' | b'}'), ..] => {
-                (PieceKind::Punct(*c), 1)
-            }
+            [
+                c @ (b',' | b':' | b'(' | b')' | b'[' | b']' | b'{' | b'}'),
+                ..,
+            ] => (PieceKind::Punct(*c), 1),
             _ => return None,
         };
         out.push(Piece {
@@ -119,10 +119,23 @@ mod tests {
         use PieceKind::*;
         assert_eq!(
             kinds(" , // note\r\n\t/* a /* b */ */\n"),
-            [Blank, Punct(b','), Blank, LineComment, LineBreak, Blank, BlockComment, LineBreak]
+            [
+                Blank,
+                Punct(b','),
+                Blank,
+                LineComment,
+                LineBreak,
+                Blank,
+                BlockComment,
+                LineBreak
+            ]
         );
         let p = pieces("x// c\r\n", 1..7).unwrap();
-        assert_eq!(p[0].range, 1..5, "the comment stops before the \\r of a CRLF");
+        assert_eq!(
+            p[0].range,
+            1..5,
+            "the comment stops before the \\r of a CRLF"
+        );
     }
 
     #[test]

@@ -1,0 +1,522 @@
+//! The span-preserving rewriter on the shipped graphs and scenes: every value can be set to
+//! its own text without a byte changing, an edit changes only the lines of what it touches,
+//! and hostile input is refused without a panic. `rewrite_properties.rs` edits random graphs.
+
+use kiln_graph::desc::{GraphDesc, ParamLiteral};
+use kiln_graph::source::FileId;
+use kiln_graph::syntax::{self, RewriteError, Step, Value, ValueKind, insert, remove, set};
+use kiln_graph::{Diagnostics, Sources, parse_graph_text};
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Every `*.graph.ron` in `graphs/` and `*.scene.ron` in `assets/scenes/`, with its text.
+fn shipped_files() -> Vec<(PathBuf, String)> {
+    let mut out = Vec::new();
+    for (dir, suffix) in [("graphs", ".graph.ron"), ("assets/scenes", ".scene.ron")] {
+        let mut found = 0;
+        for entry in std::fs::read_dir(repo().join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.to_string_lossy().ends_with(suffix) {
+                let text = std::fs::read_to_string(&path).unwrap();
+                out.push((path, text));
+                found += 1;
+            }
+        }
+        assert!(found >= 3, "only {found} files in {dir}");
+    }
+    out.sort();
+    out
+}
+
+fn forward_plus() -> String {
+    std::fs::read_to_string(repo().join("graphs/forward_plus.graph.ron")).unwrap()
+}
+
+fn tree(text: &str) -> Value {
+    syntax::parse(text, FileId(0)).unwrap()
+}
+
+fn desc(text: &str) -> GraphDesc {
+    let mut sources = Sources::new();
+    let mut diags = Diagnostics::default();
+    let desc = parse_graph_text("graphs/edited.graph.ron", text, &mut sources, &mut diags);
+    desc.unwrap_or_else(|| panic!("edited graph does not load: {diags:?}\n{text}"))
+}
+
+fn field(name: &str) -> Step {
+    Step::Field(name.into())
+}
+
+fn key(k: &str) -> Step {
+    Step::Key(k.into())
+}
+
+/// Every value that holds no other (numbers, strings, names), with its path and span.
+fn leaves(root: &Value) -> Vec<(Vec<Step>, Range<usize>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![(Vec::new(), root)];
+    while let Some((path, v)) = stack.pop() {
+        let mut children: Vec<(Step, &Value)> = Vec::new();
+        match &v.kind {
+            ValueKind::List(items) | ValueKind::Tuple { items, .. } => {
+                children.extend(items.iter().enumerate().map(|(i, x)| (Step::Index(i), x)))
+            }
+            ValueKind::Struct { fields, .. } => children.extend(
+                fields
+                    .iter()
+                    .map(|f| (Step::Field(f.name.value.clone()), &f.value)),
+            ),
+            ValueKind::Map(entries) => {
+                for (k, x) in entries {
+                    let ValueKind::Str(k) = &k.kind else {
+                        panic!("shipped maps have string keys")
+                    };
+                    children.push((Step::Key(k.clone()), x));
+                }
+            }
+            _ => out.push((path.clone(), v.span.start as usize..v.span.end as usize)),
+        }
+        for (step, child) in children {
+            let mut p = path.clone();
+            p.push(step);
+            stack.push((p, child));
+        }
+    }
+    out
+}
+
+/// The index of the pass named `name` in the file's `passes` list.
+fn pass_index(text: &str, name: &str) -> usize {
+    let doc = tree(text);
+    let ValueKind::Struct { fields, .. } = &doc.kind else {
+        panic!("not a graph")
+    };
+    let passes = fields.iter().find(|f| f.name.value == "passes").unwrap();
+    let ValueKind::List(items) = &passes.value.kind else {
+        panic!("passes is not a list")
+    };
+    items
+        .iter()
+        .position(|p| {
+            let ValueKind::Struct { fields, .. } = &p.kind else {
+                return false;
+            };
+            fields
+                .iter()
+                .any(|f| f.name.value == "name" && f.value.kind == ValueKind::Str(name.into()))
+        })
+        .unwrap_or_else(|| panic!("no pass {name}"))
+}
+
+/// The lines (0-based, end exclusive) that the pass at `index` is written on.
+fn pass_lines(text: &str, index: usize) -> Range<usize> {
+    let doc = tree(text);
+    let ValueKind::Struct { fields, .. } = &doc.kind else {
+        panic!("not a graph")
+    };
+    let passes = fields.iter().find(|f| f.name.value == "passes").unwrap();
+    let ValueKind::List(items) = &passes.value.kind else {
+        panic!("passes is not a list")
+    };
+    let span = items[index].span;
+    line_of(text, span.start as usize)..line_of(text, span.end as usize) + 1
+}
+
+fn line_of(text: &str, byte: usize) -> usize {
+    text.as_bytes()[..byte]
+        .iter()
+        .filter(|&&c| c == b'\n')
+        .count()
+}
+
+/// Whether every line of `old` outside `touched` (line numbers in `old`) is in `new`
+/// unchanged, in the same order, with the touched lines replaced by whatever the edit
+/// wrote. The comparison the minimal-diff tests use.
+fn outside_unchanged(old: &str, new: &str, touched: Range<usize>) -> Result<(), String> {
+    let old_lines: Vec<&str> = old.split('\n').collect();
+    let new_lines: Vec<&str> = new.split('\n').collect();
+    let after = old_lines.len() - touched.end;
+    if new_lines.len() < touched.start + after {
+        return Err(format!(
+            "{} lines left of {}",
+            new_lines.len(),
+            old_lines.len()
+        ));
+    }
+    for (i, line) in old_lines[..touched.start].iter().enumerate() {
+        if new_lines[i] != *line {
+            return Err(format!(
+                "line {} changed: {:?} -> {:?}",
+                i + 1,
+                line,
+                new_lines[i]
+            ));
+        }
+    }
+    let new_after = &new_lines[new_lines.len() - after..];
+    for (i, line) in old_lines[touched.end..].iter().enumerate() {
+        if new_after[i] != *line {
+            return Err(format!(
+                "line {} changed: {:?} -> {:?}",
+                touched.end + i + 1,
+                line,
+                new_after[i]
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn param<'d>(desc: &'d GraphDesc, pass: &str, name: &str) -> Option<&'d ParamLiteral> {
+    let pass = desc.passes.iter().find(|p| &*p.name.value == pass)?;
+    pass.params
+        .iter()
+        .find(|p| p.name.value == name)
+        .map(|p| &p.value.value)
+}
+
+fn pass_names(desc: &GraphDesc) -> Vec<String> {
+    desc.passes
+        .iter()
+        .map(|p| p.name.value.to_string())
+        .collect()
+}
+
+#[test]
+fn every_shipped_graph_and_scene_parses() {
+    for (path, text) in shipped_files() {
+        if let Err(d) = syntax::parse(&text, FileId(0)) {
+            panic!("{}: {d:?}", path.display());
+        }
+    }
+}
+
+#[test]
+fn setting_every_leaf_to_its_own_text_changes_no_byte() {
+    let files = shipped_files();
+    let jobs: Vec<(&Path, &str, Vec<Step>, Range<usize>)> = files
+        .iter()
+        .flat_map(|(path, text)| {
+            leaves(&tree(text))
+                .into_iter()
+                .map(move |(steps, span)| (path.as_path(), text.as_str(), steps, span))
+        })
+        .collect();
+    assert!(
+        jobs.len() > 4000,
+        "only {} leaves in the shipped files",
+        jobs.len()
+    );
+    // Each check parses its file twice; the checks are spread over the cores.
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let chunk = jobs.len().div_ceil(threads);
+    std::thread::scope(|scope| {
+        for part in jobs.chunks(chunk) {
+            scope.spawn(move || {
+                for (path, text, steps, span) in part {
+                    let out = set(text, steps, &text[span.clone()])
+                        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                    assert!(
+                        out == *text,
+                        "{}: setting {steps:?} to its own text changed the file",
+                        path.display()
+                    );
+                }
+            });
+        }
+    });
+}
+
+/// The byte comparison above catches a writer that re-serializes: one that writes the
+/// value back but re-indents one untouched line, or one that prints the whole tree anew.
+#[test]
+fn byte_identity_catches_a_reserializing_writer() {
+    let text = forward_plus();
+    let path = [
+        field("passes"),
+        Step::Index(pass_index(&text, "tonemap")),
+        field("params"),
+        key("exposure_ev"),
+    ];
+    let honest = set(&text, &path, "0.0").unwrap();
+    assert_eq!(honest, text);
+    let reformatted = honest.replacen(
+        "        Pass(\n            name: \"sky\"",
+        "        Pass(\n          name: \"sky\"",
+        1,
+    );
+    assert_ne!(
+        reformatted, honest,
+        "the reformatting writer changed something"
+    );
+    assert!(
+        reformatted != text,
+        "a re-indented untouched line is caught"
+    );
+    let reprinted = ron::ser::to_string_pretty(
+        &ron::from_str::<ron::Value>(&text).unwrap(),
+        ron::ser::PrettyConfig::default(),
+    )
+    .unwrap();
+    assert!(reprinted != text, "a re-serialized file is caught");
+    // The line comparison of the minimal-diff tests catches the one re-indented line.
+    let line = line_of(&text, text.find("\"exposure_ev\"").unwrap());
+    assert!(outside_unchanged(&text, &honest, line..line + 1).is_ok());
+    assert!(outside_unchanged(&text, &reformatted, line..line + 1).is_err());
+}
+
+#[test]
+fn editing_one_parameter_changes_one_line() {
+    let text = forward_plus();
+    let cases = [
+        ("tonemap", "exposure_ev", "1.5", ParamLiteral::Float(1.5)),
+        ("shadows", "split_lambda", "0.6", ParamLiteral::Float(0.6)),
+        ("gtao", "steps", "8", ParamLiteral::Int(8)),
+        (
+            "transparent",
+            "transparent",
+            "false",
+            ParamLiteral::Bool(false),
+        ),
+    ];
+    for (pass, name, value, expected) in cases {
+        let path = [
+            field("passes"),
+            Step::Index(pass_index(&text, pass)),
+            field("params"),
+            key(name),
+        ];
+        let out = set(&text, &path, value).unwrap();
+        let old_lines: Vec<&str> = text.lines().collect();
+        let new_lines: Vec<&str> = out.lines().collect();
+        assert_eq!(old_lines.len(), new_lines.len());
+        let differing: Vec<usize> = (0..old_lines.len())
+            .filter(|&i| old_lines[i] != new_lines[i])
+            .collect();
+        assert_eq!(
+            differing.len(),
+            1,
+            "{pass}.{name}: lines {differing:?} differ"
+        );
+        let line = old_lines[differing[0]];
+        assert!(line.contains(&format!("\"{name}\"")), "{line}");
+        let edited = desc(&out);
+        assert_eq!(param(&edited, pass, name), Some(&expected));
+        let before = desc(&text);
+        for p in &before.passes {
+            for q in &p.params {
+                if (&*p.name.value, q.name.value.as_str()) != (pass, name) {
+                    assert_eq!(
+                        param(&edited, &p.name.value, &q.name.value),
+                        Some(&q.value.value)
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_param_goes_into_a_pass_without_params() {
+    let text = forward_plus();
+    let index = pass_index(&text, "sky");
+    let touched = pass_lines(&text, index);
+    let out = set(
+        &text,
+        &[
+            field("passes"),
+            Step::Index(index),
+            field("params"),
+            key("sun_disc"),
+        ],
+        "1.0",
+    )
+    .unwrap_err();
+    assert!(
+        matches!(out, RewriteError::NotFound { .. }),
+        "no params map to add a key to"
+    );
+    let out = set(
+        &text,
+        &[field("passes"), Step::Index(index), field("params")],
+        "{\"sun_disc\": 1.0}",
+    )
+    .unwrap();
+    assert_eq!(
+        param(&desc(&out), "sky", "sun_disc"),
+        Some(&ParamLiteral::Float(1.0))
+    );
+    outside_unchanged(&text, &out, touched.clone()).unwrap();
+    assert!(
+        out.contains("            writes: {\"hdr\": Color(Load)},\n            params: {\"sun_disc\": 1.0},\n        ),"),
+        "a line of its own before the closing paren, indented like its siblings"
+    );
+    // And into the single-line bloom passes, on their last line.
+    let index = pass_index(&text, "bloom_down_2");
+    let out = set(
+        &text,
+        &[field("passes"), Step::Index(index), field("params")],
+        "{\"karis\": false}",
+    )
+    .unwrap();
+    assert_eq!(
+        param(&desc(&out), "bloom_down_2", "karis"),
+        Some(&ParamLiteral::Bool(false))
+    );
+    outside_unchanged(&text, &out, pass_lines(&text, index)).unwrap();
+    assert!(out.contains("writes: {\"bloom_2\": Color(DontCare)}, params: {\"karis\": false}),\n"));
+}
+
+#[test]
+fn removing_a_pass_removes_its_lines_and_comments() {
+    let text = forward_plus();
+    let before = pass_names(&desc(&text));
+    for name in ["sky", "fog_inject", "bloom_up_3", "tonemap", "prepass"] {
+        let index = pass_index(&text, name);
+        let touched = pass_lines(&text, index);
+        let out = remove(&text, &[field("passes"), Step::Index(index)]).unwrap();
+        let mut expected = before.clone();
+        expected.remove(index);
+        assert_eq!(pass_names(&desc(&out)), expected);
+        outside_unchanged(&text, &out, touched.clone()).unwrap();
+        assert_eq!(
+            out.lines().count(),
+            text.lines().count() - touched.len(),
+            "{name}: exactly its lines go"
+        );
+    }
+}
+
+#[test]
+fn inserting_a_pass_adds_its_lines_only() {
+    let text = forward_plus();
+    let before = pass_names(&desc(&text));
+    let pass = "Pass(\n    name: \"vignette\",\n    kind: \"fullscreen\",\n    shader: \"vignette.wgsl\",\n    reads: {\"hdr_final\": Sampled},\n    writes: {\"ldr\": Color(DontCare)},\n    params: {\"strength\": 0.3},\n)";
+    for at in [0, pass_index(&text, "sky"), before.len()] {
+        let out = insert(&text, &[field("passes")], at, pass).unwrap();
+        let edited = desc(&out);
+        let mut expected = before.clone();
+        expected.insert(at, "vignette".into());
+        assert_eq!(pass_names(&edited), expected);
+        assert_eq!(
+            param(&edited, "vignette", "strength"),
+            Some(&ParamLiteral::Float(0.3))
+        );
+        // No line of the file changes; the pass's eight lines come in between.
+        let line = if at < before.len() {
+            pass_lines(&text, at).start
+        } else {
+            pass_lines(&text, at - 1).end
+        };
+        outside_unchanged(&text, &out, line..line).unwrap();
+        assert_eq!(out.lines().count(), text.lines().count() + 8);
+        assert!(out.contains("        Pass(\n            name: \"vignette\",\n"));
+        assert!(out.contains("            params: {\"strength\": 0.3},\n        ),\n"));
+    }
+}
+
+#[test]
+fn scene_edits_keep_the_rest_of_the_scene() {
+    let text = std::fs::read_to_string(repo().join("assets/scenes/courtyard.scene.ron")).unwrap();
+    let entities = |t: &str| -> Vec<Value> {
+        let ValueKind::Struct { fields, .. } = tree(t).kind else {
+            panic!()
+        };
+        let f = fields
+            .into_iter()
+            .find(|f| f.name.value == "entities")
+            .unwrap();
+        let ValueKind::List(items) = f.value.kind else {
+            panic!()
+        };
+        items
+    };
+    let n = entities(&text).len();
+    // `crate_small` has `mesh: Cube()`: give the cube a size.
+    let path = [
+        field("entities"),
+        Step::Index(4),
+        field("mesh"),
+        field("size"),
+    ];
+    let out = set(&text, &path, "(0.5, 0.5, 0.5)").unwrap();
+    assert!(out.contains("mesh: Cube(size: (0.5, 0.5, 0.5)),"));
+    // The pillar and its comment line go; the rest stays.
+    let pillar = 7;
+    let span = entities(&text)[pillar].span;
+    let out = remove(&text, &[field("entities"), Step::Index(pillar)]).unwrap();
+    assert_eq!(entities(&out).len(), n - 1);
+    assert!(
+        !out.contains("A pillar carrying a sphere"),
+        "the comment above it goes with it"
+    );
+    let first = line_of(&text, span.start as usize) - 1;
+    outside_unchanged(&text, &out, first..line_of(&text, span.end as usize) + 1).unwrap();
+}
+
+#[test]
+fn hostile_paths_and_values_are_refused() {
+    let text = forward_plus();
+    let passes = [field("passes")];
+    let n = pass_names(&desc(&text)).len();
+    let refused = [
+        set(&text, &[field("nothing"), field("x")], "1").map(|_| ()),
+        set(
+            &text,
+            &[field("passes"), Step::Index(n), field("name")],
+            "\"x\"",
+        )
+        .map(|_| ()),
+        set(&text, &[field("passes"), Step::Index(usize::MAX)], "1").map(|_| ()),
+        set(&text, &[field("passes"), key("x")], "1").map(|_| ()),
+        set(&text, &[field("name"), field("x")], "1").map(|_| ()),
+        set(&text, &[field("name")], "\"a\" \"b\"").map(|_| ()),
+        set(&text, &[field("name")], "Pass(").map(|_| ()),
+        set(&text, &[field("name")], "\u{0}").map(|_| ()),
+        set(&text, &[field("name")], &"[".repeat(10_000)).map(|_| ()),
+        insert(&text, &passes, n + 1, "1").map(|_| ()),
+        insert(&text, &[field("resources")], 0, "1").map(|_| ()),
+        remove(&text, &[field("passes"), Step::Index(n)]).map(|_| ()),
+        remove(&text, &[]).map(|_| ()),
+        set("", &[], "1").map(|_| ()),
+        set("(a: 1", &[field("a")], "2").map(|_| ()),
+    ];
+    for (i, r) in refused.iter().enumerate() {
+        assert!(r.is_err(), "case {i} was accepted");
+    }
+    // A value that parses alone but nests too deep where it lands.
+    let deep = format!("{}1{}", "[".repeat(60), "]".repeat(60));
+    let doc = format!("{}0{}", "[".repeat(10), "]".repeat(10));
+    let path = vec![Step::Index(0); 9];
+    assert!(matches!(
+        set(&doc, &path, &deep),
+        Err(RewriteError::WouldNotReadBack(_))
+    ));
+    assert!(set(&doc, &path, "[1]").is_ok());
+}
+
+#[test]
+fn unicode_and_crlf_text_is_edited_in_place() {
+    let text = "// Ünïcödé 😀\r\nScene(\r\n    names: {\"größe\": \"日本\", \"b\": 1},\r\n    list: [\r\n        \"é\",\r\n    ],\r\n)\r\n";
+    let out = set(text, &[field("names"), key("größe")], "\"ß😀\"").unwrap();
+    assert_eq!(out, text.replace("\"日本\"", "\"ß😀\""));
+    let out = insert(text, &[field("list")], 1, "\"ü\"").unwrap();
+    assert_eq!(
+        out,
+        text.replace("        \"é\",\r\n", "        \"é\",\r\n        \"ü\",\r\n")
+    );
+    let out = set(text, &[field("extra")], "(\n    a: 1,\n)").unwrap();
+    assert!(
+        out.ends_with("    ],\r\n    extra: (\r\n        a: 1,\r\n    ),\r\n)\r\n"),
+        "{out:?}"
+    );
+    let out = remove(text, &[field("list")]).unwrap();
+    assert_eq!(
+        out,
+        "// Ünïcödé 😀\r\nScene(\r\n    names: {\"größe\": \"日本\", \"b\": 1},\r\n)\r\n"
+    );
+}
