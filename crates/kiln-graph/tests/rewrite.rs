@@ -1,11 +1,13 @@
 //! The span-preserving rewriter on the shipped graphs and scenes: every value can be set to
 //! its own text without a byte changing, an edit changes only the lines of what it touches,
-//! and hostile input is refused without a panic. `rewrite_properties.rs` edits random graphs.
+//! hostile input is refused without a panic, and random edit sequences on random graphs,
+//! written in varied styles, read back as the same edits made on a model of the graph.
 
 use kiln_graph::desc::{GraphDesc, ParamLiteral};
 use kiln_graph::source::FileId;
 use kiln_graph::syntax::{self, RewriteError, Step, Value, ValueKind, insert, remove, set};
 use kiln_graph::{Diagnostics, Sources, parse_graph_text};
+use proptest::prelude::*;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -519,4 +521,379 @@ fn unicode_and_crlf_text_is_edited_in_place() {
         out,
         "// Ünïcödé 😀\r\nScene(\r\n    names: {\"größe\": \"日本\", \"b\": 1},\r\n)\r\n"
     );
+}
+
+/// A parameter value of the model.
+#[derive(Clone, Copy, Debug)]
+enum Lit {
+    Float(f64),
+    Int(i64),
+    Bool(bool),
+}
+
+impl Lit {
+    fn text(self) -> String {
+        match self {
+            Lit::Float(x) => syntax::float_literal(x).unwrap(),
+            Lit::Int(i) => i.to_string(),
+            Lit::Bool(b) => b.to_string(),
+        }
+    }
+
+    fn param(self) -> ParamLiteral {
+        match self {
+            Lit::Float(x) => ParamLiteral::Float(x),
+            Lit::Int(i) => ParamLiteral::Int(i),
+            Lit::Bool(b) => ParamLiteral::Bool(b),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct PassModel {
+    name: String,
+    params: Vec<(String, Lit)>,
+    /// Whether the pass has a `params:` field (it may be `{}`).
+    has_params: bool,
+}
+
+/// Layout choices, drawn one after another from a fixed random list.
+struct Style<'a> {
+    bits: &'a [bool],
+    next: usize,
+}
+
+impl Style<'_> {
+    fn pick(&mut self) -> bool {
+        let b = self.bits[self.next % self.bits.len()];
+        self.next += 1;
+        b
+    }
+}
+
+const PARAM_NAMES: [&str; 6] = ["exposure", "radius", "steps", "karis", "bias", "strength"];
+
+fn float_text(x: f64, style: &mut Style) -> String {
+    // Exponent notation reads back as the same float.
+    if style.pick() {
+        format!("{x:e}")
+    } else {
+        syntax::float_literal(x).unwrap()
+    }
+}
+
+fn print_pass(pass: &PassModel, indent: &str, style: &mut Style) -> String {
+    let multi_line = style.pick();
+    let mut params: Vec<String> = pass
+        .params
+        .iter()
+        .map(|(name, lit)| {
+            let value = match lit {
+                Lit::Float(x) => float_text(*x, style),
+                other => other.text(),
+            };
+            format!("\"{name}\": {value}")
+        })
+        .collect();
+    let inner = format!("{indent}    ");
+    let params_text = if style.pick() && !params.is_empty() {
+        let entry_indent = format!("{inner}    ");
+        let trailing = style.pick();
+        let last = params.len() - 1;
+        for (i, p) in params.iter_mut().enumerate() {
+            let comma = if i < last || trailing { "," } else { "" };
+            let comment = if style.pick() { " // why" } else { "" };
+            *p = format!("{entry_indent}{p}{comma}{comment}");
+        }
+        format!("{{\n{}\n{inner}}}", params.join("\n"))
+    } else {
+        format!("{{{}}}", params.join(", "))
+    };
+    let mut fields = vec![
+        format!("name: \"{}\"", pass.name),
+        "kind: \"fullscreen\"".to_string(),
+        "writes: {\"r0\": Color(DontCare)}".to_string(),
+    ];
+    if pass.has_params {
+        fields.push(format!("params: {params_text}"));
+    }
+    if multi_line {
+        let comma = if style.pick() { "," } else { "" };
+        format!(
+            "Pass(\n{inner}{}{comma}\n{indent})",
+            fields.join(&format!(",\n{inner}"))
+        )
+    } else {
+        format!("Pass({})", fields.join(", "))
+    }
+}
+
+fn print_graph(passes: &[PassModel], style: &mut Style) -> String {
+    let mut out = String::from(
+        "// A generated graph.\nGraph(\n    name: \"g\",\n    output: \"r0\",\n    resources: {\n        \"r0\": Texture(format: Rgba8Unorm, size: Output),\n    },\n",
+    );
+    if style.pick() {
+        out.push_str("    passes: [\n");
+        for pass in passes {
+            if style.pick() {
+                out.push_str(&format!("        // The {} pass.\n", pass.name));
+            }
+            out.push_str(&format!(
+                "        {},\n",
+                print_pass(pass, "        ", style)
+            ));
+            if style.pick() {
+                out.push('\n');
+            }
+        }
+        out.push_str("    ],\n");
+    } else {
+        let inline: Vec<String> = passes
+            .iter()
+            .map(|p| print_pass(p, "    ", style))
+            .collect();
+        out.push_str(&format!("    passes: [{}],\n", inline.join(", ")));
+    }
+    out.push_str(")\n");
+    out
+}
+
+#[derive(Clone, Debug)]
+enum Edit {
+    SetParam { pass: usize, param: usize, to: Lit },
+    InsertParam { pass: usize, name: usize, to: Lit },
+    RemovePass { pass: usize },
+    InsertPass { at: usize, params: Vec<Lit> },
+}
+
+fn lit() -> impl Strategy<Value = Lit> {
+    prop_oneof![
+        (proptest::num::f64::NORMAL | proptest::num::f64::SUBNORMAL | proptest::num::f64::ZERO)
+            .prop_map(Lit::Float),
+        (-1000.0..1000.0f64).prop_map(Lit::Float),
+        any::<i64>().prop_map(Lit::Int),
+        any::<bool>().prop_map(Lit::Bool),
+    ]
+}
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        (any::<usize>(), any::<usize>(), lit()).prop_map(|(pass, param, to)| Edit::SetParam {
+            pass,
+            param,
+            to
+        }),
+        (any::<usize>(), any::<usize>(), lit()).prop_map(|(pass, name, to)| Edit::InsertParam {
+            pass,
+            name,
+            to
+        }),
+        any::<usize>().prop_map(|pass| Edit::RemovePass { pass }),
+        (any::<usize>(), proptest::collection::vec(lit(), 0..3))
+            .prop_map(|(at, params)| Edit::InsertPass { at, params }),
+    ]
+}
+
+fn graph_model() -> impl Strategy<Value = Vec<PassModel>> {
+    proptest::collection::vec(
+        (proptest::collection::vec(lit(), 0..4), any::<bool>()),
+        0..5,
+    )
+    .prop_map(|passes| {
+        passes
+            .into_iter()
+            .enumerate()
+            .map(|(i, (lits, has_params))| PassModel {
+                name: format!("p{i}"),
+                has_params: has_params || !lits.is_empty(),
+                params: lits
+                    .into_iter()
+                    .enumerate()
+                    .map(|(j, l)| (PARAM_NAMES[j].to_string(), l))
+                    .collect(),
+            })
+            .collect()
+    })
+}
+
+/// The spans of the passes, and of the `passes` list's brackets.
+fn pass_spans(text: &str) -> (Range<usize>, Vec<Range<usize>>) {
+    let doc = tree(text);
+    let ValueKind::Struct { fields, .. } = &doc.kind else {
+        panic!("not a graph")
+    };
+    let list = &fields
+        .iter()
+        .find(|f| f.name.value == "passes")
+        .unwrap()
+        .value;
+    let ValueKind::List(items) = &list.kind else {
+        panic!("passes is not a list")
+    };
+    let spans = items
+        .iter()
+        .map(|p| p.span.start as usize..p.span.end as usize)
+        .collect();
+    (list.span.start as usize..list.span.end as usize, spans)
+}
+
+/// The lines from the end of pass `before` (or the list's `[`) to the start of pass `after`
+/// (or the list's `]`): what inserting or removing between them may touch.
+fn lines_between(text: &str, before: Option<usize>, after: Option<usize>) -> Range<usize> {
+    let (list, passes) = pass_spans(text);
+    let from = before.map_or(list.start, |i| passes[i].end);
+    let to = after.map_or(list.end - 1, |i| passes[i].start);
+    line_of(text, from)..line_of(text, to) + 1
+}
+
+/// Make `edit` on the text and on the model; check the text outside what it touches.
+fn apply(text: &str, model: &mut Vec<PassModel>, edit: &Edit, style: &mut Style) -> Option<String> {
+    let passes = [field("passes")];
+    let pass_path = |i: usize| vec![field("passes"), Step::Index(i)];
+    match *edit {
+        Edit::SetParam { pass, param, to } => {
+            let pass = pass % model.len().max(1);
+            let p = model.get_mut(pass)?;
+            if p.params.is_empty() {
+                return None;
+            }
+            let param = param % p.params.len();
+            p.params[param].1 = to;
+            let mut path = pass_path(pass);
+            path.extend([field("params"), key(&p.params[param].0)]);
+            let old = leaves(&tree(text))
+                .into_iter()
+                .find(|(steps, _)| *steps == path)
+                .unwrap()
+                .1;
+            let out = set(text, &path, &to.text()).unwrap();
+            assert_eq!(
+                out,
+                format!("{}{}{}", &text[..old.start], to.text(), &text[old.end..])
+            );
+            Some(out)
+        }
+        Edit::InsertParam { pass, name, to } => {
+            let pass = pass % model.len().max(1);
+            let p = model.get_mut(pass)?;
+            let name = PARAM_NAMES
+                .iter()
+                .cycle()
+                .skip(name % PARAM_NAMES.len())
+                .take(PARAM_NAMES.len())
+                .find(|n| p.params.iter().all(|(m, _)| m != *n))?
+                .to_string();
+            let mut path = pass_path(pass);
+            let out = if p.has_params {
+                path.extend([field("params"), key(&name)]);
+                set(text, &path, &to.text()).unwrap()
+            } else {
+                path.push(field("params"));
+                set(text, &path, &format!("{{\"{name}\": {}}}", to.text())).unwrap()
+            };
+            p.params.push((name, to));
+            p.has_params = true;
+            let span = &pass_spans(text).1[pass];
+            let touched = line_of(text, span.start)..line_of(text, span.end) + 1;
+            outside_unchanged(text, &out, touched).unwrap();
+            Some(out)
+        }
+        Edit::RemovePass { pass } => {
+            if model.is_empty() {
+                return None;
+            }
+            let pass = pass % model.len();
+            model.remove(pass);
+            let out = remove(text, &pass_path(pass)).unwrap();
+            let next = (pass + 1 < model.len() + 1).then_some(pass + 1);
+            let touched = lines_between(text, pass.checked_sub(1), next);
+            outside_unchanged(text, &out, touched).unwrap();
+            Some(out)
+        }
+        Edit::InsertPass { at, ref params } => {
+            let at = at % (model.len() + 1);
+            let new = PassModel {
+                name: format!("n{}", style.next),
+                has_params: !params.is_empty(),
+                params: params
+                    .iter()
+                    .enumerate()
+                    .map(|(j, l)| (PARAM_NAMES[j].to_string(), *l))
+                    .collect(),
+            };
+            let out = insert(text, &passes, at, &print_pass(&new, "", style)).unwrap();
+            model.insert(at, new);
+            let after = (at < model.len() - 1).then_some(at);
+            let touched = lines_between(text, at.checked_sub(1), after);
+            outside_unchanged(text, &out, touched).unwrap();
+            Some(out)
+        }
+    }
+}
+
+fn check_against_model(text: &str, model: &[PassModel]) {
+    let desc = desc(text);
+    let names: Vec<&str> = model.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(pass_names(&desc), names, "{text}");
+    for (pass, expected) in desc.passes.iter().zip(model) {
+        let params: Vec<(&str, &ParamLiteral)> = pass
+            .params
+            .iter()
+            .map(|p| (p.name.value.as_str(), &p.value.value))
+            .collect();
+        let wanted: Vec<(&str, ParamLiteral)> = expected
+            .params
+            .iter()
+            .map(|(n, l)| (n.as_str(), l.param()))
+            .collect();
+        let wanted: Vec<(&str, &ParamLiteral)> = wanted.iter().map(|(n, l)| (*n, l)).collect();
+        assert_eq!(params, wanted, "{}:\n{text}", expected.name);
+    }
+}
+
+proptest! {
+    #[test]
+    fn random_edits_of_random_graphs_read_back_as_the_model(
+        mut model in graph_model(),
+        bits in proptest::collection::vec(any::<bool>(), 1..40),
+        edits in proptest::collection::vec(edit(), 1..8),
+    ) {
+        let mut style = Style { bits: &bits, next: 0 };
+        let mut text = print_graph(&model, &mut style);
+        check_against_model(&text, &model);
+        for edit in &edits {
+            if let Some(out) = apply(&text, &mut model, edit, &mut style) {
+                check_against_model(&out, &model);
+                text = out;
+            }
+        }
+    }
+
+    /// Whatever the text, path and value, an edit returns text that parses, or an error.
+    #[test]
+    fn any_input_gives_parsing_text_or_an_error(
+        text in "[\\[\\](){}:,\" a-z0-9.\\-/*\n\r\t#!é]{0,60}",
+        value in "[\\[\\](){}:,\" a-z0-9.\\-/*\n]{0,12}",
+        steps in proptest::collection::vec((0..3u8, 0..4usize, "[a-c]"), 0..4),
+        index in 0..4usize,
+    ) {
+        let path: Vec<Step> = steps
+            .into_iter()
+            .map(|(kind, i, name)| match kind {
+                0 => Step::Index(i),
+                1 => Step::Field(name),
+                _ => Step::Key(name),
+            })
+            .collect();
+        for out in [
+            set(&text, &path, &value),
+            insert(&text, &path, index, &value),
+            remove(&text, &path),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            prop_assert!(syntax::parse(&out, FileId(0)).is_ok());
+        }
+    }
 }

@@ -85,10 +85,12 @@ pub fn removal(text: &str, c: &Container, index: usize) -> Option<Vec<Edit>> {
         let mut edits = vec![(start..end, String::new())];
         // The last entry of a container written without a trailing comma: the entry that
         // becomes last loses its comma too.
-        if is_last && comma.is_none() && index > 0 {
-            if let Some(prev_comma) = c.comma_after(text, index - 1)? {
-                edits.push((prev_comma, String::new()));
-            }
+        if is_last
+            && comma.is_none()
+            && index > 0
+            && let Some(prev_comma) = c.comma_after(text, index - 1)?
+        {
+            edits.push((prev_comma, String::new()));
         }
         return Some(edits);
     }
