@@ -869,6 +869,28 @@ proptest! {
         }
     }
 
+    /// Any finite float's literal reads back as the same bits, and stays a float.
+    #[test]
+    fn float_literals_read_back_exactly(x in any::<f64>()) {
+        match syntax::float_literal(x) {
+            Some(text) => {
+                let back = syntax::parse(&text, FileId(0)).unwrap();
+                let ValueKind::Float(y) = back.kind else {
+                    panic!("{text} does not read as a float")
+                };
+                prop_assert_eq!(y.to_bits(), x.to_bits());
+            }
+            None => prop_assert!(!x.is_finite()),
+        }
+    }
+
+    /// Any string's literal reads back as the same string.
+    #[test]
+    fn string_literals_read_back_exactly(s in any::<String>()) {
+        let back = syntax::parse(&syntax::string_literal(&s), FileId(0)).unwrap();
+        prop_assert_eq!(back.kind, ValueKind::Str(s));
+    }
+
     /// Whatever the text, path and value, an edit returns text that parses, or an error.
     #[test]
     fn any_input_gives_parsing_text_or_an_error(
