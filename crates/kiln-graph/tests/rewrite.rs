@@ -919,3 +919,212 @@ proptest! {
         }
     }
 }
+
+/// A RON value to print with random trivia between its tokens.
+#[derive(Clone, Debug)]
+enum Ron {
+    Int(i64),
+    Str(String),
+    Ident(&'static str),
+    List(Vec<Ron>),
+    Map(Vec<Ron>),
+    /// At least one field: a struct without fields reads as an empty tuple.
+    Struct(Option<&'static str>, Vec<Ron>),
+    Tuple(Option<&'static str>, Vec<Ron>),
+}
+
+fn ron() -> impl Strategy<Value = Ron> {
+    let leaf = prop_oneof![
+        any::<i64>().prop_map(Ron::Int),
+        "[a-zé ]{0,4}".prop_map(Ron::Str),
+        prop_oneof![Just("A"), Just("Output")].prop_map(Ron::Ident),
+    ];
+    let name = prop_oneof![Just(None), Just(Some("Pass")), Just(Some("B"))];
+    leaf.prop_recursive(4, 40, 4, move |inner| {
+        prop_oneof![
+            proptest::collection::vec(inner.clone(), 0..4).prop_map(Ron::List),
+            proptest::collection::vec(inner.clone(), 0..4).prop_map(Ron::Map),
+            (name.clone(), proptest::collection::vec(inner.clone(), 1..4))
+                .prop_map(|(n, f)| Ron::Struct(n, f)),
+            (name.clone(), proptest::collection::vec(inner, 0..3))
+                .prop_map(|(n, i)| Ron::Tuple(n, i)),
+        ]
+    })
+}
+
+/// Trivia to put between tokens: nothing, blanks, line breaks, comments.
+const TRIVIA: [&str; 9] = [
+    "",
+    " ",
+    "\n    ",
+    "\n",
+    " /* c */ ",
+    " // c\n    ",
+    "\r\n  ",
+    "\n\n        ",
+    "\t",
+];
+
+struct Printer<'a> {
+    picks: &'a [usize],
+    next: usize,
+    out: String,
+}
+
+impl Printer<'_> {
+    fn pick(&mut self) -> usize {
+        let p = self.picks[self.next % self.picks.len()];
+        self.next += 1;
+        p
+    }
+
+    fn trivia(&mut self) {
+        let t = TRIVIA[self.pick() % TRIVIA.len()];
+        self.out.push_str(t);
+    }
+
+    fn items(&mut self, open: char, close: char, items: &[Ron], label: impl Fn(usize) -> String) {
+        self.out.push(open);
+        for (i, item) in items.iter().enumerate() {
+            self.trivia();
+            self.out.push_str(&label(i));
+            self.print(item);
+            self.trivia();
+            if i + 1 < items.len() || self.pick() % 2 == 0 {
+                self.out.push(',');
+            }
+        }
+        self.trivia();
+        self.out.push(close);
+    }
+
+    fn print(&mut self, v: &Ron) {
+        match v {
+            Ron::Int(i) => self.out.push_str(&i.to_string()),
+            Ron::Str(s) => self.out.push_str(&syntax::string_literal(s)),
+            Ron::Ident(n) => self.out.push_str(n),
+            Ron::List(items) => self.items('[', ']', items, |_| String::new()),
+            Ron::Map(items) => self.items('{', '}', items, |i| format!("\"k{i}\": ")),
+            Ron::Struct(name, fields) => {
+                self.out.push_str(name.unwrap_or(""));
+                self.items('(', ')', fields, |i| format!("f{i}: "));
+            }
+            Ron::Tuple(name, items) => {
+                self.out.push_str(name.unwrap_or(""));
+                self.items('(', ')', items, |_| String::new());
+            }
+        }
+    }
+}
+
+/// Every value of the tree with its path, the root first.
+fn all_paths(root: &Value) -> Vec<(Vec<Step>, Value)> {
+    let mut out = vec![(Vec::new(), root.clone())];
+    let mut i = 0;
+    while i < out.len() {
+        let (path, v) = out[i].clone();
+        let children: Vec<(Step, &Value)> = match &v.kind {
+            ValueKind::List(items) | ValueKind::Tuple { items, .. } => items
+                .iter()
+                .enumerate()
+                .map(|(i, x)| (Step::Index(i), x))
+                .collect(),
+            ValueKind::Struct { fields, .. } => fields
+                .iter()
+                .map(|f| (Step::Field(f.name.value.clone()), &f.value))
+                .collect(),
+            ValueKind::Map(entries) => entries
+                .iter()
+                .filter_map(|(k, x)| match &k.kind {
+                    ValueKind::Str(k) => Some((Step::Key(k.clone()), x)),
+                    _ => None,
+                })
+                .collect(),
+            _ => Vec::new(),
+        };
+        for (step, child) in children {
+            let mut p = path.clone();
+            p.push(step);
+            out.push((p, child.clone()));
+        }
+        i += 1;
+    }
+    out
+}
+
+fn entry_count(v: &Value) -> usize {
+    match &v.kind {
+        ValueKind::List(items) | ValueKind::Tuple { items, .. } => items.len(),
+        ValueKind::Struct { fields, .. } => fields.len(),
+        ValueKind::Map(entries) => entries.len(),
+        _ => 0,
+    }
+}
+
+const NEW_VALUES: [&str; 8] = [
+    "1",
+    "-2.5e3",
+    "\"s\\n\"",
+    "[1,\n    2,\n]",
+    "A(\n    x: 1,\n    y: [\n        \"a\",\n    ],\n)",
+    "{}",
+    "r#\"raw\nline\"#",
+    "B(1, (2, 3))",
+];
+
+proptest! {
+    /// On valid text with any trivia between its tokens, every edit at a path that exists
+    /// succeeds, and the result holds the edit: the new value where it was put, one entry
+    /// less where one was removed.
+    #[test]
+    fn edits_succeed_whatever_the_trivia(
+        doc in ron(),
+        picks in proptest::collection::vec(0..100usize, 1..30),
+        node in any::<usize>(),
+        value in 0..NEW_VALUES.len(),
+        index in any::<usize>(),
+    ) {
+        let mut printer = Printer { picks: &picks, next: 0, out: String::new() };
+        printer.print(&doc);
+        let text = printer.out;
+        let root = tree(&text);
+        let paths = all_paths(&root);
+        let (path, here) = &paths[node % paths.len()];
+        let new_text = NEW_VALUES[value];
+        let new_value = tree(new_text);
+        let at = |out: &str, p: &[Step]| syntax::path::walk(&tree(out), p).unwrap().clone();
+
+        let out = set(&text, path, new_text).unwrap();
+        prop_assert!(at(&out, path).same_content(&new_value));
+        let (start, end) = (here.span.start as usize, here.span.end as usize);
+        prop_assert!(out.starts_with(&text[..start]) && out.ends_with(&text[end..]));
+
+        if let Some((_, parent)) = path.split_last() {
+            let out = remove(&text, path).unwrap();
+            let before = entry_count(syntax::path::walk(&root, parent).unwrap());
+            prop_assert_eq!(entry_count(&at(&out, parent)), before - 1);
+        }
+        match &here.kind {
+            ValueKind::List(items) => {
+                let i = index % (items.len() + 1);
+                let out = insert(&text, path, i, new_text).unwrap();
+                let mut p = path.clone();
+                p.push(Step::Index(i));
+                prop_assert!(at(&out, &p).same_content(&new_value));
+                prop_assert_eq!(entry_count(&at(&out, path)), items.len() + 1);
+            }
+            ValueKind::Struct { .. } | ValueKind::Map(_) | ValueKind::Tuple { .. } => {
+                let step = match &here.kind {
+                    ValueKind::Map(_) => key("new"),
+                    ValueKind::Tuple { items, .. } if !items.is_empty() => return Ok(()),
+                    _ => field("new"),
+                };
+                let mut p = path.clone();
+                p.push(step);
+                let out = set(&text, &p, new_text).unwrap();
+                prop_assert!(at(&out, &p).same_content(&new_value));
+            }
+            _ => {}
+        }
+    }
+}

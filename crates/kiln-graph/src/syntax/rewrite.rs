@@ -237,7 +237,7 @@ fn odd(path: &[Step]) -> RewriteError {
 fn finish(text: &str, edits: &[Edit], expected: &Value) -> Result<String, RewriteError> {
     let out = splice(text, edits)?;
     match parse(&out, FileId(0)) {
-        Ok(back) if tree_edit::same(&back, expected) => Ok(out),
+        Ok(back) if back.same_content(expected) => Ok(out),
         Ok(_) => Err(RewriteError::WouldNotReadBack(
             "it reads as a different value (a `//` comment in the new value swallows the text after it?)"
                 .into(),

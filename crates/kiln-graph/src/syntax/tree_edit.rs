@@ -1,7 +1,7 @@
-//! The same edits as the rewriter's, made on the value tree instead of the text, and the
-//! comparison of two trees by content. The rewriter checks each result by reading it back
-//! and comparing it with the tree the edit should give: text that reads as anything else
-//! (a comment in the new value that swallows the comma after it, say) is refused.
+//! The same edits as the rewriter's, made on the value tree instead of the text. The
+//! rewriter reads each result back and compares it with the tree these give
+//! ([`Value::same_content`]): text that reads as anything else (a comment in the new value
+//! that swallows the comma after it, say) is refused.
 
 use super::path::{Step, entry_index, walk_mut};
 use super::rewrite::RewriteError;
@@ -114,50 +114,4 @@ pub fn remove(root: &mut Value, path: &[Step]) -> Result<(), RewriteError> {
         _ => {}
     }
     Ok(())
-}
-
-/// Whether two trees hold the same content, wherever their text lies.
-pub fn same(a: &Value, b: &Value) -> bool {
-    let same_name = |x: &Option<Spanned<String>>, y: &Option<Spanned<String>>| {
-        x.as_ref().map(|n| &n.value) == y.as_ref().map(|n| &n.value)
-    };
-    let same_items =
-        |x: &[Value], y: &[Value]| x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same(p, q));
-    match (&a.kind, &b.kind) {
-        (ValueKind::Bool(x), ValueKind::Bool(y)) => x == y,
-        (ValueKind::Int(x), ValueKind::Int(y)) => x == y,
-        (ValueKind::Float(x), ValueKind::Float(y)) => x.to_bits() == y.to_bits(),
-        (ValueKind::Str(x), ValueKind::Str(y)) | (ValueKind::Ident(x), ValueKind::Ident(y)) => {
-            x == y
-        }
-        (
-            ValueKind::Tuple { name, items },
-            ValueKind::Tuple {
-                name: name_b,
-                items: items_b,
-            },
-        ) => same_name(name, name_b) && same_items(items, items_b),
-        (
-            ValueKind::Struct { name, fields },
-            ValueKind::Struct {
-                name: name_b,
-                fields: fields_b,
-            },
-        ) => {
-            same_name(name, name_b)
-                && fields.len() == fields_b.len()
-                && fields
-                    .iter()
-                    .zip(fields_b)
-                    .all(|(f, g)| f.name.value == g.name.value && same(&f.value, &g.value))
-        }
-        (ValueKind::List(x), ValueKind::List(y)) => same_items(x, y),
-        (ValueKind::Map(x), ValueKind::Map(y)) => {
-            x.len() == y.len()
-                && x.iter()
-                    .zip(y)
-                    .all(|((k, v), (k2, v2))| same(k, k2) && same(v, v2))
-        }
-        _ => false,
-    }
 }

@@ -63,6 +63,53 @@ impl Value {
         }
     }
 
+    /// Whether `other` holds the same content, wherever the text of each lies: the spans are
+    /// not compared, floats are compared bit for bit.
+    pub fn same_content(&self, other: &Value) -> bool {
+        let same_name = |x: &Option<Spanned<String>>, y: &Option<Spanned<String>>| {
+            x.as_ref().map(|n| &n.value) == y.as_ref().map(|n| &n.value)
+        };
+        let same_items = |x: &[Value], y: &[Value]| {
+            x.len() == y.len() && x.iter().zip(y).all(|(p, q)| p.same_content(q))
+        };
+        match (&self.kind, &other.kind) {
+            (ValueKind::Bool(x), ValueKind::Bool(y)) => x == y,
+            (ValueKind::Int(x), ValueKind::Int(y)) => x == y,
+            (ValueKind::Float(x), ValueKind::Float(y)) => x.to_bits() == y.to_bits(),
+            (ValueKind::Str(x), ValueKind::Str(y)) | (ValueKind::Ident(x), ValueKind::Ident(y)) => {
+                x == y
+            }
+            (
+                ValueKind::Tuple { name, items },
+                ValueKind::Tuple {
+                    name: n2,
+                    items: i2,
+                },
+            ) => same_name(name, n2) && same_items(items, i2),
+            (
+                ValueKind::Struct { name, fields },
+                ValueKind::Struct {
+                    name: n2,
+                    fields: f2,
+                },
+            ) => {
+                same_name(name, n2)
+                    && fields.len() == f2.len()
+                    && fields.iter().zip(f2).all(|(f, g)| {
+                        f.name.value == g.name.value && f.value.same_content(&g.value)
+                    })
+            }
+            (ValueKind::List(x), ValueKind::List(y)) => same_items(x, y),
+            (ValueKind::Map(x), ValueKind::Map(y)) => {
+                x.len() == y.len()
+                    && x.iter()
+                        .zip(y)
+                        .all(|((k, v), (k2, v2))| k.same_content(k2) && v.same_content(v2))
+            }
+            _ => false,
+        }
+    }
+
     pub fn as_f64(&self) -> Option<f64> {
         match self.kind {
             ValueKind::Int(i) => Some(i as f64),
