@@ -990,7 +990,7 @@ impl Printer<'_> {
             self.out.push_str(&label(i));
             self.print(item);
             self.trivia();
-            if i + 1 < items.len() || self.pick() % 2 == 0 {
+            if i + 1 < items.len() || self.pick().is_multiple_of(2) {
                 self.out.push(',');
             }
         }
