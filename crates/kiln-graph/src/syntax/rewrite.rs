@@ -6,7 +6,7 @@
 //! Each function parses the text, finds the value at a [`Step`] path through the span-keeping
 //! tree, and splices new text into the spans it found: [`set`] replaces a value's span (or
 //! inserts a struct field or map entry that is absent), [`insert`] adds a list element and
-//! [`remove`] takes out an element, entry or field. [`super::placement`] says where new
+//! [`remove`] takes out an element, entry or field. `placement.rs` says where new
 //! entries go and what a removed one takes with it. The result is read back and compared
 //! with the tree the edit should give; anything else is an error, never text.
 
