@@ -173,6 +173,19 @@ fn outside_unchanged(old: &str, new: &str, touched: Range<usize>) -> Result<(), 
     Ok(())
 }
 
+/// The numbers of the lines that differ between two texts of the same line count; every
+/// line when the counts differ.
+fn differing_lines(old: &str, new: &str) -> Vec<usize> {
+    let old_lines: Vec<&str> = old.lines().collect();
+    let new_lines: Vec<&str> = new.lines().collect();
+    if old_lines.len() != new_lines.len() {
+        return (0..old_lines.len().max(new_lines.len())).collect();
+    }
+    (0..old_lines.len())
+        .filter(|&i| old_lines[i] != new_lines[i])
+        .collect()
+}
+
 fn param<'d>(desc: &'d GraphDesc, pass: &str, name: &str) -> Option<&'d ParamLiteral> {
     let pass = desc.passes.iter().find(|p| &*p.name.value == pass)?;
     pass.params
@@ -269,6 +282,12 @@ fn byte_identity_catches_a_reserializing_writer() {
     let line = line_of(&text, text.find("\"exposure_ev\"").unwrap());
     assert!(outside_unchanged(&text, &honest, line..line + 1).is_ok());
     assert!(outside_unchanged(&text, &reformatted, line..line + 1).is_err());
+    // And so does the one-line count of `editing_one_parameter_changes_one_line`.
+    let edited = set(&text, &path, "1.5").unwrap();
+    assert_eq!(differing_lines(&text, &edited), [line]);
+    let edited_and_reformatted = edited.replacen("name: \"sky\"", "name:  \"sky\"", 1);
+    assert_eq!(differing_lines(&text, &edited_and_reformatted).len(), 2);
+    assert!(differing_lines(&text, &reprinted).len() > 100);
 }
 
 #[test]
@@ -293,18 +312,13 @@ fn editing_one_parameter_changes_one_line() {
             key(name),
         ];
         let out = set(&text, &path, value).unwrap();
-        let old_lines: Vec<&str> = text.lines().collect();
-        let new_lines: Vec<&str> = out.lines().collect();
-        assert_eq!(old_lines.len(), new_lines.len());
-        let differing: Vec<usize> = (0..old_lines.len())
-            .filter(|&i| old_lines[i] != new_lines[i])
-            .collect();
+        let differing = differing_lines(&text, &out);
         assert_eq!(
             differing.len(),
             1,
             "{pass}.{name}: lines {differing:?} differ"
         );
-        let line = old_lines[differing[0]];
+        let line = text.lines().nth(differing[0]).unwrap();
         assert!(line.contains(&format!("\"{name}\"")), "{line}");
         let edited = desc(&out);
         assert_eq!(param(&edited, pass, name), Some(&expected));
