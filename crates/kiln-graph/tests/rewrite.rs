@@ -513,6 +513,17 @@ fn hostile_paths_and_values_are_refused() {
         Err(RewriteError::WouldNotReadBack(_))
     ));
     assert!(set(&doc, &path, "[1]").is_ok());
+    // At the parser's nesting limit an edit still works; past it the text is refused
+    // before anything recurses over it.
+    let limit = syntax::MAX_DEPTH;
+    let at_limit = format!("{}0{}", "[".repeat(limit), "]".repeat(limit));
+    let out = set(&at_limit, &vec![Step::Index(0); limit], "1").unwrap();
+    assert_eq!(out, at_limit.replace('0', "1"));
+    let too_deep = "[".repeat(100_000);
+    assert!(matches!(
+        set(&too_deep, &[Step::Index(0)], "1"),
+        Err(RewriteError::Unreadable { .. })
+    ));
 }
 
 #[test]
