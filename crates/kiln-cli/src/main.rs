@@ -262,6 +262,7 @@ fn main() -> ExitCode {
                     ScheduleArg::MinMemory => ScheduleStrategy::MinMemory,
                 },
                 read_back: Vec::new(),
+                capture: Vec::new(),
             };
             compile_one(
                 &graph,

@@ -37,6 +37,13 @@ pub enum Command<'a> {
         src: &'a wgpu::Texture,
         dst: &'a wgpu::Texture,
     },
+    /// Ends any open pass; copies mip 0 of one layer (or depth slice) of `src` into the
+    /// whole of `dst`, a texture of one layer: a capture (`crate::capture`).
+    CopyLayer {
+        src: &'a wgpu::Texture,
+        layer: u32,
+        dst: &'a wgpu::Texture,
+    },
     /// Ends any open pass.
     CopyBuffer {
         src: &'a wgpu::Buffer,
@@ -191,6 +198,23 @@ pub fn encode(
                     src.as_image_copy(),
                     dst.as_image_copy(),
                     src.size(),
+                );
+            }
+            Command::CopyLayer { src, layer, dst } => {
+                end(&mut open);
+                encoder.copy_texture_to_texture(
+                    wgpu::TexelCopyTextureInfo {
+                        texture: src,
+                        mip_level: 0,
+                        origin: wgpu::Origin3d {
+                            x: 0,
+                            y: 0,
+                            z: *layer,
+                        },
+                        aspect: wgpu::TextureAspect::All,
+                    },
+                    dst.as_image_copy(),
+                    dst.size(),
                 );
             }
             Command::CopyBuffer {

@@ -3,6 +3,7 @@
 //! timing.
 
 use crate::Gpu;
+use crate::capture::Captures;
 use crate::commands::{Commands, encode};
 use crate::error::RenderError;
 use crate::pass::{CreateContext, Derived, FrameContext, PassImpl, RecordContext};
@@ -34,6 +35,10 @@ pub struct Executor {
     /// The view of the frame last updated, and what its passes derived.
     state: Option<ViewState>,
     derived: Derived,
+    /// Textures copied each frame right after their last writer (`capture`).
+    captures: Captures,
+    /// Captures of the previous executor that the last `new` could not keep, with why.
+    pub dropped_captures: Vec<(String, String)>,
 }
 
 /// What passes are created against besides the plan: the scene (its layouts), and the
@@ -139,7 +144,7 @@ impl Executor {
         if !too_large.is_empty() {
             return Err(RenderError::Limits(too_large));
         }
-        let (old_realization, mut old_passes, view_slot) = match previous {
+        let (old_realization, mut old_passes, view_slot, old_captures) = match previous {
             Some(p) => {
                 let old: Vec<_> = p
                     .plan
@@ -149,9 +154,9 @@ impl Executor {
                     .zip(p.passes)
                     .map(|((pass, key), implementation)| Some((pass.name, key, implementation)))
                     .collect();
-                (Some(p.realization), old, Some(p.view_slot))
+                (Some(p.realization), old, Some(p.view_slot), p.captures)
             }
-            None => (None, Vec::new(), None),
+            None => (None, Vec::new(), None, Captures::default()),
         };
         let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let realization = realize(&gpu.device, &plan, old_realization);
@@ -213,7 +218,7 @@ impl Executor {
             .passes
             .iter()
             .any(|p| inputs.shaders.of(p).is_some_and(|(i, _)| i.uses_view));
-        Ok(Executor {
+        let mut executor = Executor {
             plan,
             realization,
             resources,
@@ -225,7 +230,45 @@ impl Executor {
             generic_view: uses_view.then(|| crate::generic_view::GenericView::new(&gpu.device)),
             state: None,
             derived: Derived::default(),
-        })
+            captures: Captures::default(),
+            dropped_captures: Vec::new(),
+        };
+        let (captures, dropped) =
+            old_captures.carry_over(gpu, &executor.plan, |name| executor.texture(name));
+        executor.captures = captures;
+        executor.dropped_captures = dropped;
+        Ok(executor)
+    }
+
+    /// Copy mip 0, layer 0 of `resource` every frame, right after the last pass that
+    /// writes it, into a texture of its own (`captured_texture`): what it held in the frame
+    /// even where its memory is shared later. The plan must have been compiled with the
+    /// resource in `CompileOptions::capture`; the error says why a texture cannot be
+    /// captured. Captures carry over to the executor made from this one.
+    pub fn capture(&mut self, gpu: &Gpu, resource: &str) -> Result<(), String> {
+        self.capture_layer(gpu, resource, 0)
+    }
+
+    /// `capture` of one array layer, or one depth slice of a 3D texture.
+    pub fn capture_layer(&mut self, gpu: &Gpu, resource: &str, layer: u32) -> Result<(), String> {
+        let source = self.texture(resource).cloned();
+        self.captures
+            .add(gpu, &self.plan, source.as_ref(), resource, layer)
+    }
+
+    /// Stop capturing `resource`; whether it was captured.
+    pub fn release_capture(&mut self, resource: &str) -> bool {
+        self.captures.remove(resource)
+    }
+
+    /// The copy of `resource` the last frame made (zeros before the first frame).
+    pub fn captured_texture(&self, resource: &str) -> Option<&wgpu::Texture> {
+        self.captures.texture(resource)
+    }
+
+    /// The captured resources, with the layer each copies.
+    pub fn captures(&self) -> impl Iterator<Item = (&str, u32)> {
+        self.captures.names()
     }
 
     /// Follow a view for the next frame: derive the view state, write the camera's
@@ -292,6 +335,7 @@ impl Executor {
             if self.timer.is_some() {
                 out.stamp(from, i as u32);
             }
+            self.captures.record_after(i, out);
         }
     }
 

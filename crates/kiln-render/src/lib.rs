@@ -4,6 +4,7 @@
 pub mod attachments;
 pub mod bind_groups;
 pub mod buffer_groups;
+pub mod capture;
 pub mod cascades;
 pub mod commands;
 pub mod device;
@@ -20,6 +21,7 @@ pub mod limits_check;
 pub mod module_cache;
 pub mod pass;
 pub mod pass_key;
+pub mod preview;
 pub mod readback;
 pub mod realize;
 pub mod registry;

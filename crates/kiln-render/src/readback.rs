@@ -13,6 +13,13 @@ pub struct TexelImage {
 #[derive(Debug)]
 pub enum ReadbackError {
     UnsupportedFormat(wgpu::TextureFormat),
+    /// A texel outside mip 0.
+    OutOfBounds {
+        x: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+    },
     Map(String),
 }
 
@@ -20,6 +27,12 @@ impl std::fmt::Display for ReadbackError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             ReadbackError::UnsupportedFormat(fmt) => write!(f, "cannot read back {fmt:?} textures"),
+            ReadbackError::OutOfBounds {
+                x,
+                y,
+                width,
+                height,
+            } => write!(f, "texel ({x}, {y}) is outside the {width}x{height} texture"),
             ReadbackError::Map(e) => write!(f, "reading the texture back failed: {e}"),
         }
     }
@@ -29,11 +42,53 @@ impl std::error::Error for ReadbackError {}
 
 /// Copy mip 0, layer 0 of a texture (which needs `COPY_SRC`) into CPU memory.
 pub fn read_texture(gpu: &Gpu, texture: &wgpu::Texture) -> Result<TexelImage, ReadbackError> {
+    read_region(gpu, texture, (0, 0), (texture.width(), texture.height()))
+}
+
+/// The value of texel (`x`, `y`) of mip 0, layer 0, as `texel_decode` decodes it (sRGB
+/// decoded to linear, integers as they are, one channel as (r, r, r, 1)), for a readout
+/// under the cursor. It copies that texel alone, except from depth or stencil formats,
+/// which wgpu copies only whole.
+pub fn pixel_value(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    x: u32,
+    y: u32,
+) -> Result<[f64; 4], ReadbackError> {
+    let format = texture.format();
+    if x >= texture.width() || y >= texture.height() {
+        return Err(ReadbackError::OutOfBounds {
+            x,
+            y,
+            width: texture.width(),
+            height: texture.height(),
+        });
+    }
+    let (origin, size) = if format.is_depth_stencil_format() {
+        ((0, 0), (texture.width(), texture.height()))
+    } else {
+        ((x, y), (1, 1))
+    };
+    let image = read_region(gpu, texture, origin, size)?;
+    let texel = format
+        .block_copy_size(None)
+        .ok_or(ReadbackError::UnsupportedFormat(format))? as usize;
+    let at = ((y - origin.1) * image.width + (x - origin.0)) as usize * texel;
+    crate::texel_decode::decode_texel_f64(format, &image.bytes[at..at + texel])
+        .ok_or(ReadbackError::UnsupportedFormat(format))
+}
+
+/// Copy the texels `origin..origin + size` of mip 0, layer 0 into CPU memory.
+fn read_region(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    origin: (u32, u32),
+    (width, height): (u32, u32),
+) -> Result<TexelImage, ReadbackError> {
     let format = texture.format();
     let texel = format
         .block_copy_size(None)
         .ok_or(ReadbackError::UnsupportedFormat(format))?;
-    let (width, height) = (texture.width(), texture.height());
     let row = width * texel;
     // Buffer rows must be multiples of 256 bytes.
     let padded =
@@ -53,7 +108,11 @@ pub fn read_texture(gpu: &Gpu, texture: &wgpu::Texture) -> Result<TexelImage, Re
         wgpu::TexelCopyTextureInfo {
             texture,
             mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
+            origin: wgpu::Origin3d {
+                x: origin.0,
+                y: origin.1,
+                z: 0,
+            },
             aspect: wgpu::TextureAspect::All,
         },
         wgpu::TexelCopyBufferInfo {

@@ -60,34 +60,52 @@ fn layout(format: F) -> Option<(usize, usize, Scalar)> {
     })
 }
 
-fn scalar(bytes: &[u8], kind: Scalar) -> f32 {
+/// One channel's value, in f64 so that 32-bit integers stay exact (`decode_texel_f64`).
+/// Each f32 the decoding below makes from it is the one computed in f32 directly: the
+/// conversions are exact, and a quotient by 255 or 65535 rounds to the same f32.
+fn scalar(bytes: &[u8], kind: Scalar) -> f64 {
     match (bytes.len(), kind) {
-        (1, Scalar::Unorm) => f32::from(bytes[0]) / 255.0,
-        (1, Scalar::Snorm) => (f32::from(bytes[0] as i8) / 127.0).max(-1.0),
-        (1, Scalar::Uint) => f32::from(bytes[0]),
-        (1, Scalar::Sint) => f32::from(bytes[0] as i8),
+        (1, Scalar::Unorm) => f64::from(bytes[0]) / 255.0,
+        (1, Scalar::Snorm) => (f64::from(bytes[0] as i8) / 127.0).max(-1.0),
+        (1, Scalar::Uint) => f64::from(bytes[0]),
+        (1, Scalar::Sint) => f64::from(bytes[0] as i8),
         (2, kind) => {
             let v = u16::from_le_bytes([bytes[0], bytes[1]]);
             match kind {
-                Scalar::Unorm => f32::from(v) / 65535.0,
-                Scalar::Snorm => (f32::from(v as i16) / 32767.0).max(-1.0),
-                Scalar::Uint => f32::from(v),
-                Scalar::Sint => f32::from(v as i16),
-                Scalar::Float => f16_to_f32(v),
+                Scalar::Unorm => f64::from(v) / 65535.0,
+                Scalar::Snorm => (f64::from(v as i16) / 32767.0).max(-1.0),
+                Scalar::Uint => f64::from(v),
+                Scalar::Sint => f64::from(v as i16),
+                Scalar::Float => f64::from(f16_to_f32(v)),
             }
         }
         (4, kind) => {
             let v = u32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]);
             match kind {
-                Scalar::Float => f32::from_bits(v),
-                Scalar::Uint => v as f32,
-                Scalar::Sint => v as i32 as f32,
-                Scalar::Unorm => v as f32 / u32::MAX as f32,
-                Scalar::Snorm => (v as i32 as f32 / i32::MAX as f32).max(-1.0),
+                Scalar::Float => f64::from(f32::from_bits(v)),
+                Scalar::Uint => f64::from(v),
+                Scalar::Sint => f64::from(v as i32),
+                Scalar::Unorm => f64::from(v) / f64::from(u32::MAX),
+                Scalar::Snorm => (f64::from(v as i32) / f64::from(i32::MAX)).max(-1.0),
             }
         }
         _ => 0.0,
     }
+}
+
+/// One texel's channels as stored (sRGB still encoded), widened to four as
+/// `decode_texels` documents.
+fn stored_channels(t: &[u8], channels: usize, size: usize, kind: Scalar, bgra: bool) -> [f64; 4] {
+    let c = |i: usize| scalar(&t[i * size..(i + 1) * size], kind);
+    let mut rgba = match channels {
+        1 => [c(0), c(0), c(0), 1.0],
+        2 => [c(0), c(1), 0.0, 1.0],
+        _ => [c(0), c(1), c(2), c(3)],
+    };
+    if bgra {
+        rgba.swap(0, 2);
+    }
+    rgba
 }
 
 pub fn srgb_to_linear(s: f32) -> f32 {
@@ -148,15 +166,7 @@ pub fn decode_texels(format: F, bytes: &[u8]) -> Option<Vec<[f32; 4]>> {
         let srgb = matches!(format, F::Rgba8UnormSrgb | F::Bgra8UnormSrgb);
         let bgra = matches!(format, F::Bgra8Unorm | F::Bgra8UnormSrgb);
         let texels = bytes.chunks_exact(channels * size).map(|t| {
-            let c = |i: usize| scalar(&t[i * size..(i + 1) * size], kind);
-            let mut rgba = match channels {
-                1 => [c(0), c(0), c(0), 1.0],
-                2 => [c(0), c(1), 0.0, 1.0],
-                _ => [c(0), c(1), c(2), c(3)],
-            };
-            if bgra {
-                rgba.swap(0, 2);
-            }
+            let mut rgba = stored_channels(t, channels, size, kind, bgra).map(|v| v as f32);
             if srgb {
                 for v in &mut rgba[..3] {
                     *v = srgb_to_linear(*v);
@@ -171,6 +181,24 @@ pub fn decode_texels(format: F, bytes: &[u8]) -> Option<Vec<[f32; 4]>> {
         .chunks_exact(4)
         .map(|t| packed(format, u32::from_le_bytes([t[0], t[1], t[2], t[3]])))
         .collect()
+}
+
+/// The first texel of `bytes` as `decode_texels` decodes it, in f64: 32-bit integer
+/// channels keep every bit, which f32 cannot. `None` for a format this cannot decode.
+pub fn decode_texel_f64(format: F, bytes: &[u8]) -> Option<[f64; 4]> {
+    if let Some((channels, size, kind)) = layout(format) {
+        let t = bytes.get(..channels * size)?;
+        let bgra = matches!(format, F::Bgra8Unorm | F::Bgra8UnormSrgb);
+        let mut rgba = stored_channels(t, channels, size, kind, bgra);
+        if matches!(format, F::Rgba8UnormSrgb | F::Bgra8UnormSrgb) {
+            for v in &mut rgba[..3] {
+                *v = f64::from(srgb_to_linear(*v as f32));
+            }
+        }
+        return Some(rgba);
+    }
+    let t = bytes.get(..4)?;
+    packed(format, u32::from_le_bytes([t[0], t[1], t[2], t[3]])).map(|c| c.map(f64::from))
 }
 
 #[cfg(test)]
@@ -227,6 +255,26 @@ mod tests {
         assert_eq!(
             decode_texels(F::Rgb10a2Unorm, &v.to_le_bytes()).unwrap(),
             [[1.0, 0.0, 0.0, 1.0]]
+        );
+    }
+
+    #[test]
+    fn wide_integers_keep_every_bit_in_f64() {
+        let v = u32::MAX - 1;
+        assert_eq!(
+            decode_texel_f64(F::R32Uint, &v.to_le_bytes()).unwrap(),
+            [f64::from(v), f64::from(v), f64::from(v), 1.0]
+        );
+        // f32 cannot hold it: the f32 decoding rounds it up.
+        assert_ne!(
+            f64::from(decode_texels(F::R32Uint, &v.to_le_bytes()).unwrap()[0][0]),
+            f64::from(v)
+        );
+        let s = decode_texel_f64(F::Rg32Sint, &[0xfe, 0xff, 0xff, 0x7f, 0, 0, 0, 0x80]).unwrap();
+        assert_eq!(s, [f64::from(i32::MAX - 1), f64::from(i32::MIN), 0.0, 1.0]);
+        assert_eq!(
+            decode_texel_f64(F::Rgba8UnormSrgb, &[188, 0, 255, 128]).unwrap()[2],
+            1.0
         );
     }
 

@@ -90,6 +90,13 @@ pub struct CompileOptions {
     /// Resources the caller reads back after the frame (`kiln render --dump`): they live to
     /// the end of the frame, keep their contents and can be copied from.
     pub read_back: Vec<String>,
+    /// Textures the executor may capture (`kiln_render::Executor::capture`): copied from
+    /// right after the last pass that writes them, so they can be copied from and keep
+    /// their contents past that pass, but unlike `read_back` their lifetimes are not
+    /// lengthened and their memory is still shared once no pass needs them. An unknown or
+    /// unused name is a `capture` warning: the editor may keep asking for a resource an
+    /// edit removed.
+    pub capture: Vec<String>,
 }
 
 impl Default for CompileOptions {
@@ -101,6 +108,7 @@ impl Default for CompileOptions {
             limits: LimitsProfile::Default,
             schedule: ScheduleStrategy::Declaration,
             read_back: Vec::new(),
+            capture: Vec::new(),
         }
     }
 }
@@ -261,6 +269,7 @@ fn back(
         })
         .collect();
     let read_back = read_back_resources(g, options, diags);
+    let captured = captured_resources(g, options, diags);
     let plan_lifetimes = |order: &[PassIndex]| {
         let mut l = lifetimes::lifetimes(g, order, &culled.dropped);
         keep_to_the_end(&read_back, order.len(), &mut l);
@@ -294,7 +303,21 @@ fn back(
             used
         })
         .collect();
-    allow_read_back(g, &read_back, &mut usage);
+    allow_copies(g, &read_back, &mut usage);
+    let captured: Vec<ResourceId> = captured
+        .into_iter()
+        .filter(|&r| {
+            let used = lifetimes[r.index()].is_some();
+            if !used {
+                diags.push(capture_warning(format!(
+                    "cannot capture `{}`: no pass kept for this scene uses it",
+                    g.resource_name(r)
+                )));
+            }
+            used
+        })
+        .collect();
+    allow_copies(g, &captured, &mut usage);
     if diags.has_errors() {
         return None;
     }
@@ -594,6 +617,40 @@ fn read_back_resources(
     out
 }
 
+/// The textures named by `options.capture`; an unknown name or a buffer is a `capture`
+/// warning, and is left out.
+fn captured_resources(
+    g: &resolve::ResolvedGraph,
+    options: &CompileOptions,
+    diags: &mut Diagnostics,
+) -> Vec<ResourceId> {
+    let mut out = Vec::new();
+    for name in &options.capture {
+        match g
+            .desc
+            .resources
+            .iter()
+            .position(|x| *x.name.value == **name)
+        {
+            Some(r) if g.is_texture(ResourceId(r as u32)) => out.push(ResourceId(r as u32)),
+            Some(_) => diags.push(capture_warning(format!(
+                "cannot capture `{name}`: it is a buffer, and only textures are captured"
+            ))),
+            None => diags.push(capture_warning(format!(
+                "cannot capture `{name}`: the graph has no such resource"
+            ))),
+        }
+    }
+    out
+}
+
+fn capture_warning(message: String) -> Diagnostic {
+    Diagnostic {
+        severity: crate::diagnostic::Severity::Warning,
+        ..Diagnostic::global("capture", message)
+    }
+}
+
 /// Read-back resources live to the end of the frame, so the caller can copy them after the
 /// last pass. Part of the lifetimes the schedule is judged on, like every other lifetime.
 fn keep_to_the_end(
@@ -608,8 +665,10 @@ fn keep_to_the_end(
     }
 }
 
-/// Let each read-back resource be copied from, and keep its contents past its last pass.
-fn allow_read_back(
+/// Let each read-back or captured resource be copied from, and keep its contents past the
+/// passes that write it: its attachments are stored, and it is never a transient
+/// attachment (which cannot be copied from).
+fn allow_copies(
     g: &resolve::ResolvedGraph,
     read_back: &[ResourceId],
     usage: &mut usage::UsageResult,
