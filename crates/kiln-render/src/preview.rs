@@ -38,10 +38,10 @@ impl PreviewSettings {
     /// What a texture of `format` is first shown with:
     /// - depth: its value as-is over [0, 1], sRGB-encoded. The range covers both reversed-Z
     ///   depth (cleared to 0, far surfaces near 0) and forward-Z shadow maps (cleared to 1).
-    ///   Reversed-Z depth is near / distance, so most of a scene is small (0.1 m near,
-    ///   5 to 30 m: 0.02 to 0.0033); the sRGB curve's steep start shows those as 39 to 11
-    ///   of 255 instead of 5 to 1, so the scene's depth is readable without a range chosen
-    ///   for one near plane.
+    ///   Reversed-Z depth is near / distance, so most of a scene is small (the courtyard's
+    ///   surfaces at 160x90: 0.003 to 0.014, 1 to 4 of 255 shown linear); the sRGB curve's
+    ///   steep start shows them as 11 to 31, readable without a range tied to one near
+    ///   plane (`tests/capture.rs` prints these figures).
     /// - sRGB formats: [0, 1], encoded, so the preview shows the stored bytes.
     /// - float formats of three or four channels (scene-linear colour): [0, 1], encoded.
     /// - other float and unorm formats (data: normals, AO, linear depth): [0, 1], linear.
@@ -62,7 +62,11 @@ impl PreviewSettings {
         match kind_of(format) {
             Some(Kind::Depth) => flat((0.0, 1.0), true),
             Some(Kind::Uint) => {
-                let high = if bits >= 32 { 65535.0 } else { ((1u64 << bits) - 1) as f32 };
+                let high = if bits >= 32 {
+                    65535.0
+                } else {
+                    ((1u64 << bits) - 1) as f32
+                };
                 flat((0.0, high), false)
             }
             Some(Kind::Sint) => {
@@ -338,8 +342,8 @@ impl Preview {
         if source.sample_count() > 1 {
             return Err("a multisampled texture cannot be previewed".into());
         }
-        let kind = kind_of(format)
-            .ok_or_else(|| format!("{format:?} textures cannot be previewed"))?;
+        let kind =
+            kind_of(format).ok_or_else(|| format!("{format:?} textures cannot be previewed"))?;
         let dim = match source.dimension() {
             wgpu::TextureDimension::D3 => Dim::D3,
             wgpu::TextureDimension::D2 => Dim::D2,

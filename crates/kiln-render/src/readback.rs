@@ -32,7 +32,10 @@ impl std::fmt::Display for ReadbackError {
                 y,
                 width,
                 height,
-            } => write!(f, "texel ({x}, {y}) is outside the {width}x{height} texture"),
+            } => write!(
+                f,
+                "texel ({x}, {y}) is outside the {width}x{height} texture"
+            ),
             ReadbackError::Map(e) => write!(f, "reading the texture back failed: {e}"),
         }
     }

@@ -129,18 +129,26 @@ fn a_capture_holds_what_the_writer_left_where_the_shared_texture_does_not() {
         "the normals' memory is shared with the widened AO"
     );
     for name in captured {
-        exec.capture(&rig.gpu, name).unwrap_or_else(|e| panic!("{e}"));
+        exec.capture(&rig.gpu, name)
+            .unwrap_or_else(|e| panic!("{e}"));
     }
     rig.render(&mut exec);
     // The plan that reads them back keeps their memory to the end of the frame.
-    let mut reading = rig.executor(&rig.options(&["ldr", "normals", "depth", "shadow_map"], &[]), None);
+    let mut reading = rig.executor(
+        &rig.options(&["ldr", "normals", "depth", "shadow_map"], &[]),
+        None,
+    );
     assert_eq!(sharing(&reading, "normals"), ["normals".into()]);
     rig.render(&mut reading);
 
     let reference = rig.bytes(reading.texture("normals").unwrap());
     let texels = (SIZE.0 * SIZE.1) as usize;
     let distinct: std::collections::HashSet<&[u8]> = reference.chunks_exact(4).collect();
-    assert!(distinct.len() > 50, "the normals vary: {} values", distinct.len());
+    assert!(
+        distinct.len() > 50,
+        "the normals vary: {} values",
+        distinct.len()
+    );
     let copy = rig.bytes(exec.captured_texture("normals").unwrap());
     assert_eq!(differing(&copy, &reference, 4), 0);
     // Known-bad: the shared texture itself, read after the frame, holds the widened AO.
@@ -184,12 +192,23 @@ fn a_capture_holds_what_the_writer_left_where_the_shared_texture_does_not() {
         }
     }
     assert_eq!(off, 0);
-    let mut lit: Vec<u8> = shown.chunks_exact(4).map(|p| p[0]).filter(|&v| v > 0).collect();
+    let mut lit: Vec<u8> = shown
+        .chunks_exact(4)
+        .map(|p| p[0])
+        .filter(|&v| v > 0)
+        .collect();
     lit.sort_unstable();
-    assert!(!lit.is_empty());
+    let surfaces: Vec<f64> = depth.iter().copied().filter(|&d| d > 0.0).collect();
+    assert!(!lit.is_empty() && !surfaces.is_empty());
+    let (near, far) = surfaces
+        .iter()
+        .fold((0f64, 1f64), |(hi, lo), &d| (hi.max(d), lo.min(d)));
     eprintln!(
-        "previewed depth of the scene's surfaces: {} of {texels} texels, 8-bit values {}..{} (median {})",
-        lit.len(),
+        "surface depth {far:.4}..{near:.4} ({} of {texels} texels), linear bytes {:.1}..{:.1}, \
+         previewed {}..{} (median {})",
+        surfaces.len(),
+        far * 255.0,
+        near * 255.0,
         lit[0],
         lit[lit.len() - 1],
         lit[lit.len() / 2]
@@ -296,7 +315,10 @@ fn a_capture_carries_over_a_replan_while_its_resource_can_be_copied() {
     assert_eq!(replanned.captures().collect::<Vec<_>>(), [("normals", 0)]);
     assert!(replanned.dropped_captures.is_empty());
     rig.render(&mut replanned);
-    assert_eq!(rig.bytes(replanned.captured_texture("normals").unwrap()), first);
+    assert_eq!(
+        rig.bytes(replanned.captured_texture("normals").unwrap()),
+        first
+    );
 
     // A plan that no longer lets the normals be copied drops the capture, saying why.
     let without = rig.executor(&rig.options(&["ldr"], &[]), Some(replanned));
@@ -325,8 +347,8 @@ fn captures_that_cannot_be_made_say_why() {
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
     let name = support::root().join("graphs/under_test.graph.ron");
-    let desc = parse_graph_text(&name.display().to_string(), GRAPH, &mut sources, &mut diags)
-        .unwrap();
+    let desc =
+        parse_graph_text(&name.display().to_string(), GRAPH, &mut sources, &mut diags).unwrap();
     let options = rig.options(&[], &["no_such", "light_grid", "normals"]);
     let plan = compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
     let warnings: Vec<&str> = diags
@@ -336,6 +358,14 @@ fn captures_that_cannot_be_made_say_why() {
         .map(|d| d.message.as_str())
         .collect();
     assert_eq!(warnings.len(), 2, "{warnings:?}");
-    let normals = plan.resources.iter().find(|r| &*r.name == "normals").unwrap();
-    assert!(normals.usages.names().contains(&"COPY_SRC"), "{:?}", normals.usages.names());
+    let normals = plan
+        .resources
+        .iter()
+        .find(|r| &*r.name == "normals")
+        .unwrap();
+    assert!(
+        normals.usages.names().contains(&"COPY_SRC"),
+        "{:?}",
+        normals.usages.names()
+    );
 }

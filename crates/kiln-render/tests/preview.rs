@@ -195,7 +195,10 @@ fn half_float_colours_follow_exposure_channel_range_and_encoding() {
         ..cases[1]
     };
     let missed = off(&got, &expected(&wide, &wrong));
-    assert!(missed >= 12, "one stop of exposure moved only {missed} channels");
+    assert!(
+        missed >= 12,
+        "one stop of exposure moved only {missed} channels"
+    );
     // And with red shown in place of green.
     let wrong = PreviewSettings {
         channel: Channel::R,
@@ -357,19 +360,24 @@ fn pixel_values_are_the_uploaded_values() {
     let ids = [u32::MAX - 1, 7, 16_777_217, 0];
     let bytes: Vec<u8> = ids.iter().flat_map(|v| v.to_le_bytes()).collect();
     let texture = upload(&gpu, F::R32Uint, (2, 2), &bytes);
-    assert_eq!(
-        pixel_value(&gpu, &texture, 0, 1).unwrap()[0],
-        16_777_217.0
-    );
+    assert_eq!(pixel_value(&gpu, &texture, 0, 1).unwrap()[0], 16_777_217.0);
     assert_eq!(
         pixel_value(&gpu, &texture, 0, 0).unwrap(),
-        [f64::from(u32::MAX - 1), f64::from(u32::MAX - 1), f64::from(u32::MAX - 1), 1.0]
+        [
+            f64::from(u32::MAX - 1),
+            f64::from(u32::MAX - 1),
+            f64::from(u32::MAX - 1),
+            1.0
+        ]
     );
 
     // sRGB bytes are decoded: 188 is linear 0.5 within the 8-bit step.
     let texture = upload(&gpu, F::Rgba8UnormSrgb, (1, 1), &[188, 0, 255, 51]);
     let v = pixel_value(&gpu, &texture, 0, 0).unwrap();
-    assert!((v[0] - 0.5).abs() < 0.003 && v[1] == 0.0 && v[2] == 1.0, "{v:?}");
+    assert!(
+        (v[0] - 0.5).abs() < 0.003 && v[1] == 0.0 && v[2] == 1.0,
+        "{v:?}"
+    );
     assert!((v[3] - 0.2).abs() < 1e-6);
 
     // Depth is copied whole, and the texel picked from it.
