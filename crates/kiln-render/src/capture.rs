@@ -175,7 +175,7 @@ fn make(
 
 impl Captures {
     /// Capture `layer` of `resource` (living in `source`) from the next frame on, in place
-    /// of any capture of it already registered.
+    /// of any capture of it already registered; refused, that one stays.
     pub fn add(
         &mut self,
         gpu: &Gpu,
@@ -184,13 +184,14 @@ impl Captures {
         resource: &str,
         layer: u32,
     ) -> Result<(), String> {
-        let old = self
-            .list
-            .iter()
-            .position(|c| c.resource == resource)
-            .map(|i| self.list.swap_remove(i).texture);
+        let existing = self.list.iter().position(|c| c.resource == resource);
+        let old = existing.map(|i| self.list[i].texture.clone());
+        // A refused capture leaves the one registered before it.
         let capture = make(gpu, plan, source, resource, layer, old)?;
-        self.list.push(capture);
+        match existing {
+            Some(i) => self.list[i] = capture,
+            None => self.list.push(capture),
+        }
         Ok(())
     }
 

@@ -39,7 +39,7 @@ impl PreviewSettings {
     /// - depth: its value as-is over [0, 1], sRGB-encoded. The range covers both reversed-Z
     ///   depth (cleared to 0, far surfaces near 0) and forward-Z shadow maps (cleared to 1).
     ///   Reversed-Z depth is near / distance, so most of a scene is small (the courtyard's
-    ///   surfaces at 160x90: 0.003 to 0.014, 1 to 4 of 255 shown linear); the sRGB curve's
+    ///   surfaces at 160x90: 0.0032 to 0.0136, 1 to 3 of 255 shown linear); the sRGB curve's
     ///   steep start shows them as 11 to 31, readable without a range tied to one near
     ///   plane (`tests/capture.rs` prints these figures).
     /// - sRGB formats: [0, 1], encoded, so the preview shows the stored bytes.
@@ -82,12 +82,38 @@ impl PreviewSettings {
 }
 
 fn is_snorm(format: wgpu::TextureFormat) -> bool {
-    format!("{format:?}").contains("Snorm")
+    use wgpu::TextureFormat as F;
+    matches!(
+        format,
+        F::R8Snorm
+            | F::Rg8Snorm
+            | F::Rgba8Snorm
+            | F::R16Snorm
+            | F::Rg16Snorm
+            | F::Rgba16Snorm
+            | F::Bc4RSnorm
+            | F::Bc5RgSnorm
+            | F::EacR11Snorm
+            | F::EacRg11Snorm
+    )
 }
 
+/// Float formats that are not depth: values beyond [0, 1] are stored as they are.
 fn is_float(format: wgpu::TextureFormat) -> bool {
-    let name = format!("{format:?}");
-    name.contains("Float") && !name.starts_with("Depth")
+    use wgpu::TextureFormat as F;
+    matches!(
+        format,
+        F::R16Float
+            | F::Rg16Float
+            | F::Rgba16Float
+            | F::R32Float
+            | F::Rg32Float
+            | F::Rgba32Float
+            | F::Rg11b10Ufloat
+            | F::Rgb9e5Ufloat
+            | F::Bc6hRgbUfloat
+            | F::Bc6hRgbFloat
+    )
 }
 
 /// The sample type a format is read with.

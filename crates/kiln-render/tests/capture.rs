@@ -49,8 +49,11 @@ struct Rig {
 
 impl Rig {
     fn new() -> Rig {
+        Rig::on(support::shipped_scene("courtyard.scene.ron"))
+    }
+
+    fn on(scene: Scene) -> Rig {
         let gpu = support::gpu();
-        let scene = support::shipped_scene("courtyard.scene.ron");
         let gpu_scene = GpuScene::new(&gpu, &scene);
         Rig {
             gpu,
@@ -66,12 +69,22 @@ impl Rig {
         }
     }
 
-    /// The test graph's executor, read as a file of `graphs/` so its base is found.
+    /// The test graph's executor.
     fn executor(&self, options: &CompileOptions, previous: Option<Executor>) -> Executor {
+        self.executor_of(GRAPH, options, previous)
+    }
+
+    /// The executor of graph `text`, read as a file of `graphs/` so its base is found.
+    fn executor_of(
+        &self,
+        text: &str,
+        options: &CompileOptions,
+        previous: Option<Executor>,
+    ) -> Executor {
         let mut sources = Sources::new();
         let mut diags = Diagnostics::default();
         let name = support::root().join("graphs/under_test.graph.ron");
-        let desc = parse_graph_text(&name.display().to_string(), GRAPH, &mut sources, &mut diags)
+        let desc = parse_graph_text(&name.display().to_string(), text, &mut sources, &mut diags)
             .unwrap_or_else(|| panic!("{diags:#?}"));
         let plan = compile(&desc, options, &mut diags).unwrap_or_else(|| panic!("{diags:#?}"));
         let mut library = kiln_shader::ShaderLibrary::new(support::root().join("shaders"));
@@ -342,6 +355,9 @@ fn captures_that_cannot_be_made_say_why() {
     assert!(refused(&mut exec, "shadow_map", 4).contains("no layer 4"));
     exec.capture_layer(&rig.gpu, "shadow_map", 3).unwrap();
     assert_eq!(exec.captures().collect::<Vec<_>>(), [("shadow_map", 3)]);
+    // A refused capture of a captured resource leaves the one registered.
+    assert!(refused(&mut exec, "shadow_map", 9).contains("no layer 9"));
+    assert_eq!(exec.captures().collect::<Vec<_>>(), [("shadow_map", 3)]);
 
     // Unknown names and buffers in the compile option are warnings: the graph compiles.
     let mut sources = Sources::new();
@@ -368,4 +384,98 @@ fn captures_that_cannot_be_made_say_why() {
         "{:?}",
         normals.usages.names()
     );
+}
+
+/// Slice `z` of mip 0 of a 3D texture whose rows are whole multiples of 256 bytes.
+fn read_slice(gpu: &Gpu, texture: &wgpu::Texture, z: u32) -> Vec<u8> {
+    let row = texture.width() * texture.format().block_copy_size(None).unwrap();
+    assert_eq!(row % wgpu::COPY_BYTES_PER_ROW_ALIGNMENT, 0);
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("slice readback"),
+        size: u64::from(row * texture.height()),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d { x: 0, y: 0, z },
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(row),
+                rows_per_image: Some(texture.height()),
+            },
+        },
+        wgpu::Extent3d {
+            width: texture.width(),
+            height: texture.height(),
+            depth_or_array_layers: 1,
+        },
+    );
+    gpu.queue.submit([encoder.finish()]);
+    buffer.map_async(wgpu::MapMode::Read, .., |r| r.unwrap());
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .unwrap();
+    let bytes = buffer.get_mapped_range(..).unwrap().to_vec();
+    buffer.unmap();
+    bytes
+}
+
+#[test]
+fn a_slice_of_a_3d_texture_is_captured() {
+    // Fog keeps forward_plus's froxel passes: their volumes are 3D textures.
+    let scene = support::scene_from_text(
+        "capture",
+        "fog.scene.ron",
+        r#"Scene(
+    materials: {"grey": Material(base_color: (0.5, 0.5, 0.5, 1.0))},
+    entities: [
+        Entity(name: "ground", mesh: Plane(size: (600.0, 600.0)), material: "grey"),
+        Entity(name: "camera", translation: (0.0, 1.6, 0.0), look_at: (0.0, 1.2, -10.0),
+               camera: Perspective(fov_y_degrees: 60.0, near: 0.1)),
+        Entity(name: "bulb", translation: (0.5, 1.2, -6.0),
+               light: Point(color: (1.0, 0.8, 0.6), intensity: 3000.0, range: 15.0)),
+    ],
+    fog: Fog(density: 0.05, height_falloff: 0.1, base_height: 0.0),
+)"#,
+    );
+    let rig = Rig::on(scene);
+    let graph = support::shipped_graph("forward_plus.graph.ron");
+    let mut exec = rig.executor_of(&graph, &rig.options(&["ldr"], &["froxel_light"]), None);
+    let slices = 64;
+    let volume = exec.texture("froxel_light").unwrap();
+    assert_eq!(
+        (volume.dimension(), volume.depth_or_array_layers()),
+        (wgpu::TextureDimension::D3, slices)
+    );
+    exec.capture_layer(&rig.gpu, "froxel_light", 20).unwrap();
+    rig.render(&mut exec);
+    let copy = exec.captured_texture("froxel_light").unwrap();
+    assert_eq!(
+        (copy.dimension(), copy.depth_or_array_layers()),
+        (wgpu::TextureDimension::D3, 1)
+    );
+    let mut reading = rig.executor_of(&graph, &rig.options(&["ldr", "froxel_light"], &[]), None);
+    rig.render(&mut reading);
+    let volume = reading.texture("froxel_light").unwrap();
+    let slice_20 = read_slice(&rig.gpu, volume, 20);
+    let distinct: std::collections::HashSet<&[u8]> = slice_20.chunks_exact(8).collect();
+    assert!(
+        distinct.len() > 20,
+        "the slice varies: {} values",
+        distinct.len()
+    );
+    let captured = read_slice(&rig.gpu, copy, 0);
+    assert_eq!(differing(&captured, &slice_20, 8), 0);
+    // Known-bad: a neighbouring slice differs.
+    let slice_21 = read_slice(&rig.gpu, volume, 21);
+    let wrong = differing(&captured, &slice_21, 8);
+    assert!(wrong > 1000, "only {wrong} texels differ from slice 21");
 }

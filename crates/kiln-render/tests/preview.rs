@@ -142,6 +142,29 @@ fn the_cpu_model_meets_known_srgb_values() {
 }
 
 #[test]
+fn defaults_follow_what_a_format_holds() {
+    let of = |f| {
+        let s = PreviewSettings::default_for(f);
+        (s.range, s.srgb_encode)
+    };
+    // Stored 8-bit colour shows its bytes: sRGB decoded on load, encoded again.
+    assert_eq!(of(F::Rgba8UnormSrgb), ((0.0, 1.0), true));
+    // Data: AO, octahedral normals, linear depth.
+    assert_eq!(of(F::R8Unorm), ((0.0, 1.0), false));
+    assert_eq!(of(F::Rg16Float), ((0.0, 1.0), false));
+    assert_eq!(of(F::R32Float), ((0.0, 1.0), false));
+    assert_eq!(of(F::Rg8Snorm), ((-1.0, 1.0), false));
+    // Scene-linear colour.
+    assert_eq!(of(F::Rgba16Float), ((0.0, 1.0), true));
+    assert_eq!(of(F::Rg11b10Ufloat), ((0.0, 1.0), true));
+    assert_eq!(of(F::Rgba8Uint), ((0.0, 255.0), false));
+    assert_eq!(of(F::R32Uint), ((0.0, 65535.0), false));
+    assert_eq!(of(F::R8Sint), ((-128.0, 127.0), false));
+    assert_eq!(of(F::Depth24PlusStencil8), ((0.0, 1.0), true));
+    assert_eq!(of(F::Stencil8), ((0.0, 255.0), false));
+}
+
+#[test]
 fn half_float_colours_follow_exposure_channel_range_and_encoding() {
     let gpu = support::gpu();
     let p = Preview::new(&gpu.device);
@@ -276,6 +299,48 @@ fn integer_textures_are_read_as_their_integers() {
         ..s
     };
     assert!(off(&got, &expected(&wide, &bad)) >= 6);
+}
+
+#[test]
+fn a_3d_texture_shows_its_first_slice() {
+    let gpu = support::gpu();
+    let p = Preview::new(&gpu.device);
+    // 3x2 texels, 2 slices: slice 0 holds i / 8, slice 1 holds 1 - i / 8.
+    let values: Vec<f32> = (0..6)
+        .map(|i| i as f32 / 8.0)
+        .chain((0..6).map(|i| 1.0 - i as f32 / 8.0))
+        .collect();
+    let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("preview test volume"),
+        size: wgpu::Extent3d {
+            width: 3,
+            height: 2,
+            depth_or_array_layers: 2,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D3,
+        format: F::R32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    gpu.queue.write_texture(
+        texture.as_image_copy(),
+        &bytes,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(12),
+            rows_per_image: Some(2),
+        },
+        texture.size(),
+    );
+    let s = PreviewSettings::default_for(F::R32Float);
+    let got = preview(&gpu, &p, &texture, &s);
+    let grey = |v: &[f32]| -> Vec<[f64; 4]> { v.iter().map(|&x| [f64::from(x); 4]).collect() };
+    assert_eq!(off(&got, &expected(&grey(&values[..6]), &s)), 0, "{got:?}");
+    // Known-bad: the second slice.
+    assert!(off(&got, &expected(&grey(&values[6..]), &s)) >= 12);
 }
 
 /// A depth texture cleared to `depth`, for the preview and the readout.
