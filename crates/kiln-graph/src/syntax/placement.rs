@@ -48,8 +48,7 @@ pub fn insertion(text: &str, c: &Container, index: usize, entry: &str) -> Option
         }
     } else {
         let last = n - 1;
-        if let (Some(_), Some(after)) = (c.block_start(text, last), c.line_end_after(text, last))
-        {
+        if let (Some(_), Some(after)) = (c.block_start(text, last), c.line_end_after(text, last)) {
             let end = c.entries[last].end;
             let indent = indent_at(text, c.entries[last].start);
             let laid_out = reindent(entry, indent, nl);
@@ -86,10 +85,12 @@ pub fn removal(text: &str, c: &Container, index: usize) -> Option<Vec<Edit>> {
         let mut edits = vec![(start..end, String::new())];
         // The last entry of a container written without a trailing comma: the entry that
         // becomes last loses its comma too.
-        if is_last && comma.is_none() && index > 0 {
-            if let Some(prev_comma) = c.comma_after(text, index - 1)? {
-                edits.push((prev_comma, String::new()));
-            }
+        if is_last
+            && comma.is_none()
+            && index > 0
+            && let Some(prev_comma) = c.comma_after(text, index - 1)?
+        {
+            edits.push((prev_comma, String::new()));
         }
         return Some(edits);
     }
