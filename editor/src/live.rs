@@ -148,6 +148,24 @@ impl Live {
             .map_err(|e| e.to_string())
     }
 
+    /// Record one frame from `view` and submit it without waiting for it: what an edit
+    /// must reach before its frame is on its way.
+    pub fn submit(&mut self, view: &FrameView) -> Result<(), String> {
+        let Some(executor) = &mut self.executor else {
+            return Err("no graph is running".into());
+        };
+        let commands = executor
+            .record(&self.gpu, self.gpu_scene.as_ref(), view)
+            .map_err(|e| e.to_string())?;
+        self.gpu.queue.submit([commands]);
+        Ok(())
+    }
+
+    /// Wait until the device has finished what was submitted.
+    pub fn wait(&self) {
+        let _ = self.gpu.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+
     /// The scene's view at the plan's size, for the first frame.
     pub fn scene_view(&self, width: u32, height: u32) -> FrameView {
         match &self.gpu_scene {

@@ -604,15 +604,22 @@ impl Session {
         Some(view)
     }
 
-    /// One step of the editor: follow files, the scene and the graph, autosave, and render
-    /// a frame. `now` is seconds since start.
-    pub fn step(&mut self, now: f64, cpu_ms: f64) {
+    /// Bring everything up to date with the document and the files, before a frame:
+    /// reload what changed on disk, load the scene, compile the graph and run its plan,
+    /// record undo, autosave. `now` is seconds since start.
+    pub fn follow(&mut self, now: f64) {
         self.now = now;
         self.follow_files();
         self.follow_scene();
         self.follow_graph();
         self.undo.feed_state(now, &self.doc);
         self.autosave();
+    }
+
+    /// One step of the editor: follow files, the scene and the graph, autosave, and render
+    /// a frame. `now` is seconds since start.
+    pub fn step(&mut self, now: f64, cpu_ms: f64) {
+        self.follow(now);
         let Some(view) = self.frame_view() else {
             return;
         };
