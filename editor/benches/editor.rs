@@ -16,7 +16,10 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 fn scratch_graph(name: &str, text: &str) -> PathBuf {
@@ -29,7 +32,10 @@ fn scratch_graph(name: &str, text: &str) -> PathBuf {
 
 fn session(graph: &Path, scene: &Path) -> Session {
     let gpu = kiln_render::Gpu::headless().expect("a GPU adapter (lavapipe will do)");
-    let files = DocumentFiles { graph: graph.to_path_buf(), scene: scene.to_path_buf() };
+    let files = DocumentFiles {
+        graph: graph.to_path_buf(),
+        scene: scene.to_path_buf(),
+    };
     let mut s = Session::open(gpu, files, &workspace().join("shaders")).unwrap();
     s.size = (640, 360);
     s.step(0.0, 0.0);
@@ -39,9 +45,14 @@ fn session(graph: &Path, scene: &Path) -> Session {
 fn edit_to_submit(c: &mut Criterion) {
     let text = std::fs::read_to_string(workspace().join("graphs/forward_plus.graph.ron")).unwrap();
     let graph = scratch_graph("edit.graph.ron", &text);
-    let mut s = session(&graph, &workspace().join("assets/scenes/courtyard.scene.ron"));
+    let mut s = session(
+        &graph,
+        &workspace().join("assets/scenes/courtyard.scene.ron"),
+    );
     let mut group = c.benchmark_group("edit_to_submit");
-    group.sample_size(20).measurement_time(Duration::from_secs(20));
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(20));
     let frame = |s: &mut Session, edit: &mut dyn FnMut(&mut Session)| {
         let start = Instant::now();
         edit(s);
@@ -63,19 +74,36 @@ fn edit_to_submit(c: &mut Criterion) {
                     flip = !flip;
                     let ev = if flip { 0.5 } else { 0.0 };
                     frame(&mut s, &mut |s| {
-                        s.edit_graph(|t| graph_edit::set_param(t, "tonemap", "exposure_ev", &ParamLiteral::Float(ev)));
+                        s.edit_graph(|t| {
+                            graph_edit::set_param(
+                                t,
+                                "tonemap",
+                                "exposure_ev",
+                                &ParamLiteral::Float(ev),
+                            )
+                        });
                     })
                 })
                 .sum()
         })
     });
-    let ball = s.live.scene.as_ref().unwrap().entities.iter().position(|e| e.name == "ball_red").unwrap();
+    let ball = s
+        .live
+        .scene
+        .as_ref()
+        .unwrap()
+        .entities
+        .iter()
+        .position(|e| e.name == "ball_red")
+        .unwrap();
     group.bench_function("transform", |b| {
         b.iter_custom(|n| {
             (0..n)
                 .map(|i| {
                     let x = (i % 7) as f32 * 0.1;
-                    frame(&mut s, &mut |s| s.edit_entity(ball, EntityEdit::Translation(glam::Vec3::new(x, 0.5, 1.0))))
+                    frame(&mut s, &mut |s| {
+                        s.edit_entity(ball, EntityEdit::Translation(glam::Vec3::new(x, 0.5, 1.0)))
+                    })
                 })
                 .sum()
         })
@@ -86,16 +114,28 @@ fn edit_to_submit(c: &mut Criterion) {
 fn reload(c: &mut Criterion) {
     let text = std::fs::read_to_string(workspace().join("graphs/forward_plus.graph.ron")).unwrap();
     let graph = scratch_graph("reload.graph.ron", &text);
-    let mut s = session(&graph, &workspace().join("assets/scenes/courtyard.scene.ron"));
+    let mut s = session(
+        &graph,
+        &workspace().join("assets/scenes/courtyard.scene.ron"),
+    );
     let mut group = c.benchmark_group("reload");
-    group.sample_size(10).measurement_time(Duration::from_secs(20));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(20));
     let mut flip = false;
     group.bench_function("forward_plus_edited_on_disk_to_frame", |b| {
         b.iter_custom(|n| {
             (0..n)
                 .map(|_| {
                     flip = !flip;
-                    let edited = text.replace("\"split_lambda\": 0.75", if flip { "\"split_lambda\": 0.5" } else { "\"split_lambda\": 0.75" });
+                    let edited = text.replace(
+                        "\"split_lambda\": 0.75",
+                        if flip {
+                            "\"split_lambda\": 0.5"
+                        } else {
+                            "\"split_lambda\": 0.75"
+                        },
+                    );
                     std::fs::write(&graph, &edited).unwrap();
                     // From the change's notice on: the debouncer's 150 ms wait is not counted.
                     let start = Instant::now();
@@ -112,7 +152,10 @@ fn reload(c: &mut Criterion) {
 fn harness(graph: &Path, scene: &Path) -> Harness<'static, EditorApp> {
     let gpu = kiln_render::Gpu::headless().expect("a GPU adapter");
     let setup = kiln_editor::window::wgpu_setup(&gpu);
-    let files = DocumentFiles { graph: graph.to_path_buf(), scene: scene.to_path_buf() };
+    let files = DocumentFiles {
+        graph: graph.to_path_buf(),
+        scene: scene.to_path_buf(),
+    };
     let session = Session::open(gpu, files, &workspace().join("shaders")).unwrap();
     // A window whose viewport panel is about 640x360 in the default layout.
     let mut h = Harness::builder()
@@ -128,10 +171,15 @@ fn harness(graph: &Path, scene: &Path) -> Harness<'static, EditorApp> {
 
 fn ui_frame(c: &mut Criterion) {
     let mut group = c.benchmark_group("ui_frame");
-    group.sample_size(10).measurement_time(Duration::from_secs(15));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(15));
     let scene = workspace().join("assets/scenes/courtyard.scene.ron");
     for name in ["minimal", "forward_plus", "deferred"] {
-        let mut h = harness(&workspace().join(format!("graphs/{name}.graph.ron")), &scene);
+        let mut h = harness(
+            &workspace().join(format!("graphs/{name}.graph.ron")),
+            &scene,
+        );
         group.bench_function(name, |b| b.iter(|| h.step()));
     }
     let synthetic = kiln_graph::synthetic::synth_graph(&kiln_graph::synthetic::SynthOptions {

@@ -71,9 +71,15 @@ impl EditorApp {
         if ctx.input_mut(|i| i.consume_shortcut(&save)) {
             let _ = self.session.save(false);
         }
+        // One key swaps the viewport to the next open graph, to compare techniques.
+        if ctx.input_mut(|i| i.consume_key(Modifiers::NONE, Key::F2)) {
+            self.session.switch_to_next_graph();
+            self.panels.canvas.scene_rect = None;
+        }
     }
 
-    /// Copy the frame where the viewport shows it.
+    /// Draw the shown texture where the viewport shows it, and read the texel under the
+    /// cursor.
     fn show_frame(&mut self, frame: &eframe::Frame) {
         let Some(render_state) = frame.wgpu_render_state() else {
             self.panels.viewport.message = Some("this window has no wgpu renderer".into());
@@ -82,26 +88,48 @@ impl EditorApp {
         let Some(executor) = self.session.live.executor() else {
             return;
         };
-        let output = executor.plan.graph.clone();
-        let _ = output;
-        let name = self
+        let gpu = &self.session.live.gpu;
+        let state = &mut self.panels.viewport;
+        let output = self
             .session
             .compiled
             .as_ref()
             .and_then(|c| c.desc.as_ref())
             .map(|d| d.output.value.clone());
-        let Some(texture) = name.as_deref().and_then(|n| executor.texture(n)) else {
+        let source = match &state.shown {
+            Some(name) => executor.captured_texture(name),
+            None => output.as_deref().and_then(|n| executor.texture(n)),
+        };
+        let Some(source) = source else {
+            state.message = state
+                .shown
+                .as_ref()
+                .map(|n| format!("`{n}` is not captured in this plan (culled, or a buffer)"));
             return;
         };
+        let preview = state
+            .preview
+            .get_or_insert_with(|| kiln_render::preview::Preview::new(&gpu.device));
+        let settings = *state.settings.get_or_insert_with(|| {
+            kiln_render::preview::PreviewSettings::default_for(source.format())
+        });
         let mut renderer = render_state.renderer.write();
         match crate::display::Display::show(
-            &mut self.panels.viewport.display,
+            &mut state.display,
             &mut renderer,
-            &self.session.live.gpu,
-            texture,
+            gpu,
+            preview,
+            source,
+            &settings,
         ) {
-            Ok(_) => self.panels.viewport.message = None,
-            Err(e) => self.panels.viewport.message = Some(e),
+            Ok(_) => state.message = None,
+            Err(e) => state.message = Some(e),
+        }
+        if let (Some((x, y)), Some(display)) = (state.hovered_texel, &state.display) {
+            let read = display.source(source);
+            state.readout = kiln_render::readback::pixel_value(gpu, read, x, y)
+                .ok()
+                .map(|v| ((x, y), v));
         }
     }
 
@@ -290,6 +318,26 @@ impl eframe::App for EditorApp {
                     .clicked()
                 {
                     self.session.redo();
+                }
+                if !self.session.others.is_empty() {
+                    let names: Vec<String> = self
+                        .session
+                        .open_graphs()
+                        .iter()
+                        .map(|p| {
+                            p.file_name()
+                                .map(|n| n.to_string_lossy().into_owned())
+                                .unwrap_or_default()
+                        })
+                        .collect();
+                    if ui
+                        .button(format!("Next graph (F2): {}", names[1]))
+                        .on_hover_text(names.join(", "))
+                        .clicked()
+                    {
+                        self.session.switch_to_next_graph();
+                        self.panels.canvas.scene_rect = None;
+                    }
                 }
                 if let Some(e) = self.session.log.last_error() {
                     ui.colored_label(egui::Color32::LIGHT_RED, &e.text);

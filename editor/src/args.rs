@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, PartialEq)]
 pub struct EditorArgs {
     pub graph: PathBuf,
+    /// More graphs to open beside the first, to switch between on the same scene.
+    pub also: Vec<PathBuf>,
     pub scene: PathBuf,
     pub shaders: PathBuf,
     pub screenshot: Option<PathBuf>,
@@ -13,7 +15,7 @@ pub struct EditorArgs {
     pub size: (u32, u32),
 }
 
-pub const USAGE: &str = "usage: kiln-editor [GRAPH.graph.ron] [SCENE.scene.ron|.gltf|.glb] [--shaders DIR] [--size WxH] [--screenshot OUT.png] [--exit-after-frames N]";
+pub const USAGE: &str = "usage: kiln-editor [GRAPH.graph.ron ...] [SCENE.scene.ron|.gltf|.glb] [--shaders DIR] [--size WxH] [--screenshot OUT.png] [--exit-after-frames N]";
 
 /// The default graph: `forward_plus` where the scene can run it, else `minimal`; the
 /// caller checks which. Both are found from the working folder, the repository root.
@@ -61,20 +63,27 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<EditorArgs, Strin
             _ => positional.push(PathBuf::from(a)),
         }
     }
-    if positional.len() > 2 {
-        return Err(format!("at most a graph and a scene\n{USAGE}"));
+    // Graphs are `*.graph.ron`; the one other file is the scene.
+    let is_graph = |p: &PathBuf| p.to_string_lossy().ends_with(".graph.ron");
+    let (mut graphs, scenes): (Vec<PathBuf>, Vec<PathBuf>) =
+        positional.into_iter().partition(is_graph);
+    if scenes.len() > 1 {
+        return Err(format!("one scene at most, not {}\n{USAGE}", scenes.len()));
     }
     let root = PathBuf::from(".");
-    let scene = positional
-        .get(1)
-        .cloned()
-        .unwrap_or_else(|| default_scene(&root));
-    let graph = positional
+    let scene = scenes
         .first()
         .cloned()
-        .unwrap_or_else(|| default_graph(&root, true));
+        .unwrap_or_else(|| default_scene(&root));
+    let graph = if graphs.is_empty() {
+        default_graph(&root, true)
+    } else {
+        graphs.remove(0)
+    };
+    let also = graphs;
     Ok(EditorArgs {
         graph,
+        also,
         scene,
         shaders: shaders.unwrap_or_else(|| root.join("shaders")),
         screenshot,
@@ -87,4 +96,36 @@ fn parse_size(s: &str) -> Option<(u32, u32)> {
     let (w, h) = s.split_once('x')?;
     let (w, h) = (w.parse().ok()?, h.parse().ok()?);
     (w > 0 && h > 0 && w <= 8192 && h <= 8192).then_some((w, h))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(a: &[&str]) -> Result<EditorArgs, String> {
+        parse(a.iter().map(|s| s.to_string()))
+    }
+
+    #[test]
+    fn graphs_and_a_scene_in_any_order_with_defaults() {
+        let a = args(&[]).unwrap();
+        assert_eq!(a.graph, PathBuf::from("./graphs/forward_plus.graph.ron"));
+        assert_eq!(
+            a.scene,
+            PathBuf::from("./assets/scenes/courtyard.scene.ron")
+        );
+        let a = args(&["s.scene.ron", "a.graph.ron", "b.graph.ron"]).unwrap();
+        assert_eq!(
+            (a.graph, a.also, a.scene),
+            (
+                "a.graph.ron".into(),
+                vec!["b.graph.ron".into()],
+                "s.scene.ron".into()
+            )
+        );
+        assert!(args(&["a.scene.ron", "b.glb"]).is_err());
+        assert!(args(&["--size", "0x10"]).is_err());
+        assert!(args(&["--exit-after-frames", "x"]).is_err());
+        assert!(args(&["--bogus"]).is_err());
+    }
 }

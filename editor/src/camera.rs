@@ -96,8 +96,10 @@ mod tests {
 
     #[test]
     fn a_scene_camera_comes_back_as_it_was() {
-        let world_from_view =
-            Mat4::from_rotation_translation(Quat::from_euler(glam::EulerRot::YXZ, 0.6, -0.3, 0.0), Vec3::new(3.0, 2.0, 5.0));
+        let world_from_view = Mat4::from_rotation_translation(
+            Quat::from_euler(glam::EulerRot::YXZ, 0.6, -0.3, 0.0),
+            Vec3::new(3.0, 2.0, 5.0),
+        );
         let camera = ViewportCamera::from_world_from_view(world_from_view, 6.0);
         let back = camera.world_from_view();
         assert!(

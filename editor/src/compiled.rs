@@ -34,7 +34,7 @@ impl CompiledGraph {
             width: size.0.max(1),
             height: size.1.max(1),
             features,
-            read_back: captures.to_vec(),
+            capture: captures.to_vec(),
             ..CompileOptions::default()
         };
         let mut plan = desc

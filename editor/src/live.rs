@@ -148,6 +148,16 @@ impl Live {
             .map_err(|e| e.to_string())
     }
 
+    /// Copy `resource` right after the pass that writes it, every frame, so the viewport
+    /// can show it whatever shares its memory later in the frame. The plan must have been
+    /// compiled with it in `CompileOptions::capture`.
+    pub fn capture(&mut self, resource: &str) -> Result<(), String> {
+        match &mut self.executor {
+            Some(e) => e.capture(&self.gpu, resource),
+            None => Err("no graph is running".into()),
+        }
+    }
+
     /// Record one frame from `view` and submit it without waiting for it: what an edit
     /// must reach before its frame is on its way.
     pub fn submit(&mut self, view: &FrameView) -> Result<(), String> {

@@ -26,6 +26,17 @@ pub enum Selection {
     Entity(usize),
 }
 
+/// A graph that is open but not shown: its text, layout and history wait here, unsaved
+/// edits included, until it is switched back to.
+pub struct OpenGraph {
+    pub path: PathBuf,
+    graph: String,
+    saved_graph: String,
+    layout: NodeLayout,
+    saved_layout: NodeLayout,
+    undo: Undoer<Document>,
+}
+
 /// Unsaved edits are written to the recovery file this often, in seconds.
 const AUTOSAVE_SECONDS: f64 = 2.0;
 
@@ -37,6 +48,7 @@ struct CompileKey {
     size: (u32, u32),
     /// Bumped when a file the graph reads (a base, a shader) changes on disk.
     files_generation: u64,
+    captures: Vec<String>,
 }
 
 pub struct Session {
@@ -46,6 +58,8 @@ pub struct Session {
     pub saved: Document,
     pub undo: Undoer<Document>,
     pub library: ShaderLibrary,
+    /// The folder generic passes' shaders are found in.
+    pub shader_root: PathBuf,
     /// The current text compiled; it may have errors while the last good plan runs.
     pub compiled: Option<CompiledGraph>,
     compiled_for: Option<CompileKey>,
@@ -63,6 +77,9 @@ pub struct Session {
     pub log: Log,
     pub profile: ProfileHistory,
     pub selection: Selection,
+    /// Resources the viewport shows instead of the output: copied right after their
+    /// writer while shown, and only then.
+    pub captures: Vec<String>,
     watch: Option<FileWatch>,
     /// Seconds since start, as the UI last gave it.
     pub now: f64,
@@ -73,6 +90,8 @@ pub struct Session {
     pub confirm_invalid_save: bool,
     /// A recovery file found at start, waiting for the user to take it or discard it.
     pub recovery_offer: Option<Document>,
+    /// The other graphs opened beside the shown one, in the order they were opened.
+    pub others: Vec<OpenGraph>,
 }
 
 impl Session {
@@ -127,6 +146,7 @@ impl Session {
             files,
             undo: Undoer::default(),
             library: ShaderLibrary::new(shaders),
+            shader_root: absolute(shaders),
             compiled: None,
             compiled_for: None,
             files_generation: 0,
@@ -140,12 +160,14 @@ impl Session {
             log,
             profile: ProfileHistory::default(),
             selection: Selection::Nothing,
+            captures: Vec::new(),
             watch,
             now: 0.0,
             last_autosave: 0.0,
             frames: 0,
             confirm_invalid_save: false,
             recovery_offer,
+            others: Vec::new(),
         };
         session.log(
             Level::Info,
@@ -157,6 +179,54 @@ impl Session {
             ),
         );
         Ok(session)
+    }
+
+    /// Open another graph beside this one, on the same scene, to switch to.
+    pub fn open_also(&mut self, path: &Path) -> Result<(), String> {
+        if self.files.graph == path || self.others.iter().any(|o| o.path == path) {
+            return Ok(());
+        }
+        let graph =
+            std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let layout = NodeLayout::read(&crate::document::layout_path(path)).unwrap_or_default();
+        self.others.push(OpenGraph {
+            path: path.to_path_buf(),
+            saved_graph: graph.clone(),
+            graph,
+            saved_layout: layout.clone(),
+            layout,
+            undo: Undoer::default(),
+        });
+        Ok(())
+    }
+
+    /// Every open graph: the shown one first.
+    pub fn open_graphs(&self) -> Vec<PathBuf> {
+        std::iter::once(self.files.graph.clone())
+            .chain(self.others.iter().map(|o| o.path.clone()))
+            .collect()
+    }
+
+    /// Show the next open graph (the one-key swap); the shown one goes to the back.
+    pub fn switch_to_next_graph(&mut self) {
+        if self.others.is_empty() {
+            return;
+        }
+        let next = self.others.remove(0);
+        self.autosave_now();
+        let shown = OpenGraph {
+            path: std::mem::replace(&mut self.files.graph, next.path.clone()),
+            graph: std::mem::replace(&mut self.doc.graph, next.graph),
+            saved_graph: std::mem::replace(&mut self.saved.graph, next.saved_graph),
+            layout: std::mem::replace(&mut self.doc.layout, next.layout),
+            saved_layout: std::mem::replace(&mut self.saved.layout, next.saved_layout),
+            undo: std::mem::replace(&mut self.undo, next.undo),
+        };
+        self.others.push(shown);
+        self.log(
+            Level::Info,
+            format!("showing {}", self.files.graph.display()),
+        );
     }
 
     pub fn log(&mut self, level: Level, text: impl Into<String>) {
@@ -395,7 +465,8 @@ impl Session {
             }
             f
         };
-        let problems = watch.follow(&files);
+        let mut problems = watch.follow(&files);
+        problems.extend(watch.follow_tree(&self.shader_root));
         let changed = watch.changed();
         for p in problems {
             self.log(Level::Warning, p);
@@ -418,7 +489,10 @@ impl Session {
                 self.reload_scene();
             } else if is(path, &self.files.layout()) || path.to_string_lossy().contains(".kiln-") {
                 // Our own sidecar and temporary files.
-            } else if self.watched_files().iter().any(|f| is(f, path)) {
+            } else if self.watched_files().iter().any(|f| is(f, path))
+                || (absolute(path).starts_with(&self.shader_root)
+                    && path.extension().is_some_and(|e| e == "wgsl"))
+            {
                 others = true;
             }
         }
@@ -556,6 +630,7 @@ impl Session {
             features: self.features(),
             size: self.size,
             files_generation: self.files_generation,
+            captures: self.captures.clone(),
         };
         if self.compiled_for.as_ref() == Some(&key) {
             return;
@@ -565,7 +640,7 @@ impl Session {
             &key.graph,
             key.features,
             key.size,
-            &[],
+            &key.captures,
             &mut self.library,
         );
         self.compiled_for = Some(key);
@@ -578,7 +653,14 @@ impl Session {
             self.log(Level::Error, text);
         } else if let Some(plan) = compiled.plan.clone() {
             match self.live.set_plan(plan, compiled.shaders.clone()) {
-                Ok(_) => self.plan_error = None,
+                Ok(_) => {
+                    self.plan_error = None;
+                    for name in self.captures.clone() {
+                        if let Err(e) = self.live.capture(&name) {
+                            self.log(Level::Warning, format!("`{name}` cannot be shown: {e}"));
+                        }
+                    }
+                }
                 Err(e) => {
                     self.log(
                         Level::Error,

@@ -14,6 +14,7 @@ pub struct FileWatch {
     debouncer: Debouncer<notify::RecommendedWatcher, RecommendedCache>,
     events: Receiver<DebounceEventResult>,
     folders: BTreeSet<PathBuf>,
+    trees: BTreeSet<PathBuf>,
 }
 
 impl FileWatch {
@@ -25,6 +26,7 @@ impl FileWatch {
             debouncer,
             events,
             folders: BTreeSet::new(),
+            trees: BTreeSet::new(),
         })
     }
 
@@ -56,6 +58,22 @@ impl FileWatch {
             }
         }
         problems
+    }
+
+    /// Watch a folder and everything under it (the shader library: a shader's imports
+    /// may be anywhere in it).
+    pub fn follow_tree(&mut self, root: &Path) -> Option<String> {
+        let root = absolute(root);
+        if self.trees.contains(&root) {
+            return None;
+        }
+        match self.debouncer.watch(&root, RecursiveMode::Recursive) {
+            Ok(()) => {
+                self.trees.insert(root);
+                None
+            }
+            Err(e) => Some(format!("cannot watch {}: {e}", root.display())),
+        }
     }
 
     /// The files that changed since the last call.

@@ -30,7 +30,10 @@ pub fn run(args: EditorArgs) -> Result<(), String> {
         graph: args.graph.clone(),
         scene: args.scene.clone(),
     };
-    let session = Session::open(gpu, files, &args.shaders)?;
+    let mut session = Session::open(gpu, files, &args.shaders)?;
+    for also in &args.also {
+        session.open_also(also)?;
+    }
     let screenshot = args.screenshot.clone().map(|path| ScreenshotRequest {
         path,
         after_frames: args.exit_after_frames.unwrap_or(3),

@@ -457,3 +457,177 @@ fn unsaved_edits_are_recovered_after_the_editor_dies() {
         "recovered edits are unsaved until saved"
     );
 }
+
+#[test]
+fn a_broken_shader_keeps_the_last_frame_and_fixing_it_recovers() {
+    let dir = scratch("shader");
+    let shaders = dir.join("shaders");
+    copy_tree(&workspace().join("shaders"), &shaders);
+    let (session, setup) = open_session_with_shaders(
+        &dir.join("graphs/minimal.graph.ron"),
+        &courtyard(),
+        &shaders,
+    );
+    let mut h = harness(session, setup);
+    let tonemap = shaders.join("tonemap.wgsl");
+    let good = std::fs::read_to_string(&tonemap).unwrap();
+    std::fs::write(&tonemap, good.replacen("fn ", "fn fn ", 1)).unwrap();
+    assert!(
+        until(&mut h, |a| a.session.compiled.as_ref().is_some_and(|c| c
+            .errors()
+            .any(|d| c.describe(d).contains("tonemap.wgsl")))),
+        "the shader's error is reported, spanned in the shader"
+    );
+    let frames = h.state().session.frames;
+    steps(&mut h, 2);
+    assert!(
+        h.state().session.frames > frames,
+        "the last good graph keeps rendering"
+    );
+    std::fs::write(&tonemap, &good).unwrap();
+    assert!(
+        until(&mut h, |a| a
+            .session
+            .compiled
+            .as_ref()
+            .is_some_and(|c| c.errors().next().is_none())),
+        "fixing the shader recovers"
+    );
+}
+
+#[test]
+fn node_positions_are_saved_beside_the_graph_and_restored_on_open() {
+    let dir = scratch("layout");
+    let graph = dir.join("graphs/minimal.graph.ron");
+    let original = std::fs::read_to_string(&graph).unwrap();
+    {
+        let mut h = editor(&graph, &courtyard());
+        h.state_mut()
+            .session
+            .set_node_position("tonemap", [123.0, -45.5], true);
+        h.get_by_label("Save").click();
+        steps(&mut h, 1);
+    }
+    assert_eq!(
+        std::fs::read_to_string(&graph).unwrap(),
+        original,
+        "the graph file stays clean"
+    );
+    let layout = dir.join("graphs/minimal.layout.ron");
+    assert!(
+        std::fs::read_to_string(&layout)
+            .unwrap()
+            .contains("tonemap")
+    );
+    let h = editor(&graph, &courtyard());
+    assert_eq!(
+        h.state().session.doc.layout.nodes.get("tonemap"),
+        Some(&[123.0, -45.5])
+    );
+    // A hostile layout file is refused with its position, and the graph still opens.
+    std::fs::write(&layout, "(nodes: {\"tonemap\": (1.0, 2.0, 3.0)}").unwrap();
+    let h = editor(&graph, &courtyard());
+    assert!(h.state().session.doc.layout.nodes.is_empty());
+    assert!(
+        h.state()
+            .session
+            .log
+            .entries
+            .iter()
+            .any(|e| e.text.contains("minimal.layout.ron:1:")),
+        "the error has file:line:col"
+    );
+}
+
+#[test]
+fn any_intermediate_can_be_shown_and_its_texels_read() {
+    let dir = scratch("intermediate");
+    let mut h = editor(&dir.join("graphs/forward_plus.graph.ron"), &courtyard());
+    let output = frame_bytes(h.state());
+    h.state_mut().panels.viewport.shown = Some("normals".into());
+    h.state_mut().session.captures = vec!["normals".into()];
+    steps(&mut h, 3);
+    let app = h.state();
+    let executor = app.session.live.executor().unwrap();
+    assert!(
+        executor.captured_texture("normals").is_some(),
+        "the shown resource is captured"
+    );
+    let shown = kiln_render::readback::read_texture(
+        &app.session.live.gpu,
+        app.panels.viewport.display.as_ref().unwrap().target(),
+    )
+    .unwrap();
+    assert_ne!(
+        shown.bytes, output,
+        "the viewport shows the normals, not the output"
+    );
+    // The readout under the cursor is the captured texel's value.
+    h.state_mut().panels.viewport.hovered_texel = Some((200, 150));
+    steps(&mut h, 1);
+    let app = h.state();
+    let captured = app
+        .session
+        .live
+        .executor()
+        .unwrap()
+        .captured_texture("normals")
+        .unwrap();
+    let expected =
+        kiln_render::readback::pixel_value(&app.session.live.gpu, captured, 200, 150).unwrap();
+    let (at, value) = app.panels.viewport.readout.expect("a readout");
+    assert_eq!(at, (200, 150));
+    assert_eq!(value, expected);
+    assert!(
+        value[0] != 0.0 || value[1] != 0.0,
+        "the normals texel is not empty: {value:?}"
+    );
+    // Shown back to the output, nothing is captured any more.
+    h.state_mut().panels.viewport.shown = None;
+    h.state_mut().session.captures.clear();
+    steps(&mut h, 2);
+    assert!(
+        h.state()
+            .session
+            .live
+            .executor()
+            .unwrap()
+            .captured_texture("normals")
+            .is_none()
+    );
+    let display = h.state().panels.viewport.display.as_ref().unwrap().target();
+    let shown = kiln_render::readback::read_texture(&h.state().session.live.gpu, display).unwrap();
+    // The output is Rgba8UnormSrgb; the display shows its stored bytes.
+    assert_eq!(
+        shown.bytes,
+        frame_bytes(h.state()),
+        "the output is shown as stored"
+    );
+}
+
+#[test]
+fn one_key_switches_the_viewport_between_open_graphs_and_keeps_their_edits() {
+    let dir = scratch("switch");
+    let mut h = editor(&dir.join("graphs/minimal.graph.ron"), &courtyard());
+    h.state_mut()
+        .session
+        .open_also(&dir.join("graphs/forward_plus.graph.ron"))
+        .unwrap();
+    h.state_mut().session.edit_graph(|t| {
+        graph_edit::set_param(t, "shadows", "split_lambda", &ParamLiteral::Float(0.25))
+    });
+    let minimal_edited = h.state().session.doc.graph.clone();
+    let minimal_frame = frame_bytes(h.state());
+    h.key_press(egui::Key::F2);
+    steps(&mut h, 2);
+    assert_eq!(h.state().session.live.plan().unwrap().graph, "forward_plus");
+    assert_ne!(frame_bytes(h.state()), minimal_frame);
+    h.key_press(egui::Key::F2);
+    steps(&mut h, 2);
+    assert_eq!(h.state().session.live.plan().unwrap().graph, "minimal");
+    assert_eq!(
+        h.state().session.doc.graph,
+        minimal_edited,
+        "the unsaved edit waited"
+    );
+}

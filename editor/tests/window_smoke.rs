@@ -33,13 +33,18 @@ fn the_editor_opens_the_defaults_in_a_window_and_every_panel_draws() {
         std::thread::sleep(Duration::from_millis(100));
     };
     assert!(status.success(), "the editor exited with {status}");
-    let shot = image::open(&out).expect("the screenshot was written").to_rgba8();
+    let shot = image::open(&out)
+        .expect("the screenshot was written")
+        .to_rgba8();
     assert_eq!(shot.dimensions(), (1600, 900));
-    let panels = std::fs::read_to_string(kiln_editor::app::panels_path(&out)).expect("the panels were listed");
+    let panels = std::fs::read_to_string(kiln_editor::app::panels_path(&out))
+        .expect("the panels were listed");
     let mut drawn = Vec::new();
     for line in panels.lines() {
         let parts: Vec<&str> = line.split_whitespace().collect();
-        let [title, x0, y0, x1, y1] = parts[..] else { panic!("bad line `{line}`") };
+        let [title, x0, y0, x1, y1] = parts[..] else {
+            panic!("bad line `{line}`")
+        };
         let [x0, y0, x1, y1] = [x0, y0, x1, y1].map(|v| v.parse::<u32>().unwrap());
         // Something drew in the panel: its pixels are not all one colour.
         let mut seen = std::collections::BTreeSet::new();
@@ -48,20 +53,36 @@ fn the_editor_opens_the_defaults_in_a_window_and_every_panel_draws() {
                 seen.insert(shot.get_pixel(x, y).0);
             }
         }
-        assert!(seen.len() > 8, "panel {title} is blank ({} colours)", seen.len());
+        assert!(
+            seen.len() > 8,
+            "panel {title} is blank ({} colours)",
+            seen.len()
+        );
         drawn.push(title.to_string());
     }
     for panel in kiln_editor::dock::Panel::ALL {
-        assert!(drawn.iter().any(|t| t == panel.title()), "{} did not draw: {drawn:?}", panel.title());
+        assert!(
+            drawn.iter().any(|t| t == panel.title()),
+            "{} did not draw: {drawn:?}",
+            panel.title()
+        );
     }
     // The viewport holds a rendered frame, not the panel's background: many colours.
     let viewport = panels.lines().find(|l| l.starts_with("Viewport ")).unwrap();
-    let v: Vec<u32> = viewport.split_whitespace().skip(1).map(|s| s.parse().unwrap()).collect();
+    let v: Vec<u32> = viewport
+        .split_whitespace()
+        .skip(1)
+        .map(|s| s.parse().unwrap())
+        .collect();
     let mut colours = std::collections::BTreeSet::new();
     for y in (v[1] + 40..v[3] - 10).step_by(2) {
         for x in (v[0] + 10..v[2] - 10).step_by(2) {
             colours.insert(shot.get_pixel(x, y).0);
         }
     }
-    assert!(colours.len() > 500, "the viewport shows no frame ({} colours)", colours.len());
+    assert!(
+        colours.len() > 500,
+        "the viewport shows no frame ({} colours)",
+        colours.len()
+    );
 }

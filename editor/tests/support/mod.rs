@@ -37,19 +37,44 @@ pub fn gpu() -> Gpu {
 }
 
 pub fn open_session(graph: &Path, scene: &Path) -> (Session, egui_wgpu::WgpuSetup) {
+    open_session_with_shaders(graph, scene, &workspace().join("shaders"))
+}
+
+pub fn open_session_with_shaders(
+    graph: &Path,
+    scene: &Path,
+    shaders: &Path,
+) -> (Session, egui_wgpu::WgpuSetup) {
     let gpu = gpu();
     let setup = kiln_editor::window::wgpu_setup(&gpu);
     let files = DocumentFiles {
         graph: graph.to_path_buf(),
         scene: scene.to_path_buf(),
     };
-    let session = Session::open(gpu, files, &workspace().join("shaders")).expect("the files open");
+    let session = Session::open(gpu, files, shaders).expect("the files open");
     (session, setup)
+}
+
+pub fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_tree(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).unwrap();
+        }
+    }
 }
 
 /// The editor on `graph` and `scene`, in a 1400x800 window, after its first frames.
 pub fn editor(graph: &Path, scene: &Path) -> Harness<'static, EditorApp> {
     let (session, setup) = open_session(graph, scene);
+    harness(session, setup)
+}
+
+pub fn harness(session: Session, setup: egui_wgpu::WgpuSetup) -> Harness<'static, EditorApp> {
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1400.0, 800.0))
         // egui_dock's splitters carry no accessible name; the editor's own widgets do.
