@@ -38,7 +38,11 @@ fn session(graph: &Path, scene: &Path) -> Session {
     };
     let mut s = Session::open(gpu, files, &workspace().join("shaders")).unwrap();
     s.size = (640, 360);
-    s.step(0.0, 0.0);
+    // The scene loads on a thread of its own.
+    while s.frames == 0 {
+        s.step(0.0, 0.0);
+        std::thread::sleep(Duration::from_millis(20));
+    }
     s
 }
 
@@ -163,6 +167,10 @@ fn harness(graph: &Path, scene: &Path) -> Harness<'static, EditorApp> {
         .with_accessibility_check(false)
         .wgpu_setup(setup)
         .build_eframe(|_cc| EditorApp::new(session, None, None));
+    while h.state().session.live.scene.is_none() {
+        h.step();
+        std::thread::sleep(Duration::from_millis(20));
+    }
     for _ in 0..3 {
         h.step();
     }
@@ -191,7 +199,16 @@ fn ui_frame(c: &mut Criterion) {
     });
     let graph = scratch_graph("synthetic200.graph.ron", &synthetic.text());
     let mut h = harness(&graph, &scene);
-    group.bench_function("canvas_200_passes", |b| b.iter(|| h.step()));
+    let passes = h
+        .state()
+        .session
+        .compiled
+        .as_ref()
+        .and_then(|c| c.desc.as_ref())
+        .map_or(0, |d| d.passes.len());
+    assert_eq!(passes, 200, "the canvas shows the 200-pass graph");
+    h.state_mut().session.paused = true;
+    group.bench_function("canvas_200_passes_ui_only", |b| b.iter(|| h.step()));
     group.finish();
 }
 

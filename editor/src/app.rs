@@ -35,6 +35,8 @@ pub struct PanelStates {
     pub canvas: canvas::CanvasState,
     pub viewport: viewport::ViewportState,
     pub outliner: outliner::OutlinerState,
+    /// A panel made to panic when drawn: the way tests reach the panic path.
+    pub fail_panel: Option<Panel>,
     /// Panels that drew this frame and where, for the smoke test.
     pub drawn: Vec<(Panel, egui::Rect)>,
 }
@@ -251,7 +253,9 @@ impl TabViewer for Viewer<'_> {
         let session = &mut *self.session;
         let panels = &mut *self.panels;
         // A panel that panics is reported and skipped; the document is autosaved first.
+        let fail = panels.fail_panel == Some(*tab);
         let drawn = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match tab {
+            _ if fail => panic!("{} was made to fail", tab.title()),
             Panel::Viewport => viewport::show(ui, session, &mut panels.viewport),
             Panel::Canvas => canvas::show(ui, session, &mut panels.canvas),
             Panel::Inspector => inspector::show(ui, session),

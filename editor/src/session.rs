@@ -37,6 +37,14 @@ pub struct OpenGraph {
     undo: Undoer<Document>,
 }
 
+/// A scene being loaded on a thread of its own.
+struct SceneLoading {
+    /// The scene text it was started for.
+    text: Option<String>,
+    started: f64,
+    result: std::sync::mpsc::Receiver<Result<kiln_scene::Scene, String>>,
+}
+
 /// Unsaved edits are written to the recovery file this often, in seconds.
 const AUTOSAVE_SECONDS: f64 = 2.0;
 
@@ -66,6 +74,7 @@ pub struct Session {
     files_generation: u64,
     /// The scene text that is loaded on the GPU, and the error of a newer one that failed.
     scene_loaded: Option<Option<String>>,
+    scene_loading: Option<SceneLoading>,
     pub scene_error: Option<String>,
     /// The error of the last re-plan, when the running plan is an older one.
     pub plan_error: Option<String>,
@@ -86,6 +95,8 @@ pub struct Session {
     last_autosave: f64,
     /// Frames rendered so far.
     pub frames: u64,
+    /// When set, steps follow the document but render no frame.
+    pub paused: bool,
     /// Set when a save was asked for a graph that does not compile: the UI asks first.
     pub confirm_invalid_save: bool,
     /// A recovery file found at start, waiting for the user to take it or discard it.
@@ -151,6 +162,7 @@ impl Session {
             compiled_for: None,
             files_generation: 0,
             scene_loaded: None,
+            scene_loading: None,
             scene_error: None,
             plan_error: None,
             live: Live::new(gpu),
@@ -165,6 +177,7 @@ impl Session {
             now: 0.0,
             last_autosave: 0.0,
             frames: 0,
+            paused: false,
             confirm_invalid_save: false,
             recovery_offer,
             others: Vec::new(),
@@ -261,6 +274,15 @@ impl Session {
                 self.log(Level::Error, format!("edit refused: {e}"));
                 false
             }
+        }
+    }
+
+    /// Apply an edit of the graph text as part of the edit before it (the rest of a drag),
+    /// with no undo step of its own.
+    pub fn edit_graph_continuing(&mut self, edit: impl FnOnce(&str) -> Result<String, String>) {
+        match edit(&self.doc.graph) {
+            Ok(text) => self.doc.graph = text,
+            Err(e) => self.log(Level::Error, format!("edit refused: {e}")),
         }
     }
 
@@ -431,10 +453,10 @@ impl Session {
             return;
         }
         self.last_autosave = self.now;
-        if self.is_dirty() {
-            if let Err(e) = crate::recovery::write(&self.files, &self.doc) {
-                self.log(Level::Warning, format!("autosave failed: {e}"));
-            }
+        if self.is_dirty()
+            && let Err(e) = crate::recovery::write(&self.files, &self.doc)
+        {
+            self.log(Level::Warning, format!("autosave failed: {e}"));
         }
     }
 
@@ -570,14 +592,47 @@ impl Session {
 
     /// Load the scene text when it changed. A scene that fails keeps the last good one.
     fn follow_scene(&mut self) {
+        if let Some(pending) = &self.scene_loading {
+            let result = match pending.result.try_recv() {
+                Ok(r) => r,
+                Err(std::sync::mpsc::TryRecvError::Empty) => return,
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                    Err("the scene loader stopped (it panicked)".to_string())
+                }
+            };
+            let pending = self.scene_loading.take().expect("checked above");
+            self.scene_loaded = Some(pending.text);
+            self.scene_loaded_in(result);
+        }
         if self.scene_loaded.as_ref() == Some(&self.doc.scene) {
             return;
         }
-        let loaded = match &self.doc.scene {
-            Some(text) => kiln_scene::parse_scene_text(text, &self.files.scene),
-            None => kiln_scene::load(&self.files.scene),
-        };
-        self.scene_loaded = Some(self.doc.scene.clone());
+        // Loading (a glTF import, texture decoding) runs beside the UI, which keeps
+        // responding and shows its progress; the last good scene renders meanwhile.
+        let text = self.doc.scene.clone();
+        let path = self.files.scene.clone();
+        let (send, result) = std::sync::mpsc::channel();
+        let job = text.clone();
+        std::thread::spawn(move || {
+            let loaded = match &job {
+                Some(text) => kiln_scene::parse_scene_text(text, &path),
+                None => kiln_scene::load(&path),
+            };
+            let _ = send.send(loaded.map_err(|e| e.to_string()));
+        });
+        self.scene_loading = Some(SceneLoading {
+            text,
+            started: self.now,
+            result,
+        });
+    }
+
+    /// Seconds the scene being loaded has taken so far, while one is.
+    pub fn scene_loading_for(&self) -> Option<f64> {
+        self.scene_loading.as_ref().map(|l| self.now - l.started)
+    }
+
+    fn scene_loaded_in(&mut self, loaded: Result<kiln_scene::Scene, String>) {
         match loaded {
             Ok(scene) => {
                 self.scene_error = None;
@@ -592,8 +647,7 @@ impl Session {
                     self.reset_camera();
                 }
             }
-            Err(e) => {
-                let text = e.to_string();
+            Err(text) => {
                 self.log(Level::Error, text.clone());
                 self.scene_error = Some(text);
             }
@@ -625,6 +679,10 @@ impl Session {
     /// Compile the graph text when it, the scene's features, the size or a file it reads
     /// changed, and run the plan when it compiled.
     fn follow_graph(&mut self) {
+        // The first scene decides which passes run: wait for it rather than compile twice.
+        if self.live.scene.is_none() && self.scene_loading.is_some() {
+            return;
+        }
         let key = CompileKey {
             graph: self.doc.graph.clone(),
             features: self.features(),
@@ -702,6 +760,9 @@ impl Session {
     /// a frame. `now` is seconds since start.
     pub fn step(&mut self, now: f64, cpu_ms: f64) {
         self.follow(now);
+        if self.paused {
+            return;
+        }
         let Some(view) = self.frame_view() else {
             return;
         };

@@ -631,3 +631,36 @@ fn one_key_switches_the_viewport_between_open_graphs_and_keeps_their_edits() {
         "the unsaved edit waited"
     );
 }
+
+#[test]
+fn a_panel_that_panics_is_reported_and_the_edits_are_autosaved_first() {
+    let dir = scratch("panic");
+    let graph = dir.join("graphs/minimal.graph.ron");
+    let mut h = editor(&graph, &courtyard());
+    h.state_mut().session.edit_graph(|t| {
+        graph_edit::set_param(t, "shadows", "split_lambda", &ParamLiteral::Float(0.3))
+    });
+    let edited = h.state().session.doc.clone();
+    h.state_mut().panels.fail_panel = Some(Panel::Inspector);
+    steps(&mut h, 2);
+    let app = h.state();
+    assert!(
+        app.session
+            .log
+            .entries
+            .iter()
+            .any(|e| e.text.contains("the Inspector panel failed"))
+    );
+    assert!(
+        app.panels.drawn.iter().any(|(p, _)| *p == Panel::Viewport),
+        "the other panels go on"
+    );
+    let files = app.session.files.clone();
+    let recovered = kiln_editor::recovery::read(&files)
+        .expect("a recovery file")
+        .expect("it reads");
+    assert_eq!(
+        recovered, edited,
+        "the document was autosaved before the panic unwound"
+    );
+}

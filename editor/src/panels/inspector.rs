@@ -120,7 +120,7 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
                 ParamLiteral::Bool(mut b) => ui
                     .checkbox(&mut b, "")
                     .changed()
-                    .then(|| (ParamLiteral::Bool(b), true)),
+                    .then_some((ParamLiteral::Bool(b), true)),
                 ParamLiteral::Int(_) | ParamLiteral::Typed(_, _)
                     if integer || matches!(current, ParamLiteral::Int(_)) =>
                 {
@@ -144,7 +144,8 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
                         drag = drag.range(lo..=hi);
                     }
                     let r = ui.add(drag);
-                    r.changed().then(|| (ParamLiteral::Float(v), !r.dragged()))
+                    r.changed()
+                        .then(|| (ParamLiteral::Float(v), r.drag_started() || !r.dragged()))
                 }
                 ParamLiteral::Name(n) => {
                     let mut chosen = n.clone();
@@ -156,7 +157,7 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
                                 ui.selectable_value(&mut chosen, c.to_string(), *c);
                             }
                         });
-                    (chosen != n).then(|| (ParamLiteral::Name(chosen), true))
+                    (chosen != n).then_some((ParamLiteral::Name(chosen), true))
                 }
                 ParamLiteral::Vector(items) => {
                     let mut items = items.clone();
@@ -166,7 +167,7 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
                             changed |= ui.add(egui::DragValue::new(x).speed(0.01)).changed();
                         }
                     });
-                    changed.then(|| (ParamLiteral::Vector(items), false))
+                    changed.then_some((ParamLiteral::Vector(items), true))
                 }
                 ParamLiteral::Int(_) | ParamLiteral::Text(_) => {
                     ui.label(format!("{current:?}"));
@@ -196,9 +197,15 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
             a.access.value.name()
         ));
     }
-    if let Some((name, value, _discrete)) = edit {
+    if let Some((name, value, discrete)) = edit {
         let pass = pass.to_string();
-        session.edit_graph(|t| graph_edit::set_param(t, &pass, &name, &value));
+        let edit = |t: &str| graph_edit::set_param(t, &pass, &name, &value);
+        // A drag is one undo step: the first change of it records one, the rest follow it.
+        if discrete {
+            session.edit_graph(edit);
+        } else {
+            session.edit_graph_continuing(edit);
+        }
     }
 }
 

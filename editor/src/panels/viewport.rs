@@ -8,6 +8,7 @@ use crate::session::Session;
 use egui::Vec2;
 use kiln_render::preview::{Channel, Preview, PreviewSettings};
 
+#[derive(Default)]
 pub struct ViewportState {
     pub display: Option<Display>,
     pub preview: Option<Preview>,
@@ -23,21 +24,6 @@ pub struct ViewportState {
     pub message: Option<String>,
 }
 
-impl Default for ViewportState {
-    fn default() -> Self {
-        ViewportState {
-            display: None,
-            preview: None,
-            shown: None,
-            settings: None,
-            readout: None,
-            hovered_texel: None,
-            rect: None,
-            message: None,
-        }
-    }
-}
-
 pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState) {
     ui.horizontal(|ui| {
         ui.selectable_value(&mut session.camera.mode, CameraMode::Orbit, "Orbit");
@@ -45,14 +31,27 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState)
         if ui.button("Scene camera").clicked() {
             session.reset_camera();
         }
+        ui.checkbox(&mut session.paused, "Pause")
+            .on_hover_text("Stop rendering frames; edits still compile and apply");
         if let Some(plan) = session.live.plan() {
             ui.label(format!("{} at {}x{}", plan.graph, plan.width, plan.height));
         }
         if let Some(e) = session.plan_error.as_ref().or(session.scene_error.as_ref()) {
-            ui.colored_label(egui::Color32::LIGHT_RED, "⚠")
+            ui.colored_label(egui::Color32::LIGHT_RED, "error")
                 .on_hover_text(e);
         }
     });
+    if let Some(seconds) = session.scene_loading_for() {
+        ui.horizontal(|ui| {
+            // The loaders report no fraction done, so this shows that work goes on and for
+            // how long, not how much is left.
+            ui.add(egui::Spinner::new());
+            ui.label(format!(
+                "loading {} ({seconds:.1} s)",
+                session.files.scene.display()
+            ));
+        });
+    }
     show_controls(ui, session, state);
     let available = ui.available_size();
     let ppp = ui.ctx().pixels_per_point();

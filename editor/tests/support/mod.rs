@@ -81,7 +81,12 @@ pub fn harness(session: Session, setup: egui_wgpu::WgpuSetup) -> Harness<'static
         .with_accessibility_check(false)
         .wgpu_setup(setup)
         .build_eframe(|_cc| EditorApp::new(session, None, None));
-    steps(&mut harness, 3);
+    // The scene loads on a thread of its own; the first frame follows it.
+    assert!(
+        until(&mut harness, |a| a.session.frames > 0),
+        "the editor renders a first frame"
+    );
+    steps(&mut harness, 2);
     harness
 }
 
