@@ -135,6 +135,37 @@ impl EditorApp {
         }
     }
 
+    /// Render the split view's other graph from the same view, and how it differs.
+    fn follow_comparison(&mut self, ctx: &egui::Context) {
+        let state = &mut self.panels.viewport;
+        let Some(comparison) = &mut state.comparison else {
+            state.other_frame = None;
+            state.heatmap = None;
+            return;
+        };
+        comparison.follow(&mut self.session);
+        let Some(view) = self.session.frame_view() else { return };
+        let Some(other) = comparison.render(&mut self.session, &view) else { return };
+        let (w, h) = (view.viewport.x, view.viewport.y);
+        let image = egui::ColorImage::from_rgba_unmultiplied([w as usize, h as usize], &other);
+        match &mut state.other_frame {
+            Some(t) => t.set(image, egui::TextureOptions::NEAREST),
+            None => state.other_frame = Some(ctx.load_texture("split view", image, egui::TextureOptions::NEAREST)),
+        }
+        let shown = self.session.live.executor().and_then(|e| {
+            let output = self.session.compiled.as_ref()?.desc.as_ref()?.output.value.clone();
+            kiln_render::readback::read_texture(&self.session.live.gpu, e.texture(&output)?).ok()
+        });
+        state.difference = shown.and_then(|s| crate::compare::Difference::of(w, h, &s.bytes, &other));
+        if let Some(d) = &state.difference {
+            let heat = d.heatmap(16);
+            match &mut state.heatmap {
+                Some(t) => t.set(heat, egui::TextureOptions::NEAREST),
+                None => state.heatmap = Some(ctx.load_texture("difference", heat, egui::TextureOptions::NEAREST)),
+            }
+        }
+    }
+
     fn dialogs(&mut self, ctx: &egui::Context) {
         if self.session.recovery_offer.is_some() {
             egui::Window::new("Recover unsaved edits?")
@@ -290,6 +321,7 @@ impl eframe::App for EditorApp {
         let now = self.started.elapsed().as_secs_f64();
         self.session.step(now, self.last_frame_ms);
         self.show_frame(frame);
+        self.follow_comparison(&ctx);
         self.panels.drawn.clear();
         egui::Panel::top("menu").show(ui, |ui| {
             ui.horizontal(|ui| {

@@ -4,6 +4,7 @@
 pub mod app;
 pub mod args;
 pub mod camera;
+pub mod compare;
 pub mod compiled;
 pub mod display;
 pub mod dock;

@@ -148,6 +148,22 @@ impl Live {
             .map_err(|e| e.to_string())
     }
 
+    /// An executor of another plan on this scene and device (the split view's).
+    pub fn make_executor(&self, plan: Plan, shaders: GenericShaders, previous: Option<Executor>) -> Result<Executor, String> {
+        let inputs = ExecutorInputs {
+            scene: self.gpu_scene.as_ref(),
+            shaders,
+        };
+        Executor::new(&self.gpu, plan, &self.registry, &inputs, previous).map_err(|e| e.to_string())
+    }
+
+    /// Render a frame of another executor on this scene.
+    pub fn render_with(&self, executor: &mut Executor, view: &FrameView) -> Result<FrameTimes, String> {
+        executor
+            .render(&self.gpu, self.gpu_scene.as_ref(), view)
+            .map_err(|e| e.to_string())
+    }
+
     /// Copy `resource` right after the pass that writes it, every frame, so the viewport
     /// can show it whatever shares its memory later in the frame. The plan must have been
     /// compiled with it in `CompileOptions::capture`.

@@ -22,6 +22,11 @@ pub struct ViewportState {
     /// The rectangle the frame was drawn in last, in points.
     pub rect: Option<egui::Rect>,
     pub message: Option<String>,
+    /// The split view's other graph, when one is chosen.
+    pub comparison: Option<crate::compare::Comparison>,
+    pub difference: Option<crate::compare::Difference>,
+    pub other_frame: Option<egui::TextureHandle>,
+    pub heatmap: Option<egui::TextureHandle>,
 }
 
 pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState) {
@@ -70,7 +75,13 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState)
         return;
     };
     let size = state.display.as_ref().map_or((1, 1), |d| d.size);
-    let shown = Vec2::new(size.0 as f32 / ppp, size.1 as f32 / ppp);
+    let mut shown = Vec2::new(size.0 as f32 / ppp, size.1 as f32 / ppp);
+    if state.comparison.is_some() {
+        // Side by side at half size, the heatmap and the figures below.
+        shown *= 0.5;
+        split_view(ui, session, state, id, shown);
+        return;
+    }
     let response = ui.add(egui::Image::new((id, shown)).sense(egui::Sense::click_and_drag()));
     state.rect = Some(response.rect);
     if response.dragged() {
@@ -139,6 +150,30 @@ fn show_controls(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportS
             session.captures = state.shown.iter().cloned().collect();
             state.settings = None;
         }
+        let others: Vec<std::path::PathBuf> = session.others.iter().map(|o| o.path.clone()).collect();
+        if !others.is_empty() {
+            let current = state.comparison.as_ref().map(|c| c.graph.clone());
+            let mut chosen = current.clone();
+            let name = |p: &std::path::Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            egui::ComboBox::from_label("split with")
+                .selected_text(chosen.as_deref().map(name).unwrap_or_else(|| "none".into()))
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut chosen, None, "none");
+                    for o in &others {
+                        ui.selectable_value(&mut chosen, Some(o.clone()), name(o));
+                    }
+                });
+            if chosen != current {
+                state.comparison = chosen.and_then(|p| match crate::compare::Comparison::new(p) {
+                    Ok(c) => Some(c),
+                    Err(e) => {
+                        session.log(crate::log::Level::Error, e);
+                        None
+                    }
+                });
+                state.difference = None;
+            }
+        }
         if let Some(settings) = &mut state.settings {
             ui.add(
                 egui::DragValue::new(&mut settings.exposure_ev)
@@ -164,5 +199,51 @@ fn show_controls(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportS
             );
             ui.checkbox(&mut settings.srgb_encode, "sRGB");
         }
+    });
+}
+
+/// The shown graph and the other one side by side, with where and how much they differ,
+/// and what each costs.
+fn split_view(ui: &mut egui::Ui, session: &Session, state: &ViewportState, shown_id: egui::TextureId, half: Vec2) {
+    let Some(comparison) = &state.comparison else { return };
+    let name = |p: &std::path::Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    ui.horizontal(|ui| {
+        ui.vertical(|ui| {
+            ui.label(name(&session.files.graph));
+            ui.image((shown_id, half));
+        });
+        ui.vertical(|ui| {
+            ui.label(name(&comparison.graph));
+            match &state.other_frame {
+                Some(t) => {
+                    ui.image((t.id(), half));
+                }
+                None => {
+                    ui.label(comparison.error.clone().unwrap_or_else(|| "no frame yet".into()));
+                }
+            }
+        });
+    });
+    ui.horizontal(|ui| {
+        if let Some(h) = &state.heatmap {
+            ui.image((h.id(), half * 0.5));
+        }
+        ui.vertical(|ui| {
+            if let Some(d) = &state.difference {
+                ui.label(format!(
+                    "difference: mean {:.3} steps, max {}, {} pixels over 3 steps (heatmap full scale: 16 steps)",
+                    d.mean_steps, d.max_steps, d.pixels_over_3_steps
+                ));
+            }
+            let mib = |p: Option<&kiln_graph::Plan>| p.map_or(0.0, |p| p.memory.heap_bytes as f64 / (1024.0 * 1024.0));
+            let ms = session.profile.frames.back().map_or(0.0, |f| f.passes.iter().map(|(_, ms)| ms).sum::<f64>());
+            ui.label(format!("{}: {ms:.2} ms GPU, {:.2} MiB transient", name(&session.files.graph), mib(session.live.plan())));
+            ui.label(format!(
+                "{}: {:.2} ms GPU, {:.2} MiB transient",
+                name(&comparison.graph),
+                comparison.times.total_ms(),
+                mib(comparison.executor.as_ref().map(|e| &e.plan))
+            ));
+        });
     });
 }

@@ -1,0 +1,144 @@
+//! The split view: a second open graph run on the same scene, from the same camera, at the
+//! same size, beside the shown one; a heatmap of where their frames differ, and each one's
+//! GPU milliseconds and transient memory.
+
+use crate::compiled::CompiledGraph;
+use kiln_render::{Executor, FrameTimes, FrameView};
+use std::path::PathBuf;
+
+pub struct Comparison {
+    pub graph: PathBuf,
+    pub text: String,
+    pub compiled: Option<CompiledGraph>,
+    pub executor: Option<Executor>,
+    pub error: Option<String>,
+    pub times: FrameTimes,
+    /// The size and features the executor was made for.
+    made_for: Option<((u32, u32), kiln_graph::SceneFeatures)>,
+}
+
+/// How two frames differ, from their RGBA8 bytes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Difference {
+    pub width: u32,
+    pub height: u32,
+    /// Per pixel, the largest channel difference in 8-bit steps.
+    pub steps: Vec<u8>,
+    pub mean_steps: f64,
+    pub max_steps: u8,
+    pub pixels_over_3_steps: usize,
+}
+
+impl Difference {
+    /// `a` and `b` are RGBA8 images of `width` x `height`; alpha is not compared.
+    pub fn of(width: u32, height: u32, a: &[u8], b: &[u8]) -> Option<Difference> {
+        if a.len() != b.len() || a.len() != (width * height * 4) as usize {
+            return None;
+        }
+        let steps: Vec<u8> = a
+            .chunks_exact(4)
+            .zip(b.chunks_exact(4))
+            .map(|(p, q)| (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap_or(0))
+            .collect();
+        let mean_steps = steps.iter().map(|&s| s as f64).sum::<f64>() / steps.len().max(1) as f64;
+        Some(Difference {
+            width,
+            height,
+            max_steps: steps.iter().copied().max().unwrap_or(0),
+            pixels_over_3_steps: steps.iter().filter(|&&s| s > 3).count(),
+            mean_steps,
+            steps,
+        })
+    }
+
+    /// A heatmap: black where equal, through red to yellow at `full_scale` steps or more.
+    pub fn heatmap(&self, full_scale: u8) -> egui::ColorImage {
+        let pixels = self
+            .steps
+            .iter()
+            .map(|&s| {
+                let t = (s as f32 / full_scale.max(1) as f32).min(1.0);
+                let red = (t * 2.0).min(1.0);
+                let green = (t * 2.0 - 1.0).max(0.0);
+                egui::Color32::from_rgb((red * 255.0) as u8, (green * 255.0) as u8, 0)
+            })
+            .collect();
+        egui::ColorImage::new([self.width as usize, self.height as usize], pixels)
+    }
+}
+
+impl Comparison {
+    pub fn new(graph: PathBuf) -> Result<Comparison, String> {
+        let text = std::fs::read_to_string(&graph).map_err(|e| format!("{}: {e}", graph.display()))?;
+        Ok(Comparison {
+            graph,
+            text,
+            compiled: None,
+            executor: None,
+            error: None,
+            times: FrameTimes::default(),
+            made_for: None,
+        })
+    }
+
+    /// Compile and make the executor when the size or the scene's features changed.
+    pub fn follow(&mut self, session: &mut crate::session::Session) {
+        let size = session.live.plan().map_or(session.size, |p| (p.width, p.height));
+        let features = session.features();
+        if self.made_for == Some((size, features)) {
+            return;
+        }
+        self.made_for = Some((size, features));
+        let compiled = CompiledGraph::compile(&self.graph, &self.text, features, size, &[], &mut session.library);
+        self.error = compiled.errors().next().map(|d| compiled.describe(d));
+        self.executor = match &compiled.plan {
+            Some(plan) => match session.live.make_executor(plan.clone(), compiled.shaders.clone(), self.executor.take()) {
+                Ok(e) => Some(e),
+                Err(e) => {
+                    self.error = Some(e);
+                    None
+                }
+            },
+            None => None,
+        };
+        self.compiled = Some(compiled);
+    }
+
+    /// Render this graph's frame from `view` and read it back, with the shown frame's
+    /// bytes to compare against.
+    pub fn render(&mut self, session: &mut crate::session::Session, view: &FrameView) -> Option<Vec<u8>> {
+        let executor = self.executor.as_mut()?;
+        match session.live.render_with(executor, view) {
+            Ok(t) => self.times = t,
+            Err(e) => {
+                self.error = Some(e);
+                return None;
+            }
+        }
+        let output = self.compiled.as_ref()?.desc.as_ref()?.output.value.clone();
+        let texture = self.executor.as_ref()?.texture(&output)?;
+        kiln_render::readback::read_texture(&session.live.gpu, texture).ok().map(|t| t.bytes)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_difference_counts_steps_per_pixel_and_ignores_alpha() {
+        let a = [10u8, 20, 30, 255, 0, 0, 0, 255];
+        let mut b = a;
+        assert_eq!(Difference::of(2, 1, &a, &b).unwrap().max_steps, 0);
+        b[1] = 25; // 5 steps of green in the first pixel
+        b[7] = 0; // alpha only in the second
+        let d = Difference::of(2, 1, &a, &b).unwrap();
+        assert_eq!(d.steps, vec![5, 0]);
+        assert_eq!((d.max_steps, d.pixels_over_3_steps), (5, 1));
+        assert!((d.mean_steps - 2.5).abs() < 1e-12);
+        assert!(Difference::of(3, 1, &a, &b).is_none(), "sizes must match");
+        let heat = d.heatmap(10);
+        assert_eq!(heat.pixels[1], egui::Color32::from_rgb(0, 0, 0));
+        assert_eq!(heat.pixels[0], egui::Color32::from_rgb(255, 0, 0));
+    }
+}
