@@ -144,24 +144,43 @@ impl EditorApp {
             return;
         };
         comparison.follow(&mut self.session);
-        let Some(view) = self.session.frame_view() else { return };
-        let Some(other) = comparison.render(&mut self.session, &view) else { return };
+        let Some(view) = self.session.frame_view() else {
+            return;
+        };
+        let Some(other) = comparison.render(&mut self.session, &view) else {
+            return;
+        };
         let (w, h) = (view.viewport.x, view.viewport.y);
         let image = egui::ColorImage::from_rgba_unmultiplied([w as usize, h as usize], &other);
         match &mut state.other_frame {
             Some(t) => t.set(image, egui::TextureOptions::NEAREST),
-            None => state.other_frame = Some(ctx.load_texture("split view", image, egui::TextureOptions::NEAREST)),
+            None => {
+                state.other_frame =
+                    Some(ctx.load_texture("split view", image, egui::TextureOptions::NEAREST))
+            }
         }
         let shown = self.session.live.executor().and_then(|e| {
-            let output = self.session.compiled.as_ref()?.desc.as_ref()?.output.value.clone();
+            let output = self
+                .session
+                .compiled
+                .as_ref()?
+                .desc
+                .as_ref()?
+                .output
+                .value
+                .clone();
             kiln_render::readback::read_texture(&self.session.live.gpu, e.texture(&output)?).ok()
         });
-        state.difference = shown.and_then(|s| crate::compare::Difference::of(w, h, &s.bytes, &other));
+        state.difference =
+            shown.and_then(|s| crate::compare::Difference::of(w, h, &s.bytes, &other));
         if let Some(d) = &state.difference {
             let heat = d.heatmap(16);
             match &mut state.heatmap {
                 Some(t) => t.set(heat, egui::TextureOptions::NEAREST),
-                None => state.heatmap = Some(ctx.load_texture("difference", heat, egui::TextureOptions::NEAREST)),
+                None => {
+                    state.heatmap =
+                        Some(ctx.load_texture("difference", heat, egui::TextureOptions::NEAREST))
+                }
             }
         }
     }

@@ -69,7 +69,8 @@ impl Difference {
 
 impl Comparison {
     pub fn new(graph: PathBuf) -> Result<Comparison, String> {
-        let text = std::fs::read_to_string(&graph).map_err(|e| format!("{}: {e}", graph.display()))?;
+        let text =
+            std::fs::read_to_string(&graph).map_err(|e| format!("{}: {e}", graph.display()))?;
         Ok(Comparison {
             graph,
             text,
@@ -83,16 +84,30 @@ impl Comparison {
 
     /// Compile and make the executor when the size or the scene's features changed.
     pub fn follow(&mut self, session: &mut crate::session::Session) {
-        let size = session.live.plan().map_or(session.size, |p| (p.width, p.height));
+        let size = session
+            .live
+            .plan()
+            .map_or(session.size, |p| (p.width, p.height));
         let features = session.features();
         if self.made_for == Some((size, features)) {
             return;
         }
         self.made_for = Some((size, features));
-        let compiled = CompiledGraph::compile(&self.graph, &self.text, features, size, &[], &mut session.library);
+        let compiled = CompiledGraph::compile(
+            &self.graph,
+            &self.text,
+            features,
+            size,
+            &[],
+            &mut session.library,
+        );
         self.error = compiled.errors().next().map(|d| compiled.describe(d));
         self.executor = match &compiled.plan {
-            Some(plan) => match session.live.make_executor(plan.clone(), compiled.shaders.clone(), self.executor.take()) {
+            Some(plan) => match session.live.make_executor(
+                plan.clone(),
+                compiled.shaders.clone(),
+                self.executor.take(),
+            ) {
                 Ok(e) => Some(e),
                 Err(e) => {
                     self.error = Some(e);
@@ -106,7 +121,11 @@ impl Comparison {
 
     /// Render this graph's frame from `view` and read it back, with the shown frame's
     /// bytes to compare against.
-    pub fn render(&mut self, session: &mut crate::session::Session, view: &FrameView) -> Option<Vec<u8>> {
+    pub fn render(
+        &mut self,
+        session: &mut crate::session::Session,
+        view: &FrameView,
+    ) -> Option<Vec<u8>> {
         let executor = self.executor.as_mut()?;
         match session.live.render_with(executor, view) {
             Ok(t) => self.times = t,
@@ -117,7 +136,9 @@ impl Comparison {
         }
         let output = self.compiled.as_ref()?.desc.as_ref()?.output.value.clone();
         let texture = self.executor.as_ref()?.texture(&output)?;
-        kiln_render::readback::read_texture(&session.live.gpu, texture).ok().map(|t| t.bytes)
+        kiln_render::readback::read_texture(&session.live.gpu, texture)
+            .ok()
+            .map(|t| t.bytes)
     }
 }
 

@@ -149,7 +149,12 @@ impl Live {
     }
 
     /// An executor of another plan on this scene and device (the split view's).
-    pub fn make_executor(&self, plan: Plan, shaders: GenericShaders, previous: Option<Executor>) -> Result<Executor, String> {
+    pub fn make_executor(
+        &self,
+        plan: Plan,
+        shaders: GenericShaders,
+        previous: Option<Executor>,
+    ) -> Result<Executor, String> {
         let inputs = ExecutorInputs {
             scene: self.gpu_scene.as_ref(),
             shaders,
@@ -158,7 +163,11 @@ impl Live {
     }
 
     /// Render a frame of another executor on this scene.
-    pub fn render_with(&self, executor: &mut Executor, view: &FrameView) -> Result<FrameTimes, String> {
+    pub fn render_with(
+        &self,
+        executor: &mut Executor,
+        view: &FrameView,
+    ) -> Result<FrameTimes, String> {
         executor
             .render(&self.gpu, self.gpu_scene.as_ref(), view)
             .map_err(|e| e.to_string())

@@ -669,21 +669,58 @@ fn a_panel_that_panics_is_reported_and_the_edits_are_autosaved_first() {
 fn the_split_view_shows_two_graphs_and_where_they_differ() {
     let dir = scratch("split");
     let mut h = editor(&dir.join("graphs/forward_plus.graph.ron"), &courtyard());
-    std::fs::copy(dir.join("graphs/forward_plus.graph.ron"), dir.join("graphs/same.graph.ron")).unwrap();
-    h.state_mut().session.open_also(&dir.join("graphs/forward_plus_no_ao.graph.ron")).unwrap();
-    h.state_mut().session.open_also(&dir.join("graphs/same.graph.ron")).unwrap();
+    std::fs::copy(
+        dir.join("graphs/forward_plus.graph.ron"),
+        dir.join("graphs/same.graph.ron"),
+    )
+    .unwrap();
+    h.state_mut()
+        .session
+        .open_also(&dir.join("graphs/forward_plus_no_ao.graph.ron"))
+        .unwrap();
+    h.state_mut()
+        .session
+        .open_also(&dir.join("graphs/same.graph.ron"))
+        .unwrap();
     // The same graph on the same scene and camera: no difference at all.
-    h.state_mut().panels.viewport.comparison = Some(kiln_editor::compare::Comparison::new(dir.join("graphs/same.graph.ron")).unwrap());
+    h.state_mut().panels.viewport.comparison =
+        Some(kiln_editor::compare::Comparison::new(dir.join("graphs/same.graph.ron")).unwrap());
     steps(&mut h, 3);
-    let d = h.state().panels.viewport.difference.clone().expect("a difference is measured");
-    assert_eq!((d.max_steps, d.pixels_over_3_steps), (0, 0), "a graph against itself");
+    let d = h
+        .state()
+        .panels
+        .viewport
+        .difference
+        .clone()
+        .expect("a difference is measured");
+    assert_eq!(
+        (d.max_steps, d.pixels_over_3_steps),
+        (0, 0),
+        "a graph against itself"
+    );
     // Without AO, the contact shadows go: the heatmap finds them.
-    h.state_mut().panels.viewport.comparison = Some(kiln_editor::compare::Comparison::new(dir.join("graphs/forward_plus_no_ao.graph.ron")).unwrap());
+    h.state_mut().panels.viewport.comparison = Some(
+        kiln_editor::compare::Comparison::new(dir.join("graphs/forward_plus_no_ao.graph.ron"))
+            .unwrap(),
+    );
     steps(&mut h, 3);
     let app = h.state();
-    let d = app.panels.viewport.difference.clone().expect("a difference is measured");
-    assert!(d.max_steps > 3 && d.pixels_over_3_steps > 100, "AO's difference is seen: {} max, {} pixels", d.max_steps, d.pixels_over_3_steps);
+    let d = app
+        .panels
+        .viewport
+        .difference
+        .clone()
+        .expect("a difference is measured");
+    assert!(
+        d.max_steps > 3 && d.pixels_over_3_steps > 100,
+        "AO's difference is seen: {} max, {} pixels",
+        d.max_steps,
+        d.pixels_over_3_steps
+    );
     let c = app.panels.viewport.comparison.as_ref().unwrap();
-    assert!(c.times.passes.len() < app.session.live.plan().unwrap().passes.len(), "each graph's own times");
+    assert!(
+        c.times.passes.len() < app.session.live.plan().unwrap().passes.len(),
+        "each graph's own times"
+    );
     assert!(app.panels.viewport.heatmap.is_some() && app.panels.viewport.other_frame.is_some());
 }

@@ -30,7 +30,7 @@ pub struct ViewportState {
 }
 
 pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState) {
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.selectable_value(&mut session.camera.mode, CameraMode::Orbit, "Orbit");
         ui.selectable_value(&mut session.camera.mode, CameraMode::Fly, "Fly");
         if ui.button("Scene camera").clicked() {
@@ -47,7 +47,7 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState)
         }
     });
     if let Some(seconds) = session.scene_loading_for() {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             // The loaders report no fraction done, so this shows that work goes on and for
             // how long, not how much is left.
             ui.add(egui::Spinner::new());
@@ -77,8 +77,9 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState)
     let size = state.display.as_ref().map_or((1, 1), |d| d.size);
     let mut shown = Vec2::new(size.0 as f32 / ppp, size.1 as f32 / ppp);
     if state.comparison.is_some() {
-        // Side by side at half size, the heatmap and the figures below.
-        shown *= 0.5;
+        // Side by side, each as wide as half the panel, the heatmap and figures below.
+        let half_width = ((ui.available_width() - 12.0) * 0.5).max(16.0);
+        shown = Vec2::new(half_width, half_width * shown.y / shown.x.max(1.0));
         split_view(ui, session, state, id, shown);
         return;
     }
@@ -135,7 +136,7 @@ fn show_controls(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportS
                 .collect()
         })
         .unwrap_or_default();
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         let before = state.shown.clone();
         egui::ComboBox::from_label("shown")
             .selected_text(state.shown.clone().unwrap_or_else(|| "output".into()))
@@ -150,11 +151,16 @@ fn show_controls(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportS
             session.captures = state.shown.iter().cloned().collect();
             state.settings = None;
         }
-        let others: Vec<std::path::PathBuf> = session.others.iter().map(|o| o.path.clone()).collect();
+        let others: Vec<std::path::PathBuf> =
+            session.others.iter().map(|o| o.path.clone()).collect();
         if !others.is_empty() {
             let current = state.comparison.as_ref().map(|c| c.graph.clone());
             let mut chosen = current.clone();
-            let name = |p: &std::path::Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let name = |p: &std::path::Path| {
+                p.file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            };
             egui::ComboBox::from_label("split with")
                 .selected_text(chosen.as_deref().map(name).unwrap_or_else(|| "none".into()))
                 .show_ui(ui, |ui| {
@@ -204,10 +210,22 @@ fn show_controls(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportS
 
 /// The shown graph and the other one side by side, with where and how much they differ,
 /// and what each costs.
-fn split_view(ui: &mut egui::Ui, session: &Session, state: &ViewportState, shown_id: egui::TextureId, half: Vec2) {
-    let Some(comparison) = &state.comparison else { return };
-    let name = |p: &std::path::Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    ui.horizontal(|ui| {
+fn split_view(
+    ui: &mut egui::Ui,
+    session: &Session,
+    state: &ViewportState,
+    shown_id: egui::TextureId,
+    half: Vec2,
+) {
+    let Some(comparison) = &state.comparison else {
+        return;
+    };
+    let name = |p: &std::path::Path| {
+        p.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    };
+    ui.horizontal_wrapped(|ui| {
         ui.vertical(|ui| {
             ui.label(name(&session.files.graph));
             ui.image((shown_id, half));
@@ -219,12 +237,17 @@ fn split_view(ui: &mut egui::Ui, session: &Session, state: &ViewportState, shown
                     ui.image((t.id(), half));
                 }
                 None => {
-                    ui.label(comparison.error.clone().unwrap_or_else(|| "no frame yet".into()));
+                    ui.label(
+                        comparison
+                            .error
+                            .clone()
+                            .unwrap_or_else(|| "no frame yet".into()),
+                    );
                 }
             }
         });
     });
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         if let Some(h) = &state.heatmap {
             ui.image((h.id(), half * 0.5));
         }
