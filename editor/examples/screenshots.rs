@@ -41,7 +41,7 @@ fn main() {
         h.step();
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    let mut shoot = |h: &mut Harness<'static, EditorApp>, name: &str| {
+    let shoot = |h: &mut Harness<'static, EditorApp>, name: &str| {
         steps(h, 3);
         let image = h.render().expect("the harness renders");
         let path = out.join(format!("{name}.png"));
