@@ -188,7 +188,15 @@ fn ui_frame(c: &mut Criterion) {
             &workspace().join(format!("graphs/{name}.graph.ron")),
             &scene,
         );
-        group.bench_function(name, |b| b.iter(|| h.step()));
+        // With the viewport's frame (rendered on the adapter, lavapipe here) ...
+        group.bench_function(format!("{name}_with_frame"), |b| b.iter(|| h.step()));
+        // ... and the UI alone: every panel laid out, the frame paused ...
+        h.state_mut().session.paused = true;
+        group.bench_function(format!("{name}_ui_only"), |b| b.iter(|| h.step()));
+        // ... and also tessellated and drawn by egui-wgpu (kittest reads the image back
+        // too, so this is an upper bound of what a window pays).
+        h.set_render_every_step(true);
+        group.bench_function(format!("{name}_ui_drawn"), |b| b.iter(|| h.step()));
     }
     let synthetic = kiln_graph::synthetic::synth_graph(&kiln_graph::synthetic::SynthOptions {
         passes: 200,
@@ -209,6 +217,8 @@ fn ui_frame(c: &mut Criterion) {
     assert_eq!(passes, 200, "the canvas shows the 200-pass graph");
     h.state_mut().session.paused = true;
     group.bench_function("canvas_200_passes_ui_only", |b| b.iter(|| h.step()));
+    h.set_render_every_step(true);
+    group.bench_function("canvas_200_passes_ui_drawn", |b| b.iter(|| h.step()));
     group.finish();
 }
 

@@ -4,10 +4,10 @@
 
 use kiln_graph::desc::{ParamLiteral, ParamType};
 use kiln_graph::source::FileId;
+use kiln_graph::syntax::ValueKind;
 use kiln_graph::syntax::literal::float_literal;
 use kiln_graph::syntax::parse;
 use kiln_graph::syntax::{self as rewrite, Step};
-use kiln_graph::syntax::{Value, ValueKind};
 
 /// Which list of a pass an access goes in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,31 +25,22 @@ impl Direction {
     }
 }
 
-fn field<'v>(value: &'v Value, name: &str) -> Option<&'v Value> {
-    match &value.kind {
-        ValueKind::Struct { fields, .. } => fields
-            .iter()
-            .find(|f| f.name.value == name)
-            .map(|f| &f.value),
-        _ => None,
-    }
-}
-
 /// The index of the pass named `pass` in this file's `passes` list. A pass a base graph
 /// declares is not in this file and cannot be edited here.
 pub fn pass_index(text: &str, pass: &str) -> Result<usize, String> {
     let root = parse(text, FileId(0)).map_err(|d| d.message)?;
-    let Some(Value {
-        kind: ValueKind::List(passes),
-        ..
-    }) = field(&root, "passes")
+    let Some(passes) = root
+        .field("passes")
+        .filter(|p| matches!(p.kind, ValueKind::List(_)))
     else {
         return Err("the graph has no `passes` list".into());
     };
     passes
+        .list_items()
         .iter()
         .position(|p| {
-            field(p, "name").is_some_and(|n| matches!(&n.kind, ValueKind::Str(s) if s == pass))
+            p.field("name")
+                .is_some_and(|n| matches!(&n.kind, ValueKind::Str(s) if s == pass))
         })
         .ok_or_else(|| {
             format!("pass `{pass}` is not declared in this file (a base graph may declare it)")
@@ -103,9 +94,9 @@ pub fn set_param(
     let value = param_text(value)?;
     let mut path = pass_path(text, pass)?;
     let root = parse(text, FileId(0)).map_err(|d| d.message)?;
-    let has_params = matches!(&path[1], Step::Index(i) if field(&root, "passes")
-        .and_then(|p| match &p.kind { ValueKind::List(l) => l.get(*i), _ => None })
-        .and_then(|p| field(p, "params"))
+    let has_params = matches!(&path[1], Step::Index(i) if root.field("passes")
+        .and_then(|p| p.list_items().get(*i))
+        .and_then(|p| p.field("params"))
         .is_some());
     if has_params {
         path.push(Step::Field("params".into()));
@@ -154,7 +145,7 @@ pub fn add_pass(text: &str, new: &NewPass) -> Result<String, String> {
     let body: String = fields.iter().map(|f| format!("    {f},\n")).collect();
     let pass = format!("Pass(\n{body})");
     let root = parse(text, FileId(0)).map_err(|d| d.message)?;
-    let count = match field(&root, "passes").map(|p| &p.kind) {
+    let count = match root.field("passes").map(|p| &p.kind) {
         Some(ValueKind::List(l)) => l.len(),
         _ => return Err("the graph has no `passes` list".into()),
     };
@@ -173,11 +164,8 @@ pub fn connect(
     let mut path = pass_path(text, pass)?;
     let root = parse(text, FileId(0)).map_err(|d| d.message)?;
     let index = pass_index(text, pass)?;
-    let list = field(&root, "passes").and_then(|p| match &p.kind {
-        ValueKind::List(l) => l.get(index),
-        _ => None,
-    });
-    let has_list = list.and_then(|p| field(p, direction.field())).is_some();
+    let list = root.field("passes").and_then(|p| p.list_items().get(index));
+    let has_list = list.and_then(|p| p.field(direction.field())).is_some();
     path.push(Step::Field(direction.field().into()));
     if has_list {
         path.push(Step::Key(resource.into()));

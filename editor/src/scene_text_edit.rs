@@ -9,25 +9,8 @@ use kiln_graph::syntax::{self as rewrite, Step};
 use kiln_graph::syntax::{Value, ValueKind};
 use kiln_scene::Scene;
 
-fn field<'v>(value: &'v Value, name: &str) -> Option<&'v Value> {
-    match &value.kind {
-        ValueKind::Struct { fields, .. } => fields
-            .iter()
-            .find(|f| f.name.value == name)
-            .map(|f| &f.value),
-        _ => None,
-    }
-}
-
-fn list(value: Option<&Value>) -> &[Value] {
-    match value.map(|v| &v.kind) {
-        Some(ValueKind::List(items)) => items,
-        _ => &[],
-    }
-}
-
 fn name_of(value: &Value) -> Option<&str> {
-    match field(value, "name").map(|n| &n.kind) {
+    match value.field("name").map(|n| &n.kind) {
         Some(ValueKind::Str(s)) => Some(s),
         _ => None,
     }
@@ -44,7 +27,7 @@ pub fn entity_paths(text: &str, scene: &Scene) -> Vec<Option<Vec<Step>>> {
     };
     let mut cursor = 0;
     walk(
-        list(field(&root, "entities")),
+        root.field("entities").map_or(&[][..], Value::list_items),
         vec![Step::Field("entities".into())],
         None,
         scene,
@@ -76,7 +59,7 @@ fn walk(
         let mut children = path;
         children.push(Step::Field("children".into()));
         walk(
-            list(field(e, "children")),
+            e.field("children").map_or(&[][..], Value::list_items),
             children,
             Some(found),
             scene,
@@ -177,7 +160,10 @@ pub fn delete_entity(text: &str, entity: &[Step]) -> Result<String, String> {
 /// Add an entity at the end of the scene's top-level `entities`.
 pub fn add_entity(text: &str, entity_text: &str) -> Result<String, String> {
     let root = parse(text, FileId(0)).map_err(|d| d.message)?;
-    let count = list(field(&root, "entities")).len();
+    let count = root
+        .field("entities")
+        .map_or(&[][..], Value::list_items)
+        .len();
     rewrite::insert(text, &[Step::Field("entities".into())], count, entity_text)
         .map_err(|e| e.to_string())
 }

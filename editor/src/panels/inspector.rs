@@ -181,21 +181,15 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
         }
     });
     ui.separator();
-    ui.label("reads:");
-    for a in &desc.reads {
-        ui.label(format!(
-            "  {} ({})",
-            a.resource.value,
-            a.access.value.name()
-        ));
-    }
-    ui.label("writes:");
-    for a in &desc.writes {
-        ui.label(format!(
-            "  {} ({})",
-            a.resource.value,
-            a.access.value.name()
-        ));
+    for (title, accesses) in [("reads:", &desc.reads), ("writes:", &desc.writes)] {
+        ui.label(title);
+        for a in accesses {
+            ui.label(format!(
+                "  {} ({})",
+                a.resource.value,
+                a.access.value.name()
+            ));
+        }
     }
     if let Some((name, value, discrete)) = edit {
         let pass = pass.to_string();

@@ -110,6 +110,26 @@ impl Value {
         }
     }
 
+    /// The value of a struct's field, for callers that walk a file's tree (the editor
+    /// finds a pass or an entity to rewrite).
+    pub fn field(&self, name: &str) -> Option<&Value> {
+        match &self.kind {
+            ValueKind::Struct { fields, .. } => fields
+                .iter()
+                .find(|f| f.name.value == name)
+                .map(|f| &f.value),
+            _ => None,
+        }
+    }
+
+    /// The items of a list; none for any other value.
+    pub fn list_items(&self) -> &[Value] {
+        match &self.kind {
+            ValueKind::List(items) => items,
+            _ => &[],
+        }
+    }
+
     pub fn as_f64(&self) -> Option<f64> {
         match self.kind {
             ValueKind::Int(i) => Some(i as f64),
