@@ -724,3 +724,21 @@ fn the_split_view_shows_two_graphs_and_where_they_differ() {
     );
     assert!(app.panels.viewport.heatmap.is_some() && app.panels.viewport.other_frame.is_some());
 }
+
+#[test]
+fn the_inspector_takes_a_written_parameter_out_of_the_file() {
+    let dir = scratch("reset");
+    let mut h = editor(&dir.join("graphs/minimal.graph.ron"), &courtyard());
+    h.state_mut().session.selection = Selection::Pass("shadows".into());
+    steps(&mut h, 2);
+    // cascades, split_lambda and max_distance are written: each has its button.
+    let buttons = h.get_all_by_label("default").count();
+    assert_eq!(buttons, 3);
+    h.get_all_by_label("default").next().unwrap().click();
+    steps(&mut h, 2);
+    let text = &h.state().session.doc.graph;
+    assert!(
+        text.contains("params: {\"split_lambda\": 0.75, \"max_distance\": 60.0}"),
+        "{text}"
+    );
+}

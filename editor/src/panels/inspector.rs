@@ -80,7 +80,8 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
     }
     ui.separator();
     let mut edit: Option<(String, ParamLiteral, bool)> = None;
-    egui::Grid::new("params").num_columns(2).show(ui, |ui| {
+    let mut reset: Option<String> = None;
+    egui::Grid::new("params").num_columns(3).show(ui, |ui| {
         for name in &names {
             let current = written
                 .iter()
@@ -177,6 +178,15 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
             if let Some((value, discrete)) = changed {
                 edit = Some((name.clone(), value, discrete));
             }
+            // A value the file writes can be taken out, so the pass takes its default.
+            if written.iter().any(|(n, _)| n == name)
+                && ui
+                    .small_button("default")
+                    .on_hover_text("remove it from the file")
+                    .clicked()
+            {
+                reset = Some(name.clone());
+            }
             ui.end_row();
         }
     });
@@ -190,6 +200,10 @@ fn pass_inspector(ui: &mut egui::Ui, session: &mut Session, pass: &str) {
                 a.access.value.name()
             ));
         }
+    }
+    if let Some(name) = reset {
+        let pass = pass.to_string();
+        session.edit_graph(|t| graph_edit::reset_param(t, &pass, &name));
     }
     if let Some((name, value, discrete)) = edit {
         let pass = pass.to_string();

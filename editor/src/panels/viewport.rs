@@ -19,8 +19,6 @@ pub struct ViewportState {
     /// The value of the texel under the cursor, read back after the frame.
     pub readout: Option<((u32, u32), [f64; 4])>,
     pub hovered_texel: Option<(u32, u32)>,
-    /// The rectangle the frame was drawn in last, in points.
-    pub rect: Option<egui::Rect>,
     pub message: Option<String>,
     /// The split view's other graph, when one is chosen.
     pub comparison: Option<crate::compare::Comparison>,
@@ -84,7 +82,6 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState)
         return;
     }
     let response = ui.add(egui::Image::new((id, shown)).sense(egui::Sense::click_and_drag()));
-    state.rect = Some(response.rect);
     if response.dragged() {
         let d = response.drag_delta();
         session.camera.turn(d.x * 0.01, d.y * 0.01);
