@@ -255,9 +255,10 @@ impl Session {
     /// Replace the document with an edited one, as one step of undo.
     pub fn commit(&mut self, edited: Document) {
         if edited != self.doc {
+            // The state before is the undo point; what follows (the rest of a drag) joins
+            // this step until the next one.
             self.undo.add_undo(&self.doc);
             self.doc = edited;
-            self.undo.add_undo(&self.doc);
         }
     }
 
@@ -312,6 +313,20 @@ impl Session {
     /// Edit an entity: its text, and in place the scene on the GPU when that is the scene
     /// of the text before the edit.
     pub fn edit_entity(&mut self, entity: usize, edit: crate::entity_edit::EntityEdit) {
+        self.edit_entity_with(entity, edit, true);
+    }
+
+    /// The rest of a drag of an entity's value: no undo step of its own.
+    pub fn edit_entity_continuing(&mut self, entity: usize, edit: crate::entity_edit::EntityEdit) {
+        self.edit_entity_with(entity, edit, false);
+    }
+
+    fn edit_entity_with(
+        &mut self,
+        entity: usize,
+        edit: crate::entity_edit::EntityEdit,
+        undo_step: bool,
+    ) {
         let Some(scene) = &self.live.scene else {
             return;
         };
@@ -338,8 +353,18 @@ impl Session {
             .and_then(|l| scene.lights.get(l))
             .is_some_and(|l| matches!(l.kind, kiln_scene::LightKind::Directional { .. }));
         let before = self.doc.scene.clone();
-        if !self.edit_scene_text(|t| edit.on_text(t, &path, is_sun)) {
-            return;
+        if undo_step {
+            if !self.edit_scene_text(|t| edit.on_text(t, &path, is_sun)) {
+                return;
+            }
+        } else {
+            match edit.on_text(before.as_deref().unwrap_or_default(), &path, is_sun) {
+                Ok(text) => self.doc.scene = Some(text),
+                Err(e) => {
+                    self.log(Level::Error, format!("edit refused: {e}"));
+                    return;
+                }
+            }
         }
         if self.scene_loaded.as_ref() == Some(&before) {
             match self.live.edit_scene(|s| edit.on_scene(s, entity)) {

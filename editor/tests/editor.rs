@@ -742,3 +742,48 @@ fn the_inspector_takes_a_written_parameter_out_of_the_file() {
         "{text}"
     );
 }
+
+#[test]
+fn a_drag_of_an_entity_is_one_undo_step() {
+    let dir = scratch("drag");
+    let scene = dir.join("small.scene.ron");
+    std::fs::write(&scene, SMALL_SCENE).unwrap();
+    let mut h = editor(&dir.join("graphs/minimal.graph.ron"), &scene);
+    let cube = h
+        .state()
+        .session
+        .live
+        .scene
+        .as_ref()
+        .unwrap()
+        .entities
+        .iter()
+        .position(|e| e.name == "cube")
+        .unwrap();
+    let s = &mut h.state_mut().session;
+    s.edit_entity(
+        cube,
+        EntityEdit::Translation(glam::Vec3::new(0.1, 0.5, 0.0)),
+    );
+    s.edit_entity_continuing(
+        cube,
+        EntityEdit::Translation(glam::Vec3::new(0.2, 0.5, 0.0)),
+    );
+    s.edit_entity_continuing(
+        cube,
+        EntityEdit::Translation(glam::Vec3::new(0.3, 0.5, 0.0)),
+    );
+    assert!(
+        s.doc
+            .scene
+            .as_ref()
+            .unwrap()
+            .contains("translation: (0.3, 0.5, 0.0)")
+    );
+    s.undo();
+    assert_eq!(
+        s.doc.scene.as_deref(),
+        Some(SMALL_SCENE),
+        "one undo takes the whole drag back"
+    );
+}

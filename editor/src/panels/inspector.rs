@@ -266,25 +266,25 @@ fn entity_inspector(ui: &mut egui::Ui, session: &mut Session, entity: usize) {
     ui.add_enabled_ui(editable, |ui| {
         egui::Grid::new("transform").num_columns(2).show(ui, |ui| {
             ui.label("translation");
-            if vector(ui, &mut t, 0.05) {
-                edit = Some(EntityEdit::Translation(t.into()));
+            if let Some(step) = vector(ui, &mut t, 0.05) {
+                edit = Some((EntityEdit::Translation(t.into()), step));
             }
             ui.end_row();
             ui.label("rotation (yaw, pitch, roll °)");
-            if vector(ui, &mut r, 0.5) {
-                edit = Some(EntityEdit::Rotation(r));
+            if let Some(step) = vector(ui, &mut r, 0.5) {
+                edit = Some((EntityEdit::Rotation(r), step));
             }
             ui.end_row();
             ui.label("scale");
-            if vector(ui, &mut s, 0.01) {
-                edit = Some(EntityEdit::Scale(s.into()));
+            if let Some(step) = vector(ui, &mut s, 0.01) {
+                edit = Some((EntityEdit::Scale(s.into()), step));
             }
             ui.end_row();
             if let Some(light) = &light {
                 ui.label("light colour");
                 let mut c = light.color.to_array();
                 if ui.color_edit_button_rgb(&mut c).changed() {
-                    edit = Some(EntityEdit::LightColor(c.into()));
+                    edit = Some((EntityEdit::LightColor(c.into()), true));
                 }
                 ui.end_row();
                 ui.label(
@@ -296,30 +296,40 @@ fn entity_inspector(ui: &mut egui::Ui, session: &mut Session, entity: usize) {
                 );
                 let mut v = light.intensity;
                 let speed = (v * 0.01).max(0.01);
-                if ui
-                    .add(
-                        egui::DragValue::new(&mut v)
-                            .speed(speed)
-                            .range(0.0..=f32::MAX),
-                    )
-                    .changed()
-                {
-                    edit = Some(EntityEdit::LightIntensity(v));
+                let r = ui.add(
+                    egui::DragValue::new(&mut v)
+                        .speed(speed)
+                        .range(0.0..=f32::MAX),
+                );
+                if r.changed() {
+                    edit = Some((
+                        EntityEdit::LightIntensity(v),
+                        r.drag_started() || !r.dragged(),
+                    ));
                 }
                 ui.end_row();
             }
         });
     });
-    if let Some(edit) = edit {
-        session.edit_entity(entity, edit);
+    if let Some((edit, undo_step)) = edit {
+        if undo_step {
+            session.edit_entity(entity, edit);
+        } else {
+            session.edit_entity_continuing(entity, edit);
+        }
     }
 }
 
-fn vector(ui: &mut egui::Ui, v: &mut [f32; 3], speed: f64) -> bool {
-    let mut changed = false;
+/// Three drag values; when one changed, whether the change starts an undo step (a click
+/// or typed value, or the first change of a drag) or continues a drag.
+fn vector(ui: &mut egui::Ui, v: &mut [f32; 3], speed: f64) -> Option<bool> {
+    let mut changed = None;
     ui.horizontal(|ui| {
         for x in v.iter_mut() {
-            changed |= ui.add(egui::DragValue::new(x).speed(speed)).changed();
+            let r = ui.add(egui::DragValue::new(x).speed(speed));
+            if r.changed() {
+                changed = Some(r.drag_started() || !r.dragged());
+            }
         }
     });
     changed
