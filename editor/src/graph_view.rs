@@ -12,6 +12,10 @@ use std::collections::BTreeMap;
 pub struct Pin {
     pub resource: String,
     pub access: Access,
+    /// Byte range of the access in the graph text (`"name": Access`), for diagnostics.
+    span: (u32, u32),
+    /// A diagnostic is about this access.
+    pub error: bool,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -38,6 +42,8 @@ pub struct Wire {
     /// Node and input pin index of the reader.
     pub to: (usize, usize),
     pub resource: String,
+    /// A diagnostic is about the reader's or the writer's access.
+    pub error: bool,
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -80,6 +86,8 @@ impl GraphView {
                         .map(|a| Pin {
                             resource: a.resource.value.clone(),
                             access: a.access.value,
+                            span: (a.resource.span.start, a.access.span.end.max(a.resource.span.end)),
+                            error: false,
                         })
                         .collect()
                 };
@@ -100,6 +108,14 @@ impl GraphView {
             let Some(span) = d.span else { continue };
             if span.file != desc.file {
                 continue;
+            }
+            let inside = |r: (u32, u32)| r.0 <= span.start && span.end <= r.1;
+            for pin in nodes
+                .iter_mut()
+                .flat_map(|n| n.inputs.iter_mut().chain(n.outputs.iter_mut()))
+                .filter(|p| inside(p.span))
+            {
+                pin.error |= d.is_error();
             }
             if let Some(node) = nodes
                 .iter_mut()
@@ -127,6 +143,7 @@ impl GraphView {
                         from,
                         to: (to, pin),
                         resource: input.resource.clone(),
+                        error: input.error || nodes[from.0].outputs[from.1].error,
                     }),
                     None if !imported.contains(&input.resource.as_str()) => {
                         dangling.push((to, pin))

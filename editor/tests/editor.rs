@@ -787,3 +787,21 @@ fn a_drag_of_an_entity_is_one_undo_step() {
         "one undo takes the whole drag back"
     );
 }
+
+#[test]
+fn a_diagnostic_about_an_access_marks_its_wire() {
+    let dir = scratch("wire");
+    let mut h = editor(&dir.join("graphs/minimal.graph.ron"), &courtyard());
+    let s = &mut h.state_mut().session;
+    let mut doc = s.doc.clone();
+    assert!(doc.graph.contains("reads: {\"hdr\": Sampled}"));
+    doc.graph = doc.graph.replace("reads: {\"hdr\": Sampled}", "reads: {\"hdr\": Sampled(Uint)}");
+    s.commit(doc);
+    steps(&mut h, 1);
+    let app = h.state();
+    let compiled = app.session.compiled.as_ref().unwrap();
+    assert!(compiled.errors().next().is_some(), "a float texture read as Uint is an error");
+    let view = GraphView::of(compiled.desc.as_ref().unwrap(), compiled);
+    let marked: Vec<&str> = view.wires.iter().filter(|w| w.error).map(|w| w.resource.as_str()).collect();
+    assert_eq!(marked, vec!["hdr"], "only the wire the error is about");
+}
