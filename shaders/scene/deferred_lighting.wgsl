@@ -38,6 +38,10 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let h = view.world_from_clip * vec4<f32>(ndc, depth, 1.0);
 
     let albedo = textureLoad(albedo_texture, pixel, 0);
+    // Unlit surfaces (alpha 0) show the emission the G-buffer pass wrote.
+    if albedo.a == 0.0 {
+        discard;
+    }
     let m = textureLoad(material_texture, pixel, 0);
     let view_normal = from_octahedral(textureLoad(normal_texture, pixel, 0).xy);
     // The view matrix is a rotation and a translation: its transpose takes view-space

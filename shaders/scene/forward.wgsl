@@ -3,7 +3,7 @@
 // them, plus the material's emission.
 
 #import scene::frame::{view, VertexIn}
-#import scene::material::{material, material_sampler}
+#import scene::material::{material, material_sampler, is_unlit}
 #import scene::surface::{SurfaceVarying, surface_varying, surface_at}
 #import scene::lighting::{ShadingPoint, exposed_radiance, ao_texture, shadows}
 
@@ -14,6 +14,10 @@ fn vs_main(v: VertexIn) -> SurfaceVarying {
 
 fn shade(in: SurfaceVarying, front: bool) -> vec4<f32> {
     let s = surface_at(in, front);
+    // KHR_materials_unlit: the base color is shown as is, display-referred like emission.
+    if is_unlit() {
+        return s.base;
+    }
     var p: ShadingPoint;
     p.pixel = in.clip.xy;
     p.world = in.world;

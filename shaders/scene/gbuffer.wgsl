@@ -4,12 +4,13 @@
 // @invariant and computed by the shared clip_position(), as in every scene pass.
 
 #import scene::frame::{view, VertexIn}
-#import scene::material::material
+#import scene::material::{material, is_unlit}
 #import scene::surface::{SurfaceVarying, surface_varying, surface_at}
 #import scene::octahedral::octahedral
 
 struct GBufferOut {
-    // rgb: base color (stored as sRGB); a: unused.
+    // rgb: base color (stored as sRGB); a: 1 for lit surfaces, 0 for unlit ones, which
+    // deferred lighting leaves as the emission target holds them.
     @location(0) albedo: vec4<f32>,
     // rg: the shading normal in view space, octahedrally encoded, as the prepass writes.
     @location(1) normal: vec4<f32>,
@@ -43,5 +44,11 @@ fn fs_main(in: SurfaceVarying, @builtin(front_facing) front: bool) -> GBufferOut
     out.normal = vec4<f32>(octahedral(n), 0.0, 1.0);
     out.attributes = vec4<f32>(s.metallic, clamp(s.roughness, 0.0, 1.0), GLTF_REFLECTANCE, s.occlusion);
     out.emission = vec4<f32>(s.emissive, 1.0);
+    // KHR_materials_unlit: the base color goes out as the pixel's emission, and lighting
+    // adds nothing to it (as in forward shading).
+    if is_unlit() {
+        out.albedo.a = 0.0;
+        out.emission = vec4<f32>(s.base.rgb, 1.0);
+    }
     return out;
 }

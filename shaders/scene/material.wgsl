@@ -1,14 +1,33 @@
 // Material bindings (group 1), shared by the prepass (for alpha masking) and forward shading.
 
+// KHR_texture_transform of one texture slot: the texture is read at linear * uv + offset.
+struct UvTransform {
+    // The columns of the 2x2 linear part (rotation times scale).
+    linear: vec4<f32>,
+    // xy: the offset; zw: padding.
+    offset: vec4<f32>,
+};
+
+// Indices of `Material::uv_transforms`.
+const BASE_COLOR_SLOT: u32 = 0u;
+const METALLIC_ROUGHNESS_SLOT: u32 = 1u;
+const NORMAL_SLOT: u32 = 2u;
+const OCCLUSION_SLOT: u32 = 3u;
+const EMISSIVE_SLOT: u32 = 4u;
+
 struct Material {
     base_color: vec4<f32>,
     // x: metallic, y: perceptual roughness, z: normal scale, w: occlusion strength.
     metallic_roughness_normal_occlusion: vec4<f32>,
-    // rgb: emissive; a: alpha cutoff (negative when the material is not masked).
+    // rgb: emissive (times its strength); a: alpha cutoff (negative when the material is
+    // not masked).
     emissive_cutoff: vec4<f32>,
-    // Which UV set each texture reads: base, metal-rough, normal, occlusion (emissive in w).
+    // Which UV set each texture reads: base, metal-rough, normal, occlusion.
     uv_sets: vec4<u32>,
-    emissive_uv_set: vec4<u32>,
+    // x: the emissive texture's UV set; y: 1 when the material is unlit; zw: padding.
+    emissive_uv_set_unlit: vec4<u32>,
+    // Per texture slot, in the order of the *_SLOT constants.
+    uv_transforms: array<UvTransform, 5>,
 };
 
 @group(1) @binding(0) var<uniform> material: Material;
@@ -23,7 +42,17 @@ fn pick_uv(uv_set: u32, uv_a: vec2<f32>, uv_b: vec2<f32>) -> vec2<f32> {
     return select(uv_a, uv_b, uv_set == 1u);
 }
 
+// Where the texture of `slot`, reading UV set `uv_set`, is sampled.
+fn slot_uv(slot: u32, uv_set: u32, uv_a: vec2<f32>, uv_b: vec2<f32>) -> vec2<f32> {
+    let t = material.uv_transforms[slot];
+    return mat2x2<f32>(t.linear.xy, t.linear.zw) * pick_uv(uv_set, uv_a, uv_b) + t.offset.xy;
+}
+
+fn is_unlit() -> bool {
+    return material.emissive_uv_set_unlit.y == 1u;
+}
+
 fn base_color_at(uv_a: vec2<f32>, uv_b: vec2<f32>, vertex_color: vec4<f32>) -> vec4<f32> {
-    let t = textureSample(base_color_texture, material_sampler, pick_uv(material.uv_sets.x, uv_a, uv_b));
+    let t = textureSample(base_color_texture, material_sampler, slot_uv(BASE_COLOR_SLOT, material.uv_sets.x, uv_a, uv_b));
     return material.base_color * t * vertex_color;
 }

@@ -4,7 +4,7 @@
 // both read the material with the same code.
 
 #import scene::frame::{instances, VertexIn, world_position, clip_position}
-#import scene::material::{material, base_color_at, pick_uv, metallic_roughness_texture, normal_texture, occlusion_texture, emissive_texture, material_sampler}
+#import scene::material::{material, base_color_at, slot_uv, METALLIC_ROUGHNESS_SLOT, NORMAL_SLOT, OCCLUSION_SLOT, EMISSIVE_SLOT, metallic_roughness_texture, normal_texture, occlusion_texture, emissive_texture, material_sampler}
 #import scene::vectors::safe_normalize
 
 struct SurfaceVarying {
@@ -51,7 +51,7 @@ fn surface_at(in: SurfaceVarying, front: bool) -> Surface {
     var s: Surface;
     s.base = base_color_at(in.uv_a, in.uv_b, in.color);
     let mrno = material.metallic_roughness_normal_occlusion;
-    let mr = textureSample(metallic_roughness_texture, material_sampler, pick_uv(material.uv_sets.y, in.uv_a, in.uv_b));
+    let mr = textureSample(metallic_roughness_texture, material_sampler, slot_uv(METALLIC_ROUGHNESS_SLOT, material.uv_sets.y, in.uv_a, in.uv_b));
     s.metallic = clamp(mrno.x * mr.b, 0.0, 1.0);
     s.roughness = mrno.y * mr.g;
 
@@ -63,11 +63,11 @@ fn surface_at(in: SurfaceVarying, front: bool) -> Surface {
     // Normal map: tangent space to world, with the bitangent sign from the tangent's w.
     let t = safe_normalize(in.tangent.xyz - geometric * dot(geometric, in.tangent.xyz));
     let b = cross(geometric, t) * select(-1.0, 1.0, in.tangent.w >= 0.0);
-    let tn = textureSample(normal_texture, material_sampler, pick_uv(material.uv_sets.z, in.uv_a, in.uv_b)).xyz * 2.0 - 1.0;
+    let tn = textureSample(normal_texture, material_sampler, slot_uv(NORMAL_SLOT, material.uv_sets.z, in.uv_a, in.uv_b)).xyz * 2.0 - 1.0;
     s.normal = safe_normalize(t * tn.x * mrno.z + b * tn.y * mrno.z + geometric * tn.z);
 
-    s.occlusion = mix(1.0, textureSample(occlusion_texture, material_sampler, pick_uv(material.uv_sets.w, in.uv_a, in.uv_b)).r, mrno.w);
+    s.occlusion = mix(1.0, textureSample(occlusion_texture, material_sampler, slot_uv(OCCLUSION_SLOT, material.uv_sets.w, in.uv_a, in.uv_b)).r, mrno.w);
     s.emissive = material.emissive_cutoff.rgb
-        * textureSample(emissive_texture, material_sampler, pick_uv(material.emissive_uv_set.x, in.uv_a, in.uv_b)).rgb;
+        * textureSample(emissive_texture, material_sampler, slot_uv(EMISSIVE_SLOT, material.emissive_uv_set_unlit.x, in.uv_a, in.uv_b)).rgb;
     return s;
 }

@@ -30,7 +30,7 @@ pub use error::{Position, Reference, SceneError, SceneErrorKind, Warning};
 pub use gltf_import::load_gltf;
 pub use light::{Light, LightKind, ShadowSettings};
 pub use load::load;
-pub use material::{AlphaMode, Filter, Material, Sampler, TextureSlot, Wrap};
+pub use material::{AlphaMode, Filter, Material, Sampler, TextureSlot, UvTransform, Wrap};
 pub use mesh::{Mesh, Primitive, TangentSource};
 pub use scene::{Entity, Scene};
 pub use scene_file::{load_scene_file, parse_scene_text};

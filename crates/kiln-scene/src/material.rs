@@ -1,6 +1,6 @@
 //! PBR metallic-roughness materials, as in glTF 2.0.
 
-use glam::{Vec3, Vec4};
+use glam::{Mat2, Vec2, Vec3, Vec4};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -50,12 +50,52 @@ impl Default for Sampler {
     }
 }
 
-/// A texture used by a material: which texture, which UV set, how to sample it.
+/// glTF's `KHR_texture_transform`: where a texture slot reads, as an affine map of the
+/// mesh's UVs. The texture is read at `offset + R(rotation) * (scale * uv)`, the
+/// extension's `T * R * S`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct UvTransform {
+    pub offset: Vec2,
+    /// Radians, as the extension defines them: see [`UvTransform::linear`].
+    pub rotation: f32,
+    pub scale: Vec2,
+}
+
+impl UvTransform {
+    pub const IDENTITY: UvTransform = UvTransform {
+        offset: Vec2::ZERO,
+        rotation: 0.0,
+        scale: Vec2::ONE,
+    };
+
+    /// The linear part, `R * S`, with the extension's rotation matrix
+    /// `[[cos, sin], [-sin, cos]]` (rows): exactly the identity for the identity transform.
+    pub fn linear(&self) -> Mat2 {
+        let (sin, cos) = self.rotation.sin_cos();
+        let rotation = Mat2::from_cols(Vec2::new(cos, -sin), Vec2::new(sin, cos));
+        rotation * Mat2::from_diagonal(self.scale)
+    }
+
+    /// The UV at which the texture is read for the mesh's `uv`.
+    pub fn apply(&self, uv: Vec2) -> Vec2 {
+        self.linear() * uv + self.offset
+    }
+}
+
+impl Default for UvTransform {
+    fn default() -> Self {
+        UvTransform::IDENTITY
+    }
+}
+
+/// A texture used by a material: which texture, which UV set, where in it, how to sample it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct TextureSlot {
     /// Index into `Scene::textures`.
     pub texture: usize,
+    /// The UV set read, after `KHR_texture_transform`'s texCoord override.
     pub uv_set: u32,
+    pub transform: UvTransform,
     pub sampler: Sampler,
 }
 
@@ -78,10 +118,15 @@ pub struct Material {
     pub occlusion_strength: f32,
     /// Linear RGB, multiplied with the emissive texture.
     pub emissive_factor: Vec3,
+    /// `KHR_materials_emissive_strength`: multiplies the emission beyond the factor's [0, 1].
+    pub emissive_strength: f32,
     /// sRGB.
     pub emissive_texture: Option<TextureSlot>,
     pub alpha_mode: AlphaMode,
     pub double_sided: bool,
+    /// `KHR_materials_unlit`: the surface shows its base color (factor, texture and vertex
+    /// color) as is; lights, metallic-roughness, normal, occlusion and emission are ignored.
+    pub unlit: bool,
 }
 
 impl Material {
@@ -100,9 +145,11 @@ impl Material {
             occlusion_texture: None,
             occlusion_strength: 1.0,
             emissive_factor: Vec3::ZERO,
+            emissive_strength: 1.0,
             emissive_texture: None,
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
+            unlit: false,
         }
     }
 

@@ -95,18 +95,76 @@ fn unsupported_required_extension() {
         "{e}"
     );
     assert!(e.to_string().contains("extensionsRequired"), "{e}");
-    // Used but not required: a warning, and the file loads.
+    // Used but not required: a warning naming it, and the file loads.
     let mut gltf = triangle_gltf();
-    gltf["extensionsUsed"] = json!(["KHR_texture_transform"]);
+    gltf["extensionsUsed"] = json!(["KHR_materials_clearcoat", "KHR_texture_transform"]);
     let dir = scratch("used-ext");
     let scene = load(&write_gltf(&dir, "used.gltf", &gltf)).unwrap();
-    assert_eq!(scene.warnings.len(), 1);
-    assert!(scene.warnings[0].message.contains("KHR_texture_transform"));
-    // A required extension that is supported is fine.
-    let mut gltf = triangle_gltf();
-    gltf["extensionsUsed"] = json!(["KHR_lights_punctual"]);
-    gltf["extensionsRequired"] = json!(["KHR_lights_punctual"]);
-    assert!(load(&write_gltf(&dir, "lights.gltf", &gltf)).is_ok());
+    assert_eq!(scene.warnings.len(), 1, "{:?}", scene.warnings);
+    assert!(
+        scene.warnings[0]
+            .message
+            .contains("`KHR_materials_clearcoat` is not supported"),
+        "{:?}",
+        scene.warnings
+    );
+    // Required extensions that are supported are fine, and warn about nothing.
+    for ext in [
+        "KHR_lights_punctual",
+        "KHR_texture_transform",
+        "KHR_materials_unlit",
+        "KHR_materials_emissive_strength",
+    ] {
+        let mut gltf = triangle_gltf();
+        gltf["extensionsUsed"] = json!([ext]);
+        gltf["extensionsRequired"] = json!([ext]);
+        let scene = load(&write_gltf(&dir, "supported.gltf", &gltf))
+            .unwrap_or_else(|e| panic!("{ext}: {e}"));
+        assert!(scene.warnings.is_empty(), "{ext}: {:?}", scene.warnings);
+    }
+}
+
+/// The triangle with a material whose `slot` (a texture reference of `texture_info`'s
+/// shape) carries `transform` as its KHR_texture_transform; the image is never read.
+fn with_texture_transform(slot: &str, transform: serde_json::Value) -> serde_json::Value {
+    let mut g = triangle_gltf();
+    g["extensionsUsed"] = json!(["KHR_texture_transform"]);
+    g["images"] = json!([{"uri": "never-read.png"}]);
+    g["textures"] = json!([{"source": 0}]);
+    let info = json!({"index": 0, "extensions": {"KHR_texture_transform": transform}});
+    if slot == "baseColorTexture" {
+        g["materials"][0]["pbrMetallicRoughness"] = json!({ slot: info });
+    } else {
+        g["materials"][0][slot] = info;
+    }
+    g
+}
+
+#[test]
+fn bad_texture_transforms_and_emissive_strengths() {
+    // 1e39 overflows f32 to infinity.
+    for slot in ["baseColorTexture", "normalTexture", "occlusionTexture"] {
+        let g = with_texture_transform(slot, json!({"offset": [1e39, 0.0]}));
+        let (_, e) = gltf_err(&format!("transform-{slot}"), &g);
+        assert!(
+            matches!(e.kind, SceneErrorKind::NonFinite(_)),
+            "{slot}: {e}"
+        );
+        assert!(e.to_string().contains(slot), "{slot}: {e}");
+        assert!(e.to_string().contains("KHR_texture_transform"), "{e}");
+    }
+    // The normal texture's copy is parsed by the importer: a wrong type is an error too.
+    let g = with_texture_transform("normalTexture", json!({"rotation": "quarter"}));
+    let (_, e) = gltf_err("transform-type", &g);
+    assert!(matches!(e.kind, SceneErrorKind::Gltf(_)), "{e}");
+    assert!(e.to_string().contains("normalTexture"), "{e}");
+
+    let mut g = triangle_gltf();
+    g["extensionsUsed"] = json!(["KHR_materials_emissive_strength"]);
+    g["materials"][0]["extensions"] =
+        json!({"KHR_materials_emissive_strength": {"emissiveStrength": -2.0}});
+    let (_, e) = gltf_err("emissive-strength", &g);
+    assert!(e.to_string().contains("emissive_strength"), "{e}");
 }
 
 fn assert_out_of_range(test: &str, gltf: &serde_json::Value, mentions: &str) {

@@ -2,9 +2,10 @@
 
 mod support;
 
-use glam::{Vec3, Vec4};
+use glam::{Vec2, Vec3, Vec4};
 use kiln_scene::{
-    AlphaMode, ColorSpace, LightKind, Projection, Scene, SceneSummary, TangentSource, Wrap, load,
+    AlphaMode, ColorSpace, LightKind, Projection, Scene, SceneSummary, TangentSource, UvTransform,
+    Wrap, load,
 };
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -126,10 +127,7 @@ fn expectations() -> HashMap<&'static str, Expected> {
         ),
         (
             "TextureTransformTest/glTF/TextureTransformTest.gltf",
-            Expected {
-                warnings: &["extension `KHR_texture_transform` is not supported"],
-                ..plain(9, 9)
-            },
+            plain(9, 9),
         ),
         (
             "VertexColorTest/glTF-Binary/VertexColorTest.glb",
@@ -612,4 +610,98 @@ fn primitives_without_a_material_use_the_gltf_default() {
         (1.0, 1.0)
     );
     assert_eq!(s.materials.len(), 98 + 1);
+}
+
+#[test]
+fn texture_transforms_are_imported_with_the_files_values() {
+    let s = scene("TextureTransformTest/glTF/TextureTransformTest.gltf");
+    let transform = |name: &str| {
+        let m = s.materials.iter().find(|m| m.name == name).unwrap();
+        let slot = m.base_color_texture.unwrap();
+        assert_eq!(slot.uv_set, 0, "{name}");
+        slot.transform
+    };
+    let t = |offset: [f32; 2], rotation: f32, scale: [f32; 2]| UvTransform {
+        offset: Vec2::from(offset),
+        rotation,
+        scale: Vec2::from(scale),
+    };
+    assert_eq!(transform("Offset U"), t([0.5, 0.0], 0.0, [1.0, 1.0]));
+    assert_eq!(transform("Offset V"), t([0.0, 0.5], 0.0, [1.0, 1.0]));
+    assert_eq!(transform("Offset UV"), t([0.5, 0.5], 0.0, [1.0, 1.0]));
+    assert_eq!(
+        transform("Rotation"),
+        t([0.0, 0.0], 0.392_699_08, [1.0, 1.0])
+    );
+    assert_eq!(transform("Scale"), t([0.0, 0.0], 0.0, [1.5, 1.5]));
+    assert_eq!(transform("All"), t([-0.2, -0.1], 0.3, [1.5, 1.5]));
+    // The markers carry no transform.
+    assert_eq!(transform("Correct"), UvTransform::IDENTITY);
+}
+
+/// The mesh UV (TEXCOORD_0) at world point `world` on the flat quad drawn by `entity`:
+/// the affine map through the corners of its first triangle, exact on a parallelogram.
+fn quad_uv(s: &Scene, entity: &kiln_scene::Entity, world: Vec3) -> Vec2 {
+    let p = &s.meshes[entity.mesh.unwrap()].primitives[0];
+    let uv = p.uv0.as_ref().unwrap();
+    let [i, j, k] = [0, 1, 2].map(|n| p.indices[n] as usize);
+    let local = entity.world.inverse().transform_point3(world);
+    let a = p.positions[i];
+    let (e1, e2) = (
+        (p.positions[j] - a).truncate(),
+        (p.positions[k] - a).truncate(),
+    );
+    let d = (local - a).truncate();
+    let det = e1.perp_dot(e2);
+    let (x, y) = (d.perp_dot(e2) / det, e1.perp_dot(d) / det);
+    uv[i] + (uv[j] - uv[i]) * x + (uv[k] - uv[i]) * y
+}
+
+/// The model's own reference: its "Correct" marker on each arrow quad sits where the arrow's
+/// tip lands with the transform applied, and its "Not Supported" marker where the tip is in
+/// the untransformed texture. So the imported transform must take the mesh UV under the
+/// correct marker to the texture UV under the not-supported one; the opposite rotation
+/// (the model's "Error" marker) must not.
+#[test]
+fn texture_transforms_take_the_correct_markers_to_the_arrow_tip() {
+    let s = scene("TextureTransformTest/glTF/TextureTransformTest.gltf");
+    let entity = |name: &str| s.entity_named(name).unwrap();
+    let at = |name: &str| entity(name).world.w_axis.truncate();
+    let transform = |name: &str| {
+        let m = &s.materials[s.meshes[entity(name).mesh.unwrap()].primitives[0].material];
+        m.base_color_texture.unwrap().transform
+    };
+    let rotation = entity("Rotation");
+    let tip = quad_uv(&s, rotation, at("Rotation - Not Supported"));
+    assert!(
+        (tip - Vec2::splat(0.778)).abs().max_element() < 1e-3,
+        "{tip}"
+    );
+    // The marker meshes are 0.1 to 0.15 across; the "All" marker is placed to about 0.03.
+    let tolerance = 0.04;
+    for (quad, marker) in [
+        ("Rotation", "Rotation - Correct"),
+        ("Scale", "Scale - Correct"),
+        ("All", "All - Correct"),
+    ] {
+        let uv = quad_uv(&s, entity(quad), at(marker));
+        let read = transform(quad).apply(uv);
+        assert!(
+            (read - tip).length() < tolerance,
+            "{quad}: the correct marker reads {read}, the tip is at {tip}"
+        );
+        assert!(
+            (uv - tip).length() > 3.0 * tolerance,
+            "{quad}: without the transform it would not"
+        );
+    }
+    let reversed = UvTransform {
+        rotation: -transform("Rotation").rotation,
+        ..transform("Rotation")
+    };
+    let uv = quad_uv(&s, rotation, at("Rotation - Correct"));
+    assert!((reversed.apply(uv) - tip).length() > 3.0 * tolerance);
+    // The opposite rotation takes the error marker to the tip instead.
+    let error_uv = quad_uv(&s, rotation, at("Rotation - Error"));
+    assert!((reversed.apply(error_uv) - tip).length() < tolerance);
 }

@@ -2,7 +2,7 @@
 //! 1 of the scene passes) that holds it with the material's textures and sampler.
 
 use super::bytes::Bytes;
-use kiln_scene::material::{AlphaMode, Filter, Material, TextureSlot, Wrap};
+use kiln_scene::material::{AlphaMode, Filter, Material, TextureSlot, UvTransform, Wrap};
 use wgpu::util::DeviceExt;
 
 pub struct GpuMaterial {
@@ -21,6 +21,9 @@ pub struct MaterialTextures {
     pub flat_normal: wgpu::TextureView,
 }
 
+/// The `Material` uniform of material.wgsl. The emissive strength is folded into the
+/// emissive factor; each texture slot's UV transform is its 2x2 linear part and offset,
+/// computed here so that the identity transform reads the mesh's UVs bit for bit.
 pub fn uniform_bytes(m: &Material) -> Vec<u8> {
     let cutoff = match m.alpha_mode {
         AlphaMode::Mask { cutoff } => cutoff,
@@ -34,6 +37,7 @@ pub fn uniform_bytes(m: &Material) -> Vec<u8> {
     } else {
         0.0
     };
+    let emissive = m.emissive_factor * m.emissive_strength;
     let mut b = Bytes::default();
     b.vec4(m.base_color_factor)
         .f32s(&[
@@ -42,19 +46,25 @@ pub fn uniform_bytes(m: &Material) -> Vec<u8> {
             normal_scale,
             m.occlusion_strength,
         ])
-        .f32s(&[
-            m.emissive_factor.x,
-            m.emissive_factor.y,
-            m.emissive_factor.z,
-            cutoff,
-        ])
+        .f32s(&[emissive.x, emissive.y, emissive.z, cutoff])
         .u32s(&[
             uv(m.base_color_texture),
             uv(m.metallic_roughness_texture),
             uv(m.normal_texture),
             uv(m.occlusion_texture),
         ])
-        .u32s(&[uv(m.emissive_texture), 0, 0, 0]);
+        .u32s(&[uv(m.emissive_texture), u32::from(m.unlit), 0, 0]);
+    for slot in [
+        m.base_color_texture,
+        m.metallic_roughness_texture,
+        m.normal_texture,
+        m.occlusion_texture,
+        m.emissive_texture,
+    ] {
+        let t = slot.map_or(UvTransform::IDENTITY, |s| s.transform);
+        b.f32s(&t.linear().to_cols_array())
+            .f32s(&[t.offset.x, t.offset.y, 0.0, 0.0]);
+    }
     b.0
 }
 

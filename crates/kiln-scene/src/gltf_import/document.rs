@@ -7,7 +7,12 @@ use gltf::json;
 use std::path::Path;
 
 /// The extensions this loader implements. A file that requires any other is refused.
-pub const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual"];
+pub const SUPPORTED_EXTENSIONS: &[&str] = &[
+    "KHR_lights_punctual",
+    "KHR_materials_emissive_strength",
+    "KHR_materials_unlit",
+    "KHR_texture_transform",
+];
 
 /// Parses and validates the file's JSON; `blob` is the GLB binary chunk, if any.
 pub fn open(bytes: &[u8], path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>), SceneError> {

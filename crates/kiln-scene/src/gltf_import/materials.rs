@@ -2,6 +2,7 @@
 
 use super::GltfFile;
 use super::images::ImageCache;
+use super::texture_transform::{Placement, info_placement, placement_from_json};
 use crate::error::SceneError;
 use crate::material::{AlphaMode, Filter, Material, Sampler, TextureSlot, Wrap};
 use crate::scene::Scene;
@@ -27,36 +28,83 @@ fn convert(
     scene: &mut Scene,
 ) -> Result<Material, SceneError> {
     let pbr = m.pbr_metallic_roughness();
-    let mut slot = |texture: gltf::Texture, uv_set: u32, color_space: ColorSpace| {
+    let label = match m.name() {
+        Some(name) => format!("material {} (`{name}`)", m.index().unwrap_or(0)),
+        None => format!("material {}", m.index().unwrap_or(0)),
+    };
+    let mut slot = |texture: gltf::Texture, placement: Placement, color_space: ColorSpace| {
         let index = images.texture(file, texture.source(), color_space, scene)?;
         Ok::<_, SceneError>(TextureSlot {
             texture: index,
-            uv_set,
+            uv_set: placement.uv_set,
+            transform: placement.transform,
             sampler: sampler(&texture.sampler()),
         })
     };
+    let placement = |slot_name: &str, tex_coord: u32, json: Option<&serde_json::Value>| {
+        placement_from_json(tex_coord, json, file.path, &format!("{label} {slot_name}"))
+    };
     let base_color_texture = match pbr.base_color_texture() {
-        Some(t) => Some(slot(t.texture(), t.tex_coord(), ColorSpace::Srgb)?),
+        Some(t) => Some(slot(
+            t.texture(),
+            info_placement(&t, file.path, &format!("{label} baseColorTexture"))?,
+            ColorSpace::Srgb,
+        )?),
         None => None,
     };
     let metallic_roughness_texture = match pbr.metallic_roughness_texture() {
-        Some(t) => Some(slot(t.texture(), t.tex_coord(), ColorSpace::Linear)?),
+        Some(t) => Some(slot(
+            t.texture(),
+            info_placement(&t, file.path, &format!("{label} metallicRoughnessTexture"))?,
+            ColorSpace::Linear,
+        )?),
         None => None,
     };
+    // The `gltf` crate reads the extension only on plain texture infos: the normal and
+    // occlusion textures' copy is read from their JSON.
     let normal = m.normal_texture();
     let normal_texture = match &normal {
-        Some(t) => Some(slot(t.texture(), t.tex_coord(), ColorSpace::Linear)?),
+        Some(t) => Some(slot(
+            t.texture(),
+            placement(
+                "normalTexture",
+                t.tex_coord(),
+                t.extension_value("KHR_texture_transform"),
+            )?,
+            ColorSpace::Linear,
+        )?),
         None => None,
     };
     let occlusion = m.occlusion_texture();
     let occlusion_texture = match &occlusion {
-        Some(t) => Some(slot(t.texture(), t.tex_coord(), ColorSpace::Linear)?),
+        Some(t) => Some(slot(
+            t.texture(),
+            placement(
+                "occlusionTexture",
+                t.tex_coord(),
+                t.extension_value("KHR_texture_transform"),
+            )?,
+            ColorSpace::Linear,
+        )?),
         None => None,
     };
     let emissive_texture = match m.emissive_texture() {
-        Some(t) => Some(slot(t.texture(), t.tex_coord(), ColorSpace::Srgb)?),
+        Some(t) => Some(slot(
+            t.texture(),
+            info_placement(&t, file.path, &format!("{label} emissiveTexture"))?,
+            ColorSpace::Srgb,
+        )?),
         None => None,
     };
+    let emissive_strength = m.emissive_strength().unwrap_or(1.0);
+    if !emissive_strength.is_finite() || emissive_strength < 0.0 {
+        return Err(SceneError::new(
+            file.path,
+            crate::error::SceneErrorKind::Gltf(format!(
+                "{label}: KHR_materials_emissive_strength is {emissive_strength}, not a finite number of at least 0"
+            )),
+        ));
+    }
     let alpha_mode = match m.alpha_mode() {
         gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
         gltf::material::AlphaMode::Mask => AlphaMode::Mask {
@@ -79,9 +127,11 @@ fn convert(
         occlusion_texture,
         occlusion_strength: occlusion.as_ref().map_or(1.0, |o| o.strength()),
         emissive_factor: Vec3::from(m.emissive_factor()),
+        emissive_strength,
         emissive_texture,
         alpha_mode,
         double_sided: m.double_sided(),
+        unlit: m.unlit(),
     })
 }
 

@@ -10,6 +10,7 @@ mod images;
 mod materials;
 mod meshes;
 mod nodes;
+mod texture_transform;
 
 use crate::error::{SceneError, SceneErrorKind};
 use crate::guard::catch_panic;

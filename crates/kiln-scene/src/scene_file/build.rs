@@ -8,7 +8,7 @@ use crate::environment::{Environment, EnvironmentMap, Sky, decode_hdr};
 use crate::error::{Position, SceneError, SceneErrorKind};
 use crate::gltf_import;
 use crate::light::{Light, LightKind, ShadowSettings};
-use crate::material::{AlphaMode, Filter, Material, Sampler, TextureSlot};
+use crate::material::{AlphaMode, Filter, Material, Sampler, TextureSlot, UvTransform};
 use crate::mesh::Mesh;
 use crate::procedural::Shape;
 use crate::procedural::terrain::TerrainParams;
@@ -297,6 +297,7 @@ impl Builder<'_> {
             occlusion_texture,
             occlusion_strength: d.occlusion_strength.map_or(1.0, |v| v.get()),
             emissive_factor: d.emissive.map_or(Vec3::ZERO, vec3),
+            emissive_strength: 1.0,
             emissive_texture,
             alpha_mode: match d.alpha_mode {
                 None | Some(AlphaModeDesc::Opaque) => AlphaMode::Opaque,
@@ -306,6 +307,7 @@ impl Builder<'_> {
                 Some(AlphaModeDesc::Blend) => AlphaMode::Blend,
             },
             double_sided: d.double_sided.unwrap_or(false),
+            unlit: false,
         })
     }
 
@@ -339,6 +341,7 @@ impl Builder<'_> {
         Ok(TextureSlot {
             texture,
             uv_set: d.uv_set.map_or(0, |u| u.get()),
+            transform: UvTransform::IDENTITY,
             sampler,
         })
     }
