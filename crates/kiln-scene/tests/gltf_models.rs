@@ -631,7 +631,7 @@ fn texture_transforms_are_imported_with_the_files_values() {
     assert_eq!(transform("Offset UV"), t([0.5, 0.5], 0.0, [1.0, 1.0]));
     assert_eq!(
         transform("Rotation"),
-        t([0.0, 0.0], 0.392_699_08, [1.0, 1.0])
+        t([0.0, 0.0], std::f32::consts::FRAC_PI_8, [1.0, 1.0])
     );
     assert_eq!(transform("Scale"), t([0.0, 0.0], 0.0, [1.5, 1.5]));
     assert_eq!(transform("All"), t([-0.2, -0.1], 0.3, [1.5, 1.5]));
@@ -672,7 +672,7 @@ fn texture_transforms_take_the_correct_markers_to_the_arrow_tip() {
         m.base_color_texture.unwrap().transform
     };
     let rotation = entity("Rotation");
-    let tip = quad_uv(&s, rotation, at("Rotation - Not Supported"));
+    let tip = quad_uv(s, rotation, at("Rotation - Not Supported"));
     assert!(
         (tip - Vec2::splat(0.778)).abs().max_element() < 1e-3,
         "{tip}"
@@ -684,7 +684,7 @@ fn texture_transforms_take_the_correct_markers_to_the_arrow_tip() {
         ("Scale", "Scale - Correct"),
         ("All", "All - Correct"),
     ] {
-        let uv = quad_uv(&s, entity(quad), at(marker));
+        let uv = quad_uv(s, entity(quad), at(marker));
         let read = transform(quad).apply(uv);
         assert!(
             (read - tip).length() < tolerance,
@@ -699,9 +699,9 @@ fn texture_transforms_take_the_correct_markers_to_the_arrow_tip() {
         rotation: -transform("Rotation").rotation,
         ..transform("Rotation")
     };
-    let uv = quad_uv(&s, rotation, at("Rotation - Correct"));
+    let uv = quad_uv(s, rotation, at("Rotation - Correct"));
     assert!((reversed.apply(uv) - tip).length() > 3.0 * tolerance);
     // The opposite rotation takes the error marker to the tip instead.
-    let error_uv = quad_uv(&s, rotation, at("Rotation - Error"));
+    let error_uv = quad_uv(s, rotation, at("Rotation - Error"));
     assert!((reversed.apply(error_uv) - tip).length() < tolerance);
 }

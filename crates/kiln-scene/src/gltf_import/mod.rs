@@ -1,7 +1,9 @@
 //! glTF 2.0 import (`.gltf` with external or embedded buffers, and `.glb`): meshes,
-//! materials and their textures, the node hierarchy, cameras and KHR_lights_punctual
-//! lights. Skins, animations, morph targets and extensions other than KHR_lights_punctual
-//! are skipped with a warning; a file that requires an unsupported extension is refused.
+//! materials and their textures (with KHR_texture_transform,
+//! KHR_materials_emissive_strength and KHR_materials_unlit), the node hierarchy, cameras
+//! and KHR_lights_punctual lights. Skins, animations, morph targets and the other
+//! extensions are skipped with a warning; a file that requires an unsupported extension is
+//! refused.
 
 mod bounds;
 mod buffers;
