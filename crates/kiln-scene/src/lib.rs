@@ -4,6 +4,7 @@
 //! GPU is needed. Bad input is reported as a [`SceneError`] naming the file, never a panic.
 
 pub mod aabb;
+pub mod animation;
 pub mod camera;
 pub mod environment;
 pub mod error;
@@ -24,6 +25,7 @@ pub mod transform;
 pub mod volumes;
 
 pub use aabb::Aabb;
+pub use animation::{Clip, Interpolation};
 pub use camera::{Camera, Projection};
 pub use environment::{Environment, EnvironmentMap, Sky};
 pub use error::{Position, Reference, SceneError, SceneErrorKind, Warning};

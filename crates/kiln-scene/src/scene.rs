@@ -2,6 +2,7 @@
 //! lights, cameras, environment and volumes they use.
 
 use crate::aabb::Aabb;
+use crate::animation::{Clip, sample};
 use crate::camera::Camera;
 use crate::environment::Environment;
 use crate::error::{SceneError, SceneErrorKind, Warning};
@@ -60,6 +61,8 @@ pub struct Scene {
     pub environment: Option<Environment>,
     pub clouds: Option<CloudLayer>,
     pub fog: Option<Fog>,
+    /// Node animation clips, imported from glTF; [`Scene::apply_animation`] plays them.
+    pub animations: Vec<Clip>,
     /// What the loaders skipped, in the order they met it.
     pub warnings: Vec<Warning>,
 }
@@ -123,6 +126,19 @@ impl Scene {
             camera.world_from_view = self.entities[camera.entity].world;
         }
         Ok(())
+    }
+
+    /// Poses the scene at `time` seconds: every clip is sampled there (clamped to its first
+    /// and last keyframes), the entities it animates get the sampled local transforms, and
+    /// the world transforms, lights and cameras follow. Clips play together from time 0;
+    /// where two drive the same entity, the later clip in `animations` wins.
+    pub fn apply_animation(&mut self, time: f32) -> Result<(), SceneError> {
+        for clip in &self.animations {
+            for (entity, transform) in sample(clip, time) {
+                self.entities[entity].local = transform.matrix();
+            }
+        }
+        self.update_world_transforms()
     }
 
     /// The box around every mesh instance, in world space; `None` when nothing is drawn.

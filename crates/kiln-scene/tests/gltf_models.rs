@@ -12,13 +12,15 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use support::{is_unit, model};
 
-/// What each model must give: distinct meshes, primitives, point lights, cameras, and the
-/// warnings (each listed text must appear in exactly one warning, and there are no others).
+/// What each model must give: distinct meshes, primitives, point lights, cameras, animation
+/// clips, and the warnings (each listed text must appear in exactly one warning, and there
+/// are no others).
 struct Expected {
     meshes: usize,
     primitives: usize,
     point_lights: usize,
     cameras: usize,
+    clips: usize,
     warnings: &'static [&'static str],
 }
 
@@ -28,6 +30,7 @@ const fn plain(meshes: usize, primitives: usize) -> Expected {
         primitives,
         point_lights: 0,
         cameras: 0,
+        clips: 0,
         warnings: &[],
     }
 }
@@ -42,7 +45,7 @@ fn expectations() -> HashMap<&'static str, Expected> {
         (
             "BoxAnimated/glTF-Binary/BoxAnimated.glb",
             Expected {
-                warnings: &["1 animation(s) ignored"],
+                clips: 1,
                 ..plain(2, 2)
             },
         ),
@@ -97,22 +100,22 @@ fn expectations() -> HashMap<&'static str, Expected> {
             plain(13, 13),
         ),
         (
-            // Skinning and its animation are not supported: drawn in the bind pose.
+            // Skinning is not supported: drawn in the bind pose. The animation turns a
+            // joint node, which is imported.
             "SimpleSkin/glTF/SimpleSkin.gltf",
             Expected {
-                warnings: &[
-                    "node 0: skinning is not supported",
-                    "1 animation(s) ignored",
-                ],
+                clips: 1,
+                warnings: &["node 0: skinning is not supported"],
                 ..plain(1, 1)
             },
         ),
         (
             "SimpleMorph/glTF/SimpleMorph.gltf",
             Expected {
+                clips: 1,
                 warnings: &[
                     "mesh 0 primitive 0: morph targets are not supported",
-                    "1 animation(s) ignored",
+                    "animation 0 channel 0: morph target weights are not animated",
                 ],
                 ..plain(1, 1)
             },
@@ -208,6 +211,7 @@ fn every_model_loads_with_exactly_the_expected_warnings() {
         assert_eq!(summary.primitives, e.primitives, "{key} primitives");
         assert_eq!(summary.lights.point, e.point_lights, "{key} point lights");
         assert_eq!(s.cameras.len(), e.cameras, "{key} cameras");
+        assert_eq!(s.animations.len(), e.clips, "{key} animation clips");
         assert_eq!(
             s.warnings.len(),
             e.warnings.len(),

@@ -1,9 +1,11 @@
 //! glTF 2.0 import (`.gltf` with external or embedded buffers, and `.glb`): meshes,
 //! materials and their textures (with KHR_texture_transform,
-//! KHR_materials_emissive_strength and KHR_materials_unlit), the node hierarchy, cameras
-//! and KHR_lights_punctual lights. Skins, animations, morph targets and the other
-//! extensions are skipped with a warning; a file that requires an unsupported extension is
-//! refused.
+//! KHR_materials_emissive_strength and KHR_materials_unlit), the node hierarchy, node
+//! animations, cameras and KHR_lights_punctual lights. Skins, morph targets (and their
+//! animated weights) and the other extensions are skipped with a warning; a file that
+//! requires an unsupported extension is refused.
+
+mod animations;
 
 mod bounds;
 mod buffers;
@@ -14,6 +16,7 @@ mod meshes;
 mod nodes;
 mod texture_transform;
 
+use crate::animation::Clip;
 use crate::error::{SceneError, SceneErrorKind};
 use crate::guard::catch_panic;
 use crate::scene::Scene;
@@ -40,6 +43,8 @@ struct ImportedModel {
     document: gltf::Document,
     /// Scene mesh index of each glTF mesh.
     meshes: Vec<Option<usize>>,
+    /// The file's animations, aimed at its node indices.
+    clips: Vec<Clip>,
 }
 
 /// Loads a `.gltf` or `.glb` file as a scene of its own.
@@ -63,8 +68,11 @@ pub fn import_into(
     // guard turns any panic left into an error about this file.
     let panicked = |m| SceneError::new(path, SceneErrorKind::Panicked(m));
     if let Some(model) = imported.by_path.get(&key) {
-        return catch_panic(|| nodes::import(&model.document, path, &model.meshes, parent, scene))
-            .map_err(panicked)?;
+        let node_entities =
+            catch_panic(|| nodes::import(&model.document, path, &model.meshes, parent, scene))
+                .map_err(panicked)??;
+        animations::place(&model.clips, &node_entities, path, scene);
+        return Ok(());
     }
     let bytes = std::fs::read(path).map_err(|e| SceneError::new(path, SceneErrorKind::Read(e)))?;
     let base = path.parent().unwrap_or(Path::new("."));
@@ -93,10 +101,13 @@ fn import_bytes(
     warn_about_unsupported(&file, scene);
     let materials = materials::import(&file, scene)?;
     let meshes = meshes::import(&file, &materials, scene)?;
-    nodes::import(&file.document, path, &meshes, parent, scene)?;
+    let node_entities = nodes::import(&file.document, path, &meshes, parent, scene)?;
+    let clips = animations::read(&file, scene)?;
+    animations::place(&clips, &node_entities, path, scene);
     Ok(ImportedModel {
         document: file.document,
         meshes,
+        clips,
     })
 }
 
@@ -108,12 +119,5 @@ fn warn_about_unsupported(file: &GltfFile, scene: &mut Scene) {
                 format!("extension `{ext}` is not supported; ignored"),
             );
         }
-    }
-    let animations = file.document.animations().count();
-    if animations > 0 {
-        scene.warn(
-            file.path,
-            format!("{animations} animation(s) ignored: scenes are static"),
-        );
     }
 }

@@ -9,14 +9,15 @@ use glam::{Mat4, Quat, Vec3};
 use std::path::Path;
 
 /// Adds the nodes of the file's default scene (or its first scene; or, with no scenes,
-/// every node that is nobody's child) under `parent`.
+/// every node that is nobody's child) under `parent`. Returns the entity of each node of
+/// the file, `None` for nodes outside that scene.
 pub fn import(
     document: &gltf::Document,
     path: &Path,
     meshes: &[Option<usize>],
     parent: Option<usize>,
     scene: &mut Scene,
-) -> Result<(), SceneError> {
+) -> Result<Vec<Option<usize>>, SceneError> {
     let roots: Vec<gltf::Node> = match document
         .default_scene()
         .or_else(|| document.scenes().next())
@@ -33,11 +34,11 @@ pub fn import(
         }
     };
     // An explicit stack, not recursion: a deep or cyclic hierarchy must not overflow it.
-    let mut visited = vec![false; document.nodes().len()];
+    let mut entities = vec![None; document.nodes().len()];
     let mut stack: Vec<(gltf::Node, Option<usize>)> =
         roots.into_iter().rev().map(|n| (n, parent)).collect();
     while let Some((node, parent)) = stack.pop() {
-        if std::mem::replace(&mut visited[node.index()], true) {
+        if entities[node.index()].is_some() {
             return Err(SceneError::new(
                 path,
                 SceneErrorKind::Gltf(format!(
@@ -47,10 +48,11 @@ pub fn import(
             ));
         }
         let entity = add_node(document, path, &node, meshes, parent, scene)?;
+        entities[node.index()] = Some(entity);
         let children: Vec<gltf::Node> = node.children().collect();
         stack.extend(children.into_iter().rev().map(|c| (c, Some(entity))));
     }
-    Ok(())
+    Ok(entities)
 }
 
 fn node_label(node: &gltf::Node) -> String {
