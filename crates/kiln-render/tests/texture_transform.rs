@@ -7,7 +7,8 @@
 //! markers are hidden for the render, and their places taken from the scene.
 //!
 //! Frames with the transforms removed, and with the rotations reversed, must fail the same
-//! judgement: that is what shows the checks can fail.
+//! judgement: that is what shows the checks can fail. With `KILN_SAVE_FRAMES` set to a
+//! folder, the forward and deferred frames are written there as PNGs for review.
 
 mod support;
 
