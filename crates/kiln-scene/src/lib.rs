@@ -4,6 +4,7 @@
 //! GPU is needed. Bad input is reported as a [`SceneError`] naming the file, never a panic.
 
 pub mod aabb;
+pub mod animation;
 pub mod camera;
 pub mod environment;
 pub mod error;
@@ -24,13 +25,14 @@ pub mod transform;
 pub mod volumes;
 
 pub use aabb::Aabb;
+pub use animation::{Clip, Interpolation};
 pub use camera::{Camera, Projection};
 pub use environment::{Environment, EnvironmentMap, Sky};
 pub use error::{Position, Reference, SceneError, SceneErrorKind, Warning};
 pub use gltf_import::load_gltf;
 pub use light::{Light, LightKind, ShadowSettings};
 pub use load::load;
-pub use material::{AlphaMode, Filter, Material, Sampler, TextureSlot, Wrap};
+pub use material::{AlphaMode, Filter, Material, Sampler, TextureSlot, UvTransform, Wrap};
 pub use mesh::{Mesh, Primitive, TangentSource};
 pub use scene::{Entity, Scene};
 pub use scene_file::{load_scene_file, parse_scene_text};
