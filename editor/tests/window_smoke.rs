@@ -16,7 +16,7 @@ fn the_editor_opens_the_defaults_in_a_window_and_every_panel_draws() {
     let _ = std::fs::remove_file(&out);
     let mut child = Command::new(env!("CARGO_BIN_EXE_kiln-editor"))
         .current_dir(support::workspace())
-        .args(["--size", "1600x900", "--screenshot"])
+        .args(["--size", "1280x720", "--screenshot"])
         .arg(&out)
         .args(["--exit-after-frames", "5"])
         .spawn()
@@ -36,7 +36,7 @@ fn the_editor_opens_the_defaults_in_a_window_and_every_panel_draws() {
     let shot = image::open(&out)
         .expect("the screenshot was written")
         .to_rgba8();
-    assert_eq!(shot.dimensions(), (1600, 900));
+    assert_eq!(shot.dimensions(), (1280, 720));
     let panels = std::fs::read_to_string(kiln_editor::app::panels_path(&out))
         .expect("the panels were listed");
     let mut drawn = Vec::new();
