@@ -86,7 +86,10 @@ impl GraphView {
                         .map(|a| Pin {
                             resource: a.resource.value.clone(),
                             access: a.access.value,
-                            span: (a.resource.span.start, a.access.span.end.max(a.resource.span.end)),
+                            span: (
+                                a.resource.span.start,
+                                a.access.span.end.max(a.resource.span.end),
+                            ),
                             error: false,
                         })
                         .collect()

@@ -167,3 +167,84 @@ pub fn add_entity(text: &str, entity_text: &str) -> Result<String, String> {
     rewrite::insert(text, &[Step::Field("entities".into())], count, entity_text)
         .map_err(|e| e.to_string())
 }
+
+/// Move an entity, with its children, into another entity's `children` (or to the top
+/// level with `None`), as the last child. Its text moves as written; its transform stays
+/// relative to its parent, so it follows the new one.
+pub fn reparent_entity(
+    text: &str,
+    entity: &[Step],
+    parent: Option<&[Step]>,
+) -> Result<String, String> {
+    if parent.is_some_and(|p| p.starts_with(entity)) {
+        return Err("an entity cannot move under itself or its descendants".into());
+    }
+    let root = parse(text, FileId(0)).map_err(|d| d.message)?;
+    let value = kiln_graph::syntax::path::walk(&root, entity).map_err(|e| e.to_string())?;
+    let start = value.span.start as usize;
+    let written = text
+        .get(start..value.span.end as usize)
+        .ok_or("the entity's span is outside the text")?;
+    // Its lines lose the indentation of the line it starts on; the insert gives them
+    // the indentation of their new place.
+    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    let indent: String = text[line_start..start]
+        .chars()
+        .take_while(|c| c.is_whitespace())
+        .collect();
+    let entity_text = written
+        .split('\n')
+        .map(|l| l.strip_prefix(indent.as_str()).unwrap_or(l))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let without = rewrite::remove(text, entity).map_err(|e| e.to_string())?;
+    // Removing the entity moves later entries of its list up by one.
+    let list = &entity[..entity.len() - 1];
+    let Some(Step::Index(removed)) = entity.last() else {
+        return Err("an entity's path ends in its index".into());
+    };
+    let parent: Option<Vec<Step>> = parent.map(|p| {
+        let mut p = p.to_vec();
+        if p.len() > list.len()
+            && p.starts_with(list)
+            && let Step::Index(i) = &mut p[list.len()]
+            && *i > *removed
+        {
+            *i -= 1;
+        }
+        p
+    });
+    let reparsed = parse(&without, FileId(0)).map_err(|d| d.message)?;
+    match parent {
+        None => {
+            let count = reparsed
+                .field("entities")
+                .map_or(0, |e| e.list_items().len());
+            rewrite::insert(
+                &without,
+                &[Step::Field("entities".into())],
+                count,
+                &entity_text,
+            )
+            .map_err(|e| e.to_string())
+        }
+        Some(p) => {
+            let target =
+                kiln_graph::syntax::path::walk(&reparsed, &p).map_err(|e| e.to_string())?;
+            let mut children = p.clone();
+            children.push(Step::Field("children".into()));
+            match target.field("children") {
+                Some(list) => {
+                    rewrite::insert(&without, &children, list.list_items().len(), &entity_text)
+                        .map_err(|e| e.to_string())
+                }
+                None => {
+                    let with_list =
+                        rewrite::set(&without, &children, "[\n]").map_err(|e| e.to_string())?;
+                    rewrite::insert(&with_list, &children, 0, &entity_text)
+                        .map_err(|e| e.to_string())
+                }
+            }
+        }
+    }
+}

@@ -795,13 +795,99 @@ fn a_diagnostic_about_an_access_marks_its_wire() {
     let s = &mut h.state_mut().session;
     let mut doc = s.doc.clone();
     assert!(doc.graph.contains("reads: {\"hdr\": Sampled}"));
-    doc.graph = doc.graph.replace("reads: {\"hdr\": Sampled}", "reads: {\"hdr\": Sampled(Uint)}");
+    doc.graph = doc.graph.replace(
+        "reads: {\"hdr\": Sampled}",
+        "reads: {\"hdr\": Sampled(Uint)}",
+    );
     s.commit(doc);
     steps(&mut h, 1);
     let app = h.state();
     let compiled = app.session.compiled.as_ref().unwrap();
-    assert!(compiled.errors().next().is_some(), "a float texture read as Uint is an error");
+    assert!(
+        compiled.errors().next().is_some(),
+        "a float texture read as Uint is an error"
+    );
     let view = GraphView::of(compiled.desc.as_ref().unwrap(), compiled);
-    let marked: Vec<&str> = view.wires.iter().filter(|w| w.error).map(|w| w.resource.as_str()).collect();
+    let marked: Vec<&str> = view
+        .wires
+        .iter()
+        .filter(|w| w.error)
+        .map(|w| w.resource.as_str())
+        .collect();
     assert_eq!(marked, vec!["hdr"], "only the wire the error is about");
+}
+
+#[test]
+fn an_entity_moves_under_another_with_its_text() {
+    let dir = scratch("reparent");
+    let scene = dir.join("small.scene.ron");
+    std::fs::write(&scene, SMALL_SCENE).unwrap();
+    let mut h = editor(&dir.join("graphs/minimal.graph.ron"), &scene);
+    let paths = {
+        let s = &h.state().session;
+        kiln_editor::scene_text_edit::entity_paths(
+            s.doc.scene.as_ref().unwrap(),
+            s.live.scene.as_ref().unwrap(),
+        )
+    };
+    let names: Vec<String> = h
+        .state()
+        .session
+        .live
+        .scene
+        .as_ref()
+        .unwrap()
+        .entities
+        .iter()
+        .map(|e| e.name.clone())
+        .collect();
+    let at = |n: &str| {
+        paths[names.iter().position(|e| e == n).unwrap()]
+            .clone()
+            .unwrap()
+    };
+    // The lamp (after the cube in the list) moves under the cube.
+    let (lamp, cube) = (at("lamp"), at("cube"));
+    h.state_mut()
+        .session
+        .edit_scene_text(|t| kiln_editor::scene_text_edit::reparent_entity(t, &lamp, Some(&cube)));
+    assert!(
+        until(&mut h, |a| a.session.live.scene.as_ref().is_some_and(|s| {
+            let lamp = s.entities.iter().find(|e| e.name == "lamp").unwrap();
+            lamp.parent.is_some_and(|p| s.entities[p].name == "cube")
+        })),
+        "the scene loads with the lamp under the cube"
+    );
+    let text = h.state().session.doc.scene.clone().unwrap();
+    assert!(
+        text.contains("            children: [\n                Entity(\n                    name: \"lamp\",\n"),
+        "indented as a child of the cube: {text}"
+    );
+    assert!(
+        text.contains("intensity: 60.0, range: 10.0)"),
+        "the lamp's text moved as written"
+    );
+    // Moving an entity under itself is refused; back to the top level works.
+    let s = &h.state().session;
+    let paths = kiln_editor::scene_text_edit::entity_paths(&text, s.live.scene.as_ref().unwrap());
+    let names: Vec<String> = s
+        .live
+        .scene
+        .as_ref()
+        .unwrap()
+        .entities
+        .iter()
+        .map(|e| e.name.clone())
+        .collect();
+    let at = |n: &str| {
+        paths[names.iter().position(|e| e == n).unwrap()]
+            .clone()
+            .unwrap()
+    };
+    assert!(
+        kiln_editor::scene_text_edit::reparent_entity(&text, &at("cube"), Some(&at("lamp")))
+            .is_err()
+    );
+    let back = kiln_editor::scene_text_edit::reparent_entity(&text, &at("lamp"), None).unwrap();
+    assert!(kiln_scene::parse_scene_text(&back, &scene).is_ok());
 }

@@ -87,7 +87,11 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
                 c = c.gamma_multiply(0.3);
             }
             // A wire a diagnostic is about is drawn red and thick.
-            let (c, width) = if w.error { (Color32::from_rgb(255, 70, 70), 3.5) } else { (c, 2.0) };
+            let (c, width) = if w.error {
+                (Color32::from_rgb(255, 70, 70), 3.5)
+            } else {
+                (c, 2.0)
+            };
             let bend = ((to.x - from.x).abs() * 0.5).max(30.0);
             let curve = egui::epaint::CubicBezierShape::from_points_stroke(
                 [from, from + vec2(bend, 0.0), to - vec2(bend, 0.0), to],

@@ -67,7 +67,12 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut OutlinerState)
         select,
         delete,
         rename,
+        reparent,
     } = actions;
+    if let Some((entity, parent)) = reparent {
+        session
+            .edit_scene_text(|t| scene_text_edit::reparent_entity(t, &entity, parent.as_deref()));
+    }
     if let Some(i) = select {
         session.selection = Selection::Entity(i);
     }
@@ -92,6 +97,8 @@ struct TreeActions {
     select: Option<usize>,
     delete: Option<Path>,
     rename: Option<(Path, String)>,
+    /// An entity to move, and the entity to move it under (`None`: the top level).
+    reparent: Option<(Path, Option<Path>)>,
 }
 
 fn row(
@@ -99,10 +106,11 @@ fn row(
     selected: bool,
     state: &mut OutlinerState,
     scene: &kiln_scene::Scene,
-    path: Option<&Path>,
+    paths: &[Option<Path>],
     i: usize,
     out: &mut TreeActions,
 ) {
+    let path = paths.get(i).and_then(|p| p.as_ref());
     let e = &scene.entities[i];
     if let Some((at, name)) = &mut state.renaming
         && *at == i
@@ -137,6 +145,22 @@ fn row(
                 out.delete = Some(path.clone());
                 ui.close();
             }
+            ui.menu_button("Move under", |ui| {
+                if ui.button("(top level)").clicked() {
+                    out.reparent = Some((path.clone(), None));
+                    ui.close();
+                }
+                for (j, other) in paths.iter().enumerate() {
+                    let Some(other) = other else { continue };
+                    if j != i
+                        && !other.starts_with(path)
+                        && ui.button(&scene.entities[j].name).clicked()
+                    {
+                        out.reparent = Some((path.clone(), Some(other.clone())));
+                        ui.close();
+                    }
+                }
+            });
         });
     }
 }
@@ -152,8 +176,7 @@ fn tree(
 ) {
     let e = &scene.entities[i];
     let selected = session.selection == Selection::Entity(i);
-    let path = paths.get(i).cloned().flatten();
-    row(ui, selected, state, scene, path.as_ref(), i, out);
+    row(ui, selected, state, scene, paths, i, out);
     if !e.children.is_empty() {
         ui.indent(("children", i), |ui| {
             for &c in &e.children {
