@@ -35,6 +35,56 @@ pub struct RenderArgs {
     /// Where generic passes' shaders are.
     #[arg(long, default_value = "shaders")]
     pub shaders: PathBuf,
+    /// The moment of the scene's animations to render, in seconds (the first frame's).
+    #[arg(long, default_value = "0", value_parser = parse_seconds)]
+    pub time: f32,
+    /// Frames per second of `--frames`: frame k shows the moment `time + k / fps`.
+    #[arg(long, default_value = "60", value_parser = parse_fps)]
+    pub fps: f32,
+}
+
+fn parse_seconds(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(t) if t.is_finite() => Ok(t),
+        _ => Err(format!("`{s}` is not a finite number of seconds")),
+    }
+}
+
+fn parse_fps(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(f) if f.is_finite() && f > 0.0 => Ok(f),
+        _ => Err(format!("`{s}` is not a positive frame rate")),
+    }
+}
+
+/// Pose the scene at `time` and let the uploaded copy follow every animated entity.
+fn pose(
+    gpu: &Gpu,
+    scene: &mut kiln_scene::Scene,
+    gpu_scene: &mut GpuScene,
+    time: f32,
+) -> Result<(), String> {
+    if scene.animations.is_empty() {
+        return Ok(());
+    }
+    scene.apply_animation(time).map_err(|e| e.to_string())?;
+    let mut animated: Vec<usize> = scene
+        .animations
+        .iter()
+        .flat_map(|c| c.channels.iter().map(|ch| ch.entity))
+        .collect();
+    animated.sort_unstable();
+    animated.dedup();
+    for entity in animated {
+        gpu_scene
+            .apply(
+                gpu,
+                scene,
+                &kiln_render::scene_gpu::edit::SceneEdit::Transform(entity),
+            )
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
 }
 
 fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
@@ -43,7 +93,7 @@ fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
 }
 
 pub fn render(args: &RenderArgs) -> ExitCode {
-    let scene = match kiln_scene::load(&args.scene) {
+    let mut scene = match kiln_scene::load(&args.scene) {
         Ok(s) => s,
         Err(e) => return fail(if e.is_unreadable_input() { 2 } else { 1 }, e),
     };
@@ -107,7 +157,10 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         Err(e) => return fail(2, e),
     };
     eprintln!("adapter: {}", gpu.describe());
-    let gpu_scene = GpuScene::new(&gpu, &scene);
+    if let Err(e) = scene.apply_animation(args.time) {
+        return fail(1, e);
+    }
+    let mut gpu_scene = GpuScene::new(&gpu, &scene);
     let inputs = ExecutorInputs {
         scene: Some(&gpu_scene),
         shaders,
@@ -120,7 +173,13 @@ pub fn render(args: &RenderArgs) -> ExitCode {
     let mut frames = Vec::new();
     for frame in 0..args.frames.max(1) {
         if frame > 0 {
-            view.advance(1.0 / 60.0);
+            view.advance(1.0 / args.fps);
+            let time = args.time + frame as f32 / args.fps;
+            if let Err(e) = pose(&gpu, &mut scene, &mut gpu_scene, time) {
+                return fail(1, e);
+            }
+            // An animated camera moves the view with it.
+            view.world_from_view = gpu_scene.camera.world_from_view;
         }
         match exec.render(&gpu, Some(&gpu_scene), &view) {
             Ok(t) => frames.push(t),
