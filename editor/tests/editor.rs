@@ -338,7 +338,18 @@ fn a_broken_graph_file_keeps_the_last_frame_and_fixing_it_recovers() {
             && c.plan.is_some())),
         "fixing the file recovers"
     );
-    // Undo goes back across the reloads.
+    assert_eq!(h.state().session.doc.graph, good);
+    // Each reload is an undo step: undo goes back to the broken text, then to the good.
+    h.state_mut().session.undo();
+    assert!(
+        h.state()
+            .session
+            .doc
+            .graph
+            .contains("kind: \"depth_prepass\",,"),
+        "undo across the reload"
+    );
+    h.state_mut().session.redo();
     assert_eq!(h.state().session.doc.graph, good);
 }
 
