@@ -92,12 +92,7 @@ impl EditorApp {
         };
         let gpu = &self.session.live.gpu;
         let state = &mut self.panels.viewport;
-        let output = self
-            .session
-            .compiled
-            .as_ref()
-            .and_then(|c| c.desc.as_ref())
-            .map(|d| d.output.value.clone());
+        let output = self.session.output_name().map(str::to_string);
         let source = match &state.shown {
             Some(name) => executor.captured_texture(name),
             None => output.as_deref().and_then(|n| executor.texture(n)),
@@ -160,16 +155,8 @@ impl EditorApp {
             }
         }
         let shown = self.session.live.executor().and_then(|e| {
-            let output = self
-                .session
-                .compiled
-                .as_ref()?
-                .desc
-                .as_ref()?
-                .output
-                .value
-                .clone();
-            kiln_render::readback::read_texture(&self.session.live.gpu, e.texture(&output)?).ok()
+            let texture = e.texture(self.session.output_name()?)?;
+            kiln_render::readback::read_texture(&self.session.live.gpu, texture).ok()
         });
         state.difference =
             shown.and_then(|s| crate::compare::Difference::of(w, h, &s.bytes, &other));

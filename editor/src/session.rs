@@ -86,6 +86,10 @@ pub struct Session {
     pub log: Log,
     pub profile: ProfileHistory,
     pub selection: Selection,
+    /// Where each loaded entity is in the scene text (`None` for what a model brought),
+    /// for the outliner and the inspector; made again when the text or the scene changes.
+    pub entity_paths: Vec<Option<Vec<kiln_graph::syntax::Step>>>,
+    entity_paths_for: Option<(Option<String>, usize)>,
     /// Resources the viewport shows instead of the output: copied right after their
     /// writer while shown, and only then.
     pub captures: Vec<String>,
@@ -172,6 +176,8 @@ impl Session {
             log,
             profile: ProfileHistory::default(),
             selection: Selection::Nothing,
+            entity_paths: Vec::new(),
+            entity_paths_for: None,
             captures: Vec::new(),
             watch,
             now: 0.0,
@@ -504,14 +510,8 @@ impl Session {
     }
 
     fn follow_files(&mut self) {
+        let files = self.watched_files();
         let Some(watch) = &mut self.watch else { return };
-        let files: Vec<PathBuf> = {
-            let mut f = vec![self.files.graph.clone(), self.files.scene.clone()];
-            if let Some(c) = &self.compiled {
-                f.extend(c.files());
-            }
-            f
-        };
         let mut problems = watch.follow(&files);
         problems.extend(watch.follow_tree(&self.shader_root));
         let changed = watch.changed();
@@ -679,6 +679,25 @@ impl Session {
         }
     }
 
+    fn follow_entity_paths(&mut self) {
+        let entities = self.live.scene.as_ref().map_or(0, |s| s.entities.len());
+        let key = (self.doc.scene.clone(), entities);
+        if self.entity_paths_for.as_ref() == Some(&key) {
+            return;
+        }
+        self.entity_paths = match (&self.doc.scene, &self.live.scene) {
+            (Some(text), Some(scene)) => crate::scene_text_edit::entity_paths(text, scene),
+            _ => Vec::new(),
+        };
+        self.entity_paths_for = Some(key);
+    }
+
+    /// The name of the resource the graph presents, when its text parses.
+    pub fn output_name(&self) -> Option<&str> {
+        let desc = self.compiled.as_ref()?.desc.as_ref()?;
+        Some(desc.output.value.as_str())
+    }
+
     /// Put the viewport camera at the scene's camera.
     pub fn reset_camera(&mut self) {
         let view = self.live.scene_view(self.size.0, self.size.1);
@@ -777,6 +796,7 @@ impl Session {
         self.follow_files();
         self.follow_scene();
         self.follow_graph();
+        self.follow_entity_paths();
         self.undo.feed_state(now, &self.doc);
         self.autosave();
     }

@@ -5,7 +5,6 @@
 
 use crate::entity_edit::EntityEdit;
 use crate::graph_edit;
-use crate::scene_text_edit;
 use crate::session::{Selection, Session};
 use kiln_graph::desc::ParamLiteral;
 use kiln_graph::plan::outcome::ParamValue;
@@ -251,11 +250,10 @@ fn entity_inspector(ui: &mut egui::Ui, session: &mut Session, entity: usize) {
     let (scale, rotation, translation) = e.local.to_scale_rotation_translation();
     let (yaw, pitch, roll) = rotation.to_euler(glam::EulerRot::YXZ);
     let light = e.light.and_then(|l| scene.lights.get(l)).cloned();
-    let editable = session.doc.scene.as_deref().is_some_and(|t| {
-        scene_text_edit::entity_paths(t, scene)
-            .get(entity)
-            .is_some_and(|p| p.is_some())
-    });
+    let editable = session
+        .entity_paths
+        .get(entity)
+        .is_some_and(|p| p.is_some());
     if !editable {
         ui.label("This entity comes from a model (or a glTF scene): it is shown, not edited.");
     }

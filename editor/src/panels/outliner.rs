@@ -23,12 +23,7 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut OutlinerState)
     if let Some(e) = &session.scene_error {
         ui.colored_label(egui::Color32::LIGHT_RED, e);
     }
-    let paths = session
-        .doc
-        .scene
-        .as_deref()
-        .map(|t| scene_text_edit::entity_paths(t, scene))
-        .unwrap_or_default();
+    let paths = session.entity_paths.clone();
     let mut actions = TreeActions::default();
     let roots: Vec<usize> = (0..scene.entities.len())
         .filter(|&i| scene.entities[i].parent.is_none())

@@ -106,14 +106,7 @@ pub fn courtyard() -> PathBuf {
 pub fn frame_bytes(app: &EditorApp) -> Vec<u8> {
     let session = &app.session;
     let executor = session.live.executor().expect("a graph runs");
-    let output = session
-        .compiled
-        .as_ref()
-        .and_then(|c| c.desc.as_ref())
-        .expect("the graph parses")
-        .output
-        .value
-        .clone();
+    let output = session.output_name().expect("the graph parses").to_string();
     let texture = executor.texture(&output).expect("the output exists");
     kiln_render::readback::read_texture(&session.live.gpu, texture)
         .expect("readback")
