@@ -681,10 +681,14 @@ impl Session {
 
     fn follow_entity_paths(&mut self) {
         let entities = self.live.scene.as_ref().map_or(0, |s| s.entities.len());
-        let key = (self.doc.scene.clone(), entities);
-        if self.entity_paths_for.as_ref() == Some(&key) {
+        if self
+            .entity_paths_for
+            .as_ref()
+            .is_some_and(|(text, n)| *text == self.doc.scene && *n == entities)
+        {
             return;
         }
+        let key = (self.doc.scene.clone(), entities);
         self.entity_paths = match (&self.doc.scene, &self.live.scene) {
             (Some(text), Some(scene)) => crate::scene_text_edit::entity_paths(text, scene),
             _ => Vec::new(),
@@ -727,16 +731,24 @@ impl Session {
         if self.live.scene.is_none() && self.scene_loading.is_some() {
             return;
         }
+        let features = self.features();
+        // Compared in place: the texts are not copied on the frames where nothing changed.
+        if self.compiled_for.as_ref().is_some_and(|k| {
+            k.graph == self.doc.graph
+                && k.features == features
+                && k.size == self.size
+                && k.files_generation == self.files_generation
+                && k.captures == self.captures
+        }) {
+            return;
+        }
         let key = CompileKey {
             graph: self.doc.graph.clone(),
-            features: self.features(),
+            features,
             size: self.size,
             files_generation: self.files_generation,
             captures: self.captures.clone(),
         };
-        if self.compiled_for.as_ref() == Some(&key) {
-            return;
-        }
         let compiled = CompiledGraph::compile(
             &self.files.graph,
             &key.graph,
