@@ -19,6 +19,7 @@ pub mod panels;
 pub mod profile_history;
 pub mod recovery;
 pub mod save;
+pub mod scene_load;
 pub mod scene_text_edit;
 pub mod session;
 pub mod watch;

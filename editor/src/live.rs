@@ -8,6 +8,7 @@ use kiln_render::scene_gpu::GpuScene;
 use kiln_render::scene_gpu::edit::SceneEdit;
 use kiln_render::{Executor, ExecutorInputs, FrameTimes, FrameView, Gpu, PassReuse, Registry};
 use kiln_scene::Scene;
+use std::sync::Arc;
 
 /// What the running executor was made from, to make it again after a failed re-plan.
 struct Running {
@@ -16,7 +17,8 @@ struct Running {
 }
 
 pub struct Live {
-    pub gpu: Gpu,
+    /// Shared with the scene loader's thread, which uploads a new scene beside the UI.
+    pub gpu: Arc<Gpu>,
     registry: Registry,
     /// The last scene that loaded, as the document describes it.
     pub scene: Option<Scene>,
@@ -33,7 +35,7 @@ pub struct Live {
 impl Live {
     pub fn new(gpu: Gpu) -> Live {
         Live {
-            gpu,
+            gpu: Arc::new(gpu),
             registry: kiln_render::kinds::builtin(),
             scene: None,
             gpu_scene: None,
@@ -48,7 +50,13 @@ impl Live {
     /// Upload a scene in place of the current one. The executor's passes were made against
     /// the old scene's layouts, so they are made again.
     pub fn set_scene(&mut self, scene: Scene) -> Result<(), String> {
-        self.gpu_scene = Some(GpuScene::new(&self.gpu, &scene));
+        let uploaded = GpuScene::new(&self.gpu, &scene);
+        self.set_uploaded_scene(scene, uploaded)
+    }
+
+    /// Take a scene uploaded already (on the loader's thread) in place of the current one.
+    pub fn set_uploaded_scene(&mut self, scene: Scene, uploaded: GpuScene) -> Result<(), String> {
+        self.gpu_scene = Some(uploaded);
         self.scenes_uploaded += 1;
         self.scene = Some(scene);
         self.remake()

@@ -37,14 +37,6 @@ pub struct OpenGraph {
     undo: Undoer<Document>,
 }
 
-/// A scene being loaded on a thread of its own.
-struct SceneLoading {
-    /// The scene text it was started for.
-    text: Option<String>,
-    started: f64,
-    result: std::sync::mpsc::Receiver<Result<kiln_scene::Scene, String>>,
-}
-
 /// Unsaved edits are written to the recovery file this often, in seconds.
 const AUTOSAVE_SECONDS: f64 = 2.0;
 
@@ -74,7 +66,7 @@ pub struct Session {
     files_generation: u64,
     /// The scene text that is loaded on the GPU, and the error of a newer one that failed.
     scene_loaded: Option<Option<String>>,
-    scene_loading: Option<SceneLoading>,
+    scene_loading: Option<crate::scene_load::SceneLoad>,
     pub scene_error: Option<String>,
     /// The error of the last re-plan, when the running plan is an older one.
     pub plan_error: Option<String>,
@@ -506,7 +498,14 @@ impl Session {
         if let Some(c) = &self.compiled {
             files.extend(c.files());
         }
+        files.extend(self.scene_files().iter().cloned());
         files
+    }
+
+    /// The files the loaded scene was built from besides its own: models, their buffers
+    /// and images, textures, the environment map.
+    fn scene_files(&self) -> &[PathBuf] {
+        self.live.scene.as_ref().map_or(&[], |s| &s.files)
     }
 
     fn follow_files(&mut self) {
@@ -536,6 +535,13 @@ impl Session {
                 self.reload_scene();
             } else if is(path, &self.files.layout()) || path.to_string_lossy().contains(".kiln-") {
                 // Our own sidecar and temporary files.
+            } else if self.scene_files().iter().any(|f| is(f, path)) {
+                // The text is unchanged, so the scene is loaded again from it.
+                self.scene_loaded = None;
+                self.log(
+                    Level::Info,
+                    format!("{} changed: loading the scene again", path.display()),
+                );
             } else if self.watched_files().iter().any(|f| is(f, path))
                 || (absolute(path).starts_with(&self.shader_root)
                     && path.extension().is_some_and(|e| e == "wgsl"))
@@ -618,12 +624,8 @@ impl Session {
     /// Load the scene text when it changed. A scene that fails keeps the last good one.
     fn follow_scene(&mut self) {
         if let Some(pending) = &self.scene_loading {
-            let result = match pending.result.try_recv() {
-                Ok(r) => r,
-                Err(std::sync::mpsc::TryRecvError::Empty) => return,
-                Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                    Err("the scene loader stopped (it panicked)".to_string())
-                }
+            let Some(result) = pending.poll() else {
+                return;
             };
             let pending = self.scene_loading.take().expect("checked above");
             self.scene_loaded = Some(pending.text);
@@ -632,37 +634,27 @@ impl Session {
         if self.scene_loaded.as_ref() == Some(&self.doc.scene) {
             return;
         }
-        // Loading (a glTF import, texture decoding) runs beside the UI, which keeps
-        // responding and shows its progress; the last good scene renders meanwhile.
-        let text = self.doc.scene.clone();
-        let path = self.files.scene.clone();
-        let (send, result) = std::sync::mpsc::channel();
-        let job = text.clone();
-        std::thread::spawn(move || {
-            let loaded = match &job {
-                Some(text) => kiln_scene::parse_scene_text(text, &path),
-                None => kiln_scene::load(&path),
-            };
-            let _ = send.send(loaded.map_err(|e| e.to_string()));
-        });
-        self.scene_loading = Some(SceneLoading {
-            text,
-            started: self.now,
-            result,
-        });
+        self.scene_loading = Some(crate::scene_load::SceneLoad::start(
+            self.live.gpu.clone(),
+            self.doc.scene.clone(),
+            self.files.scene.clone(),
+            self.now,
+        ));
     }
 
-    /// Seconds the scene being loaded has taken so far, while one is.
-    pub fn scene_loading_for(&self) -> Option<f64> {
-        self.scene_loading.as_ref().map(|l| self.now - l.started)
+    /// The scene being loaded, while one is: its progress, and seconds so far.
+    pub fn scene_loading(&self) -> Option<(&kiln_scene::LoadProgress, f64)> {
+        self.scene_loading
+            .as_ref()
+            .map(|l| (&l.progress, self.now - l.started))
     }
 
-    fn scene_loaded_in(&mut self, loaded: Result<kiln_scene::Scene, String>) {
+    fn scene_loaded_in(&mut self, loaded: Result<crate::scene_load::LoadedScene, String>) {
         match loaded {
-            Ok(scene) => {
+            Ok(loaded) => {
                 self.scene_error = None;
                 let fresh = self.live.scene.is_none();
-                if let Err(e) = self.live.set_scene(scene) {
+                if let Err(e) = self.live.set_uploaded_scene(loaded.scene, loaded.uploaded) {
                     self.log(
                         Level::Error,
                         format!("the scene's passes could not be made: {e}"),

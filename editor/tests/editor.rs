@@ -902,3 +902,85 @@ fn an_entity_moves_under_another_with_its_text() {
     let back = kiln_editor::scene_text_edit::reparent_entity(&text, &at("lamp"), None).unwrap();
     assert!(kiln_scene::parse_scene_text(&back, &scene).is_ok());
 }
+
+#[test]
+fn a_scene_loads_beside_the_ui_with_a_bar_that_fills() {
+    let (session, setup) =
+        open_session(&workspace().join("graphs/minimal.graph.ron"), &courtyard());
+    // Building the harness runs the first UI frame: it starts the load and draws the bar,
+    // and it returned while the load was still in flight.
+    let mut h = harness_before_first_frame(session, setup);
+    assert!(h.state().session.live.scene.is_none());
+    h.get_by_label_contains("loading");
+    let progress = h.state().session.scene_loading().unwrap().0.clone();
+    let mut seen = Vec::new();
+    assert!(
+        until(&mut h, |a| {
+            if let Some((p, _)) = a.session.scene_loading() {
+                seen.push(p.counts());
+            }
+            a.session.frames > 0
+        }),
+        "the scene loads and a frame renders"
+    );
+    assert!(
+        seen.windows(2).all(|w| w[0].0 <= w[1].0),
+        "the count only goes up: {seen:?}"
+    );
+    // The courtyard's one texture file, then the image-based lighting and the upload.
+    assert_eq!(progress.counts(), (3, 3));
+    assert!(
+        h.query_by_label_contains("loading").is_none(),
+        "the bar goes when the scene is in"
+    );
+}
+
+#[test]
+fn a_model_the_scene_reads_changing_on_disk_loads_the_scene_again() {
+    let dir = scratch("model_reload");
+    let model = dir.join("box.gltf");
+    let red = std::fs::read_to_string(
+        workspace().join("../shared/assets/gltf/Box/glTF-Embedded/Box.gltf"),
+    )
+    .unwrap();
+    std::fs::write(&model, &red).unwrap();
+    let scene = dir.join("boxed.scene.ron");
+    std::fs::write(
+        &scene,
+        SMALL_SCENE.replace("mesh: Cube(size: (1.0, 1.0, 1.0)),", "model: \"box.gltf\","),
+    )
+    .unwrap();
+    let mut h = editor(&dir.join("graphs/minimal.graph.ron"), &scene);
+    let base_red = |a: &kiln_editor::EditorApp| {
+        a.session.live.scene.as_ref().map(|s| {
+            s.materials
+                .iter()
+                .find(|m| m.name == "Red")
+                .expect("the model's material")
+                .base_color_factor
+        })
+    };
+    assert_eq!(base_red(h.state()).unwrap().y, 0.0);
+    let uploads = h.state().session.live.scenes_uploaded;
+    let doc = h.state().session.doc.clone();
+    std::fs::write(
+        &model,
+        red.replacen(
+            "0.800000011920929,\n                    0.0,",
+            "0.0,\n                    0.8,",
+            1,
+        ),
+    )
+    .unwrap();
+    assert!(
+        until(&mut h, |a| base_red(a).is_some_and(|c| c.y == 0.8)),
+        "the changed model is loaded again"
+    );
+    let app = h.state();
+    assert_eq!(app.session.live.scenes_uploaded, uploads + 1);
+    assert_eq!(app.session.doc, doc, "the document did not change");
+    assert!(
+        !app.session.undo.has_undo(&app.session.doc),
+        "and took no undo step"
+    );
+}

@@ -50,6 +50,9 @@ impl Entity {
 pub struct Scene {
     /// The file the scene was loaded from.
     pub source: PathBuf,
+    /// Every other file read to build it: models, their buffers and images, textures and
+    /// the environment map, so a watcher can reload the scene when one changes.
+    pub files: Vec<PathBuf>,
     /// Parents come before their children.
     pub entities: Vec<Entity>,
     pub meshes: Vec<Mesh>,

@@ -44,16 +44,16 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState)
                 .on_hover_text(e);
         }
     });
-    if let Some(seconds) = session.scene_loading_for() {
-        ui.horizontal_wrapped(|ui| {
-            // The loaders report no fraction done, so this shows that work goes on and for
-            // how long, not how much is left.
-            ui.add(egui::Spinner::new());
-            ui.label(format!(
-                "loading {} ({seconds:.1} s)",
-                session.files.scene.display()
-            ));
-        });
+    if let Some((progress, seconds)) = session.scene_loading() {
+        let (done, expected) = progress.counts();
+        let bar = egui::ProgressBar::new(progress.fraction().unwrap_or(0.0))
+            .text(format!(
+                "loading {}: {} ({done} of {expected}, {seconds:.1} s)",
+                session.files.scene.display(),
+                progress.current()
+            ))
+            .animate(true);
+        ui.add(bar);
     }
     show_controls(ui, session, state);
     let available = ui.available_size();

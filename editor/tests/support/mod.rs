@@ -75,12 +75,7 @@ pub fn editor(graph: &Path, scene: &Path) -> Harness<'static, EditorApp> {
 }
 
 pub fn harness(session: Session, setup: egui_wgpu::WgpuSetup) -> Harness<'static, EditorApp> {
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1400.0, 800.0))
-        // egui_dock's splitters carry no accessible name; the editor's own widgets do.
-        .with_accessibility_check(false)
-        .wgpu_setup(setup)
-        .build_eframe(|_cc| EditorApp::new(session, None, None));
+    let mut harness = harness_before_first_frame(session, setup);
     // The scene loads on a thread of its own; the first frame follows it.
     assert!(
         until(&mut harness, |a| a.session.frames > 0),
@@ -88,6 +83,19 @@ pub fn harness(session: Session, setup: egui_wgpu::WgpuSetup) -> Harness<'static
     );
     steps(&mut harness, 2);
     harness
+}
+
+/// The editor in a 1400x800 window, with no UI frame run yet.
+pub fn harness_before_first_frame(
+    session: Session,
+    setup: egui_wgpu::WgpuSetup,
+) -> Harness<'static, EditorApp> {
+    Harness::builder()
+        .with_size(egui::vec2(1400.0, 800.0))
+        // egui_dock's splitters carry no accessible name; the editor's own widgets do.
+        .with_accessibility_check(false)
+        .wgpu_setup(setup)
+        .build_eframe(|_cc| EditorApp::new(session, None, None))
 }
 
 /// Run UI frames. The editor always asks for the next frame (its viewport is live), so

@@ -14,6 +14,15 @@ pub struct ImageCache {
 }
 
 impl ImageCache {
+    /// An image no material uses is never decoded: its unit of the count is done.
+    pub fn count_unused_as_done(&self, file: &GltfFile) {
+        for image in file.document.images() {
+            if !self.decoded.keys().any(|(i, _)| *i == image.index()) {
+                file.progress.finish_one();
+            }
+        }
+    }
+
     /// The scene texture for `image` read in `color_space`, decoding it on first use.
     pub fn texture(
         &mut self,
@@ -80,6 +89,7 @@ impl ImageCache {
                 (data.0, name)
             }
         };
+        file.progress.begin(format!("decoding {name}"));
         let texture = decode_rgba8(&bytes, &name, color_space).map_err(|message| {
             SceneError::new(
                 file.path,
@@ -89,6 +99,10 @@ impl ImageCache {
                 },
             )
         })?;
+        // An image read in both color spaces is one unit of the count.
+        if !self.decoded.keys().any(|(i, _)| *i == image.index()) {
+            file.progress.finish_one();
+        }
         scene.textures.push(texture);
         let index = scene.textures.len() - 1;
         self.decoded.insert(key, index);

@@ -19,6 +19,7 @@ mod texture_transform;
 use crate::animation::Clip;
 use crate::error::{SceneError, SceneErrorKind};
 use crate::guard::catch_panic;
+use crate::progress::LoadProgress;
 use crate::scene::Scene;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -30,6 +31,8 @@ pub(crate) struct GltfFile<'a> {
     pub base: &'a Path,
     pub document: gltf::Document,
     pub buffers: Vec<gltf::buffer::Data>,
+    /// Counts each image decoded.
+    pub progress: &'a LoadProgress,
 }
 
 /// Files already imported into one scene. Placing a model a second time adds only its
@@ -37,6 +40,17 @@ pub(crate) struct GltfFile<'a> {
 #[derive(Default)]
 pub struct ImportedModels {
     by_path: HashMap<PathBuf, ImportedModel>,
+    /// Counts each image decoded.
+    progress: LoadProgress,
+}
+
+impl ImportedModels {
+    pub fn with_progress(progress: LoadProgress) -> ImportedModels {
+        ImportedModels {
+            by_path: HashMap::new(),
+            progress,
+        }
+    }
 }
 
 struct ImportedModel {
@@ -49,8 +63,21 @@ struct ImportedModel {
 
 /// Loads a `.gltf` or `.glb` file as a scene of its own.
 pub fn load_gltf(path: &Path) -> Result<Scene, SceneError> {
+    load_gltf_with_progress(path, &LoadProgress::default())
+}
+
+/// [`load_gltf`], counting its work (the file, then each image) in `progress`.
+pub fn load_gltf_with_progress(path: &Path, progress: &LoadProgress) -> Result<Scene, SceneError> {
     let mut scene = Scene::new(path);
-    import_into(&mut scene, path, None, &mut ImportedModels::default())?;
+    progress.expect(1);
+    progress.begin(format!("reading {}", path.display()));
+    import_into(
+        &mut scene,
+        path,
+        None,
+        &mut ImportedModels::with_progress(progress.clone()),
+    )?;
+    progress.finish_one();
     scene.update_world_transforms()?;
     Ok(scene)
 }
@@ -75,9 +102,11 @@ pub fn import_into(
         return Ok(());
     }
     let bytes = std::fs::read(path).map_err(|e| SceneError::new(path, SceneErrorKind::Read(e)))?;
+    scene.files.push(path.to_path_buf());
     let base = path.parent().unwrap_or(Path::new("."));
-    let model =
-        catch_panic(|| import_bytes(scene, &bytes, path, base, parent)).map_err(panicked)??;
+    let progress = &imported.progress;
+    let model = catch_panic(|| import_bytes(scene, &bytes, path, base, parent, progress))
+        .map_err(panicked)??;
     imported.by_path.insert(key, model);
     Ok(())
 }
@@ -88,15 +117,19 @@ fn import_bytes(
     path: &Path,
     base: &Path,
     parent: Option<usize>,
+    progress: &LoadProgress,
 ) -> Result<ImportedModel, SceneError> {
     let (document, blob) = document::open(bytes, path)?;
     let buffers = buffers::load(&document, blob, base, path)?;
     bounds::check(&document, &buffers, path)?;
+    scene.files.extend(external_files(&document, base));
+    progress.expect(document.images().len() as u64);
     let file = GltfFile {
         path,
         base,
         document,
         buffers,
+        progress,
     };
     warn_about_unsupported(&file, scene);
     let materials = materials::import(&file, scene)?;
@@ -109,6 +142,23 @@ fn import_bytes(
         meshes,
         clips,
     })
+}
+
+/// The files beside the model that its buffers and images name (not `data:` URIs).
+fn external_files(document: &gltf::Document, base: &Path) -> Vec<PathBuf> {
+    let buffers = document.buffers().filter_map(|b| match b.source() {
+        gltf::buffer::Source::Uri(uri) => Some(uri),
+        gltf::buffer::Source::Bin => None,
+    });
+    let images = document.images().filter_map(|i| match i.source() {
+        gltf::image::Source::Uri { uri, .. } => Some(uri),
+        gltf::image::Source::View { .. } => None,
+    });
+    buffers
+        .chain(images)
+        .filter(|uri| !uri.starts_with("data:"))
+        .map(|uri| base.join(uri))
+        .collect()
 }
 
 fn warn_about_unsupported(file: &GltfFile, scene: &mut Scene) {

@@ -12,6 +12,7 @@ use crate::material::{AlphaMode, Filter, Material, Sampler, TextureSlot, UvTrans
 use crate::mesh::Mesh;
 use crate::procedural::Shape;
 use crate::procedural::terrain::TerrainParams;
+use crate::progress::LoadProgress;
 use crate::scene::{Entity, Scene};
 use crate::texture::{ColorSpace, decode_rgba8};
 use crate::transform::{Transform, euler_degrees, look_at_rotation, normalized_quat};
@@ -20,7 +21,13 @@ use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-pub fn build(desc: SceneDesc, text: &str, path: &Path) -> Result<Scene, SceneError> {
+pub fn build(
+    desc: SceneDesc,
+    text: &str,
+    path: &Path,
+    progress: &LoadProgress,
+) -> Result<Scene, SceneError> {
+    progress.expect(files_to_read(&desc));
     let mut b = Builder {
         path,
         base: path.parent().unwrap_or(Path::new(".")),
@@ -30,7 +37,8 @@ pub fn build(desc: SceneDesc, text: &str, path: &Path) -> Result<Scene, SceneErr
         default_material: None,
         textures: HashMap::new(),
         shapes: Vec::new(),
-        models: gltf_import::ImportedModels::default(),
+        models: gltf_import::ImportedModels::with_progress(progress.clone()),
+        progress,
     };
     for (name, m) in &desc.materials {
         let material = b.material(name, m)?;
@@ -45,6 +53,9 @@ pub fn build(desc: SceneDesc, text: &str, path: &Path) -> Result<Scene, SceneErr
         Some(env) => Some(b.environment(env)?),
         None => None,
     };
+    if let Some(Environment::Map(map)) = &b.scene.environment {
+        b.scene.files.push(map.path.clone());
+    }
     b.scene.clouds = match &desc.clouds {
         Some(c) => Some(b.clouds(c)?),
         None => None,
@@ -66,6 +77,33 @@ struct Builder<'a> {
     /// Procedural meshes made so far, so equal shapes with equal materials share one mesh.
     shapes: Vec<(Shape, usize, usize)>,
     models: gltf_import::ImportedModels,
+    progress: &'a LoadProgress,
+}
+
+/// The units of work a scene's own files make, known before any is read: each distinct
+/// texture file, each model placement (a model's images add theirs when it is opened) and
+/// an environment map.
+fn files_to_read(desc: &SceneDesc) -> u64 {
+    fn models(e: &EntityDesc) -> u64 {
+        u64::from(e.model.is_some()) + e.children.iter().map(models).sum::<u64>()
+    }
+    let textures: std::collections::BTreeSet<&str> = desc
+        .materials
+        .values()
+        .flat_map(|m| {
+            [
+                &m.base_color_texture,
+                &m.metallic_roughness_texture,
+                &m.normal_texture,
+                &m.occlusion_texture,
+                &m.emissive_texture,
+            ]
+        })
+        .flatten()
+        .map(|t| t.path.as_str())
+        .collect();
+    let environment = matches!(desc.environment, Some(EnvironmentDesc::Hdr { .. }));
+    textures.len() as u64 + desc.entities.iter().map(models).sum::<u64>() + u64::from(environment)
 }
 
 impl Builder<'_> {
@@ -123,8 +161,10 @@ impl Builder<'_> {
         if let Some(model) = &d.model {
             let position = locate::string_value(self.text, "model", model);
             let path = self.existing_file(model, "model", position)?;
+            self.progress.begin(format!("reading {model}"));
             gltf_import::import_into(&mut self.scene, &path, Some(index), &mut self.models)
                 .map_err(|e| e.referenced_from(self.path, position))?;
+            self.progress.finish_one();
         }
         for child in &d.children {
             self.entity(child, Some(index))?;
@@ -321,6 +361,7 @@ impl Builder<'_> {
         let texture = match self.textures.get(&(path.clone(), color_space)) {
             Some(&t) => t,
             None => {
+                self.progress.begin(format!("decoding {}", d.path));
                 let bytes = self.read(&d.path, "texture", position)?;
                 let texture = decode_rgba8(&bytes, &d.path, color_space).map_err(|message| {
                     self.error(
@@ -331,6 +372,11 @@ impl Builder<'_> {
                         },
                     )
                 })?;
+                // A file read in both color spaces is one file and one unit of the count.
+                if !self.textures.keys().any(|(p, _)| *p == path) {
+                    self.scene.files.push(path.clone());
+                    self.progress.finish_one();
+                }
                 self.scene.textures.push(texture);
                 let index = self.scene.textures.len() - 1;
                 self.textures.insert((path, color_space), index);
@@ -366,6 +412,7 @@ impl Builder<'_> {
                 rotation_degrees,
             } => {
                 let position = locate::string_value(self.text, "path", path);
+                self.progress.begin(format!("decoding {path}"));
                 let bytes = self.read(path, "environment map", position)?;
                 let full = self.base.join(path);
                 let (width, height, rgb) = decode_hdr(&bytes).map_err(|message| {
@@ -377,6 +424,7 @@ impl Builder<'_> {
                         },
                     )
                 })?;
+                self.progress.finish_one();
                 Environment::Map(EnvironmentMap {
                     path: full,
                     width,

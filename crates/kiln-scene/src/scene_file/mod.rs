@@ -8,12 +8,21 @@ mod locate;
 
 use crate::error::{Position, SceneError, SceneErrorKind};
 use crate::guard::catch_panic;
+use crate::progress::LoadProgress;
 use crate::scene::Scene;
 use ron::extensions::Extensions;
 use std::path::Path;
 
 /// Reads and builds a scene file. Paths inside it are relative to its folder.
 pub fn load_scene_file(path: &Path) -> Result<Scene, SceneError> {
+    load_scene_file_with_progress(path, &LoadProgress::default())
+}
+
+/// [`load_scene_file`], counting its work in `progress`.
+pub fn load_scene_file_with_progress(
+    path: &Path,
+    progress: &LoadProgress,
+) -> Result<Scene, SceneError> {
     let bytes = std::fs::read(path).map_err(|e| SceneError::new(path, SceneErrorKind::Read(e)))?;
     let text = String::from_utf8(bytes).map_err(|e| {
         SceneError::new(
@@ -21,12 +30,21 @@ pub fn load_scene_file(path: &Path) -> Result<Scene, SceneError> {
             SceneErrorKind::Ron(format!("the file is not UTF-8 text: {e}")),
         )
     })?;
-    parse_scene_text(&text, path)
+    parse_scene_text_with_progress(&text, path, progress)
 }
 
 /// Builds a scene from scene-file text; `path` names it in errors and anchors its relative
 /// paths.
 pub fn parse_scene_text(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    parse_scene_text_with_progress(text, path, &LoadProgress::default())
+}
+
+/// [`parse_scene_text`], counting its work (the files it reads) in `progress`.
+pub fn parse_scene_text_with_progress(
+    text: &str,
+    path: &Path,
+    progress: &LoadProgress,
+) -> Result<Scene, SceneError> {
     // `Some(...)` may be left out around optional values.
     let options = ron::Options::default().with_default_extension(Extensions::IMPLICIT_SOME);
     let desc = catch_panic(|| options.from_str::<desc::SceneDesc>(text))
@@ -44,5 +62,5 @@ pub fn parse_scene_text(text: &str, path: &Path) -> Result<Scene, SceneError> {
             };
             SceneError::at(path, Some(position), kind)
         })?;
-    build::build(desc, text, path)
+    build::build(desc, text, path, progress)
 }
