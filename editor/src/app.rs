@@ -28,6 +28,11 @@ pub struct EditorApp {
     screenshot_asked: bool,
     started: Instant,
     last_frame_ms: f64,
+    /// Destroy the device after this many frames (the window test of recovery).
+    pub lose_device_after_frames: Option<u64>,
+    /// Set when the device was lost: the window closes, and the editor opens it again on a
+    /// new device with this app (`window::run`).
+    pub device_lost: Option<String>,
 }
 
 #[derive(Default)]
@@ -57,7 +62,60 @@ impl EditorApp {
             screenshot_asked: false,
             started: Instant::now(),
             last_frame_ms: 0.0,
+            lose_device_after_frames: None,
+            device_lost: None,
         }
+    }
+
+    /// Go on on a new device: the session moves there, and what the panels made on the old
+    /// device or in the old window's egui context is dropped, to be made again.
+    pub fn move_to_device(&mut self, gpu: kiln_render::Gpu) {
+        let why = self.device_lost.take().unwrap_or_default();
+        self.session.move_to_device(gpu, &why);
+        let viewport = &mut self.panels.viewport;
+        viewport.display = None;
+        viewport.preview = None;
+        viewport.readout = None;
+        viewport.other_frame = None;
+        viewport.heatmap = None;
+        if let Some(c) = &mut viewport.comparison {
+            c.forget_device();
+        }
+        // Asked of the old window, which closed before it could be served.
+        self.screenshot_asked = false;
+    }
+
+    /// Whether the device is lost (or was just destroyed on request): the edits are
+    /// autosaved at once, and the window closes so that it can open again on a new device
+    /// (egui-wgpu cannot move a window's renderer to another device).
+    fn follow_device(&mut self, ctx: &egui::Context) -> bool {
+        if self
+            .lose_device_after_frames
+            .is_some_and(|n| self.session.frames >= n)
+        {
+            self.lose_device_after_frames = None;
+            self.session.live.gpu.device.destroy();
+            // The loss is reported when the device is next polled.
+            let _ = self
+                .session
+                .live
+                .gpu
+                .device
+                .poll(wgpu::PollType::wait_indefinitely());
+        }
+        let Some(why) = self.session.device_lost() else {
+            return false;
+        };
+        if self.device_lost.is_none() {
+            self.session.autosave_now();
+            self.session.log(
+                crate::log::Level::Error,
+                format!("the GPU device was lost: {why} (edits autosaved)"),
+            );
+            self.device_lost = Some(why);
+        }
+        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        true
     }
 
     fn shortcuts(&mut self, ctx: &egui::Context) {
@@ -323,6 +381,10 @@ impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let frame_start = Instant::now();
         let ctx = ui.ctx().clone();
+        if self.follow_device(&ctx) {
+            // Nothing is drawn with a lost device.
+            return;
+        }
         self.shortcuts(&ctx);
         let now = self.started.elapsed().as_secs_f64();
         self.session.step(now, self.last_frame_ms);

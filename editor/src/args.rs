@@ -12,10 +12,13 @@ pub struct EditorArgs {
     pub shaders: PathBuf,
     pub screenshot: Option<PathBuf>,
     pub exit_after_frames: Option<u64>,
+    /// Destroy the GPU device after this many frames, as a driver reset would: how the
+    /// window test reaches the editor's recovery onto a new device.
+    pub lose_device_after_frames: Option<u64>,
     pub size: (u32, u32),
 }
 
-pub const USAGE: &str = "usage: kiln-editor [GRAPH.graph.ron ...] [SCENE.scene.ron|.gltf|.glb] [--shaders DIR] [--size WxH] [--screenshot OUT.png] [--exit-after-frames N]";
+pub const USAGE: &str = "usage: kiln-editor [GRAPH.graph.ron ...] [SCENE.scene.ron|.gltf|.glb] [--shaders DIR] [--size WxH] [--screenshot OUT.png] [--exit-after-frames N] [--lose-device-after-frames N]";
 
 /// The default graph: `forward_plus` where the scene can run it, else `minimal`; the
 /// caller checks which. Both are found from the working folder, the repository root.
@@ -36,6 +39,7 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<EditorArgs, Strin
     let mut shaders = None;
     let mut screenshot = None;
     let mut exit_after_frames = None;
+    let mut lose_device_after_frames = None;
     let mut size = (1600, 900);
     let mut args = args.into_iter();
     while let Some(a) = args.next() {
@@ -52,6 +56,13 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<EditorArgs, Strin
                     v.parse()
                         .map_err(|_| format!("--exit-after-frames: `{v}` is not a count"))?,
                 );
+            }
+            "--lose-device-after-frames" => {
+                let v = value("--lose-device-after-frames")?;
+                lose_device_after_frames =
+                    Some(v.parse().map_err(|_| {
+                        format!("--lose-device-after-frames: `{v}` is not a count")
+                    })?);
             }
             "--size" => {
                 let v = value("--size")?;
@@ -88,6 +99,7 @@ pub fn parse(args: impl IntoIterator<Item = String>) -> Result<EditorArgs, Strin
         shaders: shaders.unwrap_or_else(|| root.join("shaders")),
         screenshot,
         exit_after_frames,
+        lose_device_after_frames,
         size,
     })
 }
@@ -126,6 +138,7 @@ mod tests {
         assert!(args(&["a.scene.ron", "b.glb"]).is_err());
         assert!(args(&["--size", "0x10"]).is_err());
         assert!(args(&["--exit-after-frames", "x"]).is_err());
+        assert!(args(&["--lose-device-after-frames", "-1"]).is_err());
         assert!(args(&["--bogus"]).is_err());
     }
 }

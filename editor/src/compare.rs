@@ -68,6 +68,12 @@ impl Difference {
 }
 
 impl Comparison {
+    /// Drop what was made on a device that was lost; it is made again on the next one.
+    pub fn forget_device(&mut self) {
+        self.executor = None;
+        self.made_for = None;
+    }
+
     pub fn new(graph: PathBuf) -> Result<Comparison, String> {
         let text =
             std::fs::read_to_string(&graph).map_err(|e| format!("{}: {e}", graph.display()))?;

@@ -619,6 +619,30 @@ impl Session {
         );
     }
 
+    // ----- the device -----
+
+    /// Why the GPU device was lost, once it was.
+    pub fn device_lost(&self) -> Option<String> {
+        self.live.gpu.health.lost()
+    }
+
+    /// Go on on a new device after the old one was lost: the scene is uploaded and the
+    /// graph compiled again there. The document, its undo history, the open graphs, the
+    /// selection and the camera are the session's, not the device's, and are kept.
+    pub fn move_to_device(&mut self, gpu: Gpu, why: &str) {
+        self.live = Live::new(gpu);
+        self.scene_loaded = None;
+        self.scene_loading = None;
+        self.compiled_for = None;
+        self.log(
+            Level::Warning,
+            format!(
+                "the GPU device was lost ({why}); working on a new one ({}), with the document and its undo history kept",
+                self.live.gpu.describe()
+            ),
+        );
+    }
+
     // ----- the frame -----
 
     /// Load the scene text when it changed. A scene that fails keeps the last good one.
@@ -653,14 +677,15 @@ impl Session {
         match loaded {
             Ok(loaded) => {
                 self.scene_error = None;
-                let fresh = self.live.scene.is_none();
                 if let Err(e) = self.live.set_uploaded_scene(loaded.scene, loaded.uploaded) {
                     self.log(
                         Level::Error,
                         format!("the scene's passes could not be made: {e}"),
                     );
                 }
-                if fresh || !self.camera_set {
+                // The first scene places the camera; later ones (a reload, a new device)
+                // keep where the user put it.
+                if !self.camera_set {
                     self.reset_camera();
                 }
             }

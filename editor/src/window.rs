@@ -6,6 +6,8 @@ use crate::args::EditorArgs;
 use crate::document::DocumentFiles;
 use crate::session::Session;
 use kiln_render::Gpu;
+use std::cell::RefCell;
+use std::rc::Rc;
 
 /// egui-wgpu's setup for an existing device: the executor's.
 pub fn wgpu_setup(gpu: &Gpu) -> egui_wgpu::WgpuSetup {
@@ -25,7 +27,6 @@ pub fn has_display() -> bool {
 
 pub fn run(args: EditorArgs) -> Result<(), String> {
     let gpu = Gpu::headless().map_err(|e| e.to_string())?;
-    let setup = wgpu_setup(&gpu);
     let files = DocumentFiles {
         graph: args.graph.clone(),
         scene: args.scene.clone(),
@@ -43,20 +44,45 @@ pub fn run(args: EditorArgs) -> Result<(), String> {
     } else {
         crate::dock::layout_file()
     };
-    let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default()
-            .with_title("Kiln")
-            .with_inner_size([args.size.0 as f32, args.size.1 as f32]),
-        wgpu_options: egui_wgpu::WgpuConfiguration {
-            wgpu_setup: setup,
+    let mut app = EditorApp::new(session, screenshot, dock_file);
+    app.lose_device_after_frames = args.lose_device_after_frames;
+    let app = Rc::new(RefCell::new(app));
+    // A window per device: when the device is lost the window closes, a new device is
+    // made, and the same app (document, undo, layout, camera) opens a window on it.
+    loop {
+        let options = eframe::NativeOptions {
+            viewport: egui::ViewportBuilder::default()
+                .with_title("Kiln")
+                .with_inner_size([args.size.0 as f32, args.size.1 as f32]),
+            wgpu_options: egui_wgpu::WgpuConfiguration {
+                wgpu_setup: wgpu_setup(&app.borrow().session.live.gpu),
+                ..Default::default()
+            },
+            // The event loop returns when the window closes, so it can open another.
+            run_and_return: true,
             ..Default::default()
-        },
-        ..Default::default()
-    };
-    eframe::run_native(
-        "Kiln",
-        options,
-        Box::new(move |_cc| Ok(Box::new(EditorApp::new(session, screenshot, dock_file)))),
-    )
-    .map_err(|e| format!("the window failed: {e}"))
+        };
+        let shared = SharedApp(app.clone());
+        eframe::run_native("Kiln", options, Box::new(move |_cc| Ok(Box::new(shared))))
+            .map_err(|e| format!("the window failed: {e}"))?;
+        if app.borrow().device_lost.is_none() {
+            return Ok(());
+        }
+        let gpu = Gpu::headless().map_err(|e| format!("no new device after a loss: {e}"))?;
+        eprintln!("the GPU device was lost; opening the editor again on a new one");
+        app.borrow_mut().move_to_device(gpu);
+    }
+}
+
+/// The app as eframe holds it, while `run` keeps it for the next window.
+struct SharedApp(Rc<RefCell<EditorApp>>);
+
+impl eframe::App for SharedApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.0.borrow_mut().ui(ui, frame);
+    }
+
+    fn on_exit(&mut self) {
+        self.0.borrow_mut().on_exit();
+    }
 }

@@ -984,3 +984,57 @@ fn a_model_the_scene_reads_changing_on_disk_loads_the_scene_again() {
         "and took no undo step"
     );
 }
+
+#[test]
+fn a_lost_device_is_replaced_and_the_edits_and_their_undo_go_on() {
+    let dir = scratch("device_loss");
+    let graph = dir.join("graphs/forward_plus.graph.ron");
+    let mut h = editor(&graph, &courtyard());
+    let edited = h.state_mut().session.edit_graph(|t| {
+        graph_edit::set_param(t, "tonemap", "exposure_ev", &ParamLiteral::Float(1.5))
+    });
+    assert!(edited);
+    steps(&mut h, 1);
+    let before = frame_bytes(h.state());
+    let doc = h.state().session.doc.clone();
+    // The loss, as a driver reset reports it.
+    let device = h.state().session.live.gpu.device.clone();
+    device.destroy();
+    let _ = device.poll(wgpu::PollType::wait_indefinitely());
+    steps(&mut h, 1);
+    let app = h.state();
+    assert!(app.device_lost.is_some(), "the loss was seen");
+    assert_eq!(
+        kiln_editor::recovery::read(&app.session.files),
+        Some(Ok(doc.clone())),
+        "the edits were autosaved the moment the device was lost"
+    );
+    // The window would close and open again on a new device (`window::run`; the window
+    // test covers that part). This harness's renderer stays on the old device, so the
+    // session is stepped directly from here on.
+    let app = h.state_mut();
+    app.move_to_device(gpu());
+    let session = &mut app.session;
+    for i in 0..400 {
+        session.step(10.0 + i as f64 * 0.05, 0.0);
+        if session.live.executor().is_some() && session.scene_loading().is_none() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    session.step(31.0, 0.0);
+    assert!(session.device_lost().is_none(), "the new device is whole");
+    assert_eq!(session.doc, doc, "the document is kept");
+    let after = frame_bytes(app);
+    assert_eq!(
+        after.len(),
+        before.len(),
+        "the new device renders the same view"
+    );
+    assert_eq!(after, before, "and the same frame");
+    app.session.undo();
+    assert!(
+        !app.session.doc.graph.contains("exposure_ev: 1.5"),
+        "the undo history is kept"
+    );
+}

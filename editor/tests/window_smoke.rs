@@ -3,24 +3,61 @@
 
 mod support;
 
-use std::process::Command;
+use std::io::Read;
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 #[test]
 fn the_editor_opens_the_defaults_in_a_window_and_every_panel_draws() {
+    let out = support::workspace().join("target/editor-tests/window.png");
+    run_editor(&["--exit-after-frames", "5"], &out);
+    check_every_panel_drew(&out);
+}
+
+#[test]
+fn a_lost_device_closes_the_window_and_the_editor_opens_again_on_a_new_one() {
+    let out = support::workspace().join("target/editor-tests/window_device_lost.png");
+    let stderr = run_editor(
+        &[
+            "--lose-device-after-frames",
+            "3",
+            "--exit-after-frames",
+            "8",
+        ],
+        &out,
+    );
+    assert!(
+        stderr.contains("opening the editor again on a new one"),
+        "the device was not lost and replaced: {stderr}"
+    );
+    // Taken after the loss, in the second window, on the new device.
+    check_every_panel_drew(&out);
+}
+
+/// Run the editor on the default graph and scene at 1280x720 with `args`, taking a
+/// screenshot to `out`; returns what it wrote to stderr.
+fn run_editor(args: &[&str], out: &Path) -> String {
     assert!(
         kiln_editor::window::has_display(),
         "this test needs a display: scripts/test.sh starts Xvfb and sets DISPLAY"
     );
-    let out = support::workspace().join("target/editor-tests/window.png");
-    let _ = std::fs::remove_file(&out);
+    let _ = std::fs::remove_file(out);
     let mut child = Command::new(env!("CARGO_BIN_EXE_kiln-editor"))
         .current_dir(support::workspace())
         .args(["--size", "1280x720", "--screenshot"])
-        .arg(&out)
-        .args(["--exit-after-frames", "5"])
+        .arg(out)
+        .args(args)
+        .stderr(Stdio::piped())
         .spawn()
         .expect("the editor starts");
+    // Read on a thread, so a full pipe never blocks the editor.
+    let mut pipe = child.stderr.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut text = String::new();
+        let _ = pipe.read_to_string(&mut text);
+        text
+    });
     let started = Instant::now();
     let status = loop {
         if let Some(status) = child.try_wait().unwrap() {
@@ -32,12 +69,22 @@ fn the_editor_opens_the_defaults_in_a_window_and_every_panel_draws() {
         }
         std::thread::sleep(Duration::from_millis(100));
     };
-    assert!(status.success(), "the editor exited with {status}");
-    let shot = image::open(&out)
+    let stderr = reader.join().unwrap();
+    assert!(
+        status.success(),
+        "the editor exited with {status}: {stderr}"
+    );
+    stderr
+}
+
+/// The screenshot is of the whole window, every panel drew in it, and the viewport holds a
+/// rendered frame.
+fn check_every_panel_drew(out: &Path) {
+    let shot = image::open(out)
         .expect("the screenshot was written")
         .to_rgba8();
     assert_eq!(shot.dimensions(), (1280, 720));
-    let panels = std::fs::read_to_string(kiln_editor::app::panels_path(&out))
+    let panels = std::fs::read_to_string(kiln_editor::app::panels_path(out))
         .expect("the panels were listed");
     let mut drawn = Vec::new();
     for line in panels.lines() {
