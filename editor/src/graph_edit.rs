@@ -189,6 +189,19 @@ pub fn disconnect(
     rewrite::remove(text, &path).map_err(|e| e.to_string())
 }
 
+/// Move a read of `resource` from pass `from` to pass `to`, with its access as written
+/// (`Sampled(Depth)`, `Optional(Sampled)`): the wire's end dragged to another pass.
+pub fn move_read(text: &str, from: &str, to: &str, resource: &str) -> Result<String, String> {
+    let mut path = pass_path(text, from)?;
+    path.push(Step::Field(Direction::Reads.field().into()));
+    path.push(Step::Key(resource.into()));
+    let root = parse(text, FileId(0)).map_err(|d| d.message)?;
+    let access = kiln_graph::syntax::path::walk(&root, &path).map_err(|e| e.to_string())?;
+    let access = text[access.span.start as usize..access.span.end as usize].to_string();
+    let removed = disconnect(text, from, Direction::Reads, resource)?;
+    connect(&removed, to, Direction::Reads, resource, &access)
+}
+
 /// A pass name not used yet: `base`, `base_2`, `base_3`, ...
 pub fn unused_name(taken: &[String], base: &str) -> String {
     if !taken.iter().any(|t| t == base) {

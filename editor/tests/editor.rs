@@ -1038,3 +1038,109 @@ fn a_lost_device_is_replaced_and_the_edits_and_their_undo_go_on() {
         "the undo history is kept"
     );
 }
+
+/// Press at `from`, move in steps to `to` and release there, a frame per step.
+fn drag(
+    h: &mut egui_kittest::Harness<'static, kiln_editor::EditorApp>,
+    from: egui::Pos2,
+    to: egui::Pos2,
+) {
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    h.event(egui::Event::PointerMoved(from));
+    h.step();
+    h.event(button(from, true));
+    h.step();
+    for i in 1..=6 {
+        h.event(egui::Event::PointerMoved(
+            from + (to - from) * (i as f32 / 6.0),
+        ));
+        h.step();
+    }
+    h.event(button(to, false));
+    steps(h, 2);
+}
+
+#[test]
+fn pointer_drags_on_the_canvas_disconnect_move_and_connect_wires_and_move_nodes() {
+    let dir = scratch("wire_drag");
+    let graph = dir.join("graphs/minimal.graph.ron");
+    let mut h = editor(&graph, &courtyard());
+    let reads = |h: &egui_kittest::Harness<'static, kiln_editor::EditorApp>, pass: &str| {
+        let desc = h
+            .state()
+            .session
+            .compiled
+            .as_ref()
+            .unwrap()
+            .desc
+            .clone()
+            .unwrap();
+        let p = desc
+            .passes
+            .iter()
+            .find(|p| &*p.name.value == pass)
+            .unwrap()
+            .clone();
+        p.reads
+            .iter()
+            .map(|r| r.resource.value.to_string())
+            .collect::<Vec<_>>()
+    };
+    assert!(reads(&h, "forward").contains(&"shadow_map".to_string()));
+    // Pins' accessible rects are in canvas coordinates; the pointer is in the window's.
+    let at = |h: &egui_kittest::Harness<'static, kiln_editor::EditorApp>, label: &str, dx: f32| {
+        let canvas = h.get_by_label(label).rect().center() + egui::vec2(dx, 0.0);
+        h.state().panels.canvas.to_window.expect("the canvas drew") * canvas
+    };
+    // Off the pin into the gap between the layers: the read is gone, as one undo step.
+    let (from, to) = (
+        at(&h, "forward reads shadow_map", 0.0),
+        at(&h, "forward reads shadow_map", -35.0),
+    );
+    drag(&mut h, from, to);
+    assert!(
+        !reads(&h, "forward").contains(&"shadow_map".to_string()),
+        "{:?}",
+        reads(&h, "forward")
+    );
+    h.state_mut().session.undo();
+    steps(&mut h, 2);
+    assert!(reads(&h, "forward").contains(&"shadow_map".to_string()));
+    // Onto another pass: it reads the resource now, with the access as it was written.
+    let (from, to) = (
+        at(&h, "forward reads shadow_map", 0.0),
+        at(&h, "tonemap reads hdr", 40.0),
+    );
+    drag(&mut h, from, to);
+    assert!(!reads(&h, "forward").contains(&"shadow_map".to_string()));
+    assert!(reads(&h, "tonemap").contains(&"shadow_map".to_string()));
+    assert!(
+        h.state()
+            .session
+            .doc
+            .graph
+            .contains("\"shadow_map\": Optional(Sampled(Depth))}"),
+        "{}",
+        h.state().session.doc.graph
+    );
+    // A drag from an output pin onto a pass connects it.
+    let (from, to) = (
+        at(&h, "shadows writes shadow_map", 0.0),
+        at(&h, "sky reads depth", 40.0),
+    );
+    drag(&mut h, from, to);
+    assert!(reads(&h, "sky").contains(&"shadow_map".to_string()));
+    // A drag of a node's header moves it, and the layout keeps where it went.
+    let header = at(&h, "sky reads depth", 60.0) - egui::vec2(0.0, 20.0);
+    drag(&mut h, header, header + egui::vec2(30.0, 50.0));
+    assert!(
+        h.state().session.doc.layout.nodes.contains_key("sky"),
+        "{:?}",
+        h.state().session.doc.layout
+    );
+}

@@ -1,7 +1,9 @@
 //! The graph canvas: passes as nodes with typed pins, wires coloured by access, culled
 //! passes greyed with their reason on hover, diagnostics on their nodes. Pan and zoom come
 //! from `egui::Scene`; dragging a node moves it, dragging from an output pin to a node
-//! connects, shift-drag on the background selects a box, Delete removes the selection.
+//! connects, dragging a wire's end off an input pin disconnects it (or moves it to the
+//! pass it is dropped on), shift-drag on the background selects a box, Delete removes the
+//! selection.
 
 use crate::graph_edit::{self, Direction, NewPass};
 use crate::graph_view::{
@@ -15,9 +17,14 @@ use std::collections::BTreeSet;
 pub struct CanvasState {
     /// `None` until the first frame fits the graph in view.
     pub scene_rect: Option<Rect>,
+    /// From the canvas's coordinates to the window's, as the last frame drew it (what a
+    /// test needs to point at a pin, whose accessible rect is in canvas coordinates).
+    pub to_window: Option<egui::emath::TSTransform>,
     pub selected: BTreeSet<String>,
     /// An output pin being dragged to a reader: (node, pin).
     wire_from: Option<(usize, usize)>,
+    /// A wire's end picked up from an input pin: (node, pin).
+    wire_end: Option<(usize, usize)>,
     box_from: Option<Pos2>,
     pub palette_query: String,
 }
@@ -75,6 +82,14 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
     let scene = egui::Scene::new().zoom_range(0.1..=4.0);
     let mut scene_rect = state.scene_rect.unwrap_or(Rect::ZERO);
     scene.show(ui, &mut scene_rect, |ui| {
+        state.to_window = ui.ctx().layer_transform_to_global(ui.layer_id());
+        // The background is made first so that the nodes and pins made after it are on
+        // top of it: egui gives a press to the topmost widget under the pointer.
+        let background = ui.interact(
+            ui.clip_rect(),
+            ui.scope_id().with("canvas-background"),
+            Sense::click_and_drag(),
+        );
         let painter = ui.painter().clone();
         for w in &view.wires {
             let from = pin_pos(positions[w.from.0], w.from.1, true);
@@ -165,8 +180,15 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
                 let pin_response = ui.interact(
                     Rect::from_center_size(at, Vec2::splat(12.0)),
                     id.with(("in", p)),
-                    Sense::click(),
+                    Sense::click_and_drag(),
                 );
+                let label = format!("{} reads {}", node.pass, pin.resource);
+                pin_response.widget_info(|| {
+                    egui::WidgetInfo::labeled(egui::Role::Button, true, &label)
+                });
+                if pin_response.drag_started() {
+                    state.wire_end = Some((i, p));
+                }
                 if pin_response.secondary_clicked() {
                     actions.push(Action::Disconnect(
                         node.pass.clone(),
@@ -175,7 +197,7 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
                     ));
                 }
                 pin_response.on_hover_text(format!(
-                    "{} reads `{}` ({}); right-click to disconnect",
+                    "{} reads `{}` ({}); drag the wire off to disconnect it or onto another pass to move it, or right-click to disconnect",
                     node.pass,
                     pin.resource,
                     pin.access.name()
@@ -196,6 +218,10 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
                     id.with(("out", p)),
                     Sense::drag(),
                 );
+                let label = format!("{} writes {}", node.pass, pin.resource);
+                pin_response.widget_info(|| {
+                    egui::WidgetInfo::labeled(egui::Role::Button, true, &label)
+                });
                 if pin_response.drag_started() {
                     state.wire_from = Some((i, p));
                 }
@@ -264,12 +290,40 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
                 }
             }
         }
+        // A wire's end being dragged off an input pin.
+        if let Some((node, pin)) = state.wire_end {
+            let start = pin_pos(positions[node], pin, false);
+            if let Some(pointer) = ui.ctx().pointer_latest_pos() {
+                let pointer = ui
+                    .ctx()
+                    .layer_transform_from_global(ui.layer_id())
+                    .map_or(pointer, |t| t * pointer);
+                let input = &view.nodes[node].inputs[pin];
+                painter.line_segment(
+                    [start, pointer],
+                    Stroke::new(2.0, color(access_rgb(input.access))),
+                );
+                if ui.input(|i| i.pointer.any_released()) {
+                    let target = view.nodes.iter().enumerate().find(|(i, n)| {
+                        Rect::from_min_size(
+                            pos2(positions[*i][0], positions[*i][1]),
+                            vec2(NODE_WIDTH, node_height(n)),
+                        )
+                        .contains(pointer)
+                    });
+                    let pass = view.nodes[node].pass.clone();
+                    let resource = input.resource.clone();
+                    match target {
+                        // Dropped back on its own pass: nothing changes.
+                        Some((t, _)) if t == node => {}
+                        Some((_, to)) => actions.push(Action::MoveRead(pass, to.pass.clone(), resource)),
+                        None => actions.push(Action::Disconnect(pass, Direction::Reads, resource)),
+                    }
+                    state.wire_end = None;
+                }
+            }
+        }
         // Box selection with shift-drag on the background.
-        let background = ui.interact(
-            ui.clip_rect(),
-            ui.scope_id().with("canvas-background"),
-            Sense::click_and_drag(),
-        );
         if background.drag_started() && ui.input(|i| i.modifiers.shift) {
             state.box_from = background.interact_pointer_pos();
         }
@@ -315,6 +369,9 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
             Action::Disconnect(pass, direction, resource) => {
                 session.edit_graph(|t| graph_edit::disconnect(t, &pass, direction, &resource));
             }
+            Action::MoveRead(from, to, resource) => {
+                session.edit_graph(|t| graph_edit::move_read(t, &from, &to, &resource));
+            }
             Action::Delete(pass) => {
                 if session.edit_graph(|t| graph_edit::delete_pass(t, &pass)) {
                     session.log(crate::log::Level::Info, format!("deleted pass `{pass}`"));
@@ -343,6 +400,8 @@ fn bounds(view: &GraphView, positions: &[[f32; 2]]) -> Rect {
 enum Action {
     Connect(String, String),
     Disconnect(String, Direction, String),
+    /// A read moved from one pass to another: (from, to, resource).
+    MoveRead(String, String, String),
     Delete(String),
 }
 
