@@ -1144,3 +1144,144 @@ fn pointer_drags_on_the_canvas_disconnect_move_and_connect_wires_and_move_nodes(
         h.state().session.doc.layout
     );
 }
+
+/// The child of the kill tests: autosaves ever newer documents, as the editor does, until
+/// it is killed. With `KILN_AUTOSAVE_PLAIN` it overwrites the recovery file in place
+/// instead, the known-bad way. Run only by those tests, as a process of its own.
+#[test]
+#[ignore = "the child process of the kill tests"]
+fn autosave_until_killed() {
+    let dir = std::path::PathBuf::from(
+        std::env::var_os("KILN_AUTOSAVE_DIR").expect("run by the kill test"),
+    );
+    let files = kill_test_files(&dir);
+    let graph = std::fs::read_to_string(&files.graph).unwrap();
+    let scene = std::fs::read_to_string(&files.scene).unwrap();
+    // A megabyte, so that a write takes long enough for kills to land inside one.
+    let padding = "// an unsaved comment\n".repeat(50_000);
+    let plain = std::env::var_os("KILN_AUTOSAVE_PLAIN").is_some();
+    let mut first = None;
+    for k in 0u64.. {
+        let doc = kiln_editor::document::Document {
+            graph: format!("{graph}{padding}// autosave {k}\n"),
+            scene: Some(scene.clone()),
+            layout: Default::default(),
+        };
+        match &first {
+            Some(bytes) if plain => std::fs::write(files.recovery(), bytes).unwrap(),
+            _ => kiln_editor::recovery::write(&files, &doc).unwrap(),
+        }
+        if k == 0 {
+            first = Some(std::fs::read(files.recovery()).unwrap());
+            use std::io::Write;
+            println!("ready");
+            std::io::stdout().flush().unwrap();
+        }
+    }
+}
+
+fn kill_test_files(dir: &std::path::Path) -> kiln_editor::document::DocumentFiles {
+    kiln_editor::document::DocumentFiles {
+        graph: dir.join("graphs/minimal.graph.ron"),
+        scene: courtyard(),
+    }
+}
+
+/// One round: start the child, let it autosave a while, SIGKILL it. Returns whether the
+/// kill landed inside a write (the temporary file was left) and what the recovery file
+/// reads as.
+fn kill_an_autosave(
+    dir: &std::path::Path,
+    plain: bool,
+    round: u64,
+) -> (
+    bool,
+    Option<Result<kiln_editor::document::Document, String>>,
+) {
+    use std::io::BufRead;
+    let files = kill_test_files(dir);
+    let _ = std::fs::remove_file(kiln_editor::save::temporary_path(&files.recovery()));
+    let mut command = std::process::Command::new(std::env::current_exe().unwrap());
+    command
+        .args([
+            "--exact",
+            "autosave_until_killed",
+            "--ignored",
+            "--nocapture",
+        ])
+        .env("KILN_AUTOSAVE_DIR", dir)
+        .stdout(std::process::Stdio::piped());
+    if plain {
+        command.env("KILN_AUTOSAVE_PLAIN", "1");
+    }
+    let mut child = command.spawn().unwrap();
+    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    while !line.contains("ready") {
+        line.clear();
+        assert!(
+            out.read_line(&mut line).unwrap() > 0,
+            "the child died first"
+        );
+    }
+    std::thread::sleep(std::time::Duration::from_micros(1000 + 3737 * (round % 17)));
+    // SIGKILL: no unwinding, no handler, the write stops where it is.
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let inside = kiln_editor::save::temporary_path(&files.recovery()).exists();
+    (inside, kiln_editor::recovery::read(&files))
+}
+
+#[test]
+fn unsaved_edits_survive_a_kill_in_the_middle_of_an_autosave() {
+    let dir = scratch("kill");
+    let graph = dir.join("graphs/minimal.graph.ron");
+    let on_disk = std::fs::read_to_string(&graph).unwrap();
+    let mut inside_a_write = 0;
+    let mut last = None;
+    // Most of an autosave is spent making its text; rounds go on until kills have landed
+    // between the temporary file's creation and its rename three times.
+    let mut rounds = 0;
+    for round in 0..200u64 {
+        if inside_a_write == 3 {
+            break;
+        }
+        rounds += 1;
+        let (inside, read) = kill_an_autosave(&dir, false, round);
+        inside_a_write += usize::from(inside);
+        let doc = read
+            .expect("a recovery file is there")
+            .expect("and it reads whole");
+        let tail = doc
+            .graph
+            .strip_prefix(&on_disk)
+            .expect("it is the edited graph");
+        let k: u64 = tail
+            .trim_end()
+            .rsplit_once("// autosave ")
+            .and_then(|(_, k)| k.parse().ok())
+            .unwrap_or_else(|| panic!("the last autosave is cut: {:?}", &tail[tail.len() - 40..]));
+        assert_eq!(tail.lines().count(), 50_001, "autosave {k} is not whole");
+        last = Some(doc);
+    }
+    assert_eq!(
+        inside_a_write, 3,
+        "in {rounds} rounds, too few kills landed inside a write to test what this is meant to"
+    );
+    eprintln!("{rounds} rounds for 3 kills inside a write");
+    // The editor opened afterwards offers the last autosave.
+    let (session, _) = open_session(&graph, &courtyard());
+    assert_eq!(session.recovery_offer, last);
+}
+
+#[test]
+fn the_kill_test_catches_a_recovery_file_overwritten_in_place() {
+    let dir = scratch("kill_plain");
+    let cut =
+        (0..200u64).find(|&round| !matches!(kill_an_autosave(&dir, true, round).1, Some(Ok(_))));
+    assert!(
+        cut.is_some(),
+        "a kill during an in-place overwrite never left a cut file in 200 rounds"
+    );
+    eprintln!("cut after {} rounds", cut.unwrap() + 1);
+}
