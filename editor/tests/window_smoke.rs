@@ -35,9 +35,16 @@ fn a_lost_device_closes_the_window_and_the_editor_opens_again_on_a_new_one() {
     check_every_panel_drew(&out);
 }
 
+/// One editor window at a time: two opening at once on Xvfb were seen to be refused a
+/// connection to the X server (1 start in 12).
+static ONE_WINDOW_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// Run the editor on the default graph and scene at 1280x720 with `args`, taking a
 /// screenshot to `out`; returns what it wrote to stderr.
 fn run_editor(args: &[&str], out: &Path) -> String {
+    let _one = ONE_WINDOW_AT_A_TIME
+        .lock()
+        .unwrap_or_else(|p| p.into_inner());
     assert!(
         kiln_editor::window::has_display(),
         "this test needs a display: scripts/test.sh starts Xvfb and sets DISPLAY"
