@@ -1,0 +1,5 @@
+//! Comparing render graphs on one scene: the metrics (`metrics`), a graph rendered for
+//! comparison with its times and memory (`rendered`), the images and the report folder
+//! `kiln compare` writes (`report`), and the `--fail-if` gates (`gate`).
+
+pub mod metrics;
