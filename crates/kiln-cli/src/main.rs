@@ -4,6 +4,7 @@
 //! 2 usage or I/O errors. For scenes, as for graphs: the named file missing or unreadable is
 //! 2; an error in it, or in a file it refers to (a model, a texture), is 1.
 
+mod compare;
 mod render;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -74,6 +75,13 @@ enum Command {
     /// with no implementation (all of them listed), 2 an unreadable file, no GPU adapter, or
     /// an image that cannot be read back or written.
     Render(render::RenderArgs),
+    /// Render several graphs on one scene, camera and size, and compare their GPU ms per
+    /// pass, memory and error against a reference (FLIP, PSNR, relMSE).
+    ///
+    /// Exit codes: 0 compared, 1 an error in a graph, the scene or a shader, or a
+    /// `--fail-if` gate tripped, 2 an unreadable file, no GPU adapter, or a report that
+    /// cannot be written.
+    Compare(compare::CompareArgs),
     /// Load a scene (*.scene.ron, .gltf or .glb) and print what it holds: entities, meshes,
     /// vertices, triangles, materials, textures, lights, cameras, the world bounding box, the
     /// scene features and the warnings.
@@ -275,6 +283,7 @@ fn main() -> ExitCode {
         }
         Command::Scene { file, format } => scene_summary(&file, format),
         Command::Render(args) => render::render(&args),
+        Command::Compare(args) => compare::compare(&args),
     }
 }
 

@@ -2,4 +2,12 @@
 //! comparison with its times and memory (`rendered`), the images and the report folder
 //! `kiln compare` writes (`report`), and the `--fail-if` gates (`gate`).
 
+pub mod changes;
+pub mod gate;
+pub mod html;
+pub mod images;
 pub mod metrics;
+pub mod rendered;
+pub mod report;
+pub mod run;
+pub mod timing;
