@@ -216,10 +216,26 @@ impl EditorApp {
             let texture = e.texture(self.session.output_name()?)?;
             kiln_render::readback::read_texture(&self.session.live.gpu, texture).ok()
         });
-        state.difference =
-            shown.and_then(|s| crate::compare::Difference::of(w, h, &s.bytes, &other));
-        if let Some(d) = &state.difference {
-            let heat = d.heatmap(16);
+        // Measured again only when a frame changed: FLIP takes tens of ms.
+        let Some(shown) = shown else {
+            state.difference = None;
+            return;
+        };
+        if state
+            .difference
+            .as_ref()
+            .is_some_and(|d| d.of_frames.0 == shown.bytes && d.of_frames.1 == other)
+        {
+            return;
+        }
+        state.difference = crate::compare::Difference::of(w, h, &shown.bytes, &other).map(|d| {
+            crate::panels::viewport::MeasuredDifference {
+                difference: d,
+                of_frames: (shown.bytes, other),
+            }
+        });
+        if let Some(d) = state.difference.as_ref().map(|m| &m.difference) {
+            let heat = d.heatmap();
             match &mut state.heatmap {
                 Some(t) => t.set(heat, egui::TextureOptions::NEAREST),
                 None => {

@@ -3,6 +3,7 @@
 //! GPU milliseconds and transient memory.
 
 use crate::compiled::CompiledGraph;
+use kiln_compare::metrics::{self, Rgba8Frame};
 use kiln_render::{Executor, FrameTimes, FrameView};
 use std::path::PathBuf;
 
@@ -17,7 +18,7 @@ pub struct Comparison {
     made_for: Option<((u32, u32), kiln_graph::SceneFeatures)>,
 }
 
-/// How two frames differ, from their RGBA8 bytes.
+/// How two frames differ, measured as `kiln compare` measures it (`kiln_compare::metrics`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Difference {
     pub width: u32,
@@ -27,6 +28,10 @@ pub struct Difference {
     pub mean_steps: f64,
     pub max_steps: u8,
     pub pixels_over_3_steps: usize,
+    /// FLIP's mean error of the second frame against the first.
+    pub flip_mean: f64,
+    /// dB; `None` when the frames are equal.
+    pub psnr_db: Option<f64>,
 }
 
 impl Difference {
@@ -35,11 +40,15 @@ impl Difference {
         if a.len() != b.len() || a.len() != (width * height * 4) as usize {
             return None;
         }
-        let steps: Vec<u8> = a
-            .chunks_exact(4)
-            .zip(b.chunks_exact(4))
-            .map(|(p, q)| (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap_or(0))
-            .collect();
+        let frame = |bytes: &[u8]| Rgba8Frame {
+            width,
+            height,
+            rgba: bytes.to_vec(),
+        };
+        let (a, b) = (frame(a), frame(b));
+        let steps = metrics::step_difference(&a, &b).ok()?;
+        let flip = metrics::flip(&a, &b).ok()?;
+        let psnr = metrics::psnr(&a, &b).ok()?;
         let mean_steps = steps.iter().map(|&s| s as f64).sum::<f64>() / steps.len().max(1) as f64;
         Some(Difference {
             width,
@@ -48,22 +57,16 @@ impl Difference {
             pixels_over_3_steps: steps.iter().filter(|&&s| s > 3).count(),
             mean_steps,
             steps,
+            flip_mean: flip.mean,
+            psnr_db: psnr.is_finite().then_some(psnr),
         })
     }
 
-    /// A heatmap: black where equal, through red to yellow at `full_scale` steps or more.
-    pub fn heatmap(&self, full_scale: u8) -> egui::ColorImage {
-        let pixels = self
-            .steps
-            .iter()
-            .map(|&s| {
-                let t = (s as f32 / full_scale.max(1) as f32).min(1.0);
-                let red = (t * 2.0).min(1.0);
-                let green = (t * 2.0 - 1.0).max(0.0);
-                egui::Color32::from_rgb((red * 255.0) as u8, (green * 255.0) as u8, 0)
-            })
-            .collect();
-        egui::ColorImage::new([self.width as usize, self.height as usize], pixels)
+    /// The heatmap `kiln compare` writes: FLIP's magma map, full at
+    /// `kiln_compare::images::HEATMAP_FULL_SCALE_STEPS` steps.
+    pub fn heatmap(&self) -> egui::ColorImage {
+        let rgb = kiln_compare::images::heatmap_rgb(self.width, self.height, &self.steps);
+        egui::ColorImage::from_rgb([self.width as usize, self.height as usize], &rgb)
     }
 }
 
@@ -156,16 +159,20 @@ mod tests {
     fn the_difference_counts_steps_per_pixel_and_ignores_alpha() {
         let a = [10u8, 20, 30, 255, 0, 0, 0, 255];
         let mut b = a;
-        assert_eq!(Difference::of(2, 1, &a, &b).unwrap().max_steps, 0);
+        let same = Difference::of(2, 1, &a, &b).unwrap();
+        assert_eq!(
+            (same.max_steps, same.flip_mean, same.psnr_db),
+            (0, 0.0, None)
+        );
         b[1] = 25; // 5 steps of green in the first pixel
         b[7] = 0; // alpha only in the second
         let d = Difference::of(2, 1, &a, &b).unwrap();
         assert_eq!(d.steps, vec![5, 0]);
         assert_eq!((d.max_steps, d.pixels_over_3_steps), (5, 1));
         assert!((d.mean_steps - 2.5).abs() < 1e-12);
+        assert!(d.flip_mean > 0.0 && d.psnr_db.is_some());
         assert!(Difference::of(3, 1, &a, &b).is_none(), "sizes must match");
-        let heat = d.heatmap(10);
-        assert_eq!(heat.pixels[1], egui::Color32::from_rgb(0, 0, 0));
-        assert_eq!(heat.pixels[0], egui::Color32::from_rgb(255, 0, 0));
+        let heat = d.heatmap();
+        assert_ne!(heat.pixels[0], heat.pixels[1], "a difference shows");
     }
 }

@@ -702,11 +702,12 @@ fn the_split_view_shows_two_graphs_and_where_they_differ() {
         .panels
         .viewport
         .difference
-        .clone()
+        .as_ref()
+        .map(|m| m.difference.clone())
         .expect("a difference is measured");
     assert_eq!(
-        (d.max_steps, d.pixels_over_3_steps),
-        (0, 0),
+        (d.max_steps, d.pixels_over_3_steps, d.flip_mean),
+        (0, 0, 0.0),
         "a graph against itself"
     );
     // Without AO, the contact shadows go: the heatmap finds them.
@@ -720,10 +721,11 @@ fn the_split_view_shows_two_graphs_and_where_they_differ() {
         .panels
         .viewport
         .difference
-        .clone()
+        .as_ref()
+        .map(|m| m.difference.clone())
         .expect("a difference is measured");
     assert!(
-        d.max_steps > 3 && d.pixels_over_3_steps > 100,
+        d.max_steps > 3 && d.pixels_over_3_steps > 100 && d.flip_mean > 0.0,
         "AO's difference is seen: {} max, {} pixels",
         d.max_steps,
         d.pixels_over_3_steps

@@ -27,13 +27,18 @@ pub fn write_flip_map(path: &Path, width: u32, height: u32, map: &[f32]) -> Resu
     write_rgb(path, width, height, &magma(width, height, map))
 }
 
-/// `steps`: per pixel, the largest channel difference in 8-bit steps.
-pub fn write_heatmap(path: &Path, width: u32, height: u32, steps: &[u8]) -> Result<(), String> {
+/// The |difference| heatmap as RGB: `steps` is, per pixel, the largest channel difference
+/// in 8-bit steps (`metrics::step_difference`).
+pub fn heatmap_rgb(width: u32, height: u32, steps: &[u8]) -> Vec<u8> {
     let values: Vec<f32> = steps
         .iter()
         .map(|&s| (s as f32 / HEATMAP_FULL_SCALE_STEPS).min(1.0))
         .collect();
-    write_rgb(path, width, height, &magma(width, height, &values))
+    magma(width, height, &values)
+}
+
+pub fn write_heatmap(path: &Path, width: u32, height: u32, steps: &[u8]) -> Result<(), String> {
+    write_rgb(path, width, height, &heatmap_rgb(width, height, steps))
 }
 
 /// The frames left to right, 4 dark pixels apart; all must be of one height.

@@ -22,9 +22,16 @@ pub struct ViewportState {
     pub message: Option<String>,
     /// The split view's other graph, when one is chosen.
     pub comparison: Option<crate::compare::Comparison>,
-    pub difference: Option<crate::compare::Difference>,
+    pub difference: Option<MeasuredDifference>,
     pub other_frame: Option<egui::TextureHandle>,
     pub heatmap: Option<egui::TextureHandle>,
+}
+
+/// The split view's difference, with the two frames it was measured on.
+pub struct MeasuredDifference {
+    pub difference: crate::compare::Difference,
+    /// The shown frame's and the other graph's RGBA8 bytes.
+    pub of_frames: (Vec<u8>, Vec<u8>),
 }
 
 pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState) {
@@ -249,10 +256,15 @@ fn split_view(
             ui.image((h.id(), half * 0.5));
         }
         ui.vertical(|ui| {
-            if let Some(d) = &state.difference {
+            if let Some(d) = state.difference.as_ref().map(|m| &m.difference) {
                 ui.label(format!(
-                    "difference: mean {:.3} steps, max {}, {} pixels over 3 steps (heatmap full scale: 16 steps)",
-                    d.mean_steps, d.max_steps, d.pixels_over_3_steps
+                    "FLIP mean {:.4}, PSNR {}; mean {:.3} steps, max {}, {} pixels over 3 steps (heatmap full scale: {} steps)",
+                    d.flip_mean,
+                    d.psnr_db.map_or("∞".to_string(), |p| format!("{p:.2} dB")),
+                    d.mean_steps,
+                    d.max_steps,
+                    d.pixels_over_3_steps,
+                    kiln_compare::images::HEATMAP_FULL_SCALE_STEPS
                 ));
             }
             let mib = |p: Option<&kiln_graph::Plan>| p.map_or(0.0, |p| p.memory.heap_bytes as f64 / (1024.0 * 1024.0));
