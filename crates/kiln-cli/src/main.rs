@@ -4,6 +4,7 @@
 //! 2 usage or I/O errors. For scenes, as for graphs: the named file missing or unreadable is
 //! 2; an error in it, or in a file it refers to (a model, a texture), is 1.
 
+mod bench;
 mod compare;
 mod render;
 
@@ -82,6 +83,12 @@ enum Command {
     /// `--fail-if` gate tripped, 2 an unreadable file, no GPU adapter, or a report that
     /// cannot be written.
     Compare(compare::CompareArgs),
+    /// Sweep pass parameters over a grid and report each point's GPU ms against its error,
+    /// with the Pareto front.
+    ///
+    /// Exit codes: 0 swept, 1 an error in the graph, a swept value or the scene, 2 an
+    /// unreadable file, no GPU adapter, or an output that cannot be written.
+    Bench(bench::BenchArgs),
     /// Load a scene (*.scene.ron, .gltf or .glb) and print what it holds: entities, meshes,
     /// vertices, triangles, materials, textures, lights, cameras, the world bounding box, the
     /// scene features and the warnings.
@@ -284,6 +291,7 @@ fn main() -> ExitCode {
         Command::Scene { file, format } => scene_summary(&file, format),
         Command::Render(args) => render::render(&args),
         Command::Compare(args) => compare::compare(&args),
+        Command::Bench(args) => bench::bench(&args),
     }
 }
 

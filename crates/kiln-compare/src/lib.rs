@@ -2,12 +2,16 @@
 //! comparison with its times and memory (`rendered`), the images and the report folder
 //! `kiln compare` writes (`report`), and the `--fail-if` gates (`gate`).
 
+pub mod bench;
 pub mod changes;
 pub mod gate;
 pub mod html;
 pub mod images;
 pub mod metrics;
+pub mod plot;
 pub mod rendered;
 pub mod report;
 pub mod run;
+pub mod sweep;
 pub mod timing;
+pub mod variant;
