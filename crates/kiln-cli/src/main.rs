@@ -7,6 +7,7 @@
 mod bench;
 mod compare;
 mod render;
+mod tune;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use kiln_graph::compile::{StageTimes, compile_timed};
@@ -89,6 +90,12 @@ enum Command {
     /// Exit codes: 0 swept, 1 an error in the graph, a swept value or the scene, 2 an
     /// unreadable file, no GPU adapter, or an output that cannot be written.
     Bench(bench::BenchArgs),
+    /// Find the cheapest settings of pass parameters within an error budget, and write them
+    /// as a variant graph that extends the input.
+    ///
+    /// Exit codes: 0 tuned, 1 an error in the graph or the scene, or no setting within the
+    /// budget, 2 an unreadable file, no GPU adapter, or an output that cannot be written.
+    Tune(tune::TuneArgs),
     /// Load a scene (*.scene.ron, .gltf or .glb) and print what it holds: entities, meshes,
     /// vertices, triangles, materials, textures, lights, cameras, the world bounding box, the
     /// scene features and the warnings.
@@ -292,6 +299,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render::render(&args),
         Command::Compare(args) => compare::compare(&args),
         Command::Bench(args) => bench::bench(&args),
+        Command::Tune(args) => tune::tune(&args),
     }
 }
 

@@ -12,6 +12,7 @@ pub mod plot;
 pub mod rendered;
 pub mod report;
 pub mod run;
+pub mod search;
 pub mod sweep;
 pub mod timing;
 pub mod variant;
