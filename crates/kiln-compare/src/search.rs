@@ -202,7 +202,10 @@ mod tests {
         for budget in [0.05, 0.08, 0.12, 0.2, 0.4] {
             let expected = full_grid_best(&sizes, budget, surface).unwrap();
             let found = narrowing_search(&sizes, budget, surface).unwrap();
-            eprintln!("budget {budget}: {} of 256 points measured", found.measured.len());
+            eprintln!(
+                "budget {budget}: {} of 256 points measured",
+                found.measured.len()
+            );
             assert_eq!(
                 found.best.as_ref().map(|b| &b.0),
                 expected.as_ref().map(|b| &b.0),

@@ -41,6 +41,20 @@ fn pin_pos(origin: [f32; 2], index: usize, output: bool) -> Pos2 {
     )
 }
 
+/// A pin's response, named for accessibility ("tonemap reads hdr"): how a screen reader,
+/// and a test, finds it.
+fn pin_widget(
+    ui: &egui::Ui,
+    at: Pos2,
+    id: egui::Id,
+    sense: Sense,
+    label: String,
+) -> egui::Response {
+    let response = ui.interact(Rect::from_center_size(at, Vec2::splat(12.0)), id, sense);
+    response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, &label));
+    response
+}
+
 fn color(rgb: [u8; 3]) -> Color32 {
     Color32::from_rgb(rgb[0], rgb[1], rgb[2])
 }
@@ -177,15 +191,13 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
                     egui::FontId::proportional(10.0),
                     text_color,
                 );
-                let pin_response = ui.interact(
-                    Rect::from_center_size(at, Vec2::splat(12.0)),
+                let pin_response = pin_widget(
+                    ui,
+                    at,
                     id.with(("in", p)),
                     Sense::click_and_drag(),
+                    format!("{} reads {}", node.pass, pin.resource),
                 );
-                let label = format!("{} reads {}", node.pass, pin.resource);
-                pin_response.widget_info(|| {
-                    egui::WidgetInfo::labeled(egui::Role::Button, true, &label)
-                });
                 if pin_response.drag_started() {
                     state.wire_end = Some((i, p));
                 }
@@ -213,15 +225,13 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
                     egui::FontId::proportional(10.0),
                     text_color,
                 );
-                let pin_response = ui.interact(
-                    Rect::from_center_size(at, Vec2::splat(12.0)),
+                let pin_response = pin_widget(
+                    ui,
+                    at,
                     id.with(("out", p)),
                     Sense::drag(),
+                    format!("{} writes {}", node.pass, pin.resource),
                 );
-                let label = format!("{} writes {}", node.pass, pin.resource);
-                pin_response.widget_info(|| {
-                    egui::WidgetInfo::labeled(egui::Role::Button, true, &label)
-                });
                 if pin_response.drag_started() {
                     state.wire_from = Some((i, p));
                 }
