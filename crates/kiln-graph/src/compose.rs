@@ -272,12 +272,15 @@ fn refused_base(extends: &Spanned<String>, base_path: &Path, refusal: &ReadRefus
 }
 
 fn flat(g: GraphFile) -> Option<GraphDesc> {
+    let name = g.name?;
     Some(GraphDesc {
         file: g.file,
-        name: g.name?,
+        head: name.span,
+        name,
         output: g.output?,
         resources: g.resources,
         passes: g.passes,
+        budgets: g.budgets,
         broken: g.broken,
     })
 }
@@ -287,6 +290,14 @@ fn apply_variant(mut base: GraphDesc, v: GraphFile, diags: &mut Diagnostics) -> 
     let before = diags.error_count();
     base.file = v.file;
     base.broken.extend(v.broken);
+    if let Some(head) = v.name.as_ref().or(v.extends.as_ref()) {
+        base.head = head.span;
+    }
+    // A variant's budget for a size replaces the base's for that size; the base's other
+    // budgets stay.
+    for b in v.budgets {
+        replace_or_push(&mut base.budgets, b, |x| x.size.value);
+    }
     if let Some(name) = v.name {
         base.name = name;
     }
@@ -353,7 +364,7 @@ fn apply_variant(mut base: GraphDesc, v: GraphFile, diags: &mut Diagnostics) -> 
     (diags.error_count() == before).then_some(base)
 }
 
-fn replace_or_push<T>(items: &mut Vec<T>, item: T, name: impl Fn(&T) -> String) {
+fn replace_or_push<T, K: PartialEq>(items: &mut Vec<T>, item: T, name: impl Fn(&T) -> K) {
     let key = name(&item);
     match items.iter_mut().find(|x| name(x) == key) {
         Some(slot) => *slot = item,

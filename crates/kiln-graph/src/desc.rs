@@ -14,9 +14,47 @@ pub struct GraphDesc {
     pub output: Spanned<String>,
     pub resources: Vec<ResourceDesc>,
     pub passes: Vec<PassDesc>,
+    /// `budgets:`, one per output size, in the order written (a base's first).
+    pub budgets: Vec<BudgetDesc>,
     /// Names of resources and passes whose declarations had errors. References to them are
     /// not reported again as unknown names.
     pub broken: Vec<String>,
+    /// Where a diagnostic about the graph as a whole points: the named file's `name:`, or
+    /// its `extends:` when it gives no name.
+    pub head: Span,
+}
+
+/// One entry of `budgets: {"3840x2160": "512MiB"}`: the most transient memory the plan may
+/// take at that output size.
+#[derive(Clone, Debug)]
+pub struct BudgetDesc {
+    /// The output size, from the entry's key.
+    pub size: Spanned<(u32, u32)>,
+    pub measure: BudgetMeasure,
+    /// The budget in bytes, from the entry's value.
+    pub bytes: Spanned<u64>,
+    /// The whole entry, key to value: where a violation is reported.
+    pub span: Span,
+}
+
+/// Which of the plan's memory figures a budget holds down.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BudgetMeasure {
+    /// `memory.heap_bytes`: the heap that byte-offset placement needs.
+    Heap,
+    /// `memory.physical_bytes`: what physical reuse allocates, textures plus buffer arena.
+    Physical,
+}
+
+impl BudgetMeasure {
+    /// The figure's name in the JSON plan's `memory`.
+    pub fn figure(self) -> &'static str {
+        match self {
+            BudgetMeasure::Heap => "heap_bytes",
+            BudgetMeasure::Physical => "physical_bytes",
+        }
+    }
 }
 
 #[derive(Clone, Debug)]

@@ -1,5 +1,6 @@
 //! Kiln's graph language and compiler.
 
+pub mod budget_text;
 pub mod compile;
 pub mod compose;
 pub mod contained_read;

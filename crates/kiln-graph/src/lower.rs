@@ -8,6 +8,8 @@ use crate::formats;
 use crate::source::{FileId, Span, Spanned};
 use crate::syntax::{Field, Value, ValueKind};
 
+mod budgets;
+
 /// One graph file as written. A file with `extends` holds only its differences from the base.
 #[derive(Clone, Debug)]
 pub struct GraphFile {
@@ -22,6 +24,7 @@ pub struct GraphFile {
     pub remove_passes: Vec<Spanned<String>>,
     pub remove_resources: Vec<Spanned<String>>,
     pub overrides: Vec<PassPatch>,
+    pub budgets: Vec<BudgetDesc>,
 }
 
 /// Changes to one pass of the base graph. Each field given replaces the base's, except
@@ -49,6 +52,7 @@ const GRAPH_FIELDS: &[&str] = &[
     "remove_passes",
     "remove_resources",
     "overrides",
+    "budgets",
 ];
 const TEXTURE_FIELDS: &[&str] = &[
     "format", "size", "mips", "layers", "slices", "samples", "origin",
@@ -383,6 +387,10 @@ impl Lowerer<'_> {
             .take("overrides")
             .map(|v| self.overrides(v))
             .unwrap_or_default();
+        let budgets = f
+            .take("budgets")
+            .map(|v| self.budgets(v))
+            .unwrap_or_default();
         // An `extends` that is there but wrong has its own error; the fields a base would
         // give are no further problem.
         let extends_written = f.fields.iter().any(|x| x.name.value == "extends");
@@ -424,6 +432,7 @@ impl Lowerer<'_> {
             remove_passes,
             remove_resources,
             overrides,
+            budgets,
         })
     }
 

@@ -3,6 +3,8 @@
 //! output types; this file only runs them in order.
 
 pub mod aliasing;
+pub mod budget;
+pub mod budget_scenes;
 pub mod cull;
 pub mod deps;
 pub mod dispatch;

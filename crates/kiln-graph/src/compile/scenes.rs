@@ -42,16 +42,8 @@ pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &
     if back(&front, &all, &culled, diags, times).is_none() {
         return;
     }
-    let tables = distinct_truth_tables(desc);
-    let conditions =
-        |mask: usize| -> Vec<bool> { tables.iter().map(|t| (t >> mask) & 1 == 1).collect() };
-    let mut checked: HashSet<Vec<bool>> = HashSet::from([conditions(SCENES - 1)]);
     let mut seen: HashSet<(&'static str, String)> = HashSet::new();
-    for mask in 0..SCENES {
-        if !checked.insert(conditions(mask)) {
-            continue;
-        }
-        let features = scene(mask);
+    for features in scene_classes(desc).into_iter().skip(1) {
         let mut scene_diags = Diagnostics::default();
         check_output_for_scene(&front, features, &mut scene_diags);
         for mut d in scene_diags.items.into_iter().filter(|d| d.is_error()) {
@@ -62,6 +54,23 @@ pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &
             diags.push(d);
         }
     }
+}
+
+/// One scene for each way the graph's `when:` conditions can come out: every feature on
+/// first, then, in mask order, the first scene of each other combination. Scenes in one
+/// class cull the same passes, so they compile to the same plan.
+pub(crate) fn scene_classes(desc: &GraphDesc) -> Vec<SceneFeatures> {
+    let tables = distinct_truth_tables(desc);
+    let conditions =
+        |mask: usize| -> Vec<bool> { tables.iter().map(|t| (t >> mask) & 1 == 1).collect() };
+    let mut checked: HashSet<Vec<bool>> = HashSet::from([conditions(SCENES - 1)]);
+    let mut out = vec![scene(SCENES - 1)];
+    out.extend(
+        (0..SCENES)
+            .filter(|&mask| checked.insert(conditions(mask)))
+            .map(scene),
+    );
+    out
 }
 
 /// The scene whose features are the bits of `mask` (bit i: `SceneFeature::ALL[i]`).
