@@ -2,6 +2,7 @@
 //! is printed by `kiln compile`, snapshot-tested, drawn by the editor and executed.
 
 pub mod access;
+pub mod diff;
 pub mod outcome;
 pub mod wire;
 
@@ -67,7 +68,7 @@ pub struct PlannedEdge {
     pub keeps_alive: bool,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum EdgeCause {
     /// A writer before its readers, or an overwriter before an updater.
