@@ -4,6 +4,8 @@
 //! 2 usage or I/O errors. For scenes, as for graphs: the named file missing or unreadable is
 //! 2; an error in it, or in a file it refers to (a model, a texture), is 1.
 
+mod budget;
+mod diff;
 mod render;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -50,9 +52,12 @@ enum Command {
         /// Diagnostics format (written to stderr).
         #[arg(long, value_enum, default_value = "human")]
         diagnostics: DiagFormatArg,
-        /// Output resolution, WIDTHxHEIGHT.
+        /// Output resolution, WIDTHxHEIGHT. Repeated, every size is compiled and held to
+        /// the budgets; the plan printed is the first size's.
         #[arg(long, default_value = "1920x1080", value_parser = parse_size)]
-        size: (u32, u32),
+        size: Vec<(u32, u32)>,
+        #[command(flatten)]
+        budget: budget::BudgetArgs,
         /// Scene features, comma separated (`local_lights,sun_shadows`), `all` or `none`.
         #[arg(long, default_value = "all", value_parser = parse_features)]
         features: SceneFeatures,
@@ -74,6 +79,13 @@ enum Command {
     /// with no implementation (all of them listed), 2 an unreadable file, no GPU adapter, or
     /// an image that cannot be read back or written.
     Render(render::RenderArgs),
+    /// Compile two graphs at one size with the same features and compare the plans: passes
+    /// added, removed, culled, moved and changed; resources and their bytes; transitions;
+    /// dependency edges; the memory figures with their deltas.
+    ///
+    /// Exit codes: 0 the plans are equal, 1 they differ, or a graph has errors (its
+    /// diagnostics are printed and nothing is compared), 2 a usage or I/O error.
+    Diff(diff::DiffArgs),
     /// Load a scene (*.scene.ron, .gltf or .glb) and print what it holds: entities, meshes,
     /// vertices, triangles, materials, textures, lights, cameras, the world bounding box, the
     /// scene features and the warnings.
@@ -237,6 +249,7 @@ fn main() -> ExitCode {
             scene,
             schedule,
             timings,
+            budget,
         } => {
             let features = match scene {
                 Some(path) => match kiln_scene::load(&path) {
@@ -253,8 +266,8 @@ fn main() -> ExitCode {
                 }
             };
             let options = CompileOptions {
-                width: size.0,
-                height: size.1,
+                width: size[0].0,
+                height: size[0].1,
                 features,
                 limits,
                 schedule: match schedule {
@@ -271,10 +284,15 @@ fn main() -> ExitCode {
                 format,
                 diagnostics.into(),
                 timings,
+                &budget::CompileBudget {
+                    args: &budget,
+                    more_sizes: &size[1..],
+                },
             )
         }
         Command::Scene { file, format } => scene_summary(&file, format),
         Command::Render(args) => render::render(&args),
+        Command::Diff(args) => diff::diff(&args),
     }
 }
 
@@ -357,6 +375,11 @@ fn validate(paths: &[PathBuf], common: &Common, format: DiagnosticFormat) -> Exi
             load_graph_with(file, &mut FsLoader, &load_options, &mut sources, &mut diags)
         {
             validate_for_all_scenes(&desc, limits.clone(), &mut diags);
+            kiln_graph::compile::budget_scenes::check_graph_budgets(
+                &desc,
+                limits.clone(),
+                &mut diags,
+            );
             let folder = common.shader_folder(file);
             let library = libraries
                 .entry(folder.clone())
@@ -396,6 +419,7 @@ fn compile_one(
     format: PlanFormat,
     diag_format: DiagnosticFormat,
     timings: bool,
+    budget: &budget::CompileBudget,
 ) -> ExitCode {
     let mut sources = Sources::new();
     let mut diags = Diagnostics::default();
@@ -409,12 +433,15 @@ fn compile_one(
         &mut diags,
     );
     times.0.push(("read+parse", parse_start.elapsed()));
-    let plan = desc.and_then(|d| {
+    let plan = desc.as_ref().and_then(|d| {
         // The same shader path checks as `validate`, so no plan names a file it refuses.
         let mut library = common.shader_library(common.shader_folder(graph));
-        kiln_shader::check_shader_paths(&d, &mut library, &mut sources, &mut diags);
-        compile_timed(&d, options, &mut diags, &mut times)
+        kiln_shader::check_shader_paths(d, &mut library, &mut sources, &mut diags);
+        compile_timed(d, options, &mut diags, &mut times)
     });
+    if let (Some(d), Some(p)) = (&desc, &plan) {
+        budget.check(d, p, options, &mut diags);
+    }
     if timings {
         for (stage, t) in &times.0 {
             eprintln!("{stage:>14} {:>10.1} µs", t.as_secs_f64() * 1e6);

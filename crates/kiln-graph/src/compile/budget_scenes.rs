@@ -12,8 +12,10 @@ use crate::diagnostic::Diagnostics;
 use crate::plan::Plan;
 use std::collections::HashSet;
 
+/// Checks `desc.budgets`; a graph whose `diags` already hold errors is not checked, as it
+/// has no plan to measure.
 pub fn check_graph_budgets(desc: &GraphDesc, limits: LimitsProfile, diags: &mut Diagnostics) {
-    if desc.budgets.is_empty() {
+    if desc.budgets.is_empty() || diags.has_errors() {
         return;
     }
     let scenes = scene_classes(desc);

@@ -121,7 +121,8 @@ pub struct ResourceChange {
     pub heap_bytes: Change,
     /// The plan fields that differ: `origin`, `desc`, `usages`, `bytes`, `heap_bytes`,
     /// `lifetime` (its first or last pass, by name: a shift of steps alone is not a
-    /// change), `transient_attachment`, `physical_slot`, `arena_offset`, `heap_offset`.
+    /// change), `transient_attachment`, `physical_texture` (the resources it shares one
+    /// with, by name: slot numbers alone are not compared), `arena_offset`, `heap_offset`.
     pub fields: Vec<&'static str>,
 }
 
@@ -404,12 +405,13 @@ fn resources_diff(a: &Plan, b: &Plan) -> ResourcesDiff {
             .map(entry)
             .collect()
     };
+    let (sharing_a, sharing_b) = (Sharing::of(a), Sharing::of(b));
     let changed = b
         .resources
         .iter()
         .filter_map(|rb| {
             let ra = used_a.get(rb.name.as_ref())?;
-            let fields = resource_fields(a, ra, b, rb);
+            let fields = resource_fields((a, &sharing_a, ra), (b, &sharing_b, rb));
             (!fields.is_empty()).then(|| ResourceChange {
                 name: rb.name.clone(),
                 bytes: Change::new(ra.bytes, rb.bytes),
@@ -436,11 +438,37 @@ fn resources_diff(a: &Plan, b: &Plan) -> ResourcesDiff {
     }
 }
 
+/// Which resources share each physical texture, by slot: slots are numbered in the order
+/// textures are made, so one texture fewer renumbers the rest, and a slot's number alone
+/// says nothing.
+struct Sharing<'p>(HashMap<u32, Vec<&'p str>>);
+
+impl<'p> Sharing<'p> {
+    fn of(p: &'p Plan) -> Self {
+        Sharing(
+            p.physical_textures
+                .iter()
+                .map(|t| {
+                    let mut names: Vec<&str> = t.resources.iter().map(|n| n.as_ref()).collect();
+                    names.sort_unstable();
+                    (t.slot, names)
+                })
+                .collect(),
+        )
+    }
+
+    /// The resources in `r`'s physical texture (itself included); `None` for a resource
+    /// with none (a buffer, an imported texture).
+    fn of_resource(&self, r: &PlannedResource) -> Option<&[&'p str]> {
+        r.physical_slot
+            .and_then(|s| self.0.get(&s))
+            .map(Vec::as_slice)
+    }
+}
+
 fn resource_fields(
-    pa: &Plan,
-    a: &PlannedResource,
-    pb: &Plan,
-    b: &PlannedResource,
+    (pa, sa, a): (&Plan, &Sharing, &PlannedResource),
+    (pb, sb, b): (&Plan, &Sharing, &PlannedResource),
 ) -> Vec<&'static str> {
     let span = |p: &Plan, l: Lifetime| {
         let name = |s: u32| p.passes.get(s as usize).map(|x| x.name.clone());
@@ -457,7 +485,7 @@ fn resource_fields(
             "transient_attachment",
             a.transient_attachment == b.transient_attachment,
         ),
-        ("physical_slot", a.physical_slot == b.physical_slot),
+        ("physical_texture", sa.of_resource(a) == sb.of_resource(b)),
         ("arena_offset", a.arena_offset == b.arena_offset),
         ("heap_offset", a.heap_offset == b.heap_offset),
     ];
@@ -559,6 +587,21 @@ fn memory_diff(a: &Plan, b: &Plan) -> MemoryDiff {
     }
 }
 
+/// Physical textures as a list in a fixed order, their slot numbers left out.
+fn without_slots(textures: &[super::PhysicalTexture]) -> Vec<super::PhysicalTexture> {
+    let mut out: Vec<super::PhysicalTexture> = textures
+        .iter()
+        .map(|t| {
+            let mut t = t.clone();
+            t.slot = 0;
+            t.resources.sort();
+            t
+        })
+        .collect();
+    out.sort_by(|x, y| x.resources.cmp(&y.resources));
+    out
+}
+
 /// The fields no section covers. `graph` (the name) is shown, not compared: two files that
 /// compile to the same plan under different names are equal. `stats` are counts of what
 /// the sections compare.
@@ -578,7 +621,7 @@ fn other_fields(a: &Plan, b: &Plan) -> Vec<&'static str> {
         ("schedule_choice", a.schedule_choice == b.schedule_choice),
         (
             "physical_textures",
-            a.physical_textures == b.physical_textures,
+            without_slots(&a.physical_textures) == without_slots(&b.physical_textures),
         ),
         ("layout", a.layout == b.layout),
         // The sets are compared by the pass and resource sections; here, their order.
