@@ -74,7 +74,7 @@ pub fn check_graph_budgets(desc: &GraphDesc, limits: LimitsProfile, diags: &mut 
         };
         if let Some(mut d) = check(&plan, budget, entry.span, "the graph's budget") {
             d.message = format!(
-                "{} (for a scene with features: {}, the worst case)",
+                "{} (the worst case, a scene with features: {})",
                 d.message,
                 plan.features.join(", ")
             );
