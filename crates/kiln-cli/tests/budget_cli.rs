@@ -50,13 +50,16 @@ fn alive_at_peak(plan: &Value, heap: bool) -> (usize, BTreeSet<String>) {
                 first <= step && step <= last
             })
             .collect();
-        let reaches_top = alive.iter().any(|r| {
-            r["heap_offset"].as_u64().unwrap() + r["heap_bytes"].as_u64().unwrap() == top
-        });
+        let reaches_top = alive
+            .iter()
+            .any(|r| r["heap_offset"].as_u64().unwrap() + r["heap_bytes"].as_u64().unwrap() == top);
         if heap && !reaches_top {
             continue;
         }
-        let live: u64 = alive.iter().map(|r| r["heap_bytes"].as_u64().unwrap()).sum();
+        let live: u64 = alive
+            .iter()
+            .map(|r| r["heap_bytes"].as_u64().unwrap())
+            .sum();
         if best.is_none_or(|(_, b)| live > b) {
             best = Some((step, live));
         }
@@ -88,7 +91,14 @@ fn named_at_peak(message: &str) -> BTreeSet<String> {
 }
 
 fn compile_4k(extra: &[&str]) -> std::process::Output {
-    let mut args = vec!["compile", FP, "--size", "3840x2160", "--diagnostics", "json"];
+    let mut args = vec![
+        "compile",
+        FP,
+        "--size",
+        "3840x2160",
+        "--diagnostics",
+        "json",
+    ];
     args.extend_from_slice(extra);
     kiln(&args)
 }
@@ -100,7 +110,10 @@ fn a_budget_below_the_heap_fails_and_names_the_peak() {
     // Exactly the heap fits; one byte less does not.
     let o = compile_4k(&["--budget", &format!("{heap}B")]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
-    assert_eq!(o.stdout, kiln(&["compile", FP, "--size", "3840x2160"]).stdout);
+    assert_eq!(
+        o.stdout,
+        kiln(&["compile", FP, "--size", "3840x2160"]).stdout
+    );
     let o = compile_4k(&["--budget", &format!("{}B", heap - 1)]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     assert!(o.stdout.is_empty(), "no plan is printed over budget");
@@ -119,7 +132,10 @@ fn a_budget_below_the_heap_fails_and_names_the_peak() {
     // A round budget in MiB below the heap fails too; one above it passes.
     let mib = heap >> 20;
     assert_eq!(code(&compile_4k(&["--budget", &format!("{mib}MiB")])), 1);
-    assert_eq!(code(&compile_4k(&["--budget", &format!("{}MiB", mib + 1)])), 0);
+    assert_eq!(
+        code(&compile_4k(&["--budget", &format!("{}MiB", mib + 1)])),
+        0
+    );
 }
 
 #[test]
@@ -127,7 +143,10 @@ fn the_physical_figure_is_selectable() {
     let plan = plan_at(FP, "3840x2160");
     let heap = plan["memory"]["heap_bytes"].as_u64().unwrap();
     let physical = plan["memory"]["physical_bytes"].as_u64().unwrap();
-    assert!(physical > heap, "physical reuse needs more than the heap here");
+    assert!(
+        physical > heap,
+        "physical reuse needs more than the heap here"
+    );
     // The heap fits this budget; physical reuse does not.
     let at_heap = format!("{heap}B");
     assert_eq!(code(&compile_4k(&["--budget", &at_heap])), 0);
@@ -144,17 +163,35 @@ fn the_physical_figure_is_selectable() {
 
 #[test]
 fn every_size_is_held_to_the_budget() {
-    let small = plan_at(FP, "1920x1080")["memory"]["heap_bytes"].as_u64().unwrap();
-    let large = plan_at(FP, "3840x2160")["memory"]["heap_bytes"].as_u64().unwrap();
+    let small = plan_at(FP, "1920x1080")["memory"]["heap_bytes"]
+        .as_u64()
+        .unwrap();
+    let large = plan_at(FP, "3840x2160")["memory"]["heap_bytes"]
+        .as_u64()
+        .unwrap();
     let between = format!("{}B", (small + large) / 2);
     let o = kiln(&[
-        "compile", FP, "--size", "1920x1080", "--size", "3840x2160", "--budget", &between,
-        "--diagnostics", "json",
+        "compile",
+        FP,
+        "--size",
+        "1920x1080",
+        "--size",
+        "3840x2160",
+        "--budget",
+        &between,
+        "--diagnostics",
+        "json",
     ]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     let d = diagnostics(&o);
     assert_eq!(d.len(), 1, "{d:?}");
-    assert!(d[0]["message"].as_str().unwrap().starts_with("at 3840x2160,"), "{d:?}");
+    assert!(
+        d[0]["message"]
+            .as_str()
+            .unwrap()
+            .starts_with("at 3840x2160,"),
+        "{d:?}"
+    );
     let o = kiln(&["compile", FP, "--size", "1920x1080", "--budget", &between]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     // Bad budgets on the command line are usage errors.
@@ -179,7 +216,9 @@ fn minimal_with(name: &str, budgets: &str) -> (std::path::PathBuf, String) {
 
 /// 1-based line and column of the first `needle` in `text`.
 fn position(text: &str, needle: &str) -> (u64, u64) {
-    let at = text.find(needle).unwrap_or_else(|| panic!("{needle} in {text}"));
+    let at = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("{needle} in {text}"));
     let line = text[..at].matches('\n').count() + 1;
     let column = at - text[..at].rfind('\n').map_or(0, |i| i + 1) + 1;
     (line as u64, column as u64)
@@ -203,8 +242,14 @@ fn a_graph_over_its_own_budget_fails_validate_at_the_entry() {
     assert_eq!(e[0]["code"], "over-budget");
     assert_eq!(e[0]["file"], p);
     let (line, column) = position(&text, r#""3840x2160": "1MiB""#);
-    assert_eq!((e[0]["line"].as_u64(), e[0]["column"].as_u64()), (Some(line), Some(column)));
-    assert_eq!(e[0]["end_column"].as_u64(), Some(column + r#""3840x2160": "1MiB""#.len() as u64));
+    assert_eq!(
+        (e[0]["line"].as_u64(), e[0]["column"].as_u64()),
+        (Some(line), Some(column))
+    );
+    assert_eq!(
+        e[0]["end_column"].as_u64(),
+        Some(column + r#""3840x2160": "1MiB""#.len() as u64)
+    );
     let message = e[0]["message"].as_str().unwrap();
     assert!(message.starts_with("at 3840x2160,"), "{message}");
     assert!(message.contains("the worst case"), "{message}");
@@ -220,40 +265,77 @@ fn a_graph_over_its_own_budget_fails_validate_at_the_entry() {
     assert_eq!(code(&kiln(&["compile", p, "--size", "1920x1080"])), 0);
 
     // A budget it fits.
-    let (roomy, _) = minimal_with("budget_roomy.graph.ron", r#"{"3840x2160": Heap("1GiB"), "1280x720": Physical("128MiB")}"#);
+    let (roomy, _) = minimal_with(
+        "budget_roomy.graph.ron",
+        r#"{"3840x2160": Heap("1GiB"), "1280x720": Physical("128MiB")}"#,
+    );
     let o = kiln(&["validate", roomy.to_str().unwrap()]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     // The physical one is held to physical bytes.
-    let physical = plan_at(p, "1280x720")["memory"]["physical_bytes"].as_u64().unwrap();
+    let physical = plan_at(p, "1280x720")["memory"]["physical_bytes"]
+        .as_u64()
+        .unwrap();
     let (tight, _) = minimal_with(
         "budget_physical.graph.ron",
         &format!(r#"{{"1280x720": Physical("{}B")}}"#, physical - 1),
     );
     let o = kiln(&["validate", "--format", "json", tight.to_str().unwrap()]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
-    assert!(errors(&o)[0]["message"].as_str().unwrap().contains("`physical_bytes`"));
+    assert!(
+        errors(&o)[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("`physical_bytes`")
+    );
 }
 
 #[test]
 fn malformed_budgets_are_errors_at_their_text() {
+    let nine = format!(
+        "{{{}}}",
+        (1..=9)
+            .map(|w| format!(r#""{w}x1": "1GiB""#))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     for (budgets, at, says) in [
         (r#"{"3840x2160": "12XB"}"#, r#""12XB""#, "unknown unit `XB`"),
         (r#"{"3840x2160": "0MiB"}"#, r#""0MiB""#, "zero"),
         (r#"{"3840x2160": "-5MiB"}"#, r#""-5MiB""#, "negative"),
-        (r#"{"3840x2160": "9999999999999GiB"}"#, r#""9999999999999GiB""#, "more than 1 TiB"),
+        (
+            r#"{"3840x2160": "9999999999999GiB"}"#,
+            r#""9999999999999GiB""#,
+            "more than 1 TiB",
+        ),
         (r#"{"3840x2160": "512MB"}"#, r#""512MB""#, "ambiguous"),
         (r#"{"0x10": "1GiB"}"#, r#""0x10""#, "width 0"),
         (r#"{"axb": "1GiB"}"#, r#""axb""#, "bad width `a`"),
         (r#"{"3840x2160": 512}"#, "512", "expected a budget"),
-        (r#"{"3840x2160": Physical(5)}"#, "5)", "expected a byte string"),
-        (r#"{"3840x2160": Both("1GiB")}"#, "Both", "expected a budget"),
-        (r#"{"3840x2160": "1GiB", "3840X2160": "2GiB"}"#, r#""3840X2160""#, "two budgets"),
+        (
+            r#"{"3840x2160": Physical(5)}"#,
+            "5)",
+            "expected a byte string",
+        ),
+        (
+            r#"{"3840x2160": Both("1GiB")}"#,
+            "Both",
+            "expected a budget",
+        ),
+        (
+            r#"{"3840x2160": "1GiB", "3840X2160": "2GiB"}"#,
+            r#""3840X2160""#,
+            "two budgets",
+        ),
         (r#"["3840x2160"]"#, r#"["3840x2160"]"#, "expected a map"),
+        (&nine, &nine, "at most 8"),
     ] {
         let (path, text) = minimal_with("budget_bad.graph.ron", budgets);
         let p = path.to_str().unwrap();
         let (line, column) = position(&text, at);
-        for command in [vec!["validate", "--format", "json", p], vec!["compile", p, "--diagnostics", "json"]] {
+        for command in [
+            vec!["validate", "--format", "json", p],
+            vec!["compile", p, "--diagnostics", "json"],
+        ] {
             let o = kiln(&command);
             assert_eq!(code(&o), 1, "{budgets}: {}", stderr(&o));
             let e = errors(&o);
@@ -293,7 +375,10 @@ fn a_variant_replaces_its_bases_budget_for_a_size_and_keeps_the_others() {
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     assert_eq!(errors(&o).len(), 2);
     // A variant's entries replace the base's for their sizes.
-    let (fits, _) = variant("fits.graph.ron", r#"{"1280x720": "1GiB", "640x360": "1GiB"}"#);
+    let (fits, _) = variant(
+        "fits.graph.ron",
+        r#"{"1280x720": "1GiB", "640x360": "1GiB"}"#,
+    );
     let o = validate(&fits);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     // The base's entry for a size the variant leaves alone still holds, at its own text in
@@ -303,7 +388,10 @@ fn a_variant_replaces_its_bases_budget_for_a_size_and_keeps_the_others() {
     let e = errors(&o);
     assert_eq!(e.len(), 1, "{e:?}");
     assert_eq!(e[0]["file"], base_path.to_str().unwrap());
-    assert_eq!(e[0]["line"].as_u64(), Some(position(&base, r#""640x360""#).0));
+    assert_eq!(
+        e[0]["line"].as_u64(),
+        Some(position(&base, r#""640x360""#).0)
+    );
     assert!(e[0]["message"].as_str().unwrap().starts_with("at 640x360,"));
     // A variant's budget for a size of its own is checked at its text.
     let (own, text) = variant(
@@ -314,5 +402,8 @@ fn a_variant_replaces_its_bases_budget_for_a_size_and_keeps_the_others() {
     let e = errors(&o);
     assert_eq!(e.len(), 1, "{e:?}");
     assert_eq!(e[0]["file"], own.as_str());
-    assert_eq!(e[0]["column"].as_u64(), Some(position(&text, r#""320x180""#).1));
+    assert_eq!(
+        e[0]["column"].as_u64(),
+        Some(position(&text, r#""320x180""#).1)
+    );
 }

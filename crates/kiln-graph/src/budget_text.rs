@@ -98,7 +98,8 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
 
 /// Bytes for messages: `268,435,456 bytes (256.0 MiB)`.
 pub fn describe_bytes(bytes: u64) -> String {
-    format!("{} bytes ({})", grouped(bytes), short_bytes(bytes))
+    let unit = if bytes == 1 { "byte" } else { "bytes" };
+    format!("{} {unit} ({})", grouped(bytes), short_bytes(bytes))
 }
 
 /// Bytes in the largest binary unit that keeps the figure at 1 or more: `31.6 MiB`.

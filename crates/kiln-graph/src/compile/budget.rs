@@ -97,8 +97,8 @@ pub fn check(plan: &Plan, budget: Budget, span: Span, whose: &str) -> Option<Dia
         ));
     }
     Some(Diagnostic::error("over-budget", span, message).with_hint(
-        "shrink or drop a resource alive at the peak, lower its scale, or try \
-             `--schedule min-memory`",
+        "shrink or drop a resource alive at the peak, or lower its scale; \
+         `kiln compile --schedule min-memory` tries another pass order",
     ))
 }
 

@@ -12,7 +12,7 @@ use crate::syntax::{Value, ValueKind};
 
 /// Each budget costs a compile per scene under `kiln validate`; more than this many is no
 /// budget table but a way to make validation slow.
-pub const MAX_BUDGETS: usize = 32;
+pub const MAX_BUDGETS: usize = 8;
 
 const BYTES_HINT: &str = "a budget is a string like \"512MiB\": a whole number and `B`, `KiB`, \
                           `MiB` or `GiB`, at most 1 TiB";
