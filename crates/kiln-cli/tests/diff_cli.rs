@@ -344,3 +344,25 @@ fn a_graph_with_errors_is_not_compared() {
     assert_eq!(code(&kiln(&["diff", FP, NO_AO, "--size", "0x10"])), 2);
     assert_eq!(code(&kiln(&["diff", FP])), 2);
 }
+
+#[test]
+fn names_are_escaped_in_the_text_diff() {
+    let graph = |file: &str, pass: &str| {
+        let text = format!(
+            r#"Graph(name: "g", output: "out", resources: {{"out": Texture(format: Rgba8Unorm)}},
+    passes: [Pass(name: "{pass}", kind: "compute", shader: "c.wgsl", writes: {{"out": StorageWrite}})])"#
+        );
+        scratch(file, text.as_bytes())
+    };
+    let a = graph("escape_a.graph.ron", "\\u{1b}[2Jwipe\\nforged line");
+    let b = graph("escape_b.graph.ron", "plain");
+    let o = kiln(&["diff", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(!text.contains('\x1b'), "{text}");
+    assert!(
+        text.contains("- \\u{1b}[2Jwipe\\u{a}forged line\n"),
+        "{text}"
+    );
+    assert!(!text.lines().any(|l| l.starts_with("forged")), "{text}");
+}
