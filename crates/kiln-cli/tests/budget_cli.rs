@@ -406,4 +406,21 @@ fn a_variant_replaces_its_bases_budget_for_a_size_and_keeps_the_others() {
         e[0]["column"].as_u64(),
         Some(position(&text, r#""320x180""#).1)
     );
+    // More than 8 with the base's: an error at the variant's budgets.
+    let many: Vec<String> = (1..=7).map(|w| format!(r#""{w}x1": "1GiB""#)).collect();
+    let (over, text) = variant("many.graph.ron", &format!("{{{}}}", many.join(", ")));
+    let o = validate(&over);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let e = errors(&o);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert_eq!(e[0]["code"], "bad-budget");
+    assert!(
+        e[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("the graph has 9"),
+        "{e:?}"
+    );
+    assert_eq!(e[0]["file"], over.as_str());
+    assert_eq!(e[0]["column"].as_u64(), Some(position(&text, r#""1x1""#).1));
 }

@@ -6,7 +6,7 @@
 use crate::contained_read::{self, ReadRefusal};
 use crate::desc::{GraphDesc, PassDesc, ResourceDesc};
 use crate::diagnostic::{Diagnostic, Diagnostics, did_you_mean};
-use crate::lower::{GraphFile, PassPatch, lower_graph};
+use crate::lower::{GraphFile, MAX_BUDGETS, PassPatch, lower_graph};
 use crate::source::{Sources, Span, Spanned};
 use crate::syntax;
 use std::path::{Path, PathBuf};
@@ -295,8 +295,21 @@ fn apply_variant(mut base: GraphDesc, v: GraphFile, diags: &mut Diagnostics) -> 
     }
     // A variant's budget for a size replaces the base's for that size; the base's other
     // budgets stay.
+    let first_budget = v.budgets.first().map(|b| b.span);
     for b in v.budgets {
         replace_or_push(&mut base.budgets, b, |x| x.size.value);
+    }
+    if let Some(span) = first_budget
+        && base.budgets.len() > MAX_BUDGETS
+    {
+        diags.push(Diagnostic::error(
+            "bad-budget",
+            span,
+            format!(
+                "with its bases' budgets the graph has {}; a graph may have at most {MAX_BUDGETS}",
+                base.budgets.len()
+            ),
+        ));
     }
     if let Some(name) = v.name {
         base.name = name;

@@ -9,6 +9,7 @@ use crate::source::{FileId, Span, Spanned};
 use crate::syntax::{Field, Value, ValueKind};
 
 mod budgets;
+pub use budgets::MAX_BUDGETS;
 
 /// One graph file as written. A file with `extends` holds only its differences from the base.
 #[derive(Clone, Debug)]
