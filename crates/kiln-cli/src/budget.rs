@@ -39,8 +39,8 @@ pub struct CompileBudget<'a> {
 
 impl CompileBudget<'_> {
     /// Holds `first` (the plan at the first `--size`) to the budgets, then compiles at each
-    /// further size and holds those plans to them too. Errors a further size brings out
-    /// say which size.
+    /// further size and holds those plans to them too. Diagnostics only a further size
+    /// brings out say which size.
     pub fn check(
         &self,
         desc: &GraphDesc,
@@ -57,9 +57,16 @@ impl CompileBudget<'_> {
             };
             let mut size_diags = Diagnostics::default();
             let plan = compile(desc, &options, &mut size_diags);
+            // What every size reports (a warning about an unused resource) is said once.
             for mut d in size_diags.items {
-                d.message = format!("{} (at {width}x{height})", d.message);
-                diags.push(d);
+                let known = diags
+                    .items
+                    .iter()
+                    .any(|x| (x.code, &x.message, x.span) == (d.code, &d.message, d.span));
+                if !known {
+                    d.message = format!("{} (at {width}x{height})", d.message);
+                    diags.push(d);
+                }
             }
             if let Some(plan) = plan {
                 self.check_plan(desc, &plan, diags);

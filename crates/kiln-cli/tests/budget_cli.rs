@@ -194,6 +194,45 @@ fn every_size_is_held_to_the_budget() {
     );
     let o = kiln(&["compile", FP, "--size", "1920x1080", "--budget", &between]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
+    // A warning every size gives is said once; an error only one size brings out names it.
+    let g = scratch(
+        "sizes.graph.ron",
+        br#"Graph(name: "g", output: "out",
+    resources: {"out": Texture(format: Rgba8Unorm), "spare": Texture(format: R8Unorm)},
+    passes: [Pass(name: "p", kind: "compute", shader: "c.wgsl", writes: {"out": StorageWrite})])"#,
+    );
+    let g = g.to_str().unwrap();
+    let o = kiln(&[
+        "compile",
+        g,
+        "--size",
+        "64x64",
+        "--size",
+        "128x128",
+        "--diagnostics",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let codes: Vec<Value> = diagnostics(&o).iter().map(|d| d["code"].clone()).collect();
+    assert_eq!(codes, ["unused-resource"]);
+    let o = kiln(&[
+        "compile",
+        g,
+        "--size",
+        "64x64",
+        "--size",
+        "20000x10",
+        "--diagnostics",
+        "json",
+    ]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let e = errors(&o);
+    assert!(!e.is_empty());
+    assert!(
+        e.iter()
+            .all(|d| d["message"].as_str().unwrap().ends_with("(at 20000x10)")),
+        "{e:?}"
+    );
     // Bad budgets on the command line are usage errors.
     for bad in ["12XB", "0MiB", "-5MiB", "9999999999999GiB", "256MB", "256"] {
         let o = kiln(&["compile", FP, &format!("--budget={bad}")]);
