@@ -16,5 +16,5 @@ run() {
     "$kiln" bench "$graph" "$scene" --size "$size" --frames "$frames" -o "docs/sweeps/$name" "$@"
 }
 run gtao graphs/forward_plus.graph.ron "$courtyard" --sweep gtao.slices=1,2,3,4 --sweep gtao.steps=2,4,6,8
-run shadows graphs/forward_plus.graph.ron "$courtyard" --sweep shadows.cascades=1,2,3,4 --sweep shadows.split_lambda=0.25,0.5,0.75
+run shadows graphs/forward_plus.graph.ron "$courtyard" --sweep shadows.max_distance=50.0,100.0,150.0 --sweep shadows.split_lambda=0.25,0.5,0.75
 run bloom graphs/forward_plus.graph.ron "$courtyard" --sweep bloom_up_1.radius=0.25,0.5,0.85 --sweep bloom_down_1.karis=false,true

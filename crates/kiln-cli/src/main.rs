@@ -5,8 +5,8 @@
 //! 2; an error in it, or in a file it refers to (a model, a texture), is 1.
 
 mod bench;
-mod compare;
 mod budget;
+mod compare;
 mod diff;
 mod render;
 mod tune;

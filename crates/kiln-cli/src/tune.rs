@@ -5,12 +5,12 @@
 //! input and patches only the tuned parameters. `--check-grid` also measures the whole grid
 //! and reports how far the search's point is from the grid's best.
 
-use kiln_compare::bench::{render_point, swept_passes};
+use kiln_compare::bench::{cost_ms, costed_passes, render_point};
 use kiln_compare::rendered::{Failure, RenderSettings, Stage};
 use kiln_compare::report::ErrorReport;
 use kiln_compare::search::{Measure, Point, full_grid_best, narrowing_search};
-use kiln_compare::sweep::{Sweep, highest};
-use kiln_compare::variant::{ParamSetting, variant_text};
+use kiln_compare::sweep::{Sweep, highest, settings_at};
+use kiln_compare::variant::{describe, resource_declarations, variant_text};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -99,26 +99,6 @@ impl Budget {
     }
 }
 
-fn settings_of(params: &[Sweep], point: &Point) -> Vec<ParamSetting> {
-    params
-        .iter()
-        .zip(point)
-        .map(|(s, &i)| ParamSetting {
-            pass: s.pass.clone(),
-            param: s.param.clone(),
-            value: s.values[i].clone(),
-        })
-        .collect()
-}
-
-fn describe(settings: &[ParamSetting]) -> String {
-    let v: Vec<String> = settings
-        .iter()
-        .map(|s| format!("{}.{}={}", s.pass, s.param, s.value))
-        .collect();
-    v.join(" ")
-}
-
 /// `target` as a path relative to the folder `from`.
 fn relative(from: &Path, target: &Path) -> PathBuf {
     let abs = |p: &Path| {
@@ -158,27 +138,27 @@ pub fn tune(args: &TuneArgs) -> ExitCode {
     };
     let reference = match &args.reference {
         Some(r) => stage.render(r, &render),
-        None => render_point(&stage, &args.graph, &highest(&args.params), &render),
+        None => render_point(
+            &stage,
+            &args.graph,
+            &settings_at(&args.params, &highest(&args.params)),
+            &render,
+        ),
     };
     let reference = match reference {
         Ok(r) => r,
         Err(f) => return fail(&f),
     };
-    let passes = swept_passes(&args.params);
     let mut cache: BTreeMap<Point, Measure> = BTreeMap::new();
     let mut measure = |point: &Point| -> Result<Measure, Failure> {
         if let Some(m) = cache.get(point) {
             return Ok(*m);
         }
-        let settings = settings_of(&args.params, point);
+        let settings = settings_at(&args.params, point);
         let rendered = render_point(&stage, &args.graph, &settings, &render)?;
         let error = ErrorReport::of(&reference, &rendered).map_err(Failure::Input)?;
         let (error, _) = args.budget.error_and_limit(&error);
-        let cost: f64 = passes
-            .iter()
-            .filter_map(|p| rendered.times.pass(p))
-            .map(|s| s.median)
-            .sum();
+        let cost = cost_ms(&rendered, &costed_passes(&args.params, &rendered.plan)).unwrap_or(0.0);
         let m = Measure { cost, error };
         eprintln!(
             "  {:<50} {cost:>9.3} ms  error {error:.5}",
@@ -202,19 +182,19 @@ pub fn tune(args: &TuneArgs) -> ExitCode {
         eprintln!("error: no setting measured is within the budget");
         return ExitCode::from(1);
     };
-    let settings = settings_of(&args.params, &point);
+    let settings = settings_at(&args.params, &point);
     println!(
         "tuned: {} ({:.3} ms of {}, error {:.5}), {searched} of {grid} grid points measured",
         describe(&settings),
         best.cost,
-        passes.join(", "),
+        costed_passes(&args.params, &reference.plan).join(", "),
         best.error.abs()
     );
     if args.check_grid {
         match full_grid_best(&sizes, limit, &mut measure) {
             Ok(Some((grid_point, grid_best))) => println!(
                 "the full grid's best: {} ({:.3} ms, error {:.5}); the search's point costs {:+.1}% of it{}",
-                describe(&settings_of(&args.params, &grid_point)),
+                describe(&settings_at(&args.params, &grid_point)),
                 grid_best.cost,
                 grid_best.error.abs(),
                 (best.cost / grid_best.cost - 1.0) * 100.0,
@@ -250,11 +230,16 @@ pub fn tune(args: &TuneArgs) -> ExitCode {
         best.cost,
         best.error.abs()
     );
+    let resources = match resource_declarations(&args.graph, &settings) {
+        Ok(r) => r,
+        Err(e) => return fail(&Failure::Input(e)),
+    };
     let text = variant_text(
         &base.to_string_lossy(),
         &format!("{stem}_tuned"),
         &comment,
         &settings,
+        &resources,
     );
     if let Err(e) = std::fs::write(&output, text) {
         eprintln!("error: cannot write `{}`: {e}", output.display());

@@ -4,15 +4,19 @@
 
 use crate::rendered::{Failure, RenderSettings, RenderedGraph, Stage};
 use crate::report::ErrorReport;
-use crate::sweep::{Sweep, grid, highest, pareto_front};
+use crate::sweep::{Sweep, grid, highest, pareto_front, settings_at};
 use crate::timing::Spread;
-use crate::variant::{OverlayLoader, ParamSetting, variant_path, variant_text};
+use crate::variant::{
+    OverlayLoader, Setting, Target, describe, resource_declarations, variant_path, variant_text,
+};
 use serde::Serialize;
 use std::path::Path;
 
 #[derive(Clone, Debug, Serialize)]
 pub struct PointResult {
-    pub settings: Vec<ParamSetting>,
+    /// The value on each axis.
+    pub values: Vec<String>,
+    pub settings: Vec<Setting>,
     /// The GPU ms of the swept passes: the sum of their medians. `None` on an adapter with
     /// no timestamps.
     pub ms: Option<f64>,
@@ -34,6 +38,8 @@ pub struct SweepReport {
     pub adapter: String,
     /// What errors are measured against.
     pub reference: String,
+    /// Each swept axis's name (`gtao.slices`, `shadows.cascades+@shadow_map.layers`).
+    pub axes: Vec<String>,
     pub points: Vec<PointResult>,
 }
 
@@ -41,7 +47,7 @@ pub struct SweepReport {
 pub fn render_point(
     stage: &Stage,
     graph: &Path,
-    settings: &[ParamSetting],
+    settings: &[Setting],
     render: &RenderSettings,
 ) -> Result<RenderedGraph, Failure> {
     let path = variant_path(graph, "sweep");
@@ -49,12 +55,45 @@ pub fn render_point(
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let described: Vec<String> = settings
-        .iter()
-        .map(|s| format!("{}.{}={}", s.pass, s.param, s.value))
-        .collect();
-    let text = variant_text(&base, &described.join(" "), "a sweep point", settings);
+    let resources = resource_declarations(graph, settings).map_err(Failure::Input)?;
+    let text = variant_text(
+        &base,
+        &describe(settings),
+        "a sweep point",
+        settings,
+        &resources,
+    );
     stage.render_with(&path, &mut OverlayLoader::new(path.clone(), text), render)
+}
+
+/// The passes whose time a point costs: those whose parameters are swept, and those that
+/// use a swept resource.
+pub fn costed_passes(sweeps: &[Sweep], plan: &kiln_graph::Plan) -> Vec<String> {
+    let mut passes: Vec<String> = Vec::new();
+    for t in sweeps.iter().flat_map(|s| &s.targets) {
+        match t {
+            Target::Param { pass, .. } => passes.push(pass.clone()),
+            Target::Resource { resource, .. } => passes.extend(
+                plan.passes
+                    .iter()
+                    .filter(|p| p.accesses.iter().any(|a| &*a.resource == resource))
+                    .map(|p| p.name.to_string()),
+            ),
+        }
+    }
+    passes.sort();
+    passes.dedup();
+    passes
+}
+
+/// The GPU ms of `passes` in a rendered point: the sum of their medians.
+pub fn cost_ms(rendered: &RenderedGraph, passes: &[String]) -> Option<f64> {
+    let times: Vec<f64> = passes
+        .iter()
+        .filter_map(|p| rendered.times.pass(p))
+        .map(|s| s.median)
+        .collect();
+    (!times.is_empty()).then(|| times.iter().sum())
 }
 
 pub fn run_sweep(
@@ -69,20 +108,22 @@ pub fn run_sweep(
     let points = grid(sweeps);
     let against = match reference {
         Some(r) => stage.render(r, render)?,
-        None => render_point(stage, graph, &highest(sweeps), render)?,
+        None => render_point(stage, graph, &settings_at(sweeps, &highest(sweeps)), render)?,
     };
     let mut results = Vec::new();
-    for (i, settings) in points.iter().enumerate() {
-        let rendered = render_point(stage, graph, settings, render)?;
+    for (i, point) in points.iter().enumerate() {
+        let settings = settings_at(sweeps, point);
+        let rendered = render_point(stage, graph, &settings, render)?;
         on_point(i + 1, points.len(), &rendered.name);
         let error = ErrorReport::of(&against, &rendered).map_err(Failure::Input)?;
-        let swept: Vec<Spread> = swept_passes(sweeps)
-            .iter()
-            .filter_map(|p| rendered.times.pass(p))
-            .collect();
         results.push(PointResult {
-            settings: settings.clone(),
-            ms: (!swept.is_empty()).then(|| swept.iter().map(|s| s.median).sum()),
+            ms: cost_ms(&rendered, &costed_passes(sweeps, &rendered.plan)),
+            values: sweeps
+                .iter()
+                .zip(point)
+                .map(|(s, &i)| s.values[i].clone())
+                .collect(),
+            settings,
             total_ms: rendered.times.total,
             flip_mean: error.flip.mean,
             rel_mse: error.rel_mse,
@@ -108,30 +149,27 @@ pub fn run_sweep(
             Some(r) => r.display().to_string(),
             None => format!("the highest setting ({})", against.name),
         },
+        axes: sweeps.iter().map(Sweep::name).collect(),
         points: results,
     })
 }
 
-/// The passes a sweep changes, each once.
-pub fn swept_passes(sweeps: &[Sweep]) -> Vec<String> {
-    let mut passes: Vec<String> = sweeps.iter().map(|s| s.pass.clone()).collect();
-    passes.dedup();
-    passes.sort();
-    passes.dedup();
-    passes
+/// A CSV field, quoted when it holds a comma or a quote.
+fn csv_field(v: &str) -> String {
+    if v.contains([',', '"']) {
+        format!("\"{}\"", v.replace('"', "\"\""))
+    } else {
+        v.to_string()
+    }
 }
 
 impl SweepReport {
     /// One row per point: the swept parameters, then the measurements.
     pub fn to_csv(&self) -> String {
-        let Some(first) = self.points.first() else {
+        if self.points.is_empty() {
             return String::new();
-        };
-        let mut csv: Vec<String> = first
-            .settings
-            .iter()
-            .map(|s| format!("{}.{}", s.pass, s.param))
-            .collect();
+        }
+        let mut csv: Vec<String> = self.axes.clone();
         csv.extend(
             [
                 "swept_ms",
@@ -147,7 +185,7 @@ impl SweepReport {
         );
         let mut out = csv.join(",") + "\n";
         for p in &self.points {
-            let mut row: Vec<String> = p.settings.iter().map(|s| s.value.clone()).collect();
+            let mut row: Vec<String> = p.values.iter().map(|v| csv_field(v)).collect();
             let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
             row.push(opt(p.ms));
             row.push(opt(p.total_ms.map(|s| s.median)));
@@ -174,10 +212,11 @@ impl SweepReport {
             self.reference
         );
         for p in &self.points {
-            let settings: Vec<String> = p
-                .settings
+            let settings: Vec<String> = self
+                .axes
                 .iter()
-                .map(|s| format!("{}.{}={}", s.pass, s.param, s.value))
+                .zip(&p.values)
+                .map(|(a, v)| format!("{a}={v}"))
                 .collect();
             out.push_str(&format!(
                 "{} {:<40} {:>10} ms swept {:>10} ms frame  FLIP {:.4}\n",

@@ -11,10 +11,11 @@ pub fn write_svg(report: &SweepReport, path: &Path) -> Result<(), String> {
         .points
         .iter()
         .filter_map(|p| {
-            let label: Vec<String> = p
-                .settings
+            let label: Vec<String> = report
+                .axes
                 .iter()
-                .map(|s| format!("{}={}", s.param, s.value))
+                .zip(&p.values)
+                .map(|(a, v)| format!("{}={v}", a.rsplit('.').next().unwrap_or(a)))
                 .collect();
             p.ms.map(|ms| (ms, p.flip_mean, p.pareto, label.join(" ")))
         })

@@ -1,62 +1,107 @@
 //! Sweeps of pass parameters: `PASS.PARAM=v1,v2,...`, several as a grid, and the Pareto
 //! front of the points measured (the ones no other point beats in both time and error).
 
-use crate::variant::ParamSetting;
+use crate::variant::{Setting, Target};
 
-/// One swept parameter and its values, from cheap to expensive: the last is the highest
-/// setting, the one a sweep with no `--reference` measures errors against.
+/// One swept axis: one target, or several linked (`shadows.cascades+@shadow_map.layers`)
+/// that take the same value together, and its values from cheap to expensive: the last is
+/// the highest setting, the one a sweep with no `--reference` measures errors against.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sweep {
-    pub pass: String,
-    pub param: String,
+    pub targets: Vec<Target>,
     pub values: Vec<String>,
 }
 
 impl Sweep {
+    /// `PASS.PARAM=v1,v2,...`, `@RESOURCE.FIELD=v1,...` (a field of the resource's
+    /// declaration: `size`, `layers`, `slices`, `mips`, `format`), or targets joined by `+`.
+    /// Values are graph literals; a comma inside parentheses belongs to the value
+    /// (`@shadow_map.size=Fixed(1024, 1024),Fixed(2048, 2048)`).
     pub fn parse(text: &str) -> Result<Sweep, String> {
         let bad = |why: &str| format!("--sweep `{text}`: {why}");
-        let (target, values) = text
+        let (targets, values) = text
             .split_once('=')
             .ok_or_else(|| bad("expected PASS.PARAM=v1,v2,..."))?;
-        let (pass, param) = target
-            .split_once('.')
-            .ok_or_else(|| bad("expected PASS.PARAM before `=`"))?;
-        let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).collect();
-        if pass.is_empty() || param.is_empty() || values.iter().any(String::is_empty) {
-            return Err(bad("a pass, a parameter and values are all needed"));
+        let targets = targets
+            .split('+')
+            .map(|t| {
+                Target::parse(t.trim())
+                    .ok_or_else(|| bad(&format!("`{t}` is neither PASS.PARAM nor @RESOURCE.FIELD")))
+            })
+            .collect::<Result<Vec<Target>, String>>()?;
+        let values = split_top_level(values).ok_or_else(|| bad("unbalanced parentheses"))?;
+        if values.iter().any(String::is_empty) {
+            return Err(bad("an empty value"));
         }
-        // Values are written into the variant graph as they are given: only literals that
-        // cannot end the text they sit in are taken.
+        // Values are written into the variant graph as they are given: only characters of
+        // numbers, names and tuples, which cannot end the text they sit in.
         if let Some(v) = values.iter().find(|v| {
             !v.chars()
-                .all(|c| c.is_ascii_alphanumeric() || "+-._()".contains(c))
+                .all(|c| c.is_ascii_alphanumeric() || "+-._(), ".contains(c))
         }) {
             return Err(bad(&format!(
-                "`{v}` is not a number, a bool or a `U32(n)` literal"
+                "`{v}` is not a number, a name or a tuple literal"
             )));
         }
-        Ok(Sweep {
-            pass: pass.to_string(),
-            param: param.to_string(),
-            values,
-        })
+        Ok(Sweep { targets, values })
+    }
+
+    /// How the axis is named in tables: its targets joined by `+`.
+    pub fn name(&self) -> String {
+        let names: Vec<String> = self.targets.iter().map(Target::to_string).collect();
+        names.join("+")
+    }
+
+    /// The settings of this axis at its `index`th value.
+    pub fn at(&self, index: usize) -> Vec<Setting> {
+        self.targets
+            .iter()
+            .map(|t| Setting {
+                target: t.clone(),
+                value: self.values[index].clone(),
+            })
+            .collect()
     }
 }
 
-/// Every combination of the sweeps' values, the first sweep varying slowest.
-pub fn grid(sweeps: &[Sweep]) -> Vec<Vec<ParamSetting>> {
-    let mut points: Vec<Vec<ParamSetting>> = vec![Vec::new()];
+/// Split at commas outside parentheses; `None` when they do not balance.
+fn split_top_level(text: &str) -> Option<Vec<String>> {
+    let mut values = Vec::new();
+    let (mut depth, mut current) = (0i32, String::new());
+    for c in text.chars() {
+        match c {
+            '(' => depth += 1,
+            ')' => depth -= 1,
+            ',' if depth == 0 => {
+                values.push(current.trim().to_string());
+                current.clear();
+                continue;
+            }
+            _ => {}
+        }
+        if depth < 0 {
+            return None;
+        }
+        current.push(c);
+    }
+    if depth != 0 {
+        return None;
+    }
+    values.push(current.trim().to_string());
+    Some(values)
+}
+
+/// Every combination of the sweeps' values, the first sweep varying slowest: each point is
+/// the index of its value on every axis.
+pub fn grid(sweeps: &[Sweep]) -> Vec<Vec<usize>> {
+    let mut points: Vec<Vec<usize>> = vec![Vec::new()];
     for s in sweeps {
         points = points
             .into_iter()
             .flat_map(|p| {
-                s.values.iter().map(move |v| {
+                (0..s.values.len()).map(move |i| {
                     let mut q = p.clone();
-                    q.push(ParamSetting {
-                        pass: s.pass.clone(),
-                        param: s.param.clone(),
-                        value: v.clone(),
-                    });
+                    q.push(i);
                     q
                 })
             })
@@ -65,16 +110,18 @@ pub fn grid(sweeps: &[Sweep]) -> Vec<Vec<ParamSetting>> {
     points
 }
 
-/// The highest setting of the grid: each sweep at its last value.
-pub fn highest(sweeps: &[Sweep]) -> Vec<ParamSetting> {
+/// The settings of a point of the grid.
+pub fn settings_at(sweeps: &[Sweep], point: &[usize]) -> Vec<Setting> {
     sweeps
         .iter()
-        .map(|s| ParamSetting {
-            pass: s.pass.clone(),
-            param: s.param.clone(),
-            value: s.values.last().cloned().unwrap_or_default(),
-        })
+        .zip(point)
+        .flat_map(|(s, &i)| s.at(i))
         .collect()
+}
+
+/// The highest setting of the grid: each sweep at its last value.
+pub fn highest(sweeps: &[Sweep]) -> Vec<usize> {
+    sweeps.iter().map(|s| s.values.len() - 1).collect()
 }
 
 /// Indices of the points on the Pareto front of (cost, error), both minimized: no other
@@ -103,8 +150,15 @@ mod tests {
         assert_eq!(a.values, ["1", "2", "3"]);
         let g = grid(&[a.clone(), b.clone()]);
         assert_eq!(g.len(), 6);
-        assert_eq!((g[1][0].value.as_str(), g[1][1].value.as_str()), ("1", "4"));
-        assert_eq!(highest(&[a, b])[1].value, "4");
+        assert_eq!(g[1], vec![0, 1]);
+        let s = settings_at(&[a.clone(), b.clone()], &g[1]);
+        assert_eq!((s[0].value.as_str(), s[1].value.as_str()), ("1", "4"));
+        assert_eq!(highest(&[a, b]), vec![2, 1]);
+        let linked = Sweep::parse("shadows.cascades+@shadow_map.layers=1,2,4").unwrap();
+        assert_eq!(linked.name(), "shadows.cascades+@shadow_map.layers");
+        assert_eq!(linked.at(2).len(), 2);
+        let sizes = Sweep::parse("@shadow_map.size=Fixed(1024, 1024),Fixed(2048, 2048)").unwrap();
+        assert_eq!(sizes.values, ["Fixed(1024, 1024)", "Fixed(2048, 2048)"]);
         for bad in [
             "gtao.slices",
             "slices=1",
@@ -112,6 +166,9 @@ mod tests {
             "gtao.slices=1,,2",
             "a.b=1}",
             "a.b=\"x\"",
+            "@r.size=Fixed(1,2",
+            "@r.size=1)",
+            "a.b+c=1",
         ] {
             assert!(Sweep::parse(bad).is_err(), "{bad}");
         }

@@ -7,32 +7,148 @@ use kiln_graph::contained_read::{self, ReadRefusal};
 use kiln_graph::{FsLoader, GraphLoader};
 use std::path::{Path, PathBuf};
 
-/// One parameter set on one pass: the value is written as graph text (`4`, `0.5`,
-/// `true`, `U32(1)`).
+/// What a sweep or a tuned graph sets: a pass parameter, or a field of a resource's
+/// declaration.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
-pub struct ParamSetting {
-    pub pass: String,
-    pub param: String,
+pub enum Target {
+    Param { pass: String, param: String },
+    Resource { resource: String, field: String },
+}
+
+impl Target {
+    /// `PASS.PARAM` or `@RESOURCE.FIELD`.
+    pub fn parse(text: &str) -> Option<Target> {
+        let name = |s: &str| {
+            !s.is_empty()
+                && s.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        };
+        if let Some(rest) = text.strip_prefix('@') {
+            let (resource, field) = rest.split_once('.')?;
+            (name(resource) && name(field)).then(|| Target::Resource {
+                resource: resource.to_string(),
+                field: field.to_string(),
+            })
+        } else {
+            let (pass, param) = text.split_once('.')?;
+            (name(pass) && name(param)).then(|| Target::Param {
+                pass: pass.to_string(),
+                param: param.to_string(),
+            })
+        }
+    }
+}
+
+impl std::fmt::Display for Target {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Target::Param { pass, param } => write!(f, "{pass}.{param}"),
+            Target::Resource { resource, field } => write!(f, "@{resource}.{field}"),
+        }
+    }
+}
+
+/// A target and its value, written as graph text (`4`, `0.5`, `true`, `Fixed(1024, 1024)`).
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+pub struct Setting {
+    pub target: Target,
     pub value: String,
 }
 
-/// The text of a graph named `name` that extends `base` (a file name in the same folder)
-/// and sets `settings`.
-pub fn variant_text(base: &str, name: &str, comment: &str, settings: &[ParamSetting]) -> String {
-    let mut passes: Vec<&str> = settings.iter().map(|s| s.pass.as_str()).collect();
+/// `pass.param=value ...`, for labels.
+pub fn describe(settings: &[Setting]) -> String {
+    let v: Vec<String> = settings
+        .iter()
+        .map(|s| format!("{}={}", s.target, s.value))
+        .collect();
+    v.join(" ")
+}
+
+/// The declarations of the resources `settings` change, as `(name, text)`: each one's
+/// declaration in `graph` (or the base that makes it) with the fields set.
+pub fn resource_declarations(
+    graph: &Path,
+    settings: &[Setting],
+) -> Result<Vec<(String, String)>, String> {
+    let mut changed: Vec<(&str, Vec<(&str, &str)>)> = Vec::new();
+    for s in settings {
+        if let Target::Resource { resource, field } = &s.target {
+            match changed.iter_mut().find(|(r, _)| r == resource) {
+                Some((_, fields)) => fields.push((field, &s.value)),
+                None => changed.push((resource, vec![(field, &s.value)])),
+            }
+        }
+    }
+    if changed.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut sources = kiln_graph::Sources::new();
+    let mut diags = kiln_graph::Diagnostics::default();
+    let desc = kiln_graph::load_graph(graph, &mut FsLoader, &mut sources, &mut diags)
+        .ok_or_else(|| format!("{} does not load", graph.display()))?;
+    changed
+        .into_iter()
+        .map(|(resource, fields)| {
+            let declared = desc
+                .resources
+                .iter()
+                .find(|r| &*r.name.value == resource)
+                .ok_or_else(|| format!("the graph declares no resource `{resource}`"))?;
+            let mut text = sources.slice(declared.span).to_string();
+            for (field, value) in fields {
+                text = kiln_graph::syntax::set(
+                    &text,
+                    &[kiln_graph::syntax::Step::Field(field.to_string())],
+                    value,
+                )
+                .map_err(|e| format!("@{resource}.{field}={value}: {e}"))?;
+            }
+            Ok((resource.to_string(), text))
+        })
+        .collect()
+}
+
+/// The text of a graph named `name` that extends `base` (a path from the variant's folder)
+/// and sets `settings`; `resources` are the changed declarations (`resource_declarations`).
+pub fn variant_text(
+    base: &str,
+    name: &str,
+    comment: &str,
+    settings: &[Setting],
+    resources: &[(String, String)],
+) -> String {
+    let mut passes: Vec<&str> = settings
+        .iter()
+        .filter_map(|s| match &s.target {
+            Target::Param { pass, .. } => Some(pass.as_str()),
+            Target::Resource { .. } => None,
+        })
+        .collect();
     passes.sort_unstable();
     passes.dedup();
     let quote = kiln_graph::syntax::string_literal;
     let mut text = format!(
-        "// {comment}\nGraph(\n    extends: {},\n    name: {},\n    overrides: {{\n",
+        "// {comment}\nGraph(\n    extends: {},\n    name: {},\n",
         quote(base),
         quote(name)
     );
+    if !resources.is_empty() {
+        text.push_str("    resources: {\n");
+        for (resource, declaration) in resources {
+            text.push_str(&format!("        {}: {declaration},\n", quote(resource)));
+        }
+        text.push_str("    },\n");
+    }
+    text.push_str("    overrides: {\n");
     for pass in passes {
         let params: Vec<String> = settings
             .iter()
-            .filter(|s| s.pass == pass)
-            .map(|s| format!("{}: {}", quote(&s.param), s.value))
+            .filter_map(|s| match &s.target {
+                Target::Param { pass: p, param } if p == pass => {
+                    Some(format!("{}: {}", quote(param), s.value))
+                }
+                _ => None,
+            })
             .collect();
         text.push_str(&format!(
             "        {}: Patch(params: {{{}}}),\n",
@@ -124,28 +240,27 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_variant_groups_its_settings_by_pass() {
+    fn a_variant_groups_its_settings_by_pass_and_redeclares_resources() {
+        let param = |pass: &str, param: &str, value: &str| Setting {
+            target: Target::Param {
+                pass: pass.into(),
+                param: param.into(),
+            },
+            value: value.into(),
+        };
         let text = variant_text(
             "forward_plus.graph.ron",
             "fp_tuned",
             "tuned",
             &[
-                ParamSetting {
-                    pass: "gtao".into(),
-                    param: "slices".into(),
-                    value: "2".into(),
-                },
-                ParamSetting {
-                    pass: "clouds".into(),
-                    param: "steps".into(),
-                    value: "32".into(),
-                },
-                ParamSetting {
-                    pass: "gtao".into(),
-                    param: "steps".into(),
-                    value: "4".into(),
-                },
+                param("gtao", "slices", "2"),
+                param("clouds", "steps", "32"),
+                param("gtao", "steps", "4"),
             ],
+            &[(
+                "shadow_map".into(),
+                "Texture(format: Depth32Float, size: Fixed(1024, 1024), layers: 2)".into(),
+            )],
         );
         assert!(
             text.contains("\"clouds\": Patch(params: {\"steps\": 32}),"),
@@ -155,6 +270,53 @@ mod tests {
             text.contains("\"gtao\": Patch(params: {\"slices\": 2, \"steps\": 4}),"),
             "{text}"
         );
+        assert!(
+            text.contains(
+                "\"shadow_map\": Texture(format: Depth32Float, size: Fixed(1024, 1024), layers: 2),"
+            ),
+            "{text}"
+        );
         kiln_graph::syntax::parse(&text, kiln_graph::source::FileId(0)).expect("it parses");
+    }
+
+    #[test]
+    fn a_resource_field_is_set_in_its_declaration_from_the_base() {
+        let graph =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../graphs/forward_plus.graph.ron");
+        let declared = resource_declarations(
+            &graph,
+            &[
+                Setting {
+                    target: Target::Resource {
+                        resource: "shadow_map".into(),
+                        field: "layers".into(),
+                    },
+                    value: "2".into(),
+                },
+                Setting {
+                    target: Target::Resource {
+                        resource: "shadow_map".into(),
+                        field: "size".into(),
+                    },
+                    value: "Fixed(1024, 1024)".into(),
+                },
+            ],
+        )
+        .unwrap();
+        assert_eq!(
+            declared,
+            vec![(
+                "shadow_map".to_string(),
+                "Texture(format: Depth32Float, size: Fixed(1024, 1024), layers: 2)".to_string()
+            )]
+        );
+        let missing = Setting {
+            target: Target::Resource {
+                resource: "nope".into(),
+                field: "layers".into(),
+            },
+            value: "2".into(),
+        };
+        assert!(resource_declarations(&graph, &[missing]).is_err());
     }
 }
