@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The shipped sweeps: each technique's quality parameters against its error, with the Pareto
+# The shipped sweeps: each technique's quality settings against its error, with the Pareto
 # front, written to docs/sweeps/NAME/ (sweep.csv, sweep.json, sweep.svg). Timings are
 # lavapipe's unless a GPU is present; SIZE and FRAMES override the defaults.
 set -euo pipefail
@@ -16,5 +16,9 @@ run() {
     "$kiln" bench "$graph" "$scene" --size "$size" --frames "$frames" -o "docs/sweeps/$name" "$@"
 }
 run gtao graphs/forward_plus.graph.ron "$courtyard" --sweep gtao.slices=1,2,3,4 --sweep gtao.steps=2,4,6,8
-run shadows graphs/forward_plus.graph.ron "$courtyard" --sweep shadows.max_distance=50.0,100.0,150.0 --sweep shadows.split_lambda=0.25,0.5,0.75
+run shadows graphs/forward_plus.graph.ron "$courtyard" \
+    --sweep 'shadows.cascades+@shadow_map.layers=1,2,3,4' \
+    --sweep '@shadow_map.size=Fixed(512, 512),Fixed(1024, 1024),Fixed(2048, 2048)'
+run fog graphs/forward_plus.graph.ron docs/sweeps/foggy_courtyard.scene.ron \
+    --sweep '@froxel_media.slices+@froxel_light.slices=16,32,64,128'
 run bloom graphs/forward_plus.graph.ron "$courtyard" --sweep bloom_up_1.radius=0.25,0.5,0.85 --sweep bloom_down_1.karis=false,true
