@@ -18,6 +18,8 @@
 //! - [`shadows`]: the sun's visibility by shadow rays, with a penumbra band, and the
 //!   misclassification metric.
 //! - [`hemisphere`]: stratified cosine-weighted directions.
+//! - [`sky`]: a planet's atmosphere (Rayleigh, Mie, ozone) and the single and multiple
+//!   scattering of its view rays.
 //! - [`fog`]: exponential height fog, its optical depth in closed form, the
 //!   Henyey–Greenstein phase and the single-scattering march of a view ray through it.
 //!
@@ -37,6 +39,7 @@ pub mod irradiance;
 mod parallel;
 pub mod quadrature;
 pub mod shadows;
+pub mod sky;
 pub mod surface;
 pub mod tonemap;
 pub mod triangles;

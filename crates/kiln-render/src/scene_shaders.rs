@@ -30,6 +30,14 @@ const FILES: &[(&str, &str)] = &[
         include_str!("../../../shaders/scene/sky.wgsl"),
     ),
     (
+        "scene/atmosphere.wgsl",
+        include_str!("../../../shaders/scene/atmosphere.wgsl"),
+    ),
+    (
+        "scene/sky_luts.wgsl",
+        include_str!("../../../shaders/scene/sky_luts.wgsl"),
+    ),
+    (
         "scene/prefilter.wgsl",
         include_str!("../../../shaders/scene/prefilter.wgsl"),
     ),

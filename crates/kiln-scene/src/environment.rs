@@ -5,7 +5,7 @@ use glam::Vec3;
 use serde::Serialize;
 use std::path::PathBuf;
 
-/// Parameters of an analytic daylight sky (Preetham/Hosek style). The sun's direction comes
+/// Parameters of an analytic daylight sky: a physical atmosphere (`crate::atmosphere`). The sun's direction comes
 /// from the scene's directional light.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Sky {

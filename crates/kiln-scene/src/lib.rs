@@ -5,6 +5,7 @@
 
 pub mod aabb;
 pub mod animation;
+pub mod atmosphere;
 pub mod camera;
 pub mod environment;
 pub mod error;

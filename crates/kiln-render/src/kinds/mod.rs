@@ -15,6 +15,7 @@ mod scene_draw;
 mod shading_inputs;
 pub mod shadow_cascades;
 pub mod sky;
+mod sky_luts;
 mod triangle;
 
 use crate::registry::{Contract, Registry};

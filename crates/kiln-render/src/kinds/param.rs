@@ -53,6 +53,18 @@ pub fn flag(pass: &PlannedPass, name: &str) -> bool {
     }
 }
 
+/// An `Enum` parameter's choice; empty for a name the kind's schema does not have.
+pub fn choice<'p>(pass: &'p PlannedPass, name: &str) -> &'p str {
+    note(pass, name);
+    match pass.param(name) {
+        Some(ParamValue::Enum(n)) => n,
+        _ => match default(pass, name) {
+            Some(ParamDefault::Name(n)) => n,
+            _ => "",
+        },
+    }
+}
+
 /// Run `f`, and return the `(kind, parameter)` pairs read on this thread meanwhile.
 pub fn noting_reads<R>(f: impl FnOnce() -> R) -> (R, Vec<(String, String)>) {
     READS.with(|r| *r.borrow_mut() = Some(Vec::new()));
