@@ -112,12 +112,19 @@ fn transmittance_r_mu(a: Atmosphere, coords: vec2<f32>) -> vec2<f32> {
     return vec2<f32>(r, clamp(mu, -1.0, 1.0));
 }
 
-// Multiple-scattering table: unit coordinates of (altitude, mu_s).
+// Multiple-scattering table: unit coordinates of (mu_s, altitude), the altitude as the
+// square root of its fraction of the atmosphere, so that rows crowd near the ground where
+// the haze is.
 fn multiple_scattering_coords(a: Atmosphere, altitude: f32, mu_s: f32) -> vec2<f32> {
     return vec2<f32>(
         clamp(mu_s * 0.5 + 0.5, 0.0, 1.0),
-        clamp(altitude / (a.radii.y - a.radii.x), 0.0, 1.0),
+        sqrt(clamp(altitude / (a.radii.y - a.radii.x), 0.0, 1.0)),
     );
+}
+
+// The inverse: (mu_s, altitude) of unit coordinates.
+fn multiple_scattering_mu_altitude(a: Atmosphere, coords: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(coords.x * 2.0 - 1.0, coords.y * coords.y * (a.radii.y - a.radii.x));
 }
 
 // Sky-view table: the view zenith angle of the horizon at radius r (pi/2 on the ground,

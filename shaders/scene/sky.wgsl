@@ -84,8 +84,12 @@ fn environment_radiance(dir: vec3<f32>) -> vec3<f32> {
 
 @fragment
 fn fs_main(in: SkyOut) -> @location(0) vec4<f32> {
-    let world = view.world_from_clip * vec4<f32>(in.ndc, 0.5, 1.0);
-    let dir = normalize(world.xyz / world.w - view.camera_position.xyz);
+    // The pixel's point on the far plane, homogeneous: with an infinite far plane its w is
+    // 0 and its xyz the direction. Subtracting the camera from a point near it instead
+    // would lose the direction to f32 rounding once the camera is kilometres from the
+    // origin.
+    let far = view.world_from_clip * vec4<f32>(in.ndc, sky.far.x, 1.0);
+    let dir = normalize(far.xyz - view.camera_position.xyz * far.w);
     var radiance = vec3<f32>(0.0);
     if sky.settings.y > 0.5 {
         radiance = environment_radiance(dir);

@@ -9,7 +9,7 @@
 //   those two besides the atmosphere.
 // Radiance tables hold their values times ATMOSPHERE_RADIANCE_SCALE.
 
-#import scene::atmosphere::{Atmosphere, medium_at, distance_to_top, distance_to_ground, hits_ground, transmittance_coords, transmittance_r_mu, multiple_scattering_coords, sky_view_angles, texel_to_unit, unit_to_texel_uv, rayleigh_phase, mie_phase, ATMOSPHERE_PI, ATMOSPHERE_RADIANCE_SCALE}
+#import scene::atmosphere::{Atmosphere, medium_at, distance_to_top, distance_to_ground, hits_ground, transmittance_coords, transmittance_r_mu, multiple_scattering_coords, multiple_scattering_mu_altitude, sky_view_angles, texel_to_unit, unit_to_texel_uv, rayleigh_phase, mie_phase, ATMOSPHERE_PI, ATMOSPHERE_RADIANCE_SCALE}
 
 struct LutParams {
     atmosphere: Atmosphere,
@@ -136,9 +136,9 @@ fn multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let a = luts.atmosphere;
-    let c = texel_coords(id.xy);
-    let mu_s = c.x * 2.0 - 1.0;
-    let r = a.radii.x + c.y * (a.radii.y - a.radii.x);
+    let mu_altitude = multiple_scattering_mu_altitude(a, texel_coords(id.xy));
+    let mu_s = mu_altitude.x;
+    let r = a.radii.x + mu_altitude.y;
     let to_sun = vec3<f32>(sqrt(max(1.0 - mu_s * mu_s, 0.0)), mu_s, 0.0);
     let n = max(luts.samples.y, 1u);
     let steps = max(luts.samples.z, 1u);

@@ -361,7 +361,7 @@ pub const KINDS: &[KindSchema] = &[
             num(
                 "multiple_scattering_size",
                 U32,
-                32.0,
+                64.0,
                 2.0,
                 1024.0,
                 "texels of the square multiple-scattering table (sun angle by altitude)",
