@@ -178,6 +178,25 @@ fn cases() -> Vec<Case> {
             replan: true,
         },
         Case {
+            // The sky's sky-view table is made again for the new sun angle (its key), in
+            // the frame after the edit.
+            name: "the sun sinks towards the horizon",
+            base: courtyard,
+            edit: |t| {
+                replace_once(
+                    t,
+                    "translation: (20.0, 30.0, 15.0),\n            look_at: (0.0, 0.0, 0.0),",
+                    "translation: (20.0, 4.0, 15.0),\n            look_at: (0.0, 0.0, 0.0),",
+                )
+            },
+            change: |l, e| {
+                let mut edits = move_entity(l, e, "sun");
+                edits.extend(copy_light(l, e, "sun"));
+                edits
+            },
+            replan: false,
+        },
+        Case {
             name: "gold becomes rough copper",
             base: courtyard,
             edit: |t| {

@@ -40,6 +40,10 @@ fn graph(params: &str) -> String {
 struct Case {
     name: &'static str,
     scene: Scene,
+    /// Bounds on the mean relative error of single scattering, the multiple-scattering
+    /// term and the ground, at the pass's default quality: about 1.5 times what they
+    /// measure, so a regression fails them.
+    bounds: [f64; 3],
 }
 
 /// A scene with no geometry: the sun at `sun_elevation` degrees towards +Z, a camera at
@@ -62,9 +66,15 @@ fn scene(name: &str, sun_elevation: f64, altitude: f64, pitch: f64, yaw: f64) ->
 }
 
 const TWILIGHT: &str = "twilight (sun -2 degrees), at the ground, towards the sun";
+const ZENITH: &str = "sun at the zenith, at the ground, the horizon";
+const HORIZON: &str = "sun at the horizon, at the ground, towards it";
+const UP: &str = "view straight up, sun at 30 degrees, at the ground";
+const HIGH_HORIZON: &str = "sun at the horizon, from 10 km, across the horizon";
+const HIGH_TWILIGHT: &str = "twilight (sun -2 degrees), from 10 km, towards the sun";
+const STRAIGHT_DOWN: &str = "view straight down, sun at 30 degrees, from 10 km";
 
 fn cases() -> Vec<Case> {
-    let case = |name, sun, altitude, pitch, yaw| Case {
+    let case = |name: &'static str, sun, altitude, pitch, yaw, bounds| Case {
         name,
         scene: scene(
             &name.replace(|c: char| !c.is_alphanumeric(), "_"),
@@ -73,52 +83,46 @@ fn cases() -> Vec<Case> {
             pitch,
             yaw,
         ),
+        bounds,
     };
     vec![
+        case(ZENITH, 90.0, 0.0, 10.0, 0.0, [0.0015, 0.045, 0.008]),
+        case(HORIZON, 0.0, 0.0, 10.0, 0.0, [0.003, 0.018, NO_GROUND]),
+        case(TWILIGHT, -2.0, 0.0, 10.0, 0.0, [0.0025, 0.11, NO_GROUND]),
+        case(UP, 30.0, 0.0, 90.0, 0.0, [0.001, 0.065, NO_GROUND]),
+        case(STRAIGHT_DOWN, 30.0, 10e3, -90.0, 0.0, [0.0025, 0.08, 0.017]),
         case(
-            "sun at the zenith, at the ground, the horizon",
-            90.0,
-            0.0,
-            10.0,
-            0.0,
-        ),
-        case(
-            "sun at the horizon, at the ground, towards it",
-            0.0,
-            0.0,
-            10.0,
-            0.0,
-        ),
-        case(TWILIGHT, -2.0, 0.0, 10.0, 0.0),
-        case(
-            "view straight up, sun at 30 degrees, at the ground",
-            30.0,
-            0.0,
-            90.0,
-            0.0,
-        ),
-        case(
-            "view straight down, sun at 30 degrees, from 10 km",
-            30.0,
-            10e3,
-            -90.0,
-            0.0,
-        ),
-        case(
-            "sun at the horizon, from 10 km, across the horizon",
+            HIGH_HORIZON,
             0.0,
             10e3,
             0.0,
             90.0,
+            [0.0015, 0.10, NO_GROUND],
         ),
         case(
-            "twilight (sun -2 degrees), from 10 km, towards the sun",
+            HIGH_TWILIGHT,
             -2.0,
             10e3,
             0.0,
             0.0,
+            [0.0015, 0.13, NO_GROUND],
         ),
     ]
+}
+
+/// The bound of the ground term in a case whose sampled pixels all see the sky.
+const NO_GROUND: f64 = 0.01;
+
+/// The reference of every case, integrated once for all the tests of this file.
+fn references() -> &'static [Vec<(usize, SkyRadiance)>] {
+    static REFERENCES: std::sync::OnceLock<Vec<Vec<(usize, SkyRadiance)>>> =
+        std::sync::OnceLock::new();
+    REFERENCES.get_or_init(|| {
+        cases()
+            .iter()
+            .map(|c| reference(&c.scene, Air::of_scene(&c.scene).unwrap()))
+            .collect()
+    })
 }
 
 /// One term of the sky per pixel, per unit sun illuminance (the frame's exposure taken
@@ -259,13 +263,8 @@ fn measure(gpu: &Terms, reference: &[(usize, SkyRadiance)]) -> CaseErrors {
     }
 }
 
-/// Bounds on the mean relative error of each term at the pass's default quality.
-const SINGLE_MEAN: f64 = 0.05;
-const MULTIPLE_MEAN: f64 = 0.05;
-const GROUND_MEAN: f64 = 0.05;
-
-fn within(e: &CaseErrors) -> bool {
-    e.single.mean <= SINGLE_MEAN && e.multiple.mean <= MULTIPLE_MEAN && e.ground.mean <= GROUND_MEAN
+fn within(e: &CaseErrors, bounds: [f64; 3]) -> bool {
+    e.single.mean <= bounds[0] && e.multiple.mean <= bounds[1] && e.ground.mean <= bounds[2]
 }
 
 fn print(name: &str, e: &CaseErrors) {
@@ -292,9 +291,7 @@ fn print(name: &str, e: &CaseErrors) {
 #[test]
 fn sky_tables_against_the_f64_integrals() {
     let mut failures = Vec::new();
-    for case in cases() {
-        let air = Air::of_scene(&case.scene).unwrap();
-        let want = reference(&case.scene, air);
+    for (case, want) in cases().iter().zip(references()) {
         let gpu = render_terms(&case.scene, "");
         for term in [&gpu.single, &gpu.multiple, &gpu.ground] {
             assert!(
@@ -304,56 +301,73 @@ fn sky_tables_against_the_f64_integrals() {
             );
         }
         // Not black where the reference has light, twilight included.
-        for (i, r) in &want {
+        for (i, r) in want {
             let total = gpu.single[*i] + gpu.multiple[*i] + gpu.ground[*i];
             if luminance(r.total()) > 0.0 {
                 assert!(luminance(total) > 0.0, "{}: pixel {i} is black", case.name);
             }
         }
-        let e = measure(&gpu, &want);
+        let e = measure(&gpu, want);
         print(case.name, &e);
-        if !within(&e) {
+        if !within(&e, case.bounds) {
             failures.push(case.name);
         }
     }
     assert!(failures.is_empty(), "{failures:?}");
 }
 
-/// Known-bad inputs of those bounds: the sky rendered with the sun 5 degrees higher than
-/// the reference's (single scattering and the ground fail), the multiple-scattering table
-/// integrated over one direction instead of 64 (the multiple term fails), and a reference
-/// without ozone (twilight's single scattering fails: ozone is what keeps it blue).
+/// Known-bad inputs of those bounds, each failing the bound of the term it spoils: the
+/// sky rendered with the sun 5 degrees higher than the reference's (single scattering and
+/// the ground), the multiple-scattering table integrated over one direction instead of 64
+/// (the multiple term), and a reference without ozone (twilight's single scattering: ozone
+/// is what keeps it blue). And, nearer the bound, the multiple-scattering table at
+/// Hillaire's 32x32 instead of 64x64 fails it towards a sun on the horizon, where the
+/// table's steps in the sun's angle are what the error is made of.
 #[test]
 fn the_bounds_catch_a_wrong_sun_too_few_directions_and_no_ozone() {
-    let (sun, altitude, pitch) = (30.0, 10e3, -60.0);
-    let truth = scene("bad_truth", sun, altitude, pitch, 0.0);
-    let air = Air::of_scene(&truth).unwrap();
-    let want = reference(&truth, air);
+    let cases = cases();
+    let down = cases.iter().position(|c| c.name == STRAIGHT_DOWN).unwrap();
+    let (truth, want) = (&cases[down], &references()[down]);
 
-    let higher_sun = render_terms(&scene("bad_sun", sun + 5.0, altitude, pitch, 0.0), "");
-    let e = measure(&higher_sun, &want);
+    let higher_sun = render_terms(&scene("bad_sun", 35.0, 10e3, -90.0, 0.0), "");
+    let e = measure(&higher_sun, want);
     print("sun 5 degrees higher", &e);
-    assert!(e.single.mean > SINGLE_MEAN, "{:?}", e.single);
-    assert!(e.ground.mean > GROUND_MEAN, "{:?}", e.ground);
+    assert!(e.single.mean > truth.bounds[0], "{:?}", e.single);
+    assert!(e.ground.mean > truth.bounds[2], "{:?}", e.ground);
 
-    let one_direction = render_terms(&truth, "\"multiple_scattering_directions\": 1");
-    let e = measure(&one_direction, &want);
+    let one_direction = render_terms(&truth.scene, "\"multiple_scattering_directions\": 1");
+    let e = measure(&one_direction, want);
     print("one direction for multiple scattering", &e);
-    assert!(e.multiple.mean > MULTIPLE_MEAN, "{:?}", e.multiple);
+    assert!(e.multiple.mean > truth.bounds[1], "{:?}", e.multiple);
 
-    let twilight = &cases()[2];
-    assert_eq!(twilight.name, TWILIGHT);
-    let air = Air::of_scene(&twilight.scene).unwrap();
+    let twilight = cases.iter().find(|c| c.name == TWILIGHT).unwrap();
     let no_ozone = Air {
         ozone_absorption: DVec3::ZERO,
-        ..air
+        ..Air::of_scene(&twilight.scene).unwrap()
     };
     let e = measure(
         &render_terms(&twilight.scene, ""),
         &reference(&twilight.scene, no_ozone),
     );
     print("twilight against a reference without ozone", &e);
-    assert!(e.single.mean > SINGLE_MEAN, "{:?}", e.single);
+    assert!(e.single.mean > twilight.bounds[0], "{:?}", e.single);
+
+    let horizon = cases.iter().position(|c| c.name == HORIZON).unwrap();
+    let want: Vec<(usize, DVec3)> = references()[horizon]
+        .iter()
+        .map(|(i, r)| (*i, r.multiple))
+        .collect();
+    let scale = want.iter().map(|(_, r)| luminance(*r)).fold(0.0, f64::max);
+    let coarse = render(
+        &cases[horizon].scene,
+        "\"scattering\": multiple, \"multiple_scattering_size\": 32",
+    );
+    let e = error(&coarse, &want, scale);
+    println!(
+        "sun on the horizon, 32x32 table: multiple mean {:.2}%",
+        100.0 * e.mean
+    );
+    assert!(e.mean > cases[horizon].bounds[1], "{e:?}");
 }
 
 /// The multiple-scattering table's quality parameters move its error: from a coarse table
@@ -362,11 +376,13 @@ fn the_bounds_catch_a_wrong_sun_too_few_directions_and_no_ozone() {
 #[test]
 fn multiple_scattering_quality_trades_error() {
     let settings = [(16, 4, 10), (32, 8, 20), (64, 8, 20), (64, 16, 80)];
-    for case in [&cases()[3], &cases()[1]] {
-        let air = Air::of_scene(&case.scene).unwrap();
-        let want: Vec<(usize, DVec3)> = reference(&case.scene, air)
-            .into_iter()
-            .map(|(i, r)| (i, r.multiple))
+    let cases = cases();
+    for name in [UP, HORIZON] {
+        let index = cases.iter().position(|c| c.name == name).unwrap();
+        let case = &cases[index];
+        let want: Vec<(usize, DVec3)> = references()[index]
+            .iter()
+            .map(|(i, r)| (*i, r.multiple))
             .collect();
         let scale = want.iter().map(|(_, r)| luminance(*r)).fold(0.0, f64::max);
         let errors: Vec<Error> = settings
@@ -396,4 +412,3 @@ fn multiple_scattering_quality_trades_error() {
         );
     }
 }
-
