@@ -197,6 +197,25 @@ fn cases() -> Vec<Case> {
             replan: false,
         },
         Case {
+            // The sky-view table holds azimuths from the sun's and is keyed by its
+            // elevation alone: after a turn the frame must still be the edited file's.
+            name: "the sun turns about the vertical",
+            base: courtyard,
+            edit: |t| {
+                replace_once(
+                    t,
+                    "translation: (20.0, 30.0, 15.0),\n            look_at: (0.0, 0.0, 0.0),",
+                    "translation: (15.0, 30.0, -20.0),\n            look_at: (0.0, 0.0, 0.0),",
+                )
+            },
+            change: |l, e| {
+                let mut edits = move_entity(l, e, "sun");
+                edits.extend(copy_light(l, e, "sun"));
+                edits
+            },
+            replan: false,
+        },
+        Case {
             name: "gold becomes rough copper",
             base: courtyard,
             edit: |t| {

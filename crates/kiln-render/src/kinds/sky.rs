@@ -26,8 +26,8 @@ struct Sky {
     layout: wgpu::BindGroupLayout,
     /// Group 1, for the scene environment it was made from (`GpuScene::environment_id`).
     group: Option<(u64, wgpu::BindGroup)>,
-    /// What the uniform holds now.
-    uniform_bytes: Vec<u8>,
+    /// The bytes last written to `uniform`.
+    uniform_written: Vec<u8>,
     luts: SkyLuts,
     target: RenderTarget,
 }
@@ -85,7 +85,7 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         }),
         layout,
         group: None,
-        uniform_bytes: Vec::new(),
+        uniform_written: Vec::new(),
         luts: SkyLuts::new(device, &lut_module, LutSettings::of_pass(pass)),
         target: targets,
     }))
@@ -130,12 +130,12 @@ impl PassImpl for Sky {
         let key = SkyViewKey::new(atmosphere, to_sun_y, frame.view.position.y);
         // Without a sun or with a map, the sky draws no atmosphere: no table is needed.
         if scene.sun.is_some() && scene.environment.is_none() {
-            self.luts.update(&frame.gpu.queue, key);
+            self.luts.update(&frame.gpu.device, &frame.gpu.queue, key);
         }
         let bytes = self.uniform_bytes(pass, scene, &key).0;
-        if bytes != self.uniform_bytes {
+        if bytes != self.uniform_written {
             frame.gpu.queue.write_buffer(&self.uniform, 0, &bytes);
-            self.uniform_bytes = bytes;
+            self.uniform_written = bytes;
         }
         if self.group.as_ref().map(|(id, _)| *id) == Some(scene.environment_id) {
             return Ok(());
@@ -176,7 +176,6 @@ impl PassImpl for Sky {
         let (Some((_, view_group)), Some((_, group))) = (scene_and_view(frame), &self.group) else {
             return;
         };
-        self.luts.record(&pass.name, out);
         out.begin_render(&pass.name, &self.target);
         out.push(Command::RenderPipeline(&self.pipeline));
         out.push(Command::BindGroup(0, view_group));

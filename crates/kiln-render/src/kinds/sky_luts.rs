@@ -10,11 +10,9 @@
 //! plans' transients, and nothing else reads them.
 
 use super::param;
-use crate::commands::{Command, Commands};
 use crate::scene_gpu::bytes::Bytes;
 use kiln_graph::plan::PlannedPass;
 use kiln_scene::atmosphere::Atmosphere;
-use std::cell::Cell;
 
 /// `LutParams` in sky_luts.wgsl: the atmosphere (five vec4s) and three vec4s.
 const LUT_UNIFORM_BYTES: u64 = 8 * 16;
@@ -149,11 +147,9 @@ pub struct SkyLuts {
     pub sampler: wgpu::Sampler,
     uniform: wgpu::Buffer,
     builds: [Build; 3],
-    /// What the uniform now holds, written by `update`.
-    wanted: Option<SkyViewKey>,
-    /// What the tables were recorded for; `record` takes `&self`, hence the cells.
-    atmosphere_built: Cell<Option<Atmosphere>>,
-    sky_view_built: Cell<Option<SkyViewKey>>,
+    /// What the tables were built for.
+    atmosphere_built: Option<Atmosphere>,
+    sky_view_built: Option<SkyViewKey>,
 }
 
 impl SkyLuts {
@@ -233,9 +229,8 @@ impl SkyLuts {
             sampler,
             uniform,
             builds,
-            wanted: None,
-            atmosphere_built: Cell::new(None),
-            sky_view_built: Cell::new(None),
+            atmosphere_built: None,
+            sky_view_built: None,
         }
     }
 
@@ -247,10 +242,15 @@ impl SkyLuts {
         &self.transmittance.view
     }
 
-    /// Ask for tables made for `key`: the uniform is written when it changes, and `record`
-    /// then rebuilds what is out of date.
-    pub fn update(&mut self, queue: &wgpu::Queue, key: SkyViewKey) {
-        if self.wanted == Some(key) {
+    /// Bring the tables up to `key`: what is out of date is built at once, in a
+    /// submission of its own that the queue runs before the frame's, one compute pass per
+    /// table in dependency order so each samples what the one before wrote. Building here
+    /// rather than in the frame's command list means a frame that is prepared and dropped
+    /// (a capture added, then the frame prepared again) cannot leave them stale; their GPU
+    /// time is outside the sky pass's timestamps.
+    pub fn update(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, key: SkyViewKey) {
+        let atmosphere_stale = self.atmosphere_built != Some(key.atmosphere);
+        if !atmosphere_stale && self.sky_view_built == Some(key) {
             return;
         }
         let s = &self.settings;
@@ -266,31 +266,25 @@ impl SkyLuts {
         b.f32s(&[s.terms[0], s.terms[1], s.terms[2], 0.0]);
         debug_assert_eq!(b.0.len() as u64, LUT_UNIFORM_BYTES);
         queue.write_buffer(&self.uniform, 0, &b.0);
-        self.wanted = Some(key);
-    }
-
-    /// The dispatches that bring the tables up to what `update` asked for, in dependency
-    /// order, each in a compute pass of its own so the next one samples what it wrote.
-    pub fn record<'a>(&'a self, label: &'a str, out: &mut Commands<'a>) {
-        let Some(key) = self.wanted else { return };
-        let mut dispatch = |build: &'a Build| {
-            out.push(Command::BeginCompute {
-                label,
-                stamps: Default::default(),
-            });
-            out.push(Command::ComputePipeline(&build.pipeline));
-            out.push(Command::BindGroup(0, &build.group));
-            out.push(Command::Dispatch([build.groups[0], build.groups[1], 1]));
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("sky tables"),
+        });
+        let stale = if atmosphere_stale {
+            &self.builds[..]
+        } else {
+            &self.builds[2..]
         };
-        let atmosphere_stale = self.atmosphere_built.get() != Some(key.atmosphere);
-        if atmosphere_stale {
-            dispatch(&self.builds[0]);
-            dispatch(&self.builds[1]);
-            self.atmosphere_built.set(Some(key.atmosphere));
+        for build in stale {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("sky tables"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&build.pipeline);
+            pass.set_bind_group(0, &build.group, &[]);
+            pass.dispatch_workgroups(build.groups[0], build.groups[1], 1);
         }
-        if atmosphere_stale || self.sky_view_built.get() != Some(key) {
-            dispatch(&self.builds[2]);
-            self.sky_view_built.set(Some(key));
-        }
+        queue.submit([encoder.finish()]);
+        self.atmosphere_built = Some(key.atmosphere);
+        self.sky_view_built = Some(key);
     }
 }
