@@ -6,6 +6,9 @@
 //!   camera's altitude (`SkyViewKey`): it is built again when any of the three changes.
 //!   Its azimuth is measured from the sun's, so a sun turning about the vertical keeps it.
 //!
+//! They are built in the pass's `update`, before the frame is recorded
+//! (`SkyLuts::update`).
+//!
 //! The tables are the pass's own textures, not graph resources: they outlive frames and
 //! plans' transients, and nothing else reads them.
 
