@@ -39,6 +39,7 @@ pub fn write_svg(report: &SweepReport, path: &Path) -> Result<(), String> {
             .build_cartesian_2d(0f64..max_x, 0f64..max_y)?;
         chart
             .configure_mesh()
+            .light_line_style(WHITE)
             .x_desc(format!(
                 "GPU ms of the swept passes, median of {} frames ({})",
                 report.frames.saturating_sub(1).max(1),
