@@ -5,7 +5,7 @@
 // operator of a premultiplied layer.
 //
 // Bindings by position (docs/shader-bindings.md): 0 the shaded frame (`hdr`), 1 the depth,
-// 2 the half-resolution clouds, 3 the fog's integrated froxels. Clouds and fog are optional;
+// 2 the reduced-resolution clouds (upsampled by depth, below), 3 the fog's integrated froxels. Clouds and fog are optional;
 // without them their presence flags are 0 and the frame passes through unchanged.
 //
 // The froxel grid covers the screen in x and y, and view distance from 0 to `fog_far_m` in
@@ -41,6 +41,56 @@ fn view_distance(pixel: vec2<u32>, uv: vec2<f32>) -> f32 {
     return length(p.xyz / p.w);
 }
 
+// Whether the ray of `pixel` enters the cloud layer's slab before its surface: a frame
+// without clouds there (no layer, coverage 0, or geometry nearer than the layer) passes
+// through exactly.
+fn reaches_cloud_layer(pixel: vec2<u32>, uv: vec2<f32>) -> bool {
+    if view.cloud_noise.w < 0.5 || view.clouds.z <= 0.0 || view.clouds.w <= 0.0 {
+        return false;
+    }
+    let camera = view.camera_position.xyz;
+    let near = view.world_from_clip * vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 1.0, 1.0);
+    let dir = normalize(near.xyz / near.w - camera);
+    let end = camera.y + dir.y * min(view_distance(pixel, uv), 1.0e30);
+    return max(camera.y, end) > view.clouds.x && min(camera.y, end) < view.clouds.y;
+}
+
+// The reduced-resolution clouds at full-resolution `pixel`, upsampled by depth: texel
+// (i, j) was marched along pixel (scale i, scale j)'s ray to that pixel's depth
+// (clouds.wgsl), so the texels around `pixel` are weighted bilinearly and by how close
+// their depth is to this pixel's, and a texel across a depth edge (sky behind a roof)
+// gives almost nothing. The blend is the first texel plus weighted differences from it,
+// so equal texels give exactly that texel, and a pixel that is a texel's own gets it
+// unchanged.
+fn upsampled_clouds(pixel: vec2<u32>) -> vec4<f32> {
+    let half_size = textureDimensions(clouds);
+    let full = textureDimensions(depth);
+    let scale = max(full / half_size, vec2<u32>(1u));
+    let at = vec2<f32>(pixel) / vec2<f32>(scale);
+    let first = vec2<u32>(floor(at));
+    let f = at - floor(at);
+    let distance = view_distance(pixel, (vec2<f32>(pixel) + 0.5) / vec2<f32>(full));
+    var texels: array<vec4<f32>, 4>;
+    var weights: array<f32, 4>;
+    var total = 0.0;
+    for (var k = 0u; k < 4u; k = k + 1u) {
+        let o = vec2<u32>(k & 1u, k >> 1u);
+        let texel = min(first + o, half_size - 1u);
+        let source = min(texel * scale, full - 1u);
+        let d = view_distance(source, (vec2<f32>(source) + 0.5) / vec2<f32>(full));
+        let bilinear = mix(1.0 - f.x, f.x, f32(o.x)) * mix(1.0 - f.y, f.y, f32(o.y));
+        let similar = 1.0 / (1e-3 + abs(d - distance) / max(min(d, distance), 1e-3));
+        weights[k] = bilinear * similar;
+        texels[k] = textureLoad(clouds, texel, 0);
+        total = total + weights[k];
+    }
+    var layer = texels[0];
+    for (var k = 1u; k < 4u; k = k + 1u) {
+        layer = layer + (texels[k] - texels[0]) * (weights[k] / total);
+    }
+    return layer;
+}
+
 // The froxel slice coordinate (0 to 1) of a view distance.
 fn froxel_w(distance: f32) -> f32 {
     return clamp(log2(1.0 + distance) / log2(1.0 + params.fog_far_m), 0.0, 1.0);
@@ -54,8 +104,8 @@ fn fs_main(@builtin(position) position: vec4<f32>, @location(0) uv: vec2<f32>) -
     var color = textureLoad(scene, pixel, 0).rgb;
     // The clouds first: the fog's grid ends at `fog_far_m`, nearer than any cloud deck, so
     // the fog lies in front of the clouds.
-    if params.has_clouds != 0u {
-        let layer = textureSampleLevel(clouds, linear_clamp, uv, 0.0);
+    if params.has_clouds != 0u && reaches_cloud_layer(pixel, uv) {
+        let layer = upsampled_clouds(pixel);
         color = color * layer.a + layer.rgb;
     }
     if params.has_fog != 0u {

@@ -5,7 +5,8 @@
 //
 // and read `view.clip_from_world`, `view.viewport`, `lights[i]` and so on. A pass that
 // imports nothing from here gets no group 3. The sun's shadow cascades are binding 2,
-// `common/cascades.wgsl`. See docs/shader-bindings.md.
+// `common/cascades.wgsl`; the cloud noise textures bindings 3 and 4, `common/clouds.wgsl`.
+// See docs/shader-bindings.md.
 
 struct View {
     // With the frame's jitter: what the scene passes rasterized with.
@@ -44,6 +45,12 @@ struct View {
     fog: vec4<f32>,
     // rgb: the fog's single-scattering albedo; a: unused.
     fog_albedo: vec4<f32>,
+    // The scene's cloud layer (docs/scene-format.md, `Clouds(...)`): x the base altitude and
+    // y the tops' (metres), z the coverage (0 to 1), w the density (extinction per metre).
+    clouds: vec4<f32>,
+    // x: shape noise tiles per metre; y: erosion noise tiles per metre; z: unused; w: 1 when
+    // the scene has clouds (else all 0, and `clouds` too).
+    cloud_noise: vec4<f32>,
 };
 
 // A point or spot light, 64 bytes, as the scene passes read them.

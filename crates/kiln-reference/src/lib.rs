@@ -9,6 +9,7 @@
 //!   by quadrature.
 //! - [`irradiance`]: diffuse irradiance of an equirectangular radiance map, exactly and by
 //!   nine spherical-harmonic coefficients.
+//! - [`clouds`]: the cloud noise and layer in f64, and a converged march through them.
 //! - [`camera`]: primary rays of a pinhole camera, without projection matrices.
 //! - [`exposure`]: exposure from an incident-light meter reading.
 //! - [`quadrature`]: the deterministic integration rules the others use.
@@ -30,6 +31,7 @@ pub mod bloom;
 pub mod brdf;
 pub mod bvh;
 pub mod camera;
+pub mod clouds;
 pub mod exposure;
 pub mod fog;
 pub mod hemisphere;

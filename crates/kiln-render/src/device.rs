@@ -20,6 +20,9 @@ pub struct Gpu {
     pub health: crate::device_health::DeviceHealth,
     /// Image-based lighting prepared on this device, by environment map.
     pub environments: crate::scene_gpu::ibl_cache::EnvironmentCache,
+    /// The cloud noise textures, generated on this device the first time a scene has
+    /// clouds.
+    pub cloud_noise: crate::cloud_noise::CloudNoiseCache,
 }
 
 #[derive(Debug)]
@@ -110,6 +113,7 @@ impl Gpu {
             modules: Default::default(),
             health,
             environments: Default::default(),
+            cloud_noise: Default::default(),
         })
     }
 

@@ -293,7 +293,11 @@ impl Executor {
                 .write(gpu, scene, &scene.view_uniform(&state).0);
         }
         if let Some(g) = &mut self.generic_view {
-            g.write(gpu, &state, scene);
+            g.write(gpu, &state, scene)
+                .map_err(|message| RenderError::Pass {
+                    pass: "the view group's cloud noise".to_string(),
+                    message,
+                })?;
         }
         self.derived.clear();
         let mut frame = FrameContext {

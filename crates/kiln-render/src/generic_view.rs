@@ -1,8 +1,10 @@
 //! The view group of generic passes (`@group(3)`, `shaders/common/view.wgsl`): the frame's
 //! matrices, viewport, jitter, time, sun, exposure and fog in a uniform written every frame,
 //! the scene's light list, and the sun's shadow cascades in a second uniform
-//! (`shaders/common/cascades.wgsl`). With it a screen-space technique or a post effect is
-//! one WGSL file and one graph entry.
+//! (`shaders/common/cascades.wgsl`), and the cloud noise textures
+//! (`shaders/common/clouds.wgsl`, generated once per device by `crate::cloud_noise` when a
+//! scene first has clouds; a 1³ placeholder until then). With it a screen-space technique
+//! or a post effect is one WGSL file and one graph entry.
 
 use crate::scene_gpu::GpuScene;
 use crate::scene_gpu::bytes::Bytes;
@@ -23,12 +25,24 @@ pub fn layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
         },
         count: None,
     };
+    let noise = |binding| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+            view_dimension: wgpu::TextureViewDimension::D3,
+            multisampled: false,
+        },
+        count: None,
+    };
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("generic view"),
         entries: &[
             buffer(0, wgpu::BufferBindingType::Uniform),
             buffer(1, wgpu::BufferBindingType::Storage { read_only: true }),
             buffer(2, wgpu::BufferBindingType::Uniform),
+            noise(3),
+            noise(4),
         ],
     })
 }
@@ -71,6 +85,12 @@ pub fn uniform(view: &ViewState, scene: Option<&GpuScene>) -> Bytes {
             .f32s(&[f.albedo.x, f.albedo.y, f.albedo.z, 0.0]),
         None => b.f32s(&[0.0; 4]).f32s(&[0.0; 4]),
     };
+    match scene.and_then(|s| s.clouds) {
+        Some(c) => b
+            .f32s(&[c.bottom, c.top, c.coverage, c.density])
+            .f32s(&[c.shape_scale, c.detail_scale, 0.0, 1.0]),
+        None => b.f32s(&[0.0; 4]).f32s(&[0.0; 4]),
+    };
     debug_assert_eq!(b.0.len(), VIEW_UNIFORM_BYTES as usize);
     b
 }
@@ -101,9 +121,13 @@ pub struct GenericView {
     uniform: wgpu::Buffer,
     cascades: wgpu::Buffer,
     no_lights: wgpu::Buffer,
+    /// Bound at the noise bindings until a scene has clouds.
+    no_noise: wgpu::TextureView,
+    /// The device's cloud noise, once a scene with clouds asked for it.
+    noise: Option<std::sync::Arc<crate::cloud_noise::CloudNoise>>,
     /// The group, for the scene buffers it points at (`GpuScene::buffers_id`; 0 without a
-    /// scene).
-    group: Option<(u64, wgpu::BindGroup)>,
+    /// scene) and whether it binds the noise.
+    group: Option<((u64, bool), wgpu::BindGroup)>,
 }
 
 impl GenericView {
@@ -128,15 +152,46 @@ impl GenericView {
                 usage: wgpu::BufferUsages::STORAGE,
                 mapped_at_creation: false,
             }),
+            no_noise: device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some("no cloud noise"),
+                    size: wgpu::Extent3d {
+                        width: 1,
+                        height: 1,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D3,
+                    format: crate::cloud_noise::FORMAT,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default()),
+            noise: None,
             group: None,
         }
     }
 
-    pub fn write(&mut self, gpu: &crate::Gpu, view: &ViewState, scene: Option<&GpuScene>) {
+    /// Writes the frame's uniform, and makes the group anew when the scene's buffers
+    /// changed or its clouds first need the noise (an error when generating it fails).
+    pub fn write(
+        &mut self,
+        gpu: &crate::Gpu,
+        view: &ViewState,
+        scene: Option<&GpuScene>,
+    ) -> Result<(), String> {
         gpu.queue
             .write_buffer(&self.uniform, 0, &uniform(view, scene).0);
-        let id = scene.map_or(0, |s| s.buffers_id);
+        if self.noise.is_none() && scene.is_some_and(|s| s.clouds.is_some()) {
+            self.noise = Some(crate::cloud_noise::noise(gpu)?);
+        }
+        let id = (scene.map_or(0, |s| s.buffers_id), self.noise.is_some());
         if self.group.as_ref().map(|(i, _)| *i) != Some(id) {
+            let (shape, erosion) = self
+                .noise
+                .as_ref()
+                .map_or((&self.no_noise, &self.no_noise), |n| (&n.shape, &n.erosion));
             let lights = scene.map_or(&self.no_lights, |s| s.lights_buffer());
             let group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("generic view"),
@@ -154,10 +209,19 @@ impl GenericView {
                         binding: 2,
                         resource: self.cascades.as_entire_binding(),
                     },
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: wgpu::BindingResource::TextureView(shape),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 4,
+                        resource: wgpu::BindingResource::TextureView(erosion),
+                    },
                 ],
             });
             self.group = Some((id, group));
         }
+        Ok(())
     }
 
     /// After the passes' updates, once the shadow pass has fitted this frame's cascades.

@@ -6,6 +6,7 @@ pub mod bind_groups;
 pub mod buffer_groups;
 pub mod capture;
 pub mod cascades;
+pub mod cloud_noise;
 pub mod commands;
 pub mod device;
 pub mod device_health;

@@ -34,6 +34,14 @@ const FILES: &[(&str, &str)] = &[
         include_str!("../../../shaders/scene/prefilter.wgsl"),
     ),
     (
+        "scene/cloud_noise.wgsl",
+        include_str!("../../../shaders/scene/cloud_noise.wgsl"),
+    ),
+    (
+        "common/cloud_noise.wgsl",
+        include_str!("../../../shaders/common/cloud_noise.wgsl"),
+    ),
+    (
         "scene/vectors.wgsl",
         include_str!("../../../shaders/scene/vectors.wgsl"),
     ),

@@ -122,8 +122,11 @@ impl GpuScene {
             }
             SceneEdit::Camera => self.camera = scene_camera(scene),
             SceneEdit::Environment => self.follow_environment(gpu, scene),
-            // Nothing of the volumes is on the GPU yet; only the features can change.
-            SceneEdit::Volumes => self.fog = scene.fog,
+            // The volumes reach the GPU through the view group, written every frame.
+            SceneEdit::Volumes => {
+                self.fog = scene.fog;
+                self.clouds = scene.clouds;
+            }
             SceneEdit::Entities => self.follow_entities(device, queue, scene)?,
         }
         let features = scene.features();

@@ -85,6 +85,8 @@ pub struct GpuScene {
     pub sun: Option<Sun>,
     /// The scene's height fog, for the view group of generic passes.
     pub fog: Option<kiln_scene::volumes::Fog>,
+    /// The scene's cloud layer, for the view group of generic passes.
+    pub clouds: Option<kiln_scene::volumes::CloudLayer>,
     /// The metered exposure: scene-linear radiance times this gives the pre-exposed values
     /// written to HDR targets. A frame's view may choose another.
     pub exposure: f32,
@@ -359,6 +361,7 @@ impl GpuScene {
             light_count: light_table.count,
             sun: light_table.sun,
             fog: scene.fog,
+            clouds: scene.clouds,
             exposure,
             ambient,
             camera: scene_camera(scene),

@@ -60,9 +60,9 @@ pub(super) fn check_groups(
     }
 }
 
-/// Group 3 is `common/view.wgsl`'s: `view` at binding 0, `lights` at binding 1, and
-/// `common/cascades.wgsl`'s `cascades` at binding 2, with their layouts, which the executor
-/// fills.
+/// Group 3 is `common/view.wgsl`'s: `view` at binding 0, `lights` at binding 1,
+/// `common/cascades.wgsl`'s `cascades` at binding 2, and `common/clouds.wgsl`'s noise
+/// textures at bindings 3 and 4, with their layouts, which the executor fills.
 fn check_view_binding(ctx: &PassContext, b: &BindingInfo, out: &mut Vec<ShaderDiagnostic>) {
     let fits = match (b.binding, &b.kind) {
         (0, BindingKind::UniformBuffer { min_size }) => {
@@ -78,6 +78,14 @@ fn check_view_binding(ctx: &PassContext, b: &BindingInfo, out: &mut Vec<ShaderDi
         (2, BindingKind::UniformBuffer { min_size }) => {
             b.name == CASCADES_NAME && *min_size == CASCADES_UNIFORM_BYTES
         }
+        (
+            3 | 4,
+            BindingKind::SampledTexture {
+                sample_type: crate::reflect::SampleType::Float,
+                dimension: crate::reflect::TextureDimension::D3,
+                multisampled: false,
+            },
+        ) => b.name == CLOUD_NOISE_NAMES[b.binding as usize - 3],
         _ => false,
     };
     if !fits {
@@ -86,7 +94,7 @@ fn check_view_binding(ctx: &PassContext, b: &BindingInfo, out: &mut Vec<ShaderDi
                 "binding-group",
                 ctx.binding_place(b),
                 format!(
-                    "`{}` is `@group(3) @binding({})`, but group 3 holds only the view: `view` at binding 0, `lights` at binding 1 and `cascades` at binding 2, as `common/view.wgsl` and `common/cascades.wgsl` declare them",
+                    "`{}` is `@group(3) @binding({})`, but group 3 holds only the view: `view` at binding 0, `lights` at binding 1, `cascades` at binding 2 and `cloud_shape` and `cloud_erosion` at bindings 3 and 4, as `common/view.wgsl`, `common/cascades.wgsl` and `common/clouds.wgsl` declare them",
                     b.name, b.binding
                 ),
             )
@@ -95,9 +103,11 @@ fn check_view_binding(ctx: &PassContext, b: &BindingInfo, out: &mut Vec<ShaderDi
     }
 }
 
-/// `View` in common/view.wgsl: nine matrices, five vec4s, four scalars and the fog's two
-/// vec4s.
-pub const VIEW_UNIFORM_BYTES: u32 = 9 * 64 + 5 * 16 + 16 + 2 * 16;
+/// `View` in common/view.wgsl: nine matrices, five vec4s, four scalars, the fog's two
+/// vec4s and the clouds' two.
+pub const VIEW_UNIFORM_BYTES: u32 = 9 * 64 + 5 * 16 + 16 + 2 * 16 + 2 * 16;
+/// The cloud noise textures of common/clouds.wgsl, at group 3's bindings 3 and 4.
+pub const CLOUD_NOISE_NAMES: [&str; 2] = ["cloud_shape", "cloud_erosion"];
 /// `Light` in common/view.wgsl.
 pub const LIGHT_BYTES: u32 = 64;
 pub const VIEW_NAME: &str = "view";

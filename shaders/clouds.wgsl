@@ -1,0 +1,152 @@
+// Volumetric clouds: a ray march through the scene's cloud layer (`common/clouds.wgsl`)
+// at reduced resolution, towards the sun at every sample with cloud, written for
+// composite to lay over the frame.
+//
+// Texel (i, j) of `clouds_half` holds full-resolution pixel (2i, 2j)'s ray (its scale is
+// the output's over the pass's, whatever `Scaled` factor the graph gives), marched up to
+// that pixel's depth, so composite's depth-aware upsample finds each texel's depth where
+// the march stopped. rgb is the light scattered towards the camera times the view's
+// exposure; a the transmittance.
+//
+// Along the ray: `steps` uniform steps over its stretch between the altitudes where the
+// layer can hold cloud at its coverage (`cloud_support`; up to the depth and `far_m`), each integrated exactly for constant extinction and source
+// (Hillaire 2015), Beer–Lambert in between. At each sample with cloud, the optical depth
+// towards the sun over `light_steps` steps up to where that ray leaves those altitudes (or
+// `light_far_m`), spaced quadratically so the samples crowd near the point, where the light's
+// transmittance changes fastest. The sunlight scattered there is Wrenninge's
+// multiple-scattering octaves (2013): octave i scatters `octave_scattering`^i as much,
+// sees `octave_extinction`^i of the optical depth, and `octave_anisotropy`^i of the
+// dual-lobe Henyey–Greenstein phase's anisotropy (`g_forward` weighted by
+// `forward_weight`, and `g_back`). kiln-reference's `clouds::march` is this integral in
+// f64, converged.
+//
+// Bindings by position (docs/shader-bindings.md): 0 the scene's depth, 1 `clouds_half`.
+
+#import common::view::view
+#import common::clouds::{cloud_extinction, cloud_slab, cloud_support}
+#import common::phase::henyey_greenstein
+
+struct CloudParams {
+    steps: u32,
+    light_steps: u32,
+    // The view ray marches no further, metres.
+    far_m: f32,
+    // Nor does the ray towards the sun: clouds further along it cast no shadow.
+    light_far_m: f32,
+    // How much of the shape the detail noise erodes, 0 to 1.
+    erosion: f32,
+    g_forward: f32,
+    g_back: f32,
+    forward_weight: f32,
+    octaves: u32,
+    octave_scattering: f32,
+    octave_extinction: f32,
+    octave_anisotropy: f32,
+}
+
+@group(1) @binding(0) var<uniform> params: CloudParams;
+
+@group(0) @binding(0) var depth: texture_depth_2d;
+@group(0) @binding(1) var clouds_out: texture_storage_2d<rgba16float, write>;
+
+// Past this transmittance the march stops: what lies behind adds at most this fraction.
+const OPAQUE: f32 = 1e-5;
+
+fn phase(cos_theta: f32, scale: f32) -> f32 {
+    return params.forward_weight * henyey_greenstein(cos_theta, scale * params.g_forward)
+        + (1.0 - params.forward_weight) * henyey_greenstein(cos_theta, scale * params.g_back);
+}
+
+// Optical depth from `p` towards the sun, to where that ray leaves the clouds' altitudes
+// or `light_far_m`.
+// Sample j of n sits at length * ((j + 0.5) / n)^2, the midpoint rule in x for s = length
+// x^2, ds = 2 length x dx.
+fn optical_depth_to_sun(p: vec3<f32>, to_sun: vec3<f32>) -> f32 {
+    let bounds = cloud_support();
+    var exit = 3.0e38;
+    if to_sun.y > 1e-12 {
+        exit = (bounds.y - p.y) / to_sun.y;
+    } else if to_sun.y < -1e-12 {
+        exit = (bounds.x - p.y) / to_sun.y;
+    }
+    let length = max(min(exit, params.light_far_m), 0.0);
+    let n = params.light_steps;
+    var tau = 0.0;
+    for (var j = 0u; j < n; j = j + 1u) {
+        let x = (f32(j) + 0.5) / f32(n);
+        tau = tau + cloud_extinction(p + to_sun * (length * x * x), params.erosion) * 2.0 * length * x;
+    }
+    return tau / f32(max(n, 1u));
+}
+
+// Σ a^i exp(-b^i tau) P(θ, c^i) over the octaves.
+fn octave_sum(tau: f32, cos_theta: f32) -> f32 {
+    var a = 1.0;
+    var b = 1.0;
+    var c = 1.0;
+    var sum = 0.0;
+    for (var i = 0u; i < params.octaves; i = i + 1u) {
+        sum = sum + a * exp(-b * tau) * phase(cos_theta, c);
+        a = a * params.octave_scattering;
+        b = b * params.octave_extinction;
+        c = c * params.octave_anisotropy;
+    }
+    return sum;
+}
+
+// Distance from the camera to the surface under `pixel` (along its ray), or a huge one
+// where the depth is the cleared far plane.
+fn surface_distance(pixel: vec2<u32>, uv: vec2<f32>) -> f32 {
+    let d = textureLoad(depth, pixel, 0);
+    if d <= 0.0 {
+        return 3.0e38;
+    }
+    let p = view.view_from_clip * vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, d, 1.0);
+    return length(p.xyz / p.w);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = textureDimensions(clouds_out);
+    if any(id.xy >= size) {
+        return;
+    }
+    let full = textureDimensions(depth);
+    let scale = max(full / size, vec2<u32>(1u));
+    let pixel = min(id.xy * scale, full - 1u);
+    let uv = (vec2<f32>(pixel) + 0.5) / vec2<f32>(full);
+    let camera = view.camera_position.xyz;
+    let ndc = vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 1.0, 1.0);
+    let near = view.world_from_clip * ndc;
+    let dir = normalize(near.xyz / near.w - camera);
+    let slab = cloud_slab(camera, dir, cloud_support());
+    let start = slab.x;
+    let end = min(min(slab.y, params.far_m), surface_distance(pixel, uv));
+    var transmittance = 1.0;
+    var light = vec3<f32>(0.0);
+    if view.cloud_noise.w > 0.5 && view.clouds.z > 0.0 && end > start && params.steps > 0u {
+        let dt = (end - start) / f32(params.steps);
+        let to_sun = view.sun_direction.xyz;
+        let has_sun = view.sun_direction.w > 0.5;
+        let cos_theta = dot(dir, to_sun);
+        var gathered = 0.0;
+        for (var k = 0u; k < params.steps; k = k + 1u) {
+            let p = camera + dir * (start + (f32(k) + 0.5) * dt);
+            let sigma = cloud_extinction(p, params.erosion);
+            if sigma <= 0.0 {
+                continue;
+            }
+            let step = exp(-sigma * dt);
+            if has_sun {
+                let source = octave_sum(optical_depth_to_sun(p, to_sun), cos_theta);
+                gathered = gathered + transmittance * source * (1.0 - step);
+            }
+            transmittance = transmittance * step;
+            if transmittance < OPAQUE {
+                break;
+            }
+        }
+        light = view.sun_illuminance.rgb * gathered * view.exposure;
+    }
+    textureStore(clouds_out, id.xy, vec4<f32>(light, transmittance));
+}
