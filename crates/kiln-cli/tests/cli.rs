@@ -326,14 +326,20 @@ fn render_writes_a_frame_and_prints_pass_times() {
 
 #[test]
 fn render_refuses_graphs_with_unimplemented_passes() {
-    // A cloudy scene keeps forward_plus's cloud pass, whose shader is not written yet.
+    // forward_plus with its cloud pass pointed at a shader that is not written: a cloudy
+    // scene keeps the pass.
+    let forward_plus =
+        std::fs::read_to_string(root().join("graphs/forward_plus.graph.ron")).unwrap();
+    let unwritten = forward_plus.replace("shader: \"clouds.wgsl\"", "shader: \"not_written.wgsl\"");
+    assert_ne!(unwritten, forward_plus);
+    let graph = scratch("unwritten_clouds.graph.ron", unwritten.as_bytes());
     let scene = scratch(
         "cloudy.scene.ron",
         br#"Scene(entities: [Entity(name: "camera", camera: Perspective(fov_y_degrees: 50.0, near: 0.1))], clouds: Clouds())"#,
     );
     let o = kiln(&[
         "render",
-        "graphs/forward_plus.graph.ron",
+        graph.to_str().unwrap(),
         scene.to_str().unwrap(),
         "-o",
         "/dev/null",
@@ -345,7 +351,7 @@ fn render_refuses_graphs_with_unimplemented_passes() {
     assert!(
         err.contains("this graph cannot run yet")
             && err.contains(
-                "clouds: shader `clouds.wgsl` is missing or does not check against the graph"
+                "clouds: shader `not_written.wgsl` is missing or does not check against the graph"
             ),
         "{err}"
     );

@@ -103,9 +103,7 @@ fn generate(
         layout: &pipeline.get_bind_group_layout(0),
         entries: &[wgpu::BindGroupEntry {
             binding: 0,
-            resource: wgpu::BindingResource::TextureView(
-                &texture.create_view(&Default::default()),
-            ),
+            resource: wgpu::BindingResource::TextureView(&texture.create_view(&Default::default())),
         }],
     });
     let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {

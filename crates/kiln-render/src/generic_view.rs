@@ -86,9 +86,12 @@ pub fn uniform(view: &ViewState, scene: Option<&GpuScene>) -> Bytes {
         None => b.f32s(&[0.0; 4]).f32s(&[0.0; 4]),
     };
     match scene.and_then(|s| s.clouds) {
-        Some(c) => b
-            .f32s(&[c.bottom, c.top, c.coverage, c.density])
-            .f32s(&[c.shape_scale, c.detail_scale, 0.0, 1.0]),
+        Some(c) => b.f32s(&[c.bottom, c.top, c.coverage, c.density]).f32s(&[
+            c.shape_scale,
+            c.detail_scale,
+            0.0,
+            1.0,
+        ]),
         None => b.f32s(&[0.0; 4]).f32s(&[0.0; 4]),
     };
     debug_assert_eq!(b.0.len(), VIEW_UNIFORM_BYTES as usize);

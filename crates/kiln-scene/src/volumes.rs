@@ -3,20 +3,22 @@
 use glam::Vec3;
 use serde::Serialize;
 
-/// A layer of clouds between two altitudes, shaped by two noise scales.
+/// A layer of clouds between two altitudes, shaped by two noise scales. The cloud pass
+/// reads every field (`shaders/common/clouds.wgsl`, through the view group).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct CloudLayer {
     /// Altitude of the cloud base, metres.
     pub bottom: f32,
     /// Altitude of the cloud tops, metres; above `bottom`.
     pub top: f32,
-    /// Fraction of the sky covered, 0 to 1.
+    /// How much of the shape noise becomes cloud, 0 to 1; 0 is no cloud at all.
     pub coverage: f32,
     /// Extinction inside a cloud, per metre.
     pub density: f32,
-    /// Frequency of the large shape noise, cycles per metre.
+    /// Tiles of the shape noise per metre: it repeats every 1 / `shape_scale` metres, and
+    /// its largest billows are a quarter of that.
     pub shape_scale: f32,
-    /// Frequency of the erosion detail noise, cycles per metre.
+    /// Tiles of the erosion detail noise per metre.
     pub detail_scale: f32,
 }
 

@@ -168,13 +168,9 @@ fn shaders_still_to_write_are_missing_shader_warnings() {
         assert!(!warned.iter().any(|s| s.contains("tonemap")), "{warned:?}");
         assert!(interfaces.iter().any(|i| i.pass == "tonemap"));
         if graph == "forward_plus.graph.ron" {
-            // Only the clouds' shader is still to write; GTAO, light culling, the fog,
-            // composite and the bloom check clean.
-            assert_eq!(diags.warning_count(), 1, "{}", render(&diags, &sources));
-            assert!(
-                warned.iter().any(|s| s.contains("clouds.wgsl")),
-                "{warned:?}"
-            );
+            // Every shader is written: GTAO, light culling, the fog, the clouds, composite
+            // and the bloom check clean.
+            assert_eq!(diags.warning_count(), 0, "{}", render(&diags, &sources));
             for shader in [
                 "bloom",
                 "gtao",
@@ -191,6 +187,7 @@ fn shaders_still_to_write_are_missing_shader_warnings() {
                     "gtao_upsample",
                     "light_cull",
                     "fog_inject",
+                    "clouds",
                     "composite",
                     "bloom_up_1"
                 ]

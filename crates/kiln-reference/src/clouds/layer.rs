@@ -122,7 +122,10 @@ mod tests {
         let (n, x) = f.slab(DVec3::ZERO, up).unwrap();
         assert!(((DVec3::ZERO + up * n).y - 1500.0).abs() < 1e-9);
         assert!(((DVec3::ZERO + up * x).y - 4000.0).abs() < 1e-9);
-        assert_eq!(f.slab(DVec3::new(0.0, 2000.0, 0.0), DVec3::X), Some((0.0, f64::INFINITY)));
+        assert_eq!(
+            f.slab(DVec3::new(0.0, 2000.0, 0.0), DVec3::X),
+            Some((0.0, f64::INFINITY))
+        );
         assert_eq!(f.slab(DVec3::new(0.0, 5000.0, 0.0), up), None);
         let (n, _) = f.slab(DVec3::new(0.0, 5000.0, 0.0), -up).unwrap();
         assert!(n > 0.0);

@@ -161,7 +161,12 @@ mod tests {
         }
         for c in 0..3 {
             assert!(lo[c] >= 0.0 && hi[c] <= 1.0, "{lo:?} {hi:?}");
-            assert!(hi[c] - lo[c] > 0.5, "channel {c} spans only {} to {}", lo[c], hi[c]);
+            assert!(
+                hi[c] - lo[c] > 0.5,
+                "channel {c} spans only {} to {}",
+                lo[c],
+                hi[c]
+            );
         }
     }
 }

@@ -30,7 +30,8 @@ pub const PARAMS_NAME: &str = "params";
 /// The bind group of the view (`common/view.wgsl`), which the executor fills each frame.
 pub const VIEW_GROUP: u32 = 3;
 pub use groups::{
-    CASCADES_NAME, CASCADES_UNIFORM_BYTES, CLOUD_NOISE_NAMES, LIGHT_BYTES, LIGHTS_NAME, VIEW_NAME, VIEW_UNIFORM_BYTES,
+    CASCADES_NAME, CASCADES_UNIFORM_BYTES, CLOUD_NOISE_NAMES, LIGHT_BYTES, LIGHTS_NAME, VIEW_NAME,
+    VIEW_UNIFORM_BYTES,
 };
 
 /// What the executor needs to run one generic pass.
