@@ -112,7 +112,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let full = textureDimensions(depth);
-    let scale = max(full / size, vec2<u32>(1u));
+    // The graph's `Scaled` sizes round up, so the output over this texture, rounded up,
+    // is the scale (2 for 1281 pixels over 641 texels); composite computes the same.
+    let scale = max((full + size - 1u) / size, vec2<u32>(1u));
     let pixel = min(id.xy * scale, full - 1u);
     let uv = (vec2<f32>(pixel) + 0.5) / vec2<f32>(full);
     let camera = view.camera_position.xyz;

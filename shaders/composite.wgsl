@@ -65,7 +65,8 @@ fn reaches_cloud_layer(pixel: vec2<u32>, uv: vec2<f32>) -> bool {
 fn upsampled_clouds(pixel: vec2<u32>) -> vec4<f32> {
     let half_size = textureDimensions(clouds);
     let full = textureDimensions(depth);
-    let scale = max(full / half_size, vec2<u32>(1u));
+    // As clouds.wgsl computes it: the output over the texture, rounded up.
+    let scale = max((full + half_size - 1u) / half_size, vec2<u32>(1u));
     let at = vec2<f32>(pixel) / vec2<f32>(scale);
     let first = vec2<u32>(floor(at));
     let f = at - floor(at);

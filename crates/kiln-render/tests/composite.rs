@@ -1,7 +1,8 @@
 //! The composite pass against its documented rule (shaders/composite.wgsl): the frame seen
 //! through premultiplied clouds, then fog, `hdr * a + rgb` for each, with the fog's slice
 //! found from the view distance of the pixel's depth. Each input is uploaded, so the CPU
-//! knows exactly what the pass should make of them.
+//! knows exactly what the pass should make of them; the clouds are one value everywhere,
+//! which their depth-aware upsample must give back exactly.
 
 mod support;
 
@@ -46,6 +47,9 @@ const SCENE: &str = r#"Scene(
         Entity(name: "camera", translation: (0.0, 2.0, 0.0), look_at: (0.0, 1.0, -10.0),
                camera: Perspective(fov_y_degrees: 60.0, near: 0.1)),
     ],
+    // Around the camera, so that every pixel's ray reaches the layer and composite lays
+    // the uploaded clouds over it (it skips them where a ray cannot reach the layer).
+    clouds: Clouds(bottom: -1000.0, top: 1000.0),
 )"#;
 
 /// The frame's colour at pixel (x, y): a ramp, so each pixel is told apart.
