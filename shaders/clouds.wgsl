@@ -9,16 +9,20 @@
 // exposure; a the transmittance.
 //
 // Along the ray: `steps` uniform steps over its stretch between the altitudes where the
-// layer can hold cloud at its coverage (`cloud_support`; up to the depth and `far_m`), each integrated exactly for constant extinction and source
-// (Hillaire 2015), Beer–Lambert in between. At each sample with cloud, the optical depth
-// towards the sun over `light_steps` steps up to where that ray leaves those altitudes (or
-// `light_far_m`), spaced quadratically so the samples crowd near the point, where the light's
-// transmittance changes fastest. The sunlight scattered there is Wrenninge's
-// multiple-scattering octaves (2013): octave i scatters `octave_scattering`^i as much,
-// sees `octave_extinction`^i of the optical depth, and `octave_anisotropy`^i of the
-// dual-lobe Henyey–Greenstein phase's anisotropy (`g_forward` weighted by
-// `forward_weight`, and `g_back`). kiln-reference's `clouds::march` is this integral in
-// f64, converged.
+// layer can hold cloud at its coverage (`cloud_support`; up to the depth and `far_m`). Each
+// step takes the extinction at its quarter points, one for each half, and the light at its
+// middle; each half is integrated exactly for constant extinction and source (Hillaire
+// 2015), Beer–Lambert through it. The second extinction sample costs one more pair of
+// texture reads against the light march's six, and took the relMSE of the default case
+// from 7.7e-3 to 2.8e-3 (the transmittance's from 7.4e-4 to 1.4e-4). At each step with
+// cloud, the optical depth towards the sun over `light_steps` steps up to where that ray
+// leaves those altitudes (or `light_far_m`), spaced quadratically so the samples crowd near
+// the point, where the light's transmittance changes fastest. The sunlight scattered there
+// is Wrenninge's multiple-scattering octaves (2013): octave i scatters
+// `octave_scattering`^i as much, sees `octave_extinction`^i of the optical depth, and
+// `octave_anisotropy`^i of the dual-lobe Henyey–Greenstein phase's anisotropy (`g_forward`
+// weighted by `forward_weight`, and `g_back`). kiln-reference's `clouds::march` is this
+// integral in f64, converged.
 //
 // Bindings by position (docs/shader-bindings.md): 0 the scene's depth, 1 `clouds_half`.
 
@@ -133,17 +137,21 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let cos_theta = dot(dir, to_sun);
         var gathered = 0.0;
         for (var k = 0u; k < params.steps; k = k + 1u) {
-            let p = camera + dir * (start + (f32(k) + 0.5) * dt);
-            let sigma = cloud_extinction(p, params.erosion);
-            if sigma <= 0.0 {
+            let t = start + (f32(k) + 0.5) * dt;
+            let sigma_near = cloud_extinction(camera + dir * (t - 0.25 * dt), params.erosion);
+            let sigma_far = cloud_extinction(camera + dir * (t + 0.25 * dt), params.erosion);
+            if sigma_near + sigma_far <= 0.0 {
                 continue;
             }
-            let step = exp(-sigma * dt);
+            let near_step = exp(-sigma_near * 0.5 * dt);
+            let far_step = exp(-sigma_far * 0.5 * dt);
             if has_sun {
+                let p = camera + dir * t;
                 let source = octave_sum(optical_depth_to_sun(p, to_sun), cos_theta);
-                gathered = gathered + transmittance * source * (1.0 - step);
+                let opacity = (1.0 - near_step) + near_step * (1.0 - far_step);
+                gathered = gathered + transmittance * source * opacity;
             }
-            transmittance = transmittance * step;
+            transmittance = transmittance * near_step * far_step;
             if transmittance < OPAQUE {
                 break;
             }

@@ -438,21 +438,22 @@ fn error(c: &Clouds, reference: &[Sample]) -> Error {
 }
 
 /// The target for the in-scattered light and the transmittance at the default steps:
-/// relMSE at most 1e-3. No case meets it for the light at 64 view steps and 6 light
-/// steps (README, "Accuracy"): the error curves show both step counts limiting it, and the
-/// 8-bit noise textures' floor well below it (the transmittance reaches 1e-4 at 256 steps).
+/// relMSE at most 1e-3. Every case meets it for the transmittance; none for the light at
+/// 64 view steps and 6 light steps (README, "Accuracy"): the error curves show both step
+/// counts limiting it, and the 8-bit noise textures' floor well below it (the
+/// transmittance reaches 1e-4 at 256 steps).
 const TARGET: f64 = 1e-3;
 
 /// The bounds each case is held to: about 1.5 times what it measures now, against
 /// regressions, with the target where a case meets it.
 fn bounds(case: &str) -> (f64, f64) {
     match case {
-        BELOW => (1.2e-2, 1.2e-3),
+        BELOW => (4.3e-3, TARGET),
         "coverage 1" => (4e-2, TARGET),
-        "camera inside the layer" => (2.1e-2, 5e-3),
-        "camera above the layer, ground through the gaps" => (1.7e-2, 2.3e-3),
-        "sun at the horizon, ahead" => (0.25, TARGET),
-        G_NEAR_ONE => (4.5e-3, 1.2e-3),
+        "camera inside the layer" => (1.6e-2, TARGET),
+        "camera above the layer, ground through the gaps" => (1.1e-2, TARGET),
+        "sun at the horizon, ahead" => (0.22, TARGET),
+        G_NEAR_ONE => (2.5e-3, TARGET),
         other => panic!("no bounds for {other}"),
     }
 }
@@ -676,7 +677,7 @@ fn the_bounds_catch_no_light_march_no_erosion_swapped_lobes_and_one_octave() {
 /// from four texels by depth, on the first case. At 160x90 the clouds change a lot from
 /// one pixel to the next: the mean of the exact reference at the four diagonal neighbours
 /// misses these pixels by relMSE 0.161 in light and 4.17e-2 in transmittance, and the GPU
-/// (0.159, 4.18e-2) loses no more than that. The bounds hold it there; the known-bad input
+/// (0.161, 4.16e-2) loses no more than that. The bounds hold it there; the known-bad input
 /// is the clouds at an eighth of the resolution, where those pixels lie up to four pixels
 /// from a marched ray.
 #[test]
