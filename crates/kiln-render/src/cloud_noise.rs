@@ -20,6 +20,9 @@ pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 pub struct CloudNoise {
     pub shape: wgpu::TextureView,
     pub erosion: wgpu::TextureView,
+    /// The textures the views are of, for reading them back.
+    pub shape_texture: wgpu::Texture,
+    pub erosion_texture: wgpu::Texture,
 }
 
 /// The textures made on one device, once.
@@ -56,6 +59,8 @@ pub fn noise(gpu: &crate::Gpu) -> Result<Arc<CloudNoise>, String> {
     let noise = Arc::new(CloudNoise {
         shape: shape.create_view(&Default::default()),
         erosion: erosion.create_view(&Default::default()),
+        shape_texture: shape,
+        erosion_texture: erosion,
     });
     *gpu.cloud_noise
         .generations

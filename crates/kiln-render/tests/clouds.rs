@@ -696,3 +696,61 @@ fn upsampled_pixels_against_the_f64_march() {
     assert!(within(&half), "{half:?}");
     assert!(!within(&eighth), "{eighth:?}");
 }
+
+/// The largest difference over slice 0 of a noise texture (RGBA8, `size`² texels) between
+/// `channels` (the first `count`) of each texel and `definition` at a point of the texel:
+/// its centre, or with `at_corner` its lower corner.
+fn worst_texel_difference(
+    texels: &[u8],
+    size: u32,
+    count: usize,
+    definition: impl Fn(DVec3) -> [f64; 2],
+    at_corner: bool,
+) -> f64 {
+    let offset = if at_corner { 0.0 } else { 0.5 };
+    let mut worst: f64 = 0.0;
+    for j in 0..size {
+        for i in 0..size {
+            let u = DVec3::new(
+                (f64::from(i) + offset) / f64::from(size),
+                (f64::from(j) + offset) / f64::from(size),
+                offset / f64::from(size),
+            );
+            let want = definition(u);
+            let at = ((j * size + i) * 4) as usize;
+            for c in 0..count {
+                worst = worst.max((f64::from(texels[at + c]) / 255.0 - want[c]).abs());
+            }
+        }
+    }
+    worst
+}
+
+/// The noise textures the GPU generates hold kiln-reference's f64 definition at their
+/// texel centres, over the whole of slice 0: within half an 8-bit step and f32's error.
+/// The known-bad reading: the definition at the texels' corners misses by several steps.
+#[test]
+fn the_noise_textures_hold_the_f64_definition_at_texel_centres() {
+    use kiln_reference::clouds::noise::{erosion_channel, shape_channels};
+    use kiln_render::cloud_noise::{EROSION_SIZE, SHAPE_SIZE, noise};
+    let gpu = gpu();
+    let noise = noise(&gpu).unwrap();
+    let shape = read_texture(&gpu, &noise.shape_texture).unwrap().bytes;
+    let erosion = read_texture(&gpu, &noise.erosion_texture).unwrap().bytes;
+    let erosion_def = |u: DVec3| [erosion_channel(u), 0.0];
+    let shape_centre = worst_texel_difference(&shape, SHAPE_SIZE, 2, shape_channels, false);
+    let erosion_centre = worst_texel_difference(&erosion, EROSION_SIZE, 1, erosion_def, false);
+    let shape_corner = worst_texel_difference(&shape, SHAPE_SIZE, 2, shape_channels, true);
+    let erosion_corner = worst_texel_difference(&erosion, EROSION_SIZE, 1, erosion_def, true);
+    println!(
+        "worst texel against the f64 noise, in 8-bit steps: shape {:.3}, erosion {:.3}; at texel corners {:.1}, {:.1}",
+        shape_centre * 255.0,
+        erosion_centre * 255.0,
+        shape_corner * 255.0,
+        erosion_corner * 255.0
+    );
+    let bound = 0.6 / 255.0;
+    assert!(shape_centre < bound && erosion_centre < bound);
+    assert!(shape_corner > 4.0 * bound && erosion_corner > 4.0 * bound);
+    assert_eq!(gpu.cloud_noise.generations(), 1);
+}

@@ -55,6 +55,15 @@ fn other_bindings_in_group_3_are_refused_at_their_declaration() {
             "@group(3) @binding(1) var<storage, read> lights: array<vec4<f32>>;",
             "lights[0].x",
         ),
+        // The cloud noise's bindings, with the other's name, or as a 2D texture.
+        (
+            "@group(3) @binding(3) var cloud_erosion: texture_3d<f32>;",
+            "textureLoad(cloud_erosion, vec3<i32>(0), 0).x",
+        ),
+        (
+            "@group(3) @binding(4) var cloud_erosion: texture_2d<f32>;",
+            "textureLoad(cloud_erosion, vec2<i32>(0), 0).x",
+        ),
     ] {
         let shader = format!(
             "{declaration}\n@group(0) @binding(0) var result: texture_storage_2d<r32float, write>;\n@compute @workgroup_size(8, 8)\nfn main(@builtin(global_invocation_id) id: vec3<u32>) {{\n    textureStore(result, vec2<i32>(id.xy), vec4<f32>({read}));\n}}\n"
@@ -78,6 +87,41 @@ fn other_bindings_in_group_3_are_refused_at_their_declaration() {
             "{declaration}: the error is at the declaration"
         );
     }
+}
+
+/// `common/clouds.wgsl`'s extinction reads the view and both noise textures, at bindings 3
+/// and 4 of group 3.
+#[test]
+fn the_cloud_noise_is_part_of_the_view_group() {
+    let shader = "\
+#import common::clouds::cloud_extinction
+@group(0) @binding(0) var result: texture_storage_2d<r32float, write>;
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    textureStore(result, vec2<i32>(id.xy), vec4<f32>(cloud_extinction(vec3<f32>(id), 0.3)));
+}
+";
+    let c = check(
+        &pass_graph(),
+        &[
+            ("work.wgsl", shader),
+            ("common/view.wgsl", VIEW),
+            (
+                "common/clouds.wgsl",
+                include_str!("../../../shaders/common/clouds.wgsl"),
+            ),
+            (
+                "common/cloud_noise.wgsl",
+                include_str!("../../../shaders/common/cloud_noise.wgsl"),
+            ),
+            (
+                "common/samplers.wgsl",
+                include_str!("../../../shaders/common/samplers.wgsl"),
+            ),
+        ],
+    );
+    assert!(c.diags.items.is_empty(), "{}", c.render());
+    assert!(c.interface("work").uses_view);
 }
 
 /// The example of docs/shader-bindings.md, "Group 3: the view", as written there.
