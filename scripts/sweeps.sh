@@ -19,6 +19,8 @@ run gtao graphs/forward_plus.graph.ron "$courtyard" --sweep gtao.slices=1,2,3,4 
 run shadows graphs/forward_plus.graph.ron "$courtyard" \
     --sweep 'shadows.cascades+@shadow_map.layers=1,2,3,4' \
     --sweep '@shadow_map.size=Fixed(512, 512),Fixed(1024, 1024),Fixed(2048, 2048)'
+run clouds graphs/forward_plus.graph.ron crates/kiln-render/tests/data/clouds_below.scene.ron \
+    --sweep clouds.steps=16,32,64,128 --sweep clouds.light_steps=2,3,6,12
 run fog graphs/forward_plus.graph.ron docs/sweeps/foggy_courtyard.scene.ron \
     --sweep '@froxel_media.slices+@froxel_light.slices=16,32,64,128'
 run bloom graphs/forward_plus.graph.ron "$courtyard" --sweep bloom_up_1.radius=0.25,0.5,0.85 --sweep bloom_down_1.karis=false,true
