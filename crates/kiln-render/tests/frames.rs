@@ -146,7 +146,7 @@ fn minimal_on_helmets_matches_its_golden() {
     golden(&gpu, &exec, "minimal_helmets");
 }
 
-const SCENES: [&str; 3] = ["courtyard", "helmets", "many_lights"];
+const SCENES: [&str; 4] = ["courtyard", "helmets", "many_lights", "valley"];
 
 #[test]
 fn forward_plus_and_deferred_match_their_goldens_on_every_scene() {
@@ -165,6 +165,32 @@ fn forward_plus_and_deferred_match_their_goldens_on_every_scene() {
     }
 }
 
+/// The volume half of forward_plus: what the valley needs and the courtyard does not.
+const VOLUME_PASSES: [&str; 4] = ["clouds", "fog_inject", "fog_integrate", "composite"];
+
+#[test]
+fn the_valley_runs_every_pass_and_the_courtyard_culls_its_volumes() {
+    let gpu = gpu();
+    let desc = shipped("forward_plus.graph.ron");
+    let valley = run(&gpu, &desc, "assets/scenes/valley.scene.ron", &[]);
+    assert!(
+        valley.plan.culled.is_empty(),
+        "the valley needs every pass of forward_plus, but these were culled: {:?}",
+        valley.plan.culled.iter().map(|c| (&c.pass, &c.reason)).collect::<Vec<_>>()
+    );
+    let courtyard = run(&gpu, &desc, "assets/scenes/courtyard.scene.ron", &[]);
+    let culled: Vec<&str> = courtyard.plan.culled.iter().map(|c| &*c.pass).collect();
+    for pass in ["clouds", "fog_inject", "fog_integrate"] {
+        assert!(culled.contains(&pass), "{pass} runs on the courtyard: {culled:?}");
+    }
+    // What runs is what is timed: no volume pass costs the courtyard a stamp, except the
+    // composite, which the output still passes through.
+    let timed: Vec<&str> = courtyard.plan.passes.iter().map(|p| &*p.name).collect();
+    for pass in VOLUME_PASSES.iter().filter(|p| **p != "composite") {
+        assert!(!timed.contains(pass), "{pass}");
+    }
+}
+
 #[test]
 fn hdr_targets_hold_no_nan_or_inf() {
     let gpu = gpu();
@@ -174,6 +200,7 @@ fn hdr_targets_hold_no_nan_or_inf() {
         ("forward_plus", "courtyard", "hdr_final"),
         ("forward_plus", "helmets", "hdr_final"),
         ("forward_plus", "many_lights", "hdr_final"),
+        ("forward_plus", "valley", "hdr_final"),
         ("deferred", "helmets", "hdr_final"),
     ] {
         let scene = format!("assets/scenes/{scene}.scene.ron");
