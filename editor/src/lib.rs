@@ -1,6 +1,7 @@
 //! Kiln's editor: a docked egui window that edits a graph, its scene and their entities
 //! live, on the executor's own wgpu device, and never loses work.
 
+pub mod animation_clock;
 pub mod app;
 pub mod args;
 pub mod camera;

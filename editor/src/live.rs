@@ -82,6 +82,21 @@ impl Live {
         Ok(outcome.replan)
     }
 
+    /// Pose the loaded scene at `time` seconds of its animations, in place on the GPU.
+    pub fn pose(&mut self, time: f32) -> Result<(), String> {
+        let (Some(scene), Some(gpu_scene)) = (&mut self.scene, &mut self.gpu_scene) else {
+            return Ok(());
+        };
+        kiln_render::scene_gpu::pose::pose(&self.gpu, scene, gpu_scene, time)
+    }
+
+    /// The length of the loaded scene's animations; 0 with none.
+    pub fn animation_duration(&self) -> f32 {
+        self.scene
+            .as_ref()
+            .map_or(0.0, kiln_render::scene_gpu::pose::duration)
+    }
+
     pub fn plan(&self) -> Option<&Plan> {
         self.executor.as_ref().map(|e| &e.plan)
     }

@@ -99,6 +99,8 @@ pub struct Session {
     pub recovery_offer: Option<Document>,
     /// The other graphs opened beside the shown one, in the order they were opened.
     pub others: Vec<OpenGraph>,
+    /// Where the scene's animations stand, and whether they play.
+    pub animation: crate::animation_clock::AnimationClock,
 }
 
 impl Session {
@@ -179,6 +181,7 @@ impl Session {
             confirm_invalid_save: false,
             recovery_offer,
             others: Vec::new(),
+            animation: Default::default(),
         };
         session.log(
             Level::Info,
@@ -677,6 +680,7 @@ impl Session {
         match loaded {
             Ok(loaded) => {
                 self.scene_error = None;
+                self.animation.scene_replaced();
                 if let Err(e) = self.live.set_uploaded_scene(loaded.scene, loaded.uploaded) {
                     self.log(
                         Level::Error,
@@ -830,6 +834,23 @@ impl Session {
         self.autosave();
     }
 
+    /// Pose the scene where the animation clock stands, when it is not posed there yet.
+    fn follow_animation(&mut self) {
+        let Some(time) = self.animation.pending() else {
+            return;
+        };
+        match self.live.pose(time) {
+            Ok(()) => self.animation.posed_at(time),
+            Err(e) => {
+                self.animation.playing = false;
+                self.log(
+                    Level::Error,
+                    format!("the animation could not be posed: {e}"),
+                );
+            }
+        }
+    }
+
     /// One step of the editor: follow files, the scene and the graph, autosave, and render
     /// a frame. `now` is seconds since start.
     pub fn step(&mut self, now: f64, cpu_ms: f64) {
@@ -837,12 +858,14 @@ impl Session {
         if self.paused {
             return;
         }
+        self.follow_animation();
         let Some(view) = self.frame_view() else {
             return;
         };
         match self.live.render(&view) {
             Ok(times) => {
                 self.frames += 1;
+                self.animation.advance(self.live.animation_duration());
                 self.profile.push(FrameSample {
                     cpu_ms,
                     passes: times

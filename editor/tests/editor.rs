@@ -1287,3 +1287,55 @@ fn the_kill_test_catches_a_recovery_file_overwritten_in_place() {
     );
     eprintln!("cut after {} rounds", cut.unwrap() + 1);
 }
+
+#[test]
+fn the_animation_plays_and_scrubs_and_the_frame_shows_the_moment() {
+    let dir = scratch("animation");
+    let model = workspace().join("../shared/assets/gltf/BoxAnimated/glTF-Binary/BoxAnimated.glb");
+    let scene = dir.join("animated.scene.ron");
+    std::fs::write(
+        &scene,
+        SMALL_SCENE.replace(
+            "mesh: Cube(size: (1.0, 1.0, 1.0)),",
+            &format!("model: {:?},", model.to_str().unwrap()),
+        ),
+    )
+    .unwrap();
+    let mut h = editor(&dir.join("graphs/minimal.graph.ron"), &scene);
+    let start = frame_bytes(h.state());
+    // Scrub to 1.5 s: the loaded scene is posed there, as a fresh load posed there is.
+    let duration = h.state().session.live.animation_duration();
+    assert!(duration > 1.5, "BoxAnimated lasts {duration} s");
+    h.state_mut().session.animation.seek(1.5, duration);
+    steps(&mut h, 2);
+    let mut expected = kiln_scene::load(&scene).unwrap();
+    expected.apply_animation(1.5).unwrap();
+    let posed = h.state().session.live.scene.as_ref().unwrap();
+    for (a, b) in posed.entities.iter().zip(&expected.entities) {
+        assert!(
+            a.world.abs_diff_eq(b.world, 1e-5),
+            "{} is not at its 1.5 s pose",
+            a.name
+        );
+    }
+    assert_ne!(frame_bytes(h.state()), start, "the frame shows the moment");
+    // Play: the clock moves a frame's 1/60 s with each rendered frame.
+    h.state_mut().session.animation.seek(0.0, duration);
+    h.get_by_label("Play animation").click();
+    steps(&mut h, 1);
+    let (t0, f0) = (h.state().session.animation.time, h.state().session.frames);
+    steps(&mut h, 30);
+    let app = h.state();
+    let played = app.session.animation.time - t0;
+    let frames = (app.session.frames - f0) as f32;
+    assert!(app.session.animation.playing);
+    assert!(
+        (played - frames / 60.0).abs() < 1e-4,
+        "{played} s over {frames} frames"
+    );
+    h.get_by_label("Pause animation").click();
+    steps(&mut h, 1);
+    let t = h.state().session.animation.time;
+    steps(&mut h, 5);
+    assert_eq!(h.state().session.animation.time, t, "paused");
+}

@@ -57,36 +57,6 @@ fn parse_fps(s: &str) -> Result<f32, String> {
     }
 }
 
-/// Pose the scene at `time` and let the uploaded copy follow every animated entity.
-fn pose(
-    gpu: &Gpu,
-    scene: &mut kiln_scene::Scene,
-    gpu_scene: &mut GpuScene,
-    time: f32,
-) -> Result<(), String> {
-    if scene.animations.is_empty() {
-        return Ok(());
-    }
-    scene.apply_animation(time).map_err(|e| e.to_string())?;
-    let mut animated: Vec<usize> = scene
-        .animations
-        .iter()
-        .flat_map(|c| c.channels.iter().map(|ch| ch.entity))
-        .collect();
-    animated.sort_unstable();
-    animated.dedup();
-    for entity in animated {
-        gpu_scene
-            .apply(
-                gpu,
-                scene,
-                &kiln_render::scene_gpu::edit::SceneEdit::Transform(entity),
-            )
-            .map_err(|e| e.to_string())?;
-    }
-    Ok(())
-}
-
 fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
     eprintln!("error: {message}");
     ExitCode::from(code)
@@ -175,7 +145,9 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         if frame > 0 {
             view.advance(1.0 / args.fps);
             let time = args.time + frame as f32 / args.fps;
-            if let Err(e) = pose(&gpu, &mut scene, &mut gpu_scene, time) {
+            if let Err(e) =
+                kiln_render::scene_gpu::pose::pose(&gpu, &mut scene, &mut gpu_scene, time)
+            {
                 return fail(1, e);
             }
             // An animated camera moves the view with it.

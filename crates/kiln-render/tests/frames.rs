@@ -176,12 +176,20 @@ fn the_valley_runs_every_pass_and_the_courtyard_culls_its_volumes() {
     assert!(
         valley.plan.culled.is_empty(),
         "the valley needs every pass of forward_plus, but these were culled: {:?}",
-        valley.plan.culled.iter().map(|c| (&c.pass, &c.reason)).collect::<Vec<_>>()
+        valley
+            .plan
+            .culled
+            .iter()
+            .map(|c| (&c.pass, &c.reason))
+            .collect::<Vec<_>>()
     );
     let courtyard = run(&gpu, &desc, "assets/scenes/courtyard.scene.ron", &[]);
     let culled: Vec<&str> = courtyard.plan.culled.iter().map(|c| &*c.pass).collect();
     for pass in ["clouds", "fog_inject", "fog_integrate"] {
-        assert!(culled.contains(&pass), "{pass} runs on the courtyard: {culled:?}");
+        assert!(
+            culled.contains(&pass),
+            "{pass} runs on the courtyard: {culled:?}"
+        );
     }
     // What runs is what is timed: no volume pass costs the courtyard a stamp, except the
     // composite, which the output still passes through.

@@ -43,6 +43,27 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut ViewportState)
         }
         ui.checkbox(&mut session.paused, "Pause")
             .on_hover_text("Stop rendering frames; edits still compile and apply");
+        let duration = session.live.animation_duration();
+        if duration > 0.0 {
+            let clock = &mut session.animation;
+            let label = if clock.playing {
+                "Pause animation"
+            } else {
+                "Play animation"
+            };
+            if ui.button(label).clicked() {
+                clock.playing = !clock.playing;
+            }
+            let mut time = clock.time;
+            let scrub = ui.add(
+                egui::Slider::new(&mut time, 0.0..=duration)
+                    .suffix(" s")
+                    .text("animation time"),
+            );
+            if scrub.changed() {
+                clock.seek(time, duration);
+            }
+        }
         if let Some(plan) = session.live.plan() {
             ui.label(format!("{} at {}x{}", plan.graph, plan.width, plan.height));
         }
@@ -260,7 +281,7 @@ fn split_view(
                 ui.label(format!(
                     "FLIP mean {:.4}, PSNR {}; mean {:.3} steps, max {}, {} pixels over 3 steps (heatmap full scale: {} steps)",
                     d.flip_mean,
-                    d.psnr_db.map_or("∞".to_string(), |p| format!("{p:.2} dB")),
+                    d.psnr_db.map_or("infinite (equal frames)".to_string(), |p| format!("{p:.2} dB")),
                     d.mean_steps,
                     d.max_steps,
                     d.pixels_over_3_steps,

@@ -14,6 +14,7 @@ pub mod ibl_gpu;
 pub mod instances;
 pub mod lights;
 pub mod materials;
+pub mod pose;
 pub mod textures;
 
 use bytes::Bytes;
