@@ -1,16 +1,32 @@
-//! Decoding the images that materials use, once per image and color space.
+//! Decoding the images that materials use, once per image and color space. A material asks
+//! for its textures as it is converted and gets their indices at once; the decoding itself
+//! waits until every material has asked (`decode_pending`), and then runs on several
+//! threads: PNG and JPEG decoding is most of a textured model's import.
 
 use super::GltfFile;
 use super::buffers::read_uri;
 use crate::error::{SceneError, SceneErrorKind};
 use crate::scene::Scene;
-use crate::texture::{ColorSpace, decode_rgba8};
+use crate::texture::{ColorSpace, Texture, decode_rgba8};
 use std::collections::HashMap;
 
-/// Scene texture indices of the images decoded so far.
+/// Scene texture indices of the images asked for so far, and those still to decode.
 #[derive(Default)]
 pub struct ImageCache {
     decoded: HashMap<(usize, ColorSpace), usize>,
+    pending: Vec<Pending>,
+}
+
+/// An image whose bytes are read and whose scene texture index is given out, but which is
+/// not decoded yet.
+struct Pending {
+    texture: usize,
+    bytes: Vec<u8>,
+    name: String,
+    label: String,
+    color_space: ColorSpace,
+    /// The first request for its image (in either color space): its unit of the count.
+    counts: bool,
 }
 
 impl ImageCache {
@@ -89,23 +105,88 @@ impl ImageCache {
                 (data.0, name)
             }
         };
-        file.progress.begin(format!("decoding {name}"));
-        let texture = decode_rgba8(&bytes, &name, color_space).map_err(|message| {
-            SceneError::new(
-                file.path,
-                SceneErrorKind::BadImage {
-                    image: format!("{label} (`{name}`)"),
-                    message,
-                },
-            )
-        })?;
         // An image read in both color spaces is one unit of the count.
-        if !self.decoded.keys().any(|(i, _)| *i == image.index()) {
-            file.progress.finish_one();
-        }
-        scene.textures.push(texture);
+        let counts = !self.decoded.keys().any(|(i, _)| *i == image.index());
+        // The index is given out now and the texture filled in by `decode_pending`.
+        scene.textures.push(Texture {
+            name: name.clone(),
+            width: 0,
+            height: 0,
+            color_space,
+            rgba8: Vec::new(),
+        });
         let index = scene.textures.len() - 1;
         self.decoded.insert(key, index);
+        self.pending.push(Pending {
+            texture: index,
+            bytes,
+            name,
+            label,
+            color_space,
+            counts,
+        });
         Ok(index)
     }
+
+    /// Decode every image asked for, on up to `threads` threads; the first failure in the
+    /// order they were asked for is the error.
+    pub fn decode_pending(
+        &mut self,
+        file: &GltfFile,
+        scene: &mut Scene,
+        threads: usize,
+    ) -> Result<(), SceneError> {
+        let pending = std::mem::take(&mut self.pending);
+        if pending.is_empty() {
+            return Ok(());
+        }
+        let decode = |p: &Pending| {
+            let texture = decode_rgba8(&p.bytes, &p.name, p.color_space).map_err(|message| {
+                SceneError::new(
+                    file.path,
+                    SceneErrorKind::BadImage {
+                        image: format!("{} (`{}`)", p.label, p.name),
+                        message,
+                    },
+                )
+            });
+            if p.counts {
+                file.progress.begin(format!("decoded {}", p.name));
+                file.progress.finish_one();
+            }
+            texture
+        };
+        let threads = threads.clamp(1, pending.len());
+        let per_thread = pending.len().div_ceil(threads);
+        let decoded: Vec<Result<Texture, SceneError>> = if threads == 1 {
+            pending.iter().map(decode).collect()
+        } else {
+            std::thread::scope(|s| {
+                let workers: Vec<_> = pending
+                    .chunks(per_thread)
+                    .map(|chunk| s.spawn(move || chunk.iter().map(decode).collect::<Vec<_>>()))
+                    .collect();
+                workers
+                    .into_iter()
+                    .flat_map(|w| {
+                        w.join().unwrap_or_else(|_| {
+                            vec![Err(SceneError::new(
+                                file.path,
+                                SceneErrorKind::Panicked("an image decoder thread panicked".into()),
+                            ))]
+                        })
+                    })
+                    .collect()
+            })
+        };
+        for (p, texture) in pending.iter().zip(decoded) {
+            scene.textures[p.texture] = texture?;
+        }
+        Ok(())
+    }
+}
+
+/// Threads for decoding a model's images: every core the machine offers.
+pub fn decode_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
 }

@@ -18,6 +18,7 @@ pub fn import(file: &GltfFile, scene: &mut Scene) -> Result<Vec<usize>, SceneErr
         scene.materials.push(material);
         indices.push(scene.materials.len() - 1);
     }
+    images.decode_pending(file, scene, file.decode_threads)?;
     images.count_unused_as_done(file);
     Ok(indices)
 }

@@ -33,15 +33,24 @@ pub(crate) struct GltfFile<'a> {
     pub buffers: Vec<gltf::buffer::Data>,
     /// Counts each image decoded.
     pub progress: &'a LoadProgress,
+    /// Threads that decode its images.
+    pub decode_threads: usize,
 }
 
 /// Files already imported into one scene. Placing a model a second time adds only its
 /// nodes: the meshes, materials and decoded textures are shared.
-#[derive(Default)]
 pub struct ImportedModels {
     by_path: HashMap<PathBuf, ImportedModel>,
     /// Counts each image decoded.
     progress: LoadProgress,
+    /// Threads that decode a model's images.
+    decode_threads: usize,
+}
+
+impl Default for ImportedModels {
+    fn default() -> ImportedModels {
+        ImportedModels::with_progress(LoadProgress::default())
+    }
 }
 
 impl ImportedModels {
@@ -49,6 +58,7 @@ impl ImportedModels {
         ImportedModels {
             by_path: HashMap::new(),
             progress,
+            decode_threads: images::decode_threads(),
         }
     }
 }
@@ -64,6 +74,19 @@ struct ImportedModel {
 /// Loads a `.gltf` or `.glb` file as a scene of its own.
 pub fn load_gltf(path: &Path) -> Result<Scene, SceneError> {
     load_gltf_with_progress(path, &LoadProgress::default())
+}
+
+/// [`load_gltf`] with its images decoded on `threads` threads (the import bench compares
+/// one with many).
+pub fn load_gltf_with_threads(path: &Path, threads: usize) -> Result<Scene, SceneError> {
+    let mut scene = Scene::new(path);
+    let mut imported = ImportedModels {
+        decode_threads: threads.max(1),
+        ..Default::default()
+    };
+    import_into(&mut scene, path, None, &mut imported)?;
+    scene.update_world_transforms()?;
+    Ok(scene)
 }
 
 /// [`load_gltf`], counting its work (the file, then each image) in `progress`.
@@ -104,8 +127,8 @@ pub fn import_into(
     let bytes = std::fs::read(path).map_err(|e| SceneError::new(path, SceneErrorKind::Read(e)))?;
     scene.files.push(path.to_path_buf());
     let base = path.parent().unwrap_or(Path::new("."));
-    let progress = &imported.progress;
-    let model = catch_panic(|| import_bytes(scene, &bytes, path, base, parent, progress))
+    let (progress, threads) = (&imported.progress, imported.decode_threads);
+    let model = catch_panic(|| import_bytes(scene, &bytes, path, base, parent, progress, threads))
         .map_err(panicked)??;
     imported.by_path.insert(key, model);
     Ok(())
@@ -118,6 +141,7 @@ fn import_bytes(
     base: &Path,
     parent: Option<usize>,
     progress: &LoadProgress,
+    decode_threads: usize,
 ) -> Result<ImportedModel, SceneError> {
     let (document, blob) = document::open(bytes, path)?;
     let buffers = buffers::load(&document, blob, base, path)?;
@@ -130,6 +154,7 @@ fn import_bytes(
         document,
         buffers,
         progress,
+        decode_threads,
     };
     warn_about_unsupported(&file, scene);
     let materials = materials::import(&file, scene)?;
@@ -150,10 +175,13 @@ fn external_files(document: &gltf::Document, base: &Path) -> Vec<PathBuf> {
         gltf::buffer::Source::Uri(uri) => Some(uri),
         gltf::buffer::Source::Bin => None,
     });
-    let images = document.images().filter_map(|i| match i.source() {
-        gltf::image::Source::Uri { uri, .. } => Some(uri),
-        gltf::image::Source::View { .. } => None,
-    });
+    // From the JSON: `Image::source()` unwraps a buffer view's mimeType, which a hostile
+    // file may lack (reported when the image is decoded).
+    let images = document
+        .as_json()
+        .images
+        .iter()
+        .filter_map(|i| i.uri.as_deref());
     buffers
         .chain(images)
         .filter(|uri| !uri.starts_with("data:"))
