@@ -41,6 +41,27 @@ fn pin_pos(origin: [f32; 2], index: usize, output: bool) -> Pos2 {
     )
 }
 
+/// The pointer in the canvas's coordinates (the scene layer is transformed).
+fn canvas_pointer(ui: &egui::Ui) -> Option<Pos2> {
+    let pointer = ui.ctx().pointer_latest_pos()?;
+    Some(
+        ui.ctx()
+            .layer_transform_from_global(ui.layer_id())
+            .map_or(pointer, |t| t * pointer),
+    )
+}
+
+/// The node whose box holds `at`, if any.
+fn node_under(view: &GraphView, positions: &[[f32; 2]], at: Pos2) -> Option<usize> {
+    view.nodes.iter().enumerate().position(|(i, n)| {
+        Rect::from_min_size(
+            pos2(positions[i][0], positions[i][1]),
+            vec2(NODE_WIDTH, node_height(n)),
+        )
+        .contains(at)
+    })
+}
+
 /// A pin's response, named for accessibility ("tonemap reads hdr"): how a screen reader,
 /// and a test, finds it.
 fn pin_widget(
@@ -276,25 +297,14 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
         // A wire being dragged from an output pin.
         if let Some((from, pin)) = state.wire_from {
             let start = pin_pos(positions[from], pin, true);
-            if let Some(pointer) = ui.ctx().pointer_latest_pos() {
-                let pointer = ui
-                    .ctx()
-                    .layer_transform_from_global(ui.layer_id())
-                    .map_or(pointer, |t| t * pointer);
+            if let Some(pointer) = canvas_pointer(ui) {
                 painter.line_segment([start, pointer], Stroke::new(2.0, Color32::WHITE));
                 if ui.input(|i| i.pointer.any_released()) {
-                    let target = view.nodes.iter().enumerate().find(|(i, n)| {
-                        Rect::from_min_size(
-                            pos2(positions[*i][0], positions[*i][1]),
-                            vec2(NODE_WIDTH, node_height(n)),
-                        )
-                        .contains(pointer)
-                    });
-                    if let Some((t, target)) = target
+                    if let Some(t) = node_under(&view, &positions, pointer)
                         && t != from
                     {
                         let resource = view.nodes[from].outputs[pin].resource.clone();
-                        actions.push(Action::Connect(target.pass.clone(), resource));
+                        actions.push(Action::Connect(view.nodes[t].pass.clone(), resource));
                     }
                     state.wire_from = None;
                 }
@@ -303,30 +313,23 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, state: &mut CanvasState) {
         // A wire's end being dragged off an input pin.
         if let Some((node, pin)) = state.wire_end {
             let start = pin_pos(positions[node], pin, false);
-            if let Some(pointer) = ui.ctx().pointer_latest_pos() {
-                let pointer = ui
-                    .ctx()
-                    .layer_transform_from_global(ui.layer_id())
-                    .map_or(pointer, |t| t * pointer);
+            if let Some(pointer) = canvas_pointer(ui) {
                 let input = &view.nodes[node].inputs[pin];
                 painter.line_segment(
                     [start, pointer],
                     Stroke::new(2.0, color(access_rgb(input.access))),
                 );
                 if ui.input(|i| i.pointer.any_released()) {
-                    let target = view.nodes.iter().enumerate().find(|(i, n)| {
-                        Rect::from_min_size(
-                            pos2(positions[*i][0], positions[*i][1]),
-                            vec2(NODE_WIDTH, node_height(n)),
-                        )
-                        .contains(pointer)
-                    });
                     let pass = view.nodes[node].pass.clone();
                     let resource = input.resource.clone();
-                    match target {
+                    match node_under(&view, &positions, pointer) {
                         // Dropped back on its own pass: nothing changes.
-                        Some((t, _)) if t == node => {}
-                        Some((_, to)) => actions.push(Action::MoveRead(pass, to.pass.clone(), resource)),
+                        Some(t) if t == node => {}
+                        Some(t) => actions.push(Action::MoveRead(
+                            pass,
+                            view.nodes[t].pass.clone(),
+                            resource,
+                        )),
                         None => actions.push(Action::Disconnect(pass, Direction::Reads, resource)),
                     }
                     state.wire_end = None;
