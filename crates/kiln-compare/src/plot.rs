@@ -55,10 +55,13 @@ pub fn write_svg(report: &SweepReport, path: &Path) -> Result<(), String> {
         let mut front: Vec<&(f64, f64, bool, String)> = points.iter().filter(|p| p.2).collect();
         front.sort_by(|a, b| a.0.total_cmp(&b.0));
         chart
-            .draw_series(LineSeries::new(
-                front.iter().map(|p| (p.0, p.1)),
-                RED.stroke_width(2),
-            ))?
+            // Segment by segment: some SVG renderers fill a polyline whatever its fill says.
+            .draw_series(front.windows(2).map(|w| {
+                PathElement::new(
+                    vec![(w[0].0, w[0].1), (w[1].0, w[1].1)],
+                    RED.stroke_width(2),
+                )
+            }))?
             .label("Pareto front")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
         for p in &front {
