@@ -41,5 +41,7 @@ if [ -z "${DISPLAY:-}" ]; then
     for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X${display#:}" ] && break; sleep 0.1; done
 fi
 
+# A clean build gains nothing from incremental state, which would double what it writes.
+export CARGO_INCREMENTAL=0
 cargo build --workspace --all-targets --locked
 cargo test --workspace --locked
