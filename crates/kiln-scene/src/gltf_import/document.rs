@@ -11,8 +11,12 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_lights_punctual",
     "KHR_materials_emissive_strength",
     "KHR_materials_unlit",
+    "KHR_mesh_quantization",
     "KHR_texture_transform",
 ];
+
+/// Supported extensions that the `gltf` crate does not know: this loader reads them itself.
+const IMPLEMENTED_HERE: &[&str] = &["KHR_mesh_quantization"];
 
 /// Parses and validates the file's JSON; `blob` is the GLB binary chunk, if any.
 pub fn open(bytes: &[u8], path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>), SceneError> {
@@ -20,8 +24,12 @@ pub fn open(bytes: &[u8], path: &Path) -> Result<(gltf::Document, Option<Vec<u8>
         .map_err(|m| SceneError::new(path, SceneErrorKind::Panicked(m)))?
         .map_err(|e| SceneError::new(path, SceneErrorKind::Gltf(e.to_string())))?;
     let gltf::Gltf { document, blob } = parsed;
-    let root = document.into_json();
+    let mut root = document.into_json();
     check_required_extensions(&root, path)?;
+    // The `gltf` crate refuses a required extension it has no feature for, even one this
+    // loader implements itself; it has been checked above.
+    root.extensions_required
+        .retain(|e| !IMPLEMENTED_HERE.contains(&e.as_str()));
     check_position_accessors(&root, path)?;
     let document = catch_panic(|| gltf::Document::from_json(root))
         .map_err(|m| SceneError::new(path, SceneErrorKind::Panicked(m)))?

@@ -1,6 +1,6 @@
 //! glTF meshes to scene meshes: triangles only, every attribute read to f32.
 
-use super::GltfFile;
+use super::{GltfFile, quantized};
 use crate::error::{SceneError, SceneErrorKind};
 use crate::material::Material;
 use crate::mesh::topology::{Topology, to_triangle_list};
@@ -83,8 +83,13 @@ fn read_vertex_data(
     topology: Topology,
     what: &str,
 ) -> Result<VertexData, SceneError> {
+    let quantization = file
+        .document
+        .extensions_used()
+        .any(|e| e == quantized::EXTENSION);
     for (semantic, accessor) in primitive.attributes() {
-        check_format(&semantic, &accessor).map_err(|m| invalid(file, format!("{what}: {m}")))?;
+        check_format(&semantic, &accessor, quantization)
+            .map_err(|m| invalid(file, format!("{what}: {m}")))?;
     }
     if let Some(indices) = primitive.indices()
         && !matches!(
@@ -110,9 +115,12 @@ fn read_vertex_data(
         )
     };
     let present = |s: Semantic| primitive.get(&s).is_some();
-    let positions: Vec<Vec3> = reader
-        .read_positions()
+    // Positions, normals, tangents and texture coordinates may be quantized.
+    let accessor = |s: Semantic| primitive.get(&s);
+    let positions: Vec<Vec3> = accessor(Semantic::Positions)
+        .and_then(|a| quantized::read::<3>(&a, &file.buffers))
         .ok_or_else(|| missing("POSITION"))?
+        .into_iter()
         .map(Vec3::from)
         .collect();
     let raw_indices: Vec<u32> = match primitive.indices() {
@@ -123,32 +131,31 @@ fn read_vertex_data(
             .collect(),
         None => (0..positions.len() as u32).collect(),
     };
-    let normals = match present(Semantic::Normals) {
-        true => Some(
-            reader
-                .read_normals()
+    let normals = match accessor(Semantic::Normals) {
+        Some(a) => Some(
+            quantized::read::<3>(&a, &file.buffers)
                 .ok_or_else(|| missing("NORMAL"))?
+                .into_iter()
                 .map(Vec3::from)
                 .collect(),
         ),
-        false => None,
+        None => None,
     };
-    let tangents = match present(Semantic::Tangents) {
-        true => Some(
-            reader
-                .read_tangents()
+    let tangents = match accessor(Semantic::Tangents) {
+        Some(a) => Some(
+            quantized::read::<4>(&a, &file.buffers)
                 .ok_or_else(|| missing("TANGENT"))?
+                .into_iter()
                 .map(Vec4::from)
                 .collect(),
         ),
-        false => None,
+        None => None,
     };
-    let uv = |set: u32| match present(Semantic::TexCoords(set)) {
-        true => reader
-            .read_tex_coords(set)
-            .map(|t| Some(t.into_f32().map(Vec2::from).collect()))
+    let uv = |set: u32| match accessor(Semantic::TexCoords(set)) {
+        Some(a) => quantized::read::<2>(&a, &file.buffers)
+            .map(|t| Some(t.into_iter().map(Vec2::from).collect()))
             .ok_or_else(|| missing(&format!("TEXCOORD_{set}"))),
-        false => Ok(None),
+        None => Ok(None),
     };
     let (uv0, uv1) = (uv(0)?, uv(1)?);
     let colors = match present(Semantic::Colors(0)) {
@@ -173,36 +180,30 @@ fn read_vertex_data(
     })
 }
 
-/// The accessor formats glTF 2.0 allows for each attribute (without KHR_mesh_quantization).
-/// The `gltf` readers assume them and panic on others.
-fn check_format(semantic: &Semantic, accessor: &gltf::Accessor) -> Result<(), String> {
-    use DataType::*;
-    use Dimensions::*;
+/// Refuses an accessor format the attribute may not have: the readers would misread it.
+fn check_format(
+    semantic: &Semantic,
+    accessor: &gltf::Accessor,
+    quantization: bool,
+) -> Result<(), String> {
     let (t, d, normalized) = (
         accessor.data_type(),
         accessor.dimensions(),
         accessor.normalized(),
     );
-    let ok = match semantic {
-        Semantic::Positions | Semantic::Normals => (t, d) == (F32, Vec3),
-        Semantic::Tangents => (t, d) == (F32, Vec4),
-        Semantic::TexCoords(_) => d == Vec2 && (t == F32 || (matches!(t, U8 | U16) && normalized)),
-        Semantic::Colors(_) => {
-            matches!(d, Vec3 | Vec4) && (t == F32 || (matches!(t, U8 | U16) && normalized))
-        }
-        Semantic::Joints(_) => d == Vec4 && matches!(t, U8 | U16),
-        Semantic::Weights(_) => d == Vec4 && (t == F32 || (matches!(t, U8 | U16) && normalized)),
-        Semantic::Extras(_) => true,
-    };
-    if ok {
-        Ok(())
-    } else {
-        Err(format!(
-            "attribute {} has an accessor of {t:?} {d:?}{}, which glTF does not allow",
-            semantic.to_string(),
-            if normalized { " (normalized)" } else { "" }
-        ))
+    if quantized::allowed(semantic, t, d, normalized, quantization) {
+        return Ok(());
     }
+    let hint = if !quantization && quantized::allowed(semantic, t, d, normalized, true) {
+        format!(" unless the file uses {}", quantized::EXTENSION)
+    } else {
+        String::new()
+    };
+    Err(format!(
+        "attribute {} has an accessor of {t:?} {d:?}{}, which glTF does not allow{hint}",
+        semantic.to_string(),
+        if normalized { " (normalized)" } else { "" }
+    ))
 }
 
 fn mode_name(mode: Mode) -> &'static str {

@@ -1,6 +1,7 @@
 //! glTF 2.0 import (`.gltf` with external or embedded buffers, and `.glb`): meshes,
 //! materials and their textures (with KHR_texture_transform,
-//! KHR_materials_emissive_strength and KHR_materials_unlit), the node hierarchy, node
+//! KHR_materials_emissive_strength and KHR_materials_unlit), quantized vertex attributes
+//! (KHR_mesh_quantization), the node hierarchy, node
 //! animations, cameras and KHR_lights_punctual lights. Skins, morph targets (and their
 //! animated weights) and the other extensions are skipped with a warning; a file that
 //! requires an unsupported extension is refused.
@@ -14,6 +15,7 @@ mod images;
 mod materials;
 mod meshes;
 mod nodes;
+mod quantized;
 mod texture_transform;
 
 use crate::animation::Clip;
