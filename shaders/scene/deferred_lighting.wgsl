@@ -58,7 +58,11 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     p.base = albedo.rgb;
     p.metallic = m.r;
     p.perceptual = clamp(m.g, shadows.shading.x, 1.0);
-    p.f0_dielectric = 0.16 * m.b * m.b;
+    // The G-buffer keeps the dielectric's reflectance as one number: a specular color is
+    // lost (its mean stays). Transmissive materials are drawn by the transparent pass.
+    p.f0_dielectric = vec3<f32>(m.b * m.b);
+    p.f90_dielectric = (albedo.a * 255.0 - 1.0) / 254.0;
+    p.transmission = 0.0;
     let ssao = textureSampleLevel(ao_texture, environment_sampler, screen_uv, 0.0).r;
     p.ao = m.a * ssao;
     return vec4<f32>(exposed_radiance(p), 0.0);

@@ -9,20 +9,21 @@
 #import scene::octahedral::octahedral
 
 struct GBufferOut {
-    // rgb: base color (stored as sRGB); a: 1 for lit surfaces, 0 for unlit ones, which
-    // deferred lighting leaves as the emission target holds them.
+    // rgb: base color (stored as sRGB); a: 0 for unlit surfaces, which deferred lighting
+    // leaves as the emission target holds them, and for lit ones (1 + 254 F90) / 255, the
+    // dielectric's reflectance at grazing incidence (its specular strength) in the 254
+    // steps above 0.
     @location(0) albedo: vec4<f32>,
     // rg: the shading normal in view space, octahedrally encoded, as the prepass writes.
     @location(1) normal: vec4<f32>,
-    // r: metallic; g: perceptual roughness; b: reflectance; a: the material's occlusion.
+    // r: metallic; g: perceptual roughness; b: the square root of the dielectric's
+    // reflectance at normal incidence, the mean of its color (the square root spends the
+    // 8 bits where dielectrics are, and stores glTF's 4% exactly as 51/255); a: the
+    // material's occlusion.
     @location(2) attributes: vec4<f32>,
     // rgb: display-referred emission, into the HDR target.
     @location(3) emission: vec4<f32>,
 };
-
-// glTF's dielectrics reflect 4% at normal incidence: reflectance 0.5 in Filament's
-// f0 = 0.16 reflectance^2.
-const GLTF_REFLECTANCE: f32 = 0.5;
 
 @vertex
 fn vs_main(v: VertexIn) -> SurfaceVarying {
@@ -38,11 +39,12 @@ fn fs_main(in: SurfaceVarying, @builtin(front_facing) front: bool) -> GBufferOut
         discard;
     }
     var out: GBufferOut;
-    out.albedo = vec4<f32>(s.base.rgb, 1.0);
+    out.albedo = vec4<f32>(s.base.rgb, (1.0 + 254.0 * clamp(s.f90_dielectric, 0.0, 1.0)) / 255.0);
     // A rotation keeps the length; the encoding divides by it anyway.
     let n = (view.view_from_world * vec4<f32>(s.normal, 0.0)).xyz;
     out.normal = vec4<f32>(octahedral(n), 0.0, 1.0);
-    out.attributes = vec4<f32>(s.metallic, clamp(s.roughness, 0.0, 1.0), GLTF_REFLECTANCE, s.occlusion);
+    let f0 = dot(s.f0_dielectric, vec3<f32>(1.0 / 3.0));
+    out.attributes = vec4<f32>(s.metallic, clamp(s.roughness, 0.0, 1.0), sqrt(f0), s.occlusion);
     out.emission = vec4<f32>(s.emissive, 1.0);
     // KHR_materials_unlit: the base color goes out as the pixel's emission, and lighting
     // adds nothing to it (as in forward shading).

@@ -1,6 +1,8 @@
 // The lighting of a shading point, shared by forward shading and deferred lighting so the
 // two differ only by what the G-buffer rounds: Cook-Torrance with GGX, height-correlated
-// Smith visibility and Schlick Fresnel; Lambert diffuse; the sun with its cascaded-shadow
+// Smith visibility and Schlick Fresnel between the reflectance at normal and at grazing
+// incidence (KHR_materials_specular's F0 and F90); Lambert diffuse, less the part a
+// transmissive dielectric lets through; the sun with its cascaded-shadow
 // visibility, the local point and spot lights, and ambient or image-based light scaled by
 // ambient occlusion; then the exposure. Clamps follow Filament: a minimum roughness (applied
 // by the caller), NoV of at least 1e-4, and normalizations guarded against zero vectors.
@@ -73,8 +75,13 @@ struct ShadingPoint {
     metallic: f32,
     // Perceptual roughness, already floored at `shadows.shading.x`.
     perceptual: f32,
-    // Reflectance at normal incidence of the dielectric part.
-    f0_dielectric: f32,
+    // Reflectance of the dielectric part at normal incidence (from its index of refraction
+    // and specular color) and at grazing incidence (its specular strength).
+    f0_dielectric: vec3<f32>,
+    f90_dielectric: f32,
+    // The fraction of the dielectric's diffuse light that is transmitted instead
+    // (KHR_materials_transmission): the transparent pass shows what is behind in its place.
+    transmission: f32,
     // Material occlusion times screen-space AO: it scales only the ambient light.
     ao: f32,
 };
@@ -84,8 +91,9 @@ struct Brdf {
     v: vec3<f32>,
     nov: f32,
     albedo: vec3<f32>,
-    // Reflectance at normal incidence (F0).
+    // Reflectance at normal incidence (F0) and at grazing incidence (F90).
     normal_reflectance: vec3<f32>,
+    grazing_reflectance: f32,
     a: f32,
 };
 
@@ -94,8 +102,9 @@ fn brdf_of(p: ShadingPoint) -> Brdf {
     b.a = p.perceptual * p.perceptual;
     b.v = safe_normalize(view.camera_position.xyz - p.world);
     b.nov = max(dot(p.n, b.v), 1e-4);
-    b.albedo = p.base * (1.0 - p.metallic);
-    b.normal_reflectance = mix(vec3<f32>(p.f0_dielectric), p.base, p.metallic);
+    b.albedo = p.base * (1.0 - p.metallic) * (1.0 - p.transmission);
+    b.normal_reflectance = mix(p.f0_dielectric, p.base, p.metallic);
+    b.grazing_reflectance = mix(p.f90_dielectric, 1.0, p.metallic);
     return b;
 }
 
@@ -112,30 +121,31 @@ fn v_smith_ggx_correlated(nov: f32, nol: f32, a: f32) -> f32 {
     return 0.5 / max(ggx_v + ggx_l, 1e-7);
 }
 
-fn f_schlick(voh: f32, f0: vec3<f32>) -> vec3<f32> {
+fn f_schlick(voh: f32, f0: vec3<f32>, f90: f32) -> vec3<f32> {
     let f = pow(1.0 - voh, 5.0);
-    return f0 + (vec3<f32>(1.0) - f0) * f;
+    return f0 + (vec3<f32>(f90) - f0) * f;
 }
 
 // Radiance-independent part of one light: BRDF times cos(theta).
-fn brdf_cos(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, albedo: vec3<f32>, f0: vec3<f32>, a: f32, nov: f32) -> vec3<f32> {
+fn brdf_cos(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, albedo: vec3<f32>, f0: vec3<f32>, f90: f32, a: f32, nov: f32) -> vec3<f32> {
     let h = safe_normalize(v + l);
     let nol = clamp(dot(n, l), 0.0, 1.0);
     let noh = clamp(dot(n, h), 0.0, 1.0);
     let voh = clamp(dot(v, h), 0.0, 1.0);
-    let specular = d_ggx(noh, a) * v_smith_ggx_correlated(nov, nol, a) * f_schlick(voh, f0);
+    let specular = d_ggx(noh, a) * v_smith_ggx_correlated(nov, nol, a) * f_schlick(voh, f0, f90);
     let diffuse = albedo / PI;
     return (diffuse + specular) * nol;
 }
 
-// Karis' fit of the split-sum environment BRDF, for the ambient specular term.
-fn env_brdf_approx(f0: vec3<f32>, roughness: f32, nov: f32) -> vec3<f32> {
+// Karis' fit of the split-sum environment BRDF, for the ambient specular term: the scale of
+// F0 and the bias, which Schlick's form weights with F90.
+fn env_brdf_approx(f0: vec3<f32>, f90: f32, roughness: f32, nov: f32) -> vec3<f32> {
     let c0 = vec4<f32>(-1.0, -0.0275, -0.572, 0.022);
     let c1 = vec4<f32>(1.0, 0.0425, 1.04, -0.04);
     let r = roughness * c0 + c1;
     let a004 = min(r.x * r.x, exp2(-9.28 * nov)) * r.x + r.y;
     let ab = vec2<f32>(-1.04, 1.04) * a004 + r.zw;
-    return f0 * ab.x + vec3<f32>(ab.y);
+    return f0 * ab.x + vec3<f32>(f90 * ab.y);
 }
 
 // The radiance a white Lambertian surface with normal `n` reflects: E(n) / π.
@@ -209,7 +219,7 @@ fn local_light(light: Light, p: ShadingPoint, b: Brdf) -> vec3<f32> {
         let s = clamp((cd - light.cone.x) * light.cone.y, 0.0, 1.0);
         attenuation = attenuation * s * s;
     }
-    return brdf_cos(p.n, b.v, l, b.albedo, b.normal_reflectance, b.a, b.nov) * light.color_intensity.rgb * attenuation;
+    return brdf_cos(p.n, b.v, l, b.albedo, b.normal_reflectance, b.grazing_reflectance, b.a, b.nov) * light.color_intensity.rgb * attenuation;
 }
 
 // `radiance` plus the light of the point and spot lights that reach the point: the lights
@@ -247,7 +257,7 @@ fn ambient_radiance(p: ShadingPoint, b: Brdf) -> vec3<f32> {
         diffuse_light = diffuse_radiance(p.n);
         specular_light = prefiltered_radiance(reflect(-b.v, p.n), p.perceptual);
     }
-    return (diffuse_light * b.albedo + specular_light * env_brdf_approx(b.normal_reflectance, p.perceptual, b.nov)) * p.ao;
+    return (diffuse_light * b.albedo + specular_light * env_brdf_approx(b.normal_reflectance, b.grazing_reflectance, p.perceptual, b.nov)) * p.ao;
 }
 
 // The light the point reflects towards the camera, exposed: lights are in physical units
@@ -258,7 +268,7 @@ fn exposed_radiance(p: ShadingPoint) -> vec3<f32> {
     var radiance = vec3<f32>(0.0);
     if view.sun_direction.w > 0.0 {
         let l = safe_normalize(view.sun_direction.xyz);
-        radiance = radiance + brdf_cos(p.n, b.v, l, b.albedo, b.normal_reflectance, b.a, b.nov) * view.sun_illuminance.rgb * sun_visibility(p.world, p.geometric, l);
+        radiance = radiance + brdf_cos(p.n, b.v, l, b.albedo, b.normal_reflectance, b.grazing_reflectance, b.a, b.nov) * view.sun_illuminance.rgb * sun_visibility(p.world, p.geometric, l);
     }
     radiance = add_local_lights(radiance, p, b);
     let ambient = ambient_radiance(p, b);

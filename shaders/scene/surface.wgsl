@@ -1,10 +1,11 @@
 // A mesh's surface at one fragment: what the vertex stage passes on, and the material
-// evaluated there (base color, metallic-roughness, the normal map, occlusion, emission).
+// evaluated there (base color, metallic-roughness, the normal map, occlusion, emission, the
+// dielectric's specular reflectance and the light transmitted).
 // Forward shading lights it at once; the G-buffer pass stores it for deferred lighting, so
 // both read the material with the same code.
 
 #import scene::frame::{instances, VertexIn, world_position, clip_position}
-#import scene::material::{material, base_color_at, slot_uv, METALLIC_ROUGHNESS_SLOT, NORMAL_SLOT, OCCLUSION_SLOT, EMISSIVE_SLOT, metallic_roughness_texture, normal_texture, occlusion_texture, emissive_texture, material_sampler}
+#import scene::material::{material, base_color_at, slot_uv, METALLIC_ROUGHNESS_SLOT, NORMAL_SLOT, OCCLUSION_SLOT, EMISSIVE_SLOT, SPECULAR_SLOT, SPECULAR_COLOR_SLOT, TRANSMISSION_SLOT, THICKNESS_SLOT, metallic_roughness_texture, normal_texture, occlusion_texture, emissive_texture, specular_texture, specular_color_texture, transmission_texture, thickness_texture, material_sampler}
 #import scene::vectors::safe_normalize
 
 struct SurfaceVarying {
@@ -45,6 +46,15 @@ struct Surface {
     occlusion: f32,
     // Display-referred emission.
     emissive: vec3<f32>,
+    // The dielectric part's reflectance at normal incidence (KHR_materials_ior and
+    // KHR_materials_specular) and at grazing incidence (the specular strength).
+    f0_dielectric: vec3<f32>,
+    f90_dielectric: f32,
+    // The fraction of the dielectric part's light transmitted (KHR_materials_transmission).
+    transmission: f32,
+    // What the transmitted light keeps: the base color times the volume's attenuation
+    // through its thickness (KHR_materials_volume), as at normal incidence.
+    transmitted_tint: vec3<f32>,
 };
 
 fn surface_at(in: SurfaceVarying, front: bool) -> Surface {
@@ -69,5 +79,20 @@ fn surface_at(in: SurfaceVarying, front: bool) -> Surface {
     s.occlusion = mix(1.0, textureSample(occlusion_texture, material_sampler, slot_uv(OCCLUSION_SLOT, material.uv_sets.w, in.uv_a, in.uv_b)).r, mrno.w);
     s.emissive = material.emissive_cutoff.rgb
         * textureSample(emissive_texture, material_sampler, slot_uv(EMISSIVE_SLOT, material.emissive_uv_set_unlit.x, in.uv_a, in.uv_b)).rgb;
+
+    // KHR_materials_specular: F0 = min(F0(ior) * color, 1) * strength, F90 = strength.
+    let uv_sets = material.extension_uv_sets;
+    let strength = material.specular.a * textureSample(specular_texture, material_sampler, slot_uv(SPECULAR_SLOT, uv_sets.x, in.uv_a, in.uv_b)).a;
+    let tint = textureSample(specular_color_texture, material_sampler, slot_uv(SPECULAR_COLOR_SLOT, uv_sets.y, in.uv_a, in.uv_b)).rgb;
+    s.f0_dielectric = min(material.specular.rgb * tint, vec3<f32>(1.0)) * strength;
+    s.f90_dielectric = strength;
+
+    let transmission = material.transmission;
+    s.transmission = clamp(transmission.x * textureSample(transmission_texture, material_sampler, slot_uv(TRANSMISSION_SLOT, uv_sets.z, in.uv_a, in.uv_b)).r, 0.0, 1.0);
+    // Beer-Lambert through the thickness: attenuation_color ^ (thickness / distance). A
+    // thin wall (thickness 0) or no attenuation (distance infinite) keeps everything.
+    let path = transmission.y * textureSample(thickness_texture, material_sampler, slot_uv(THICKNESS_SLOT, uv_sets.w, in.uv_a, in.uv_b)).g * transmission.z;
+    let kept = select(pow(material.attenuation_color.rgb, vec3<f32>(path)), vec3<f32>(1.0), path <= 0.0);
+    s.transmitted_tint = s.base.rgb * kept;
     return s;
 }

@@ -54,14 +54,9 @@ fn json_summary_parses() {
     );
     assert!(v["triangles"].as_u64().unwrap() > 100_000);
     assert_eq!(v["bounds"]["min"].as_array().unwrap().len(), 3);
+    // Every extension its models use is read (the lamp's KHR_materials_transmission too).
     let warnings = v["warnings"].as_array().unwrap();
-    assert_eq!(warnings.len(), 1);
-    assert!(
-        warnings[0]
-            .as_str()
-            .unwrap()
-            .contains("KHR_materials_transmission")
-    );
+    assert!(warnings.is_empty(), "{warnings:?}");
 }
 
 #[test]

@@ -7,9 +7,13 @@
 //!   Masking-Shadowing Function in Microfacet-Based BRDFs"), folded with the
 //!   4·NoL·NoV denominator into a visibility term as Filament writes it (Lagarde and de
 //!   Rousiers 2014; Guy and Agopian, "Physically Based Rendering in Filament"),
-//! - Schlick's Fresnel approximation (Schlick 1994),
+//! - Schlick's Fresnel approximation (Schlick 1994), between the reflectance at normal
+//!   incidence (F0) and at grazing incidence (F90), as glTF's `KHR_materials_specular`
+//!   writes it,
 //!
-//! plus a Lambert diffuse lobe, in the metallic workflow of glTF 2.0 / Burley 2012.
+//! plus a Lambert diffuse lobe, in the metallic workflow of glTF 2.0 / Burley 2012. The
+//! dielectric's F0 comes from its index of refraction through the Fresnel equations
+//! ([`fresnel_dielectric`]), not from the shaders' closed form.
 //!
 //! Filament's clamps carry over: perceptual roughness at least a `min_roughness`, NoV at
 //! least 1e-4, NoL, NoH and VoH clamped to [0, 1].
@@ -28,10 +32,6 @@ pub const MIN_PERCEPTUAL_ROUGHNESS: f64 = 0.045;
 /// The least NoV: at exactly 0 the visibility term divides by zero.
 pub const MIN_NOV: f64 = 1e-4;
 
-/// Reflectance at normal incidence of the dielectrics the metallic workflow assumes (an
-/// index of refraction of 1.5).
-pub const DIELECTRIC_F0: f64 = 0.04;
-
 /// A surface in the metallic workflow.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
@@ -41,6 +41,65 @@ pub struct Material {
     pub metallic: f64,
     /// Perceptual roughness, whose square is the GGX alpha.
     pub perceptual_roughness: f64,
+    /// The specular reflectance of the dielectric part.
+    pub dielectric: Dielectric,
+}
+
+/// The dielectric part's specular reflectance, with glTF's `KHR_materials_ior` and
+/// `KHR_materials_specular`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dielectric {
+    /// The index of refraction, seen from air; 0 is glTF's convention for a reflectance of
+    /// 1 at normal incidence.
+    pub ior: f64,
+    /// The specular strength: it scales the reflectance at every angle.
+    pub specular: f64,
+    /// Tints the reflectance at normal incidence.
+    pub specular_color: [f64; 3],
+}
+
+impl Dielectric {
+    /// glTF's plain dielectric: an index of refraction of 1.5, no change by the specular
+    /// extension.
+    pub const GLTF: Dielectric = Dielectric {
+        ior: 1.5,
+        specular: 1.0,
+        specular_color: [1.0; 3],
+    };
+
+    /// Reflectance at normal incidence: the Fresnel reflectance of the interface, tinted,
+    /// clamped to 1 and scaled by the strength (`KHR_materials_specular`).
+    pub fn f0(&self) -> [f64; 3] {
+        let fresnel = if self.ior == 0.0 {
+            1.0
+        } else {
+            fresnel_dielectric(1.0, self.ior)
+        };
+        self.specular_color
+            .map(|c| (fresnel * c).min(1.0) * self.specular)
+    }
+
+    /// Reflectance at grazing incidence: the strength.
+    pub fn f90(&self) -> f64 {
+        self.specular
+    }
+}
+
+/// The unpolarized reflectance of a smooth interface from air into a medium of index of
+/// refraction `eta`, for light arriving at cos θ = `cos_i`: the mean of the s- and
+/// p-polarized reflectances of the Fresnel equations (Born and Wolf, "Principles of
+/// Optics", 1.5.2), 1 under total internal reflection.
+pub fn fresnel_dielectric(cos_i: f64, eta: f64) -> f64 {
+    let cos_i = cos_i.clamp(0.0, 1.0);
+    // Snell: sin θ_t = sin θ_i / η.
+    let sin2_t = (1.0 - cos_i * cos_i) / (eta * eta);
+    if sin2_t >= 1.0 {
+        return 1.0;
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    let rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+    let rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+    0.5 * (rs * rs + rp * rp)
 }
 
 impl Material {
@@ -60,12 +119,18 @@ impl Material {
         self.metallic.clamp(0.0, 1.0)
     }
 
-    /// Specular reflectance at normal incidence: 0.04 for dielectrics, the base color for
-    /// metals, mixed linearly in between.
+    /// Specular reflectance at normal incidence: the dielectric's (0.04 for glTF's plain
+    /// one) for dielectrics, the base color for metals, mixed linearly in between.
     pub fn f0(&self) -> [f64; 3] {
         let m = self.metallic();
-        self.base_color
-            .map(|c| DIELECTRIC_F0 + (c - DIELECTRIC_F0) * m)
+        let dielectric = self.dielectric.f0();
+        std::array::from_fn(|i| dielectric[i] + (self.base_color[i] - dielectric[i]) * m)
+    }
+
+    /// Specular reflectance at grazing incidence: the dielectric's strength, 1 for metals.
+    pub fn f90(&self) -> f64 {
+        let m = self.metallic();
+        self.dielectric.f90() + (1.0 - self.dielectric.f90()) * m
     }
 
     /// The Lambert lobe's albedo: metals have no diffuse reflection.
@@ -102,8 +167,14 @@ pub fn v_smith_ggx_correlated(nov: f64, nol: f64, alpha: f64) -> f64 {
 
 /// Schlick's Fresnel approximation F = F₀ + (1 - F₀)(1 - VoH)⁵ (Schlick 1994).
 pub fn f_schlick(voh: f64, f0: [f64; 3]) -> [f64; 3] {
+    f_schlick_to(voh, f0, 1.0)
+}
+
+/// Schlick's approximation towards a grazing reflectance F₉₀ other than 1:
+/// F = F₀ + (F₉₀ - F₀)(1 - VoH)⁵ (glTF's `KHR_materials_specular`).
+pub fn f_schlick_to(voh: f64, f0: [f64; 3], f90: f64) -> [f64; 3] {
     let f = (1.0 - voh).powi(5);
-    f0.map(|f0| f0 + (1.0 - f0) * f)
+    f0.map(|f0| f0 + (f90 - f0) * f)
 }
 
 /// The Lambert BRDF, albedo / π: a perfectly diffuse surface of that albedo.
@@ -143,7 +214,7 @@ pub fn specular(n: DVec3, v: DVec3, l: DVec3, material: &Material, min_roughness
     let c = cosines(n, v, l);
     let a = material.alpha(min_roughness);
     let dv = d_ggx(c.noh, a) * v_smith_ggx_correlated(c.nov, c.nol, a);
-    f_schlick(c.voh, material.f0()).map(|f| dv * f)
+    f_schlick_to(c.voh, material.f0(), material.f90()).map(|f| dv * f)
 }
 
 /// BRDF × cos θ_l for one light direction: (Lambert + D·V·F) · NoL, the

@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 use kiln_reference::brdf::{
-    MIN_PERCEPTUAL_ROUGHNESS, Material, brdf_cos, d_ggx, directional_albedo, f_schlick, lambert,
+    Dielectric, MIN_PERCEPTUAL_ROUGHNESS, Material, brdf_cos, d_ggx, directional_albedo, f_schlick, lambert,
     specular, v_smith_ggx_correlated,
 };
 use kiln_reference::quadrature::gauss_legendre_on;
@@ -18,6 +18,7 @@ fn dielectric(base: f64, roughness: f64) -> Material {
         base_color: [base; 3],
         metallic: 0.0,
         perceptual_roughness: roughness,
+        dielectric: Dielectric::GLTF,
     }
 }
 
@@ -134,15 +135,67 @@ fn fresnel_by_hand() {
 }
 
 #[test]
+fn fresnel_equations_by_hand() {
+    use kiln_reference::brdf::fresnel_dielectric;
+    // Normal incidence: ((η - 1) / (η + 1))², 4% for glass, nothing for η = 1.
+    for (eta, want) in [(1.5, 0.04), (1.0, 0.0), (2.0, 1.0 / 9.0), (1.33, 0.0200593121)] {
+        let got = fresnel_dielectric(1.0, eta);
+        assert!((got - want).abs() < 1e-9, "η {eta}: {got} vs {want}");
+    }
+    // At Brewster's angle, tan θ = η, p-polarized light is not reflected: R = Rs / 2, with
+    // Rs = sin²(θ_i - θ_t) / sin²(θ_i + θ_t), the equations' form in angles.
+    let eta: f64 = 1.5;
+    let theta_i = eta.atan();
+    let theta_t = (theta_i.sin() / eta).asin();
+    let rs = ((theta_i - theta_t).sin() / (theta_i + theta_t).sin()).powi(2);
+    assert!((fresnel_dielectric(theta_i.cos(), eta) - 0.5 * rs).abs() < 1e-12);
+    // Grazing light is all reflected; from the denser side, past the critical angle too.
+    assert!((fresnel_dielectric(0.0, 1.5) - 1.0).abs() < 1e-12);
+    assert_eq!(fresnel_dielectric(0.5, 1.0 / 1.5), 1.0);
+}
+
+#[test]
+fn dielectric_reflectance_follows_ior_and_specular() {
+    let d = |ior, specular, specular_color| Dielectric {
+        ior,
+        specular,
+        specular_color,
+    };
+    let f0 = d(2.0, 1.0, [1.0; 3]).f0();
+    assert!(f0.iter().all(|f| (f - 1.0 / 9.0).abs() < 1e-12), "{f0:?}");
+    // ior 0: a reflectance of 1, tinted by the specular color.
+    assert_eq!(d(0.0, 1.0, [0.5, 0.25, 1.0]).f0(), [0.5, 0.25, 1.0]);
+    // The tinted reflectance is clamped to 1 before the strength scales it.
+    let f0 = d(1.5, 0.5, [50.0, 1.0, 0.0]).f0();
+    assert!((f0[0] - 0.5).abs() < 1e-15 && (f0[1] - 0.02).abs() < 1e-12 && f0[2] == 0.0);
+    assert_eq!(d(1.5, 0.5, [1.0; 3]).f90(), 0.5);
+    // Strength 0 leaves no specular reflection on a dielectric, and a metal unchanged.
+    let m = |metallic, dielectric| Material {
+        base_color: [0.9, 0.5, 0.1],
+        metallic,
+        perceptual_roughness: 0.5,
+        dielectric,
+    };
+    let (n, v, l) = (DVec3::Z, DVec3::new(0.3, 0.0, 1.0), DVec3::new(-0.2, 0.1, 1.0));
+    assert_eq!(specular(n, v, l, &m(0.0, d(1.5, 0.0, [1.0; 3])), 0.045), [0.0; 3]);
+    let without = specular(n, v, l, &m(1.0, d(1.5, 0.0, [1.0; 3])), 0.045);
+    let plain = specular(n, v, l, &m(1.0, Dielectric::GLTF), 0.045);
+    assert!((0..3).all(|c| relative(without[c], plain[c]) < 1e-14), "{without:?} vs {plain:?}");
+}
+
+#[test]
 fn metallic_workflow() {
     let m = |metallic| Material {
         base_color: [0.9, 0.5, 0.1],
         metallic,
         perceptual_roughness: 0.5,
+        dielectric: Dielectric::GLTF,
     };
-    assert_eq!(m(0.0).f0(), [0.04; 3]);
+    let close = |a: [f64; 3], b: [f64; 3]| (0..3).all(|c| (a[c] - b[c]).abs() < 1e-15);
+    assert!(close(m(0.0).f0(), [0.04; 3]), "{:?}", m(0.0).f0());
     assert_eq!(m(0.0).diffuse_albedo(), [0.9, 0.5, 0.1]);
-    assert_eq!(m(1.0).f0(), [0.9, 0.5, 0.1]);
+    assert!(close(m(1.0).f0(), [0.9, 0.5, 0.1]), "{:?}", m(1.0).f0());
+    assert_eq!((m(0.0).f90(), m(1.0).f90()), (1.0, 1.0));
     assert_eq!(m(1.0).diffuse_albedo(), [0.0; 3]);
     let half = m(0.5).f0();
     assert!((half[0] - 0.47).abs() < 1e-15 && (half[2] - 0.07).abs() < 1e-15);
@@ -322,6 +375,7 @@ fn degenerate_geometry_stays_finite() {
             base_color: [1.0; 3],
             metallic: 1.0,
             perceptual_roughness: 0.0,
+            dielectric: Dielectric::GLTF,
         },
     ];
     for (name, v, l) in cases {
@@ -366,7 +420,7 @@ proptest! {
         // Both above the horizon by more than the NoV clamp, which is the one asymmetric
         // step (the shader clamps NoV and NoL differently).
         let (v, l) = (direction(tv, pv), direction(tl, pl));
-        let m = Material { base_color: [base, 0.5, 1.0], metallic, perceptual_roughness: r };
+        let m = Material { base_color: [base, 0.5, 1.0], metallic, perceptual_roughness: r, dielectric: Dielectric::GLTF };
         let there = specular(N, v, l, &m, 0.045);
         let back = specular(N, l, v, &m, 0.045);
         for c in 0..3 {
@@ -385,7 +439,7 @@ proptest! {
         r in 0.0f64..1.0, metallic in 0.0f64..1.0, base in 0.0f64..1.0,
     ) {
         let (v, l) = (direction(tv, pv), direction(tl, pl));
-        let m = Material { base_color: [base; 3], metallic, perceptual_roughness: r };
+        let m = Material { base_color: [base; 3], metallic, perceptual_roughness: r, dielectric: Dielectric::GLTF };
         let got = brdf_cos(N, v, l, &m, 0.045)[0];
         let want = shader_brdf_cos(N, v, l, m.diffuse_albedo()[0], m.f0()[0], m.alpha(0.045));
         prop_assert!(relative(got, want) < 1e-9 || (got - want).abs() < 1e-15, "{} vs {}", got, want);

@@ -13,13 +13,19 @@
 //!   whose assumption n = v = r fails most for smooth metals at grazing angles and with a
 //!   sun in the map.
 //!
+//! - The dielectric's reflectance (KHR_materials_ior, KHR_materials_specular): a black
+//!   dielectric plane under the sun, whose light is all specular, for several indices of
+//!   refraction, specular strengths and colors. The reference's F0 comes from the Fresnel
+//!   equations at the scene material's index of refraction; a frame rendered with one index
+//!   fails against the reference for another.
+//!
 //! Run with `--nocapture` to see the figures.
 
 use glam::DVec3;
 use kiln_graph::{
     CompileOptions, Diagnostics, FsLoader, LoadOptions, Sources, compile, load_graph_with,
 };
-use kiln_reference::brdf::{MIN_PERCEPTUAL_ROUGHNESS, Material, brdf_cos};
+use kiln_reference::brdf::{Dielectric, MIN_PERCEPTUAL_ROUGHNESS, Material, brdf_cos};
 use kiln_reference::camera::Pinhole;
 use kiln_reference::exposure::{ev100_incident, exposure_from_ev100};
 use kiln_reference::irradiance::{Equirect, equirect_direction};
@@ -168,7 +174,8 @@ fn render(case: &Case) -> Frame {
     };
     let text = format!(
         r#"Scene(
-    materials: {{"ball": Material(base_color: ({}, {}, {}, 1.0), metallic: {}, roughness: {})}},
+    materials: {{"ball": Material(base_color: ({}, {}, {}, 1.0), metallic: {}, roughness: {},
+        ior: {}, specular: {}, specular_color: ({}, {}, {}))}},
     entities: [
         Entity(name: "ball", mesh: {mesh}, material: "ball"),
         {sun}
@@ -177,7 +184,16 @@ fn render(case: &Case) -> Frame {
     ],
     environment: Hdr(path: "env.hdr", intensity: 1.0),
 )"#,
-        m.base_color[0], m.base_color[1], m.base_color[2], m.metallic, m.perceptual_roughness
+        m.base_color[0],
+        m.base_color[1],
+        m.base_color[2],
+        m.metallic,
+        m.perceptual_roughness,
+        m.dielectric.ior,
+        m.dielectric.specular,
+        m.dielectric.specular_color[0],
+        m.dielectric.specular_color[1],
+        m.dielectric.specular_color[2],
     );
     let scene_path = dir.join("ball.scene.ron");
     std::fs::write(&scene_path, text).unwrap();
@@ -303,9 +319,8 @@ fn hit(camera: &Pinhole, shape: Shape, x: u32, y: u32) -> Option<(DVec3, DVec3)>
 }
 
 /// Outgoing radiance at a sphere point: the sun, or the sum over every environment texel.
-fn reference(frame: &Frame, case: &Case, n: DVec3, v: DVec3) -> [f64; 3] {
+fn reference(frame: &Frame, m: &Material, n: DVec3, v: DVec3) -> [f64; 3] {
     let mut out = [0.0; 3];
-    let m = &case.material;
     if let Some((l, illuminance)) = scene_sun(&frame.scene) {
         let f = brdf_cos(n, v, l, m, MIN_PERCEPTUAL_ROUGHNESS);
         for c in 0..3 {
@@ -356,6 +371,12 @@ struct Errors {
 }
 
 fn measure(case: &Case) -> (Errors, Option<f64>) {
+    measure_against(case, &case.material)
+}
+
+/// The frame of `case` against the reference for `material` (the case's own, or another to
+/// show that a wrong one fails).
+fn measure_against(case: &Case, material: &Material) -> (Errors, Option<f64>) {
     let frame = render(case);
     let exposure = metered_exposure(&frame.scene) * f64::from(case.exposure_ev).exp2();
     let camera = pinhole(&frame.scene);
@@ -365,7 +386,7 @@ fn measure(case: &Case) -> (Errors, Option<f64>) {
             let Some((n, v)) = hit(&camera, case.shape, x, y) else {
                 continue;
             };
-            let want = reference(&frame, case, n, v);
+            let want = reference(&frame, material, n, v);
             let got = frame.hdr[(y * WIDTH + x) as usize];
             assert!(got.iter().all(|c| c.is_finite()), "({x}, {y}): {got:?}");
             // Relative to the pixel's brightest channel, so dark channels do not dominate.
@@ -404,6 +425,7 @@ fn material(base: [f64; 3], metallic: f64, roughness: f64) -> Material {
         base_color: base,
         metallic,
         perceptual_roughness: roughness,
+        dielectric: Dielectric::GLTF,
     }
 }
 
@@ -521,4 +543,50 @@ fn image_based_light_is_within_its_measured_error() {
         let (e, _) = measure(&case);
         assert!(e.mean < bound, "{}", case.name);
     }
+}
+
+#[test]
+fn ior_and_specular_move_the_reflection_as_the_fresnel_equations_say() {
+    // Black, so all the plane reflects is specular: at the sun's mirror image F is F0, the
+    // Fresnel reflectance of the index of refraction, tinted and scaled by the specular
+    // extension.
+    let dielectric = |ior, specular, specular_color| Dielectric {
+        ior,
+        specular,
+        specular_color,
+    };
+    let case = |name, dielectric| Case {
+        name,
+        material: Material {
+            dielectric,
+            ..material([0.0; 3], 0.0, 0.3)
+        },
+        sun: true,
+        shape: Shape::Plane,
+        surround: Surround::Black,
+        exposure_ev: 0.0,
+    };
+    let water = case("ior 1.33 (water)", dielectric(1.33, 1.0, [1.0; 3]));
+    let dense = case("ior 2.4 (diamond)", dielectric(2.4, 1.0, [1.0; 3]));
+    let cases = [
+        water,
+        dense,
+        case("ior 0 (a reflectance of 1)", dielectric(0.0, 1.0, [1.0; 3])),
+        case("specular 0.25", dielectric(1.5, 0.25, [1.0; 3])),
+        case(
+            "specular color (1, 0.5, 0.1), ior 1.7",
+            dielectric(1.7, 1.0, [1.0, 0.5, 0.1]),
+        ),
+    ];
+    // The bounds of the plain sunlit plane: half-float rounding.
+    for case in &cases {
+        let (e, _) = measure(case);
+        assert!(e.mean < 0.001 && e.p95 < 0.002, "{}", case.name);
+    }
+    // Known bad: diamond's frame against the reference for glTF's plain 1.5 (F0 0.17 vs
+    // 0.04), and the frame with specular 0.25 against strength 1.
+    let (e, _) = measure_against(&cases[1], &material([0.0; 3], 0.0, 0.3));
+    assert!(e.mean > 0.1, "an ignored index of refraction must fail: {}", e.mean);
+    let (e, _) = measure_against(&cases[3], &material([0.0; 3], 0.0, 0.3));
+    assert!(e.mean > 0.1, "an ignored specular strength must fail: {}", e.mean);
 }

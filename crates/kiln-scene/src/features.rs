@@ -2,7 +2,6 @@
 
 use crate::environment::Environment;
 use crate::light::LightKind;
-use crate::material::AlphaMode;
 use crate::scene::Scene;
 use kiln_graph::{SceneFeature, SceneFeatures};
 
@@ -11,7 +10,7 @@ impl Scene {
     /// - `LocalLights`: a point or spot light;
     /// - `Sun`: a directional light; `SunShadows`: one with shadows enabled;
     /// - `Clouds`, `Fog`: the volumes are present;
-    /// - `Transparency`: a drawn primitive has a blended material;
+    /// - `Transparency`: a drawn primitive has a blended or transmissive material;
     /// - `EnvironmentMap`: the environment is an HDR map (not the analytic sky).
     pub fn features(&self) -> SceneFeatures {
         let mut f = SceneFeatures::none();
@@ -34,10 +33,7 @@ impl Scene {
         if self.fog.is_some() {
             f.insert(SceneFeature::Fog);
         }
-        if self
-            .used_materials()
-            .any(|m| m.alpha_mode == AlphaMode::Blend)
-        {
+        if self.used_materials().any(|m| m.drawn_blended()) {
             f.insert(SceneFeature::Transparency);
         }
         if matches!(self.environment, Some(Environment::Map(_))) {

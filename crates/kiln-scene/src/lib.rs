@@ -34,7 +34,9 @@ pub use error::{Position, Reference, SceneError, SceneErrorKind, Warning};
 pub use gltf_import::load_gltf;
 pub use light::{Light, LightKind, ShadowSettings};
 pub use load::{load, load_with_progress};
-pub use material::{AlphaMode, Filter, Material, Sampler, TextureSlot, UvTransform, Wrap};
+pub use material::{
+    AlphaMode, Filter, Material, Sampler, Specular, TextureSlot, Transmission, UvTransform, Wrap,
+};
 pub use mesh::{Mesh, Primitive, TangentSource};
 pub use progress::LoadProgress;
 pub use scene::{Entity, Scene};

@@ -127,6 +127,95 @@ pub struct Material {
     /// `KHR_materials_unlit`: the surface shows its base color (factor, texture and vertex
     /// color) as is; lights, metallic-roughness, normal, occlusion and emission are ignored.
     pub unlit: bool,
+    /// `KHR_materials_ior` and `KHR_materials_specular`: the dielectric part's reflectance.
+    pub specular: Specular,
+    /// `KHR_materials_transmission` and `KHR_materials_volume`: light through the surface.
+    pub transmission: Transmission,
+}
+
+/// The reflectance of a material's dielectric part (`KHR_materials_ior`,
+/// `KHR_materials_specular`): at normal incidence
+/// `min(((ior - 1) / (ior + 1))^2 * color, 1) * strength`, at grazing incidence `strength`,
+/// where `color` is the color factor times the color texture and `strength` the factor times
+/// the strength texture. The defaults give glTF's plain 4% and 100%.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Specular {
+    /// The index of refraction: at least 1, or 0, glTF's way of asking for a reflectance of 1
+    /// at normal incidence (from specular-glossiness conversions).
+    pub ior: f32,
+    /// The strength of the dielectric's specular reflection, in [0, 1].
+    pub factor: f32,
+    /// Linear; the strength in A.
+    pub texture: Option<TextureSlot>,
+    /// Linear RGB, at least 0: tints the reflectance at normal incidence.
+    pub color_factor: Vec3,
+    /// sRGB; the tint in RGB.
+    pub color_texture: Option<TextureSlot>,
+}
+
+impl Default for Specular {
+    fn default() -> Self {
+        Specular {
+            ior: 1.5,
+            factor: 1.0,
+            texture: None,
+            color_factor: Vec3::ONE,
+            color_texture: None,
+        }
+    }
+}
+
+impl Specular {
+    /// The Fresnel reflectance at normal incidence of a dielectric of this index of
+    /// refraction, seen from air: `((ior - 1) / (ior + 1))^2`, and 1 for the special `ior` 0.
+    /// Worked in f64 and rounded once, so that 1.5 gives the f32 nearest 0.04 (in f32 it
+    /// would come out one unit in the last place above).
+    pub fn f0_of_ior(&self) -> f32 {
+        let ior = f64::from(self.ior);
+        let r = (ior - 1.0) / (ior + 1.0);
+        (r * r) as f32
+    }
+}
+
+/// How much light passes through a material, and what the volume behind the surface takes
+/// from it (`KHR_materials_transmission`, `KHR_materials_volume`). Drawn in the transparent
+/// pass: see `docs/scene-format.md`, "Transmission", for the approximation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Transmission {
+    /// The fraction of the dielectric part's light that is transmitted, in [0, 1].
+    pub factor: f32,
+    /// Linear; the fraction in R.
+    pub texture: Option<TextureSlot>,
+    /// The volume's thickness under the surface in the mesh's units, at least 0 (0: a thin
+    /// wall, which takes nothing).
+    pub thickness_factor: f32,
+    /// Linear; the thickness in G, times the factor.
+    pub thickness_texture: Option<TextureSlot>,
+    /// The distance light travels in the volume before only `attenuation_color` of it is
+    /// left: positive, infinite for no attenuation.
+    pub attenuation_distance: f32,
+    /// Linear RGB in [0, 1].
+    pub attenuation_color: Vec3,
+}
+
+impl Default for Transmission {
+    fn default() -> Self {
+        Transmission {
+            factor: 0.0,
+            texture: None,
+            thickness_factor: 0.0,
+            thickness_texture: None,
+            attenuation_distance: f32::INFINITY,
+            attenuation_color: Vec3::ONE,
+        }
+    }
+}
+
+impl Transmission {
+    /// Whether any light passes: such materials are drawn with the blended ones.
+    pub fn transmits(&self) -> bool {
+        self.factor > 0.0
+    }
 }
 
 impl Material {
@@ -150,6 +239,8 @@ impl Material {
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
             unlit: false,
+            specular: Specular::default(),
+            transmission: Transmission::default(),
         }
     }
 
@@ -164,6 +255,12 @@ impl Material {
         }
     }
 
+    /// Whether the material is drawn with the blended ones, after opaque geometry: alpha
+    /// mode Blend, or transmission, where what is behind shows through.
+    pub fn drawn_blended(&self) -> bool {
+        self.alpha_mode == AlphaMode::Blend || self.transmission.transmits()
+    }
+
     pub fn textures(&self) -> impl Iterator<Item = &TextureSlot> {
         [
             &self.base_color_texture,
@@ -171,6 +268,10 @@ impl Material {
             &self.normal_texture,
             &self.occlusion_texture,
             &self.emissive_texture,
+            &self.specular.texture,
+            &self.specular.color_texture,
+            &self.transmission.texture,
+            &self.transmission.thickness_texture,
         ]
         .into_iter()
         .flatten()

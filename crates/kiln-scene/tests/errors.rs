@@ -114,6 +114,10 @@ fn unsupported_required_extension() {
         "KHR_texture_transform",
         "KHR_materials_unlit",
         "KHR_materials_emissive_strength",
+        "KHR_materials_ior",
+        "KHR_materials_specular",
+        "KHR_materials_transmission",
+        "KHR_materials_volume",
     ] {
         let mut gltf = triangle_gltf();
         gltf["extensionsUsed"] = json!([ext]);

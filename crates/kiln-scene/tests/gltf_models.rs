@@ -60,10 +60,10 @@ fn expectations() -> HashMap<&'static str, Expected> {
         ("DamagedHelmet/glTF-Binary/DamagedHelmet.glb", plain(1, 1)),
         ("FlightHelmet/glTF/FlightHelmet.gltf", plain(6, 6)),
         (
+            // Its glass is transmissive (KHR_materials_transmission, with a texture).
             "LightsPunctualLamp/glTF/LightsPunctualLamp.gltf",
             Expected {
                 point_lights: 5,
-                warnings: &["extension `KHR_materials_transmission` is not supported"],
                 ..plain(3, 3)
             },
         ),
@@ -708,4 +708,21 @@ fn texture_transforms_take_the_correct_markers_to_the_arrow_tip() {
     // The opposite rotation takes the error marker to the tip instead.
     let error_uv = quad_uv(s, rotation, at("Rotation - Error"));
     assert!((reversed.apply(error_uv) - tip).length() < tolerance);
+}
+
+#[test]
+fn the_lamps_glass_is_transmissive_with_its_texture() {
+    let lamp = scene("LightsPunctualLamp/glTF/LightsPunctualLamp.gltf");
+    let glass: Vec<_> = lamp
+        .materials
+        .iter()
+        .filter(|m| m.transmission.transmits())
+        .collect();
+    assert_eq!(glass.len(), 1, "one material of the lamp uses KHR_materials_transmission");
+    let t = glass[0].transmission;
+    assert_eq!(t.factor, 1.0);
+    let texture = t.texture.expect("the glass's transmission texture");
+    assert_eq!(lamp.textures[texture.texture].color_space, kiln_scene::ColorSpace::Linear);
+    assert!(glass[0].drawn_blended());
+    assert!(lamp.features().has(kiln_graph::SceneFeature::Transparency));
 }

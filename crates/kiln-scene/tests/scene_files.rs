@@ -409,9 +409,8 @@ fn helmets_scene() {
         s.features().to_string(),
         "local_lights, sun, sun_shadows, transparency, environment_map"
     );
-    // Only the lamp's transmission extension is skipped.
-    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
-    assert!(s.warnings[0].message.contains("KHR_materials_transmission"));
+    // Every extension of its models is read (the lamp's transmission too).
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
     let summary = SceneSummary::of(&s);
     assert_eq!((summary.lights.directional, summary.lights.point), (1, 5));
     assert_eq!(summary.meshes, 1 + 6 + 1 + 3);

@@ -60,7 +60,10 @@ pub fn create(ctx: &CreateContext<'_>, pass: &PlannedPass) -> Result<Box<dyn Pas
         Some(&scene.material_layout),
         Some(&inputs.layout),
     ];
-    let blend = transparent.then_some(wgpu::BlendState::ALPHA_BLENDING);
+    // scene/forward.wgsl premultiplies blended materials' color by their coverage, and
+    // their alpha is what they hide of the background (less than the coverage where light
+    // is transmitted).
+    let blend = transparent.then_some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING);
     let make = |cull: Option<wgpu::Face>| {
         pipeline(
             device,

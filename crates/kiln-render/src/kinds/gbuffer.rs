@@ -5,9 +5,10 @@
 //! stored normal, and the metallic-roughness, occlusion and emissive textures are applied.
 //!
 //! Four color attachments, each known by its format (a plan orders attachments by resource,
-//! not as the pass lists them): albedo in `Rgba8UnormSrgb` (base color), normals in
-//! `Rg16Float` (the shading normal in view space, octahedrally encoded as the prepass writes
-//! it), material in `Rgba8Unorm` (metallic, perceptual roughness, reflectance, occlusion) and
+//! not as the pass lists them): albedo in `Rgba8UnormSrgb` (base color; alpha 0 for unlit
+//! surfaces, else the dielectric's F90), normals in `Rg16Float` (the shading normal in view
+//! space, octahedrally encoded as the prepass writes it), material in `Rgba8Unorm`
+//! (metallic, perceptual roughness, the square root of the dielectric's F0, occlusion) and
 //! the HDR target in `Rgba16Float`, which receives the emission; deferred lighting adds its
 //! light onto it.
 //! With a written depth attachment the nearest surface wins; after a prepass (read-only

@@ -7,6 +7,7 @@ use wgpu::util::DeviceExt;
 
 pub struct GpuMaterial {
     pub bind_group: wgpu::BindGroup,
+    /// Which draw set the material is in ([`drawn_alpha`]).
     pub alpha: AlphaMode,
     pub double_sided: bool,
     /// The uniform, rewritten in place when the material's factors are edited.
@@ -21,9 +22,36 @@ pub struct MaterialTextures {
     pub flat_normal: wgpu::TextureView,
 }
 
+/// How a material is drawn: transmissive materials (`KHR_materials_transmission`) go with
+/// the blended ones, whatever their alpha mode, since the light behind them shows through.
+pub fn drawn_alpha(m: &Material) -> AlphaMode {
+    if m.drawn_blended() {
+        AlphaMode::Blend
+    } else {
+        m.alpha_mode
+    }
+}
+
+/// The material's texture slots, in the order of material.wgsl's `*_SLOT` constants.
+fn slots(m: &Material) -> [Option<TextureSlot>; 9] {
+    [
+        m.base_color_texture,
+        m.metallic_roughness_texture,
+        m.normal_texture,
+        m.occlusion_texture,
+        m.emissive_texture,
+        m.specular.texture,
+        m.specular.color_texture,
+        m.transmission.texture,
+        m.transmission.thickness_texture,
+    ]
+}
+
 /// The `Material` uniform of material.wgsl. The emissive strength is folded into the
-/// emissive factor; each texture slot's UV transform is its 2x2 linear part and offset,
-/// computed here so that the identity transform reads the mesh's UVs bit for bit.
+/// emissive factor, the index of refraction into the reflectance it gives at normal
+/// incidence, the attenuation distance into its inverse (0 for none); each texture slot's
+/// UV transform is its 2x2 linear part and offset, computed here so that the identity
+/// transform reads the mesh's UVs bit for bit.
 pub fn uniform_bytes(m: &Material) -> Vec<u8> {
     let cutoff = match m.alpha_mode {
         AlphaMode::Mask { cutoff } => cutoff,
@@ -53,14 +81,35 @@ pub fn uniform_bytes(m: &Material) -> Vec<u8> {
             uv(m.normal_texture),
             uv(m.occlusion_texture),
         ])
-        .u32s(&[uv(m.emissive_texture), u32::from(m.unlit), 0, 0]);
-    for slot in [
-        m.base_color_texture,
-        m.metallic_roughness_texture,
-        m.normal_texture,
-        m.occlusion_texture,
-        m.emissive_texture,
-    ] {
+        .u32s(&[
+            uv(m.emissive_texture),
+            u32::from(m.unlit),
+            u32::from(drawn_alpha(m) == AlphaMode::Blend),
+            u32::from(m.alpha_mode == AlphaMode::Blend),
+        ]);
+    let specular = &m.specular;
+    let f0 = specular.color_factor * specular.f0_of_ior();
+    let t = &m.transmission;
+    let inverse_distance = if t.attenuation_distance.is_finite() {
+        1.0 / t.attenuation_distance
+    } else {
+        0.0
+    };
+    b.f32s(&[f0.x, f0.y, f0.z, specular.factor])
+        .f32s(&[t.factor, t.thickness_factor, inverse_distance, 0.0])
+        .f32s(&[
+            t.attenuation_color.x,
+            t.attenuation_color.y,
+            t.attenuation_color.z,
+            0.0,
+        ])
+        .u32s(&[
+            uv(specular.texture),
+            uv(specular.color_texture),
+            uv(t.texture),
+            uv(t.thickness_texture),
+        ]);
+    for slot in slots(m) {
         let t = slot.map_or(UvTransform::IDENTITY, |s| s.transform);
         b.f32s(&t.linear().to_cols_array())
             .f32s(&[t.offset.x, t.offset.y, 0.0, 0.0]);
@@ -135,6 +184,10 @@ fn bind_group(
         (3, view(m.normal_texture, &textures.flat_normal)),
         (4, view(m.occlusion_texture, &textures.white)),
         (5, view(m.emissive_texture, &textures.white)),
+        (7, view(m.specular.texture, &textures.white)),
+        (8, view(m.specular.color_texture, &textures.white)),
+        (9, view(m.transmission.texture, &textures.white)),
+        (10, view(m.transmission.thickness_texture, &textures.white)),
     ];
     let mut bind: Vec<wgpu::BindGroupEntry> = vec![wgpu::BindGroupEntry {
         binding: 0,
@@ -170,7 +223,7 @@ impl GpuMaterial {
         });
         GpuMaterial {
             bind_group: bind_group(device, layout, m, textures, &uniform),
-            alpha: m.alpha_mode,
+            alpha: drawn_alpha(m),
             double_sided: m.double_sided,
             uniform,
         }
@@ -188,7 +241,7 @@ impl GpuMaterial {
     ) {
         queue.write_buffer(&self.uniform, 0, &uniform_bytes(m));
         self.bind_group = bind_group(device, layout, m, textures, &self.uniform);
-        self.alpha = m.alpha_mode;
+        self.alpha = drawn_alpha(m);
         self.double_sided = m.double_sided;
     }
 }

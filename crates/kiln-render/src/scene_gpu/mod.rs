@@ -179,6 +179,10 @@ fn material_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
             texture_entry(3),
             texture_entry(4),
             texture_entry(5),
+            texture_entry(7),
+            texture_entry(8),
+            texture_entry(9),
+            texture_entry(10),
             layout_entry(
                 6,
                 wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),

@@ -10,7 +10,11 @@ use std::path::Path;
 pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_lights_punctual",
     "KHR_materials_emissive_strength",
+    "KHR_materials_ior",
+    "KHR_materials_specular",
+    "KHR_materials_transmission",
     "KHR_materials_unlit",
+    "KHR_materials_volume",
     "KHR_texture_transform",
 ];
 
@@ -20,8 +24,14 @@ pub fn open(bytes: &[u8], path: &Path) -> Result<(gltf::Document, Option<Vec<u8>
         .map_err(|m| SceneError::new(path, SceneErrorKind::Panicked(m)))?
         .map_err(|e| SceneError::new(path, SceneErrorKind::Gltf(e.to_string())))?;
     let gltf::Gltf { document, blob } = parsed;
-    let root = document.into_json();
+    let mut root = document.into_json();
     check_required_extensions(&root, path)?;
+    // The `gltf` crate's validation refuses required extensions it has no parser of its own
+    // for (KHR_materials_specular and KHR_materials_volume in 1.4, although it reads them):
+    // every required extension is one this loader implements by now, so the list has done
+    // its work.
+    root.extensions_required
+        .retain(|e| json::extensions::ENABLED_EXTENSIONS.contains(&e.as_str()));
     check_position_accessors(&root, path)?;
     let document = catch_panic(|| gltf::Document::from_json(root))
         .map_err(|m| SceneError::new(path, SceneErrorKind::Panicked(m)))?

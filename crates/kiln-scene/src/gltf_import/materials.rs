@@ -1,6 +1,7 @@
 //! glTF materials to scene materials, decoding their textures.
 
 use super::GltfFile;
+use super::material_extensions;
 use super::images::ImageCache;
 use super::texture_transform::{Placement, info_placement, placement_from_json};
 use crate::error::SceneError;
@@ -23,9 +24,9 @@ pub fn import(file: &GltfFile, scene: &mut Scene) -> Result<Vec<usize>, SceneErr
     Ok(indices)
 }
 
-fn convert(
-    file: &GltfFile,
-    m: &gltf::Material,
+fn convert<'a>(
+    file: &'a GltfFile,
+    m: &gltf::Material<'a>,
     images: &mut ImageCache,
     scene: &mut Scene,
 ) -> Result<Material, SceneError> {
@@ -45,22 +46,6 @@ fn convert(
     };
     let placement = |slot_name: &str, tex_coord: u32, json: Option<&serde_json::Value>| {
         placement_from_json(tex_coord, json, file.path, &format!("{label} {slot_name}"))
-    };
-    let base_color_texture = match pbr.base_color_texture() {
-        Some(t) => Some(slot(
-            t.texture(),
-            info_placement(&t, file.path, &format!("{label} baseColorTexture"))?,
-            ColorSpace::Srgb,
-        )?),
-        None => None,
-    };
-    let metallic_roughness_texture = match pbr.metallic_roughness_texture() {
-        Some(t) => Some(slot(
-            t.texture(),
-            info_placement(&t, file.path, &format!("{label} metallicRoughnessTexture"))?,
-            ColorSpace::Linear,
-        )?),
-        None => None,
     };
     // The `gltf` crate reads the extension only on plain texture infos: the normal and
     // occlusion textures' copy is read from their JSON.
@@ -90,14 +75,25 @@ fn convert(
         )?),
         None => None,
     };
-    let emissive_texture = match m.emissive_texture() {
-        Some(t) => Some(slot(
-            t.texture(),
-            info_placement(&t, file.path, &format!("{label} emissiveTexture"))?,
-            ColorSpace::Srgb,
-        )?),
-        None => None,
+    // Every other slot is a plain texture info.
+    let mut info_slot = |t: gltf::texture::Info<'a>, slot_name: &str, color_space: ColorSpace| {
+        let at = info_placement(&t, file.path, &format!("{label} {slot_name}"))?;
+        slot(t.texture(), at, color_space)
     };
+    let base_color_texture = pbr
+        .base_color_texture()
+        .map(|t| info_slot(t, "baseColorTexture", ColorSpace::Srgb))
+        .transpose()?;
+    let metallic_roughness_texture = pbr
+        .metallic_roughness_texture()
+        .map(|t| info_slot(t, "metallicRoughnessTexture", ColorSpace::Linear))
+        .transpose()?;
+    let emissive_texture = m
+        .emissive_texture()
+        .map(|t| info_slot(t, "emissiveTexture", ColorSpace::Srgb))
+        .transpose()?;
+    let specular = material_extensions::specular(m, file.path, &label, &mut info_slot)?;
+    let transmission = material_extensions::transmission(m, file.path, &label, &mut info_slot)?;
     let emissive_strength = m.emissive_strength().unwrap_or(1.0);
     if !emissive_strength.is_finite() || emissive_strength < 0.0 {
         return Err(SceneError::new(
@@ -134,6 +130,8 @@ fn convert(
         alpha_mode,
         double_sided: m.double_sided(),
         unlit: m.unlit(),
+        specular,
+        transmission,
     })
 }
 

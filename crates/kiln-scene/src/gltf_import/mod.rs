@@ -1,6 +1,7 @@
 //! glTF 2.0 import (`.gltf` with external or embedded buffers, and `.glb`): meshes,
 //! materials and their textures (with KHR_texture_transform,
-//! KHR_materials_emissive_strength and KHR_materials_unlit), the node hierarchy, node
+//! KHR_materials_emissive_strength, KHR_materials_unlit, KHR_materials_ior,
+//! KHR_materials_specular, KHR_materials_transmission and KHR_materials_volume), the node hierarchy, node
 //! animations, cameras and KHR_lights_punctual lights. Skins, morph targets (and their
 //! animated weights) and the other extensions are skipped with a warning; a file that
 //! requires an unsupported extension is refused.
@@ -11,6 +12,7 @@ mod bounds;
 mod buffers;
 pub mod document;
 mod images;
+mod material_extensions;
 mod materials;
 mod meshes;
 mod nodes;

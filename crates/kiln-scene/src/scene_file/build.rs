@@ -8,7 +8,9 @@ use crate::environment::{Environment, EnvironmentMap, Sky, decode_hdr};
 use crate::error::{Position, SceneError, SceneErrorKind};
 use crate::gltf_import;
 use crate::light::{Light, LightKind, ShadowSettings};
-use crate::material::{AlphaMode, Filter, Material, Sampler, TextureSlot, UvTransform};
+use crate::material::{
+    AlphaMode, Filter, Material, Sampler, Specular, TextureSlot, Transmission, UvTransform,
+};
 use crate::mesh::Mesh;
 use crate::procedural::Shape;
 use crate::procedural::terrain::TerrainParams;
@@ -348,6 +350,16 @@ impl Builder<'_> {
             },
             double_sided: d.double_sided.unwrap_or(false),
             unlit: false,
+            specular: Specular {
+                ior: d.ior.map_or(defaults.specular.ior, |v| v.get()),
+                factor: d.specular.map_or(defaults.specular.factor, |v| v.get()),
+                color_factor: d.specular_color.map_or(defaults.specular.color_factor, vec3),
+                ..defaults.specular
+            },
+            transmission: Transmission {
+                factor: d.transmission.map_or(defaults.transmission.factor, |v| v.get()),
+                ..defaults.transmission
+            },
         })
     }
 

@@ -73,6 +73,14 @@ checked_f32!(
     "a number from 0 to 1"
 );
 
+checked_f32!(
+    /// An index of refraction: at least 1, or 0 (glTF's reflectance of 1 at normal
+    /// incidence).
+    IndexOfRefraction,
+    |v| v == 0.0 || v >= 1.0,
+    "an index of refraction: 0 or a number of at least 1"
+);
+
 /// An integer from `MIN` to `MAX`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Ranged<const MIN: u32, const MAX: u32>(pub u32);
@@ -113,4 +121,4 @@ macro_rules! into_f32 {
         }
     )*};
 }
-into_f32!(Finite, Positive, NonNegative, Fraction);
+into_f32!(Finite, Positive, NonNegative, Fraction, IndexOfRefraction);

@@ -2,7 +2,7 @@
 //! defaults are applied in `build.rs`, in one place. docs/scene-format.md describes every
 //! field.
 
-use super::checked::{Finite, Fraction, NonNegative, Positive, Ranged};
+use super::checked::{Finite, Fraction, IndexOfRefraction, NonNegative, Positive, Ranged};
 use crate::material::{Filter, Wrap};
 use crate::procedural::MAX_RESOLUTION;
 use serde::Deserialize;
@@ -96,6 +96,13 @@ pub struct MaterialDesc {
     pub emissive_texture: Option<TextureDesc>,
     pub alpha_mode: Option<AlphaModeDesc>,
     pub double_sided: Option<bool>,
+    /// `KHR_materials_ior`'s index of refraction.
+    pub ior: Option<IndexOfRefraction>,
+    /// `KHR_materials_specular`'s strength and tint (factors only).
+    pub specular: Option<Fraction>,
+    pub specular_color: Option<[NonNegative; 3]>,
+    /// `KHR_materials_transmission`'s factor.
+    pub transmission: Option<Fraction>,
 }
 
 #[derive(Debug, Deserialize)]
