@@ -4,8 +4,8 @@
 
 use glam::DVec3;
 use kiln_reference::brdf::{
-    Dielectric, MIN_PERCEPTUAL_ROUGHNESS, Material, brdf_cos, d_ggx, directional_albedo, f_schlick, lambert,
-    specular, v_smith_ggx_correlated,
+    Dielectric, MIN_PERCEPTUAL_ROUGHNESS, Material, brdf_cos, d_ggx, directional_albedo, f_schlick,
+    lambert, specular, v_smith_ggx_correlated,
 };
 use kiln_reference::quadrature::gauss_legendre_on;
 use proptest::prelude::*;
@@ -138,7 +138,12 @@ fn fresnel_by_hand() {
 fn fresnel_equations_by_hand() {
     use kiln_reference::brdf::fresnel_dielectric;
     // Normal incidence: ((η - 1) / (η + 1))², 4% for glass, nothing for η = 1.
-    for (eta, want) in [(1.5, 0.04), (1.0, 0.0), (2.0, 1.0 / 9.0), (1.33, 0.0200593121)] {
+    for (eta, want) in [
+        (1.5, 0.04),
+        (1.0, 0.0),
+        (2.0, 1.0 / 9.0),
+        (1.33, 0.0200593121),
+    ] {
         let got = fresnel_dielectric(1.0, eta);
         assert!((got - want).abs() < 1e-9, "η {eta}: {got} vs {want}");
     }
@@ -176,11 +181,21 @@ fn dielectric_reflectance_follows_ior_and_specular() {
         perceptual_roughness: 0.5,
         dielectric,
     };
-    let (n, v, l) = (DVec3::Z, DVec3::new(0.3, 0.0, 1.0), DVec3::new(-0.2, 0.1, 1.0));
-    assert_eq!(specular(n, v, l, &m(0.0, d(1.5, 0.0, [1.0; 3])), 0.045), [0.0; 3]);
+    let (n, v, l) = (
+        DVec3::Z,
+        DVec3::new(0.3, 0.0, 1.0),
+        DVec3::new(-0.2, 0.1, 1.0),
+    );
+    assert_eq!(
+        specular(n, v, l, &m(0.0, d(1.5, 0.0, [1.0; 3])), 0.045),
+        [0.0; 3]
+    );
     let without = specular(n, v, l, &m(1.0, d(1.5, 0.0, [1.0; 3])), 0.045);
     let plain = specular(n, v, l, &m(1.0, Dielectric::GLTF), 0.045);
-    assert!((0..3).all(|c| relative(without[c], plain[c]) < 1e-14), "{without:?} vs {plain:?}");
+    assert!(
+        (0..3).all(|c| relative(without[c], plain[c]) < 1e-14),
+        "{without:?} vs {plain:?}"
+    );
 }
 
 #[test]

@@ -586,7 +586,15 @@ fn ior_and_specular_move_the_reflection_as_the_fresnel_equations_say() {
     // Known bad: diamond's frame against the reference for glTF's plain 1.5 (F0 0.17 vs
     // 0.04), and the frame with specular 0.25 against strength 1.
     let (e, _) = measure_against(&cases[1], &material([0.0; 3], 0.0, 0.3));
-    assert!(e.mean > 0.1, "an ignored index of refraction must fail: {}", e.mean);
+    assert!(
+        e.mean > 0.1,
+        "an ignored index of refraction must fail: {}",
+        e.mean
+    );
     let (e, _) = measure_against(&cases[3], &material([0.0; 3], 0.0, 0.3));
-    assert!(e.mean > 0.1, "an ignored specular strength must fail: {}", e.mean);
+    assert!(
+        e.mean > 0.1,
+        "an ignored specular strength must fail: {}",
+        e.mean
+    );
 }

@@ -211,7 +211,11 @@ fn with_glass(glass_base: f32, transmission: Transmission) -> Scene {
 }
 
 /// Pixels farther from `want` than the half-float rounding of the values summed, `scale`.
-fn off_by_more_than_rounding(pixels: &[Vec3], want: impl Fn(usize) -> Vec3, scale: impl Fn(usize) -> Vec3) -> usize {
+fn off_by_more_than_rounding(
+    pixels: &[Vec3],
+    want: impl Fn(usize) -> Vec3,
+    scale: impl Fn(usize) -> Vec3,
+) -> usize {
     pixels
         .iter()
         .enumerate()
@@ -306,7 +310,9 @@ fn relatively_off(pixels: &[Vec3], want: &[Vec3], relative: f32) -> usize {
     pixels
         .iter()
         .zip(want)
-        .filter(|(p, w)| ((**p - **w).abs() - w.abs() * relative - Vec3::splat(1e-6)).max_element() > 0.0)
+        .filter(|(p, w)| {
+            ((**p - **w).abs() - w.abs() * relative - Vec3::splat(1e-6)).max_element() > 0.0
+        })
         .count()
 }
 

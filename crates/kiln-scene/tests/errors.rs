@@ -449,6 +449,19 @@ fn scene_file_errors_have_line_and_column() {
     );
     let e = ron_err("Scene(materials: {\"m\": Material(roughness: 1.5)})");
     assert!(e.to_string().contains("from 0 to 1"), "{e}");
+    // The reflectance fields: an index of refraction between 0 and 1, a negative specular
+    // color, a transmission above 1.
+    let e = ron_err("Scene(materials: {\"m\": Material(\n  ior: 0.5)})");
+    assert_eq!(e.position.unwrap().line, 2);
+    assert!(
+        e.to_string()
+            .contains("0 or a number of at least 1, found 0.5"),
+        "{e}"
+    );
+    let e = ron_err("Scene(materials: {\"m\": Material(specular_color: (1, -1, 1))})");
+    assert!(e.to_string().contains("at least 0"), "{e}");
+    let e = ron_err("Scene(materials: {\"m\": Material(transmission: 1.5)})");
+    assert!(e.to_string().contains("from 0 to 1"), "{e}");
 
     // Unknown material, with a suggestion, at the reference.
     let e = ron_err(

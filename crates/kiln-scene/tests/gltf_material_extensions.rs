@@ -119,7 +119,11 @@ fn with_extensions(extensions: serde_json::Value, images: usize) -> serde_json::
     g["materials"][0]["extensions"] = extensions;
     if images > 0 {
         g["images"] = json!(vec![json!({"uri": PNG}); images]);
-        g["textures"] = json!((0..images).map(|i| json!({"source": i})).collect::<Vec<_>>());
+        g["textures"] = json!(
+            (0..images)
+                .map(|i| json!({"source": i}))
+                .collect::<Vec<_>>()
+        );
     }
     g
 }
@@ -131,7 +135,10 @@ fn ior_specular_transmission_and_volume_default_to_plain_gltf() {
     assert_eq!(plain.specular.ior, 1.5);
     // Exactly the f32 nearest 0.04, the constant this replaced.
     assert_eq!(plain.specular.f0_of_ior(), 0.04);
-    assert_eq!((plain.specular.factor, plain.specular.color_factor), (1.0, Vec3::ONE));
+    assert_eq!(
+        (plain.specular.factor, plain.specular.color_factor),
+        (1.0, Vec3::ONE)
+    );
     assert_eq!(plain.transmission, Transmission::default());
     assert!(!plain.transmission.transmits());
     assert_eq!(plain.transmission.attenuation_distance, f32::INFINITY);
@@ -182,13 +189,20 @@ fn ior_specular_transmission_and_volume_are_read_with_their_textures() {
     assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
     let m = &scene.materials[0];
     let s = m.specular;
-    assert_eq!((s.ior, s.factor, s.color_factor), (2.0, 0.5, Vec3::new(1.0, 0.5, 2.0)));
+    assert_eq!(
+        (s.ior, s.factor, s.color_factor),
+        (2.0, 0.5, Vec3::new(1.0, 0.5, 2.0))
+    );
     assert!((s.f0_of_ior() - 1.0 / 9.0).abs() < 1e-7);
     let t = m.transmission;
     assert_eq!(t.factor, 0.75);
     assert!(t.transmits());
     assert_eq!(
-        (t.thickness_factor, t.attenuation_distance, t.attenuation_color),
+        (
+            t.thickness_factor,
+            t.attenuation_distance,
+            t.attenuation_color
+        ),
         (0.25, 2.0, Vec3::new(0.9, 0.5, 0.1))
     );
     // Each slot reads its texture, its UV set and its color space: only the specular color
@@ -202,7 +216,10 @@ fn ior_specular_transmission_and_volume_are_read_with_their_textures() {
     for (i, (slot, uv_set, color_space)) in slots.into_iter().enumerate() {
         let slot = slot.unwrap_or_else(|| panic!("slot {i} is missing"));
         assert_eq!(slot.uv_set, uv_set, "slot {i}");
-        assert_eq!(scene.textures[slot.texture].color_space, color_space, "slot {i}");
+        assert_eq!(
+            scene.textures[slot.texture].color_space, color_space,
+            "slot {i}"
+        );
     }
     assert_eq!(m.textures().count(), 4);
 }
@@ -235,7 +252,12 @@ fn refused(test: &str, gltf: &serde_json::Value, mentions: &str) {
 #[test]
 fn hostile_values_are_refused_with_the_property_named() {
     // 1e39 overflows f32 to infinity; JSON has no NaN.
-    for (ior, why) in [(0.5, "below 1"), (-1.5, "negative"), (1e39, "infinite"), (0.999, "just below 1")] {
+    for (ior, why) in [
+        (0.5, "below 1"),
+        (-1.5, "negative"),
+        (1e39, "infinite"),
+        (0.999, "just below 1"),
+    ] {
         refused(
             &format!("ior-{why}"),
             &with_extensions(json!({"KHR_materials_ior": {"ior": ior}}), 0),
@@ -252,7 +274,11 @@ fn hostile_values_are_refused_with_the_property_named() {
         ("specularColorFactor", json!([1.0, -0.1, 1.0])),
         ("specularColorFactor", json!([1.0, 1e39, 1.0])),
     ] {
-        refused(&format!("specular-{field}-{value}"), &specular(field, value), field);
+        refused(
+            &format!("specular-{field}-{value}"),
+            &specular(field, value),
+            field,
+        );
     }
     let transmission = |value: f64| {
         with_extensions(
@@ -261,7 +287,11 @@ fn hostile_values_are_refused_with_the_property_named() {
         )
     };
     for value in [-0.25, 2.0, 1e39] {
-        refused(&format!("transmission-{value}"), &transmission(value), "transmissionFactor");
+        refused(
+            &format!("transmission-{value}"),
+            &transmission(value),
+            "transmissionFactor",
+        );
     }
     let volume = |field: &str, value: serde_json::Value| {
         with_extensions(
@@ -278,7 +308,11 @@ fn hostile_values_are_refused_with_the_property_named() {
         ("attenuationColor", json!([0.5, 1.5, 0.5])),
         ("attenuationColor", json!([0.5, -0.5, 0.5])),
     ] {
-        refused(&format!("volume-{field}-{value}"), &volume(field, value), field);
+        refused(
+            &format!("volume-{field}-{value}"),
+            &volume(field, value),
+            field,
+        );
     }
 }
 
@@ -298,7 +332,10 @@ fn a_missing_extension_texture_is_an_out_of_range_error() {
             Err(e) => e,
         };
         let text = e.to_string();
-        assert!(matches!(e.kind, SceneErrorKind::OutOfRange(_)), "{slot}: {text}");
+        assert!(
+            matches!(e.kind, SceneErrorKind::OutOfRange(_)),
+            "{slot}: {text}"
+        );
         assert!(text.contains(slot), "{slot}: {text}");
     }
 }
@@ -319,7 +356,9 @@ fn clearcoat_and_sheen_load_with_a_warning_each() {
     assert_eq!(messages.len(), 2, "{messages:?}");
     for ext in ["KHR_materials_clearcoat", "KHR_materials_sheen"] {
         assert!(
-            messages.iter().any(|m| m.contains(&format!("`{ext}` is not supported"))),
+            messages
+                .iter()
+                .any(|m| m.contains(&format!("`{ext}` is not supported"))),
             "{ext}: {messages:?}"
         );
     }

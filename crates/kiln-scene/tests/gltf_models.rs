@@ -718,11 +718,18 @@ fn the_lamps_glass_is_transmissive_with_its_texture() {
         .iter()
         .filter(|m| m.transmission.transmits())
         .collect();
-    assert_eq!(glass.len(), 1, "one material of the lamp uses KHR_materials_transmission");
+    assert_eq!(
+        glass.len(),
+        1,
+        "one material of the lamp uses KHR_materials_transmission"
+    );
     let t = glass[0].transmission;
     assert_eq!(t.factor, 1.0);
     let texture = t.texture.expect("the glass's transmission texture");
-    assert_eq!(lamp.textures[texture.texture].color_space, kiln_scene::ColorSpace::Linear);
+    assert_eq!(
+        lamp.textures[texture.texture].color_space,
+        kiln_scene::ColorSpace::Linear
+    );
     assert!(glass[0].drawn_blended());
     assert!(lamp.features().has(kiln_graph::SceneFeature::Transparency));
 }

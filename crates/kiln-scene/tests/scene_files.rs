@@ -153,6 +153,7 @@ fn materials_textures_and_samplers() {
                 ),
                 "glass": Material(alpha_mode: Blend),
                 "unused_glass": Material(alpha_mode: Blend),
+                "diamond": Material(ior: 2.4, specular: 0.5, specular_color: (1.0, 0.5, 2.0), transmission: 0.25),
                 "opaque": Material(alpha_mode: Opaque),
             },
             entities: [
@@ -163,6 +164,17 @@ fn materials_textures_and_samplers() {
     )
     .unwrap();
     let s = load(&path).unwrap();
+    let diamond = s.materials.iter().find(|m| m.name == "diamond").unwrap();
+    assert_eq!(
+        (
+            diamond.specular.ior,
+            diamond.specular.factor,
+            diamond.specular.color_factor
+        ),
+        (2.4, 0.5, Vec3::new(1.0, 0.5, 2.0))
+    );
+    assert_eq!(diamond.transmission.factor, 0.25);
+    assert!(diamond.drawn_blended());
     let m = s.materials.iter().find(|m| m.name == "full").unwrap();
     assert_eq!(m.base_color_factor, Vec4::new(0.5, 0.25, 1.0, 0.75));
     assert_eq!((m.metallic_factor, m.roughness_factor), (0.9, 0.1));
@@ -197,6 +209,11 @@ fn materials_textures_and_samplers() {
     assert!(!s.features().has(SceneFeature::Transparency));
     let s = parse(
         r#"Scene(materials: {"glass": Material(alpha_mode: Blend)}, entities: [Entity(name: "w", mesh: Plane(), material: "glass")])"#,
+    );
+    assert_eq!(s.features().to_string(), "transparency");
+    // A drawn transmissive material is drawn with the blended ones.
+    let s = parse(
+        r#"Scene(materials: {"glass": Material(transmission: 1.0)}, entities: [Entity(name: "w", mesh: Plane(), material: "glass")])"#,
     );
     assert_eq!(s.features().to_string(), "transparency");
 }

@@ -14,7 +14,13 @@ use std::path::Path;
 pub type SlotReader<'s, 'a> =
     dyn FnMut(gltf::texture::Info<'a>, &str, ColorSpace) -> Result<TextureSlot, SceneError> + 's;
 
-fn out_of_range(path: &Path, label: &str, what: &str, value: impl std::fmt::Debug, range: &str) -> SceneError {
+fn out_of_range(
+    path: &Path,
+    label: &str,
+    what: &str,
+    value: impl std::fmt::Debug,
+    range: &str,
+) -> SceneError {
     SceneError::new(
         path,
         SceneErrorKind::Gltf(format!("{label}: {what} is {value:?}, not {range}")),

@@ -1,8 +1,8 @@
 //! glTF materials to scene materials, decoding their textures.
 
 use super::GltfFile;
-use super::material_extensions;
 use super::images::ImageCache;
+use super::material_extensions;
 use super::texture_transform::{Placement, info_placement, placement_from_json};
 use crate::error::SceneError;
 use crate::material::{AlphaMode, Filter, Material, Sampler, TextureSlot, Wrap};

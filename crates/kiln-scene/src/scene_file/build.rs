@@ -353,11 +353,15 @@ impl Builder<'_> {
             specular: Specular {
                 ior: d.ior.map_or(defaults.specular.ior, |v| v.get()),
                 factor: d.specular.map_or(defaults.specular.factor, |v| v.get()),
-                color_factor: d.specular_color.map_or(defaults.specular.color_factor, vec3),
+                color_factor: d
+                    .specular_color
+                    .map_or(defaults.specular.color_factor, vec3),
                 ..defaults.specular
             },
             transmission: Transmission {
-                factor: d.transmission.map_or(defaults.transmission.factor, |v| v.get()),
+                factor: d
+                    .transmission
+                    .map_or(defaults.transmission.factor, |v| v.get()),
                 ..defaults.transmission
             },
         })
