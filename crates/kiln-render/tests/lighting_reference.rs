@@ -17,7 +17,9 @@
 //!   dielectric plane under the sun, whose light is all specular, for several indices of
 //!   refraction, specular strengths and colors. The reference's F0 comes from the Fresnel
 //!   equations at the scene material's index of refraction; a frame rendered with one index
-//!   fails against the reference for another.
+//!   fails against the reference for another. In the patch map, a black dielectric sphere's
+//!   image-based light keeps the split sum's error when the index and the strength change
+//!   (a bias not weighted by F90 would not).
 //!
 //! Run with `--nocapture` to see the figures.
 
@@ -595,6 +597,47 @@ fn ior_and_specular_move_the_reflection_as_the_fresnel_equations_say() {
     assert!(
         e.mean > 0.1,
         "an ignored specular strength must fail: {}",
+        e.mean
+    );
+}
+
+#[test]
+fn image_based_light_follows_the_dielectric_reflectance() {
+    // A black dielectric sphere in the patch map: its light is the split-sum specular term
+    // alone, F0 times the fit's scale plus F90 times its bias. The technique's own error
+    // (measured: mean 0.230 for glTF's plain dielectric, 0.230 for ior 2.4 and for a
+    // strength of 0.5; the metal's is 0.196) must not grow when ior and strength change.
+    let black = |ior, specular| Material {
+        dielectric: Dielectric {
+            ior,
+            specular,
+            specular_color: [1.0; 3],
+        },
+        ..material([0.0; 3], 0.0, 0.5)
+    };
+    let case = |name, material| Case {
+        name,
+        material,
+        sun: false,
+        shape: Shape::Sphere,
+        surround: Surround::Patch,
+        exposure_ev: 0.0,
+    };
+    let dense = case("environment (patch), black, ior 2.4", black(2.4, 1.0));
+    for c in [
+        case("environment (patch), black, ior 1.5", black(1.5, 1.0)),
+        case("environment (patch), black, specular 0.5", black(1.5, 0.5)),
+    ] {
+        let (e, _) = measure(&c);
+        assert!(e.mean < 0.3, "{}", c.name);
+    }
+    let (e, _) = measure(&dense);
+    assert!(e.mean < 0.3, "{}", dense.name);
+    // Known bad: the ior 2.4 frame against glass's reference.
+    let (e, _) = measure_against(&dense, &black(1.5, 1.0));
+    assert!(
+        e.mean > 1.0,
+        "an ignored index of refraction must fail: {}",
         e.mean
     );
 }
