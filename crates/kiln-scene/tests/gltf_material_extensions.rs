@@ -317,6 +317,31 @@ fn hostile_values_are_refused_with_the_property_named() {
 }
 
 #[test]
+fn a_nan_written_as_null_is_a_parse_error() {
+    // JSON has no NaN: writers that meet one write null (serde_json does).
+    assert_eq!(json!(f64::NAN), serde_json::Value::Null);
+    for extension in [
+        json!({"KHR_materials_ior": {"ior": f64::NAN}}),
+        json!({"KHR_materials_specular": {"specularFactor": f64::NAN}}),
+        json!({"KHR_materials_transmission": {"transmissionFactor": f64::NAN}}),
+        json!({"KHR_materials_volume": {"attenuationDistance": f64::NAN}}),
+    ] {
+        let g = with_extensions(extension.clone(), 0);
+        let dir = scratch("nan-as-null");
+        let e = match load(&write_gltf(&dir, "bad.gltf", &g)) {
+            Ok(_) => panic!("{extension}: null for a number must be refused"),
+            Err(e) => e,
+        };
+        let text = e.to_string();
+        assert!(
+            matches!(e.kind, SceneErrorKind::Gltf(_)),
+            "{extension}: {text}"
+        );
+        assert!(text.contains("null"), "{extension}: {text}");
+    }
+}
+
+#[test]
 fn a_missing_extension_texture_is_an_out_of_range_error() {
     for (extension, slot) in [
         ("KHR_materials_specular", "specularTexture"),
