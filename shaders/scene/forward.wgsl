@@ -7,7 +7,8 @@
 // what is behind that it hides. A transmissive material (KHR_materials_transmission) hides
 // less than its coverage: the light it transmits, tinted by its base color and its volume,
 // lets the background through. The blend can weigh the background by one number only, so
-// the tint's mean stands in for its color (docs/scene-format.md, "Transmission").
+// the tint's mean stands in for its color (docs/scene-format.md, "Reflectance and
+// transmission").
 
 #import scene::frame::{view, VertexIn}
 #import scene::material::{material, material_sampler, is_unlit, is_blended, alpha_is_coverage}

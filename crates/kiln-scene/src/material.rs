@@ -179,7 +179,8 @@ impl Specular {
 
 /// How much light passes through a material, and what the volume behind the surface takes
 /// from it (`KHR_materials_transmission`, `KHR_materials_volume`). Drawn in the transparent
-/// pass: see `docs/scene-format.md`, "Transmission", for the approximation.
+/// pass: see `docs/scene-format.md`, "Reflectance and transmission", for the
+/// approximation.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Transmission {
     /// The fraction of the dielectric part's light that is transmitted, in [0, 1].
