@@ -11,7 +11,10 @@
 //!   reflection plus the plane behind, times the mean of what the glass keeps of it (its
 //!   base color and its volume's Beer-Lambert attenuation through its thickness); half
 //!   transmissive glass adds half its diffuse light and half the plane behind. The glass's
-//!   reflection and diffuse light come from frames with the glass made opaque.
+//!   reflection and diffuse light come from frames with the glass made opaque. In the
+//!   deferred graph the glass is drawn by the same transparent pass over the lit G-buffer.
+//! - Deferred shading keeps the index of refraction and the specular strength within the
+//!   G-buffer's rounding of the forward frame, and differs from the plain dielectric.
 //!
 //! The lit plane fails the unlit check, a frame at strength 2 fails the strength check, and
 //! the attenuated glass fails against the attenuation of another distance: the checks can
@@ -229,28 +232,34 @@ fn off_by_more_than_rounding(
 #[test]
 fn transmission_shows_the_background_through_the_glass() {
     let gpu = gpu();
-    let graph = shipped_graph("minimal.graph.ron");
+    // Deferred too: the glass goes through the transparent pass after deferred lighting.
+    for (name, graph) in graphs() {
+        transmission_in(&gpu, name, &graph);
+    }
+}
+
+fn transmission_in(gpu: &Gpu, name: &str, graph: &str) {
     // What is behind: the lit plane alone. The glass's own reflection: the glass opaque and
     // black (a dielectric's specular light does not depend on its base color). Its diffuse
     // and specular light: the glass opaque and white.
-    let behind = hdr(&gpu, &graph, &glass_scene(false, 1.0));
-    let reflection = hdr(&gpu, &graph, &glass_scene(true, 0.0));
-    let white = hdr(&gpu, &graph, &glass_scene(true, 1.0));
+    let behind = hdr(gpu, graph, &glass_scene(false, 1.0));
+    let reflection = hdr(gpu, graph, &glass_scene(true, 0.0));
+    let white = hdr(gpu, graph, &glass_scene(true, 1.0));
     let full = Transmission {
         factor: 1.0,
         ..Transmission::default()
     };
-    let clear = hdr(&gpu, &graph, &with_glass(1.0, full));
+    let clear = hdr(gpu, graph, &with_glass(1.0, full));
     let scale = |i: usize| reflection[i] + behind[i];
     assert_eq!(
         off_by_more_than_rounding(&clear, |i| reflection[i] + behind[i], scale),
         0,
-        "clear glass: its reflection plus everything behind"
+        "{name}: clear glass: its reflection plus everything behind"
     );
     // Half transmissive: half the diffuse light, half what is behind.
     let half = hdr(
-        &gpu,
-        &graph,
+        gpu,
+        graph,
         &with_glass(
             1.0,
             Transmission {
@@ -263,7 +272,7 @@ fn transmission_shows_the_background_through_the_glass() {
     assert_eq!(
         off_by_more_than_rounding(&half, half_want, |i| white[i] + behind[i]),
         0,
-        "half transmissive glass"
+        "{name}: half transmissive glass"
     );
     // A volume: 1 m thick, keeping (0.25, 0.5, 1) of the light over 2 m. Beer-Lambert:
     // exp(-sigma x) with sigma = -ln(color) / distance.
@@ -277,20 +286,20 @@ fn transmission_shows_the_background_through_the_glass() {
         let sigma = -t.attenuation_color.map(f32::ln) / t.attenuation_distance;
         (-sigma * t.thickness_factor).exp().element_sum() / 3.0
     };
-    let tinted = hdr(&gpu, &graph, &with_glass(1.0, volume(2.0)));
+    let tinted = hdr(gpu, graph, &with_glass(1.0, volume(2.0)));
     let through = kept(&volume(2.0));
     assert!((through - (0.5 + 0.5f32.sqrt() + 1.0) / 3.0).abs() < 1e-6);
     assert_eq!(
         off_by_more_than_rounding(&tinted, |i| reflection[i] + behind[i] * through, scale),
         0,
-        "glass with a volume keeps {through} of what is behind"
+        "{name}: glass with a volume keeps {through} of what is behind"
     );
     // Known bad: the attenuation over 1 m instead of 2.
     let wrong = kept(&volume(1.0));
     assert_eq!(
         off_by_more_than_rounding(&tinted, |i| reflection[i] + behind[i] * wrong, scale),
         tinted.len(),
-        "the attenuation of another distance fails everywhere"
+        "{name}: the attenuation of another distance fails everywhere"
     );
 }
 
