@@ -1,11 +1,10 @@
-//! KHR_materials_unlit and KHR_materials_emissive_strength on the GPU, forward (minimal)
-//! and deferred: a plane seen from above under the sun, its HDR target read back.
+//! The material extensions on the GPU, forward (minimal) and deferred: a plane seen from
+//! above under the sun, its HDR target read back.
 //!
 //! - Unlit: the plane's HDR value is its base color, whatever the light (emission and
 //!   unlit color are display-referred: exposure does not scale them).
 //! - Emissive strength: raising the strength from 1 to 4 adds three times the emissive
 //!   color to the lit frame and changes nothing else.
-//!
 //! - Transmission (KHR_materials_transmission, KHR_materials_volume): a glass plane over a
 //!   lit one. Through fully transmissive glass the frame is the glass's own specular
 //!   reflection plus the plane behind, times the mean of what the glass keeps of it (its
