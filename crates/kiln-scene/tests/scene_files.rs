@@ -153,6 +153,7 @@ fn materials_textures_and_samplers() {
                 ),
                 "glass": Material(alpha_mode: Blend),
                 "unused_glass": Material(alpha_mode: Blend),
+                "diamond": Material(ior: 2.4, specular: 0.5, specular_color: (1.0, 0.5, 2.0), transmission: 0.25),
                 "opaque": Material(alpha_mode: Opaque),
             },
             entities: [
@@ -163,6 +164,17 @@ fn materials_textures_and_samplers() {
     )
     .unwrap();
     let s = load(&path).unwrap();
+    let diamond = s.materials.iter().find(|m| m.name == "diamond").unwrap();
+    assert_eq!(
+        (
+            diamond.specular.ior,
+            diamond.specular.factor,
+            diamond.specular.color_factor
+        ),
+        (2.4, 0.5, Vec3::new(1.0, 0.5, 2.0))
+    );
+    assert_eq!(diamond.transmission.factor, 0.25);
+    assert!(diamond.drawn_blended());
     let m = s.materials.iter().find(|m| m.name == "full").unwrap();
     assert_eq!(m.base_color_factor, Vec4::new(0.5, 0.25, 1.0, 0.75));
     assert_eq!((m.metallic_factor, m.roughness_factor), (0.9, 0.1));
@@ -197,6 +209,11 @@ fn materials_textures_and_samplers() {
     assert!(!s.features().has(SceneFeature::Transparency));
     let s = parse(
         r#"Scene(materials: {"glass": Material(alpha_mode: Blend)}, entities: [Entity(name: "w", mesh: Plane(), material: "glass")])"#,
+    );
+    assert_eq!(s.features().to_string(), "transparency");
+    // A drawn transmissive material is drawn with the blended ones.
+    let s = parse(
+        r#"Scene(materials: {"glass": Material(transmission: 1.0)}, entities: [Entity(name: "w", mesh: Plane(), material: "glass")])"#,
     );
     assert_eq!(s.features().to_string(), "transparency");
 }
@@ -409,9 +426,8 @@ fn helmets_scene() {
         s.features().to_string(),
         "local_lights, sun, sun_shadows, transparency, environment_map"
     );
-    // Only the lamp's transmission extension is skipped.
-    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
-    assert!(s.warnings[0].message.contains("KHR_materials_transmission"));
+    // Every extension of its models is read (the lamp's transmission too).
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
     let summary = SceneSummary::of(&s);
     assert_eq!((summary.lights.directional, summary.lights.point), (1, 5));
     assert_eq!(summary.meshes, 1 + 6 + 1 + 3);

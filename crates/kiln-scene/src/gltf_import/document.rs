@@ -10,13 +10,14 @@ use std::path::Path;
 pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_lights_punctual",
     "KHR_materials_emissive_strength",
+    "KHR_materials_ior",
+    "KHR_materials_specular",
+    "KHR_materials_transmission",
     "KHR_materials_unlit",
+    "KHR_materials_volume",
     "KHR_mesh_quantization",
     "KHR_texture_transform",
 ];
-
-/// Supported extensions that the `gltf` crate does not know: this loader reads them itself.
-const IMPLEMENTED_HERE: &[&str] = &["KHR_mesh_quantization"];
 
 /// Parses and validates the file's JSON; `blob` is the GLB binary chunk, if any.
 pub fn open(bytes: &[u8], path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>), SceneError> {
@@ -26,10 +27,12 @@ pub fn open(bytes: &[u8], path: &Path) -> Result<(gltf::Document, Option<Vec<u8>
     let gltf::Gltf { document, blob } = parsed;
     let mut root = document.into_json();
     check_required_extensions(&root, path)?;
-    // The `gltf` crate refuses a required extension it has no feature for, even one this
-    // loader implements itself; it has been checked above.
+    // The `gltf` crate's validation refuses required extensions it has no parser of its own
+    // for (KHR_materials_specular and KHR_materials_volume in 1.4, although it reads them;
+    // KHR_mesh_quantization, which this loader reads itself): every required extension is
+    // one this loader implements by now, so the list has done its work.
     root.extensions_required
-        .retain(|e| !IMPLEMENTED_HERE.contains(&e.as_str()));
+        .retain(|e| json::extensions::ENABLED_EXTENSIONS.contains(&e.as_str()));
     check_position_accessors(&root, path)?;
     let document = catch_panic(|| gltf::Document::from_json(root))
         .map_err(|m| SceneError::new(path, SceneErrorKind::Panicked(m)))?

@@ -1,7 +1,8 @@
 //! glTF 2.0 import (`.gltf` with external or embedded buffers, and `.glb`): meshes,
 //! materials and their textures (with KHR_texture_transform,
-//! KHR_materials_emissive_strength and KHR_materials_unlit), quantized vertex attributes
-//! (KHR_mesh_quantization), the node hierarchy, node
+//! KHR_materials_emissive_strength, KHR_materials_unlit, KHR_materials_ior,
+//! KHR_materials_specular, KHR_materials_transmission and KHR_materials_volume), quantized
+//! vertex attributes (KHR_mesh_quantization), the node hierarchy, node
 //! animations, cameras and KHR_lights_punctual lights. Skins, morph targets (and their
 //! animated weights) and the other extensions are skipped with a warning; a file that
 //! requires an unsupported extension is refused.
@@ -12,6 +13,7 @@ mod bounds;
 mod buffers;
 pub mod document;
 mod images;
+mod material_extensions;
 mod materials;
 mod meshes;
 mod nodes;
