@@ -13,10 +13,12 @@ pub enum SceneFeature {
     Fog,
     Transparency,
     EnvironmentMap,
+    /// A drawn mesh is skinned or morphed.
+    Skinning,
 }
 
 impl SceneFeature {
-    pub const ALL: [SceneFeature; 7] = [
+    pub const ALL: [SceneFeature; 8] = [
         SceneFeature::LocalLights,
         SceneFeature::Sun,
         SceneFeature::SunShadows,
@@ -24,6 +26,7 @@ impl SceneFeature {
         SceneFeature::Fog,
         SceneFeature::Transparency,
         SceneFeature::EnvironmentMap,
+        SceneFeature::Skinning,
     ];
 
     /// The name in graph files.
@@ -36,6 +39,7 @@ impl SceneFeature {
             SceneFeature::Fog => "Fog",
             SceneFeature::Transparency => "Transparency",
             SceneFeature::EnvironmentMap => "EnvironmentMap",
+            SceneFeature::Skinning => "Skinning",
         }
     }
 
@@ -67,6 +71,7 @@ impl SceneFeature {
             SceneFeature::Fog => "scene has no fog",
             SceneFeature::Transparency => "scene has no transparent materials",
             SceneFeature::EnvironmentMap => "scene has no environment map",
+            SceneFeature::Skinning => "scene has no skinned or morphed meshes",
         }
     }
 }

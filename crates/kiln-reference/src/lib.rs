@@ -21,6 +21,8 @@
 //! - [`hemisphere`]: stratified cosine-weighted directions.
 //! - [`sky`]: a planet's atmosphere (Rayleigh, Mie, ozone) and the single and multiple
 //!   scattering of its view rays.
+//! - [`skinning`]: skinned and morphed glTF meshes posed at a time, read from the file
+//!   itself.
 //! - [`fog`]: exponential height fog, its optical depth in closed form, the
 //!   Henyey–Greenstein phase and the single-scattering march of a view ray through it.
 //!
@@ -41,6 +43,7 @@ pub mod irradiance;
 mod parallel;
 pub mod quadrature;
 pub mod shadows;
+pub mod skinning;
 pub mod sky;
 pub mod surface;
 pub mod tonemap;

@@ -1,7 +1,8 @@
 //! Node animation, as glTF defines it: a clip's channels each drive one property
-//! (translation, rotation or scale) of one entity's local transform from the keyframes of
-//! a sampler. [`sample`] gives the clip's local transforms at a time;
-//! [`crate::Scene::apply_animation`] puts them on the entities.
+//! (translation, rotation or scale) of one entity's local transform, or four of its morph
+//! weights, from the keyframes of a sampler. [`sample`] gives the clip's local transforms at
+//! a time, [`sample_weights`] its morph weights; [`crate::Scene::apply_animation`] puts them
+//! on the entities.
 
 use crate::transform::Transform;
 use glam::{Quat, Vec4};
@@ -21,6 +22,12 @@ pub enum Property {
     Translation,
     Rotation,
     Scale,
+    /// Morph weights `first` to `first + 3` (those that exist): a glTF weights channel of N
+    /// weights is cut into ceil(N / 4) of these, each sampler's xyzw holding four, so they
+    /// interpolate as translations do.
+    Weights {
+        first: usize,
+    },
 }
 
 /// Keyframes: times in seconds, strictly increasing, and their values (xyz for translation
@@ -143,6 +150,9 @@ fn shortest_slerp(a: Quat, b: Quat, s: f32) -> Quat {
 pub fn sample(clip: &Clip, time: f32) -> Vec<(usize, Transform)> {
     let mut poses = clip.rest.clone();
     for channel in &clip.channels {
+        if matches!(channel.property, Property::Weights { .. }) {
+            continue;
+        }
         let Some((_, pose)) = poses.iter_mut().find(|(e, _)| *e == channel.entity) else {
             continue;
         };
@@ -152,7 +162,24 @@ pub fn sample(clip: &Clip, time: f32) -> Vec<(usize, Transform)> {
             Property::Translation => pose.translation = value.truncate(),
             Property::Rotation => pose.rotation = Quat::from_vec4(value),
             Property::Scale => pose.scale = value.truncate(),
+            Property::Weights { .. } => {}
         }
     }
     poses
+}
+
+/// The morph weights the clip drives at `time` seconds: per weights channel, its entity, the
+/// index of its first weight, and four values (those past the entity's weights are unused).
+pub fn sample_weights(clip: &Clip, time: f32) -> Vec<(usize, usize, Vec4)> {
+    clip.channels
+        .iter()
+        .filter_map(|channel| match channel.property {
+            Property::Weights { first } => Some((
+                channel.entity,
+                first,
+                clip.samplers[channel.sampler].sample(time, false),
+            )),
+            _ => None,
+        })
+        .collect()
 }

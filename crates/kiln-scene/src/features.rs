@@ -12,7 +12,9 @@ impl Scene {
     /// - `Sun`: a directional light; `SunShadows`: one with shadows enabled;
     /// - `Clouds`, `Fog`: the volumes are present;
     /// - `Transparency`: a drawn primitive has a blended material;
-    /// - `EnvironmentMap`: the environment is an HDR map (not the analytic sky).
+    /// - `EnvironmentMap`: the environment is an HDR map (not the analytic sky);
+    /// - `Skinning`: a drawn mesh is skinned or has morph targets, so it is posed before it
+    ///   is drawn.
     pub fn features(&self) -> SceneFeatures {
         let mut f = SceneFeatures::none();
         for light in &self.lights {
@@ -42,6 +44,9 @@ impl Scene {
         }
         if matches!(self.environment, Some(Environment::Map(_))) {
             f.insert(SceneFeature::EnvironmentMap);
+        }
+        if (0..self.entities.len()).any(|e| self.is_deformed(e)) {
+            f.insert(SceneFeature::Skinning);
         }
         f
     }

@@ -2,13 +2,14 @@
 //! lights, cameras, environment and volumes they use.
 
 use crate::aabb::Aabb;
-use crate::animation::{Clip, sample};
+use crate::animation::{Clip, sample, sample_weights};
 use crate::camera::Camera;
 use crate::environment::Environment;
 use crate::error::{SceneError, SceneErrorKind, Warning};
 use crate::light::Light;
 use crate::material::Material;
 use crate::mesh::Mesh;
+use crate::skin::Skin;
 use crate::texture::Texture;
 use crate::volumes::{CloudLayer, Fog};
 use glam::{Mat4, Vec3};
@@ -29,6 +30,10 @@ pub struct Entity {
     pub light: Option<usize>,
     /// Index into `Scene::cameras`.
     pub camera: Option<usize>,
+    /// Index into `Scene::skins`: the joints that bend its mesh's skinned primitives.
+    pub skin: Option<usize>,
+    /// The weight of each of its mesh's morph targets; animations change them.
+    pub morph_weights: Vec<f32>,
 }
 
 impl Entity {
@@ -42,6 +47,8 @@ impl Entity {
             mesh: None,
             light: None,
             camera: None,
+            skin: None,
+            morph_weights: Vec::new(),
         }
     }
 }
@@ -64,6 +71,7 @@ pub struct Scene {
     pub environment: Option<Environment>,
     pub clouds: Option<CloudLayer>,
     pub fog: Option<Fog>,
+    pub skins: Vec<Skin>,
     /// Node animation clips, imported from glTF; [`Scene::apply_animation`] plays them.
     pub animations: Vec<Clip>,
     /// What the loaders skipped, in the order they met it.
@@ -132,25 +140,35 @@ impl Scene {
     }
 
     /// Poses the scene at `time` seconds: every clip is sampled there (clamped to its first
-    /// and last keyframes), the entities it animates get the sampled local transforms, and
-    /// the world transforms, lights and cameras follow. Clips play together from time 0;
+    /// and last keyframes), the entities it animates get the sampled local transforms and
+    /// morph weights, and the world transforms, lights and cameras follow. Clips play together from time 0;
     /// where two drive the same entity, the later clip in `animations` wins.
     pub fn apply_animation(&mut self, time: f32) -> Result<(), SceneError> {
         for clip in &self.animations {
             for (entity, transform) in sample(clip, time) {
                 self.entities[entity].local = transform.matrix();
             }
+            for (entity, first, values) in sample_weights(clip, time) {
+                let weights = &mut self.entities[entity].morph_weights;
+                for (k, v) in values.to_array().into_iter().enumerate() {
+                    if let Some(w) = weights.get_mut(first + k) {
+                        *w = v;
+                    }
+                }
+            }
         }
         self.update_world_transforms()
     }
 
-    /// The box around every mesh instance, in world space; `None` when nothing is drawn.
+    /// The box around every mesh instance, in world space, with skinned and morphed meshes
+    /// as posed now; `None` when nothing is drawn.
     pub fn world_bounds(&self) -> Option<Aabb> {
-        self.entities
-            .iter()
+        (0..self.entities.len())
             .filter_map(|e| {
-                let mesh = &self.meshes[e.mesh?];
-                Some(mesh.bounds()?.transformed(&e.world))
+                Some(
+                    self.posed_mesh_bounds(e)?
+                        .transformed(&self.entities[e].world),
+                )
             })
             .reduce(Aabb::union)
     }

@@ -100,23 +100,18 @@ fn expectations() -> HashMap<&'static str, Expected> {
             plain(13, 13),
         ),
         (
-            // Skinning is not supported: drawn in the bind pose. The animation turns a
-            // joint node, which is imported.
+            // A skin of two joints; the animation turns the upper one.
             "SimpleSkin/glTF/SimpleSkin.gltf",
             Expected {
                 clips: 1,
-                warnings: &["node 0: skinning is not supported"],
                 ..plain(1, 1)
             },
         ),
         (
+            // Two morph targets, their weights animated.
             "SimpleMorph/glTF/SimpleMorph.gltf",
             Expected {
                 clips: 1,
-                warnings: &[
-                    "mesh 0 primitive 0: morph targets are not supported",
-                    "animation 0 channel 0: morph target weights are not animated",
-                ],
                 ..plain(1, 1)
             },
         ),

@@ -9,7 +9,7 @@
 //! every `when:` comes out the same cull the same passes, so only the first of them is
 //! checked. A graph without conditions costs one compile.
 //!
-//! Which scenes agree is read from each distinct condition's truth table over the 128
+//! Which scenes agree is read from each distinct condition's truth table over the 256
 //! scenes, built once with bitwise operations: evaluating every pass's `when:` for every
 //! scene cost as much as a compile on a graph of 20,000 conditional passes.
 
@@ -24,7 +24,19 @@ use std::collections::HashSet;
 
 /// One bit per scene in a [`truth_table`].
 const SCENES: usize = 1 << SceneFeature::ALL.len();
-const _: () = assert!(SCENES == 128, "a truth table is one u128");
+const WORDS: usize = SCENES.div_ceil(64);
+
+/// Bit `mask` (word `mask / 64`, bit `mask % 64`) is set when a condition holds for
+/// `scene(mask)`.
+type Table = [u64; WORDS];
+
+fn holds_at(t: &Table, mask: usize) -> bool {
+    (t[mask / 64] >> (mask % 64)) & 1 == 1
+}
+
+fn combine(a: Table, b: Table, f: impl Fn(u64, u64) -> u64) -> Table {
+    std::array::from_fn(|i| f(a[i], b[i]))
+}
 
 /// Each distinct problem is reported once, with the first feature set that shows it.
 pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &mut Diagnostics) {
@@ -62,7 +74,7 @@ pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &
 pub(crate) fn scene_classes(desc: &GraphDesc) -> Vec<SceneFeatures> {
     let tables = distinct_truth_tables(desc);
     let conditions =
-        |mask: usize| -> Vec<bool> { tables.iter().map(|t| (t >> mask) & 1 == 1).collect() };
+        |mask: usize| -> Vec<bool> { tables.iter().map(|t| holds_at(t, mask)).collect() };
     let mut checked: HashSet<Vec<bool>> = HashSet::from([conditions(SCENES - 1)]);
     let mut out = vec![scene(SCENES - 1)];
     out.extend(
@@ -85,13 +97,13 @@ fn scene(mask: usize) -> SceneFeatures {
 
 /// Each distinct truth table of the graph's `when:` conditions, in a fixed order: two
 /// scenes cull alike when every table has the same bit for both.
-fn distinct_truth_tables(desc: &GraphDesc) -> Vec<u128> {
-    let mut tables: Vec<u128> = desc
+fn distinct_truth_tables(desc: &GraphDesc) -> Vec<Table> {
+    let mut tables: Vec<Table> = desc
         .passes
         .iter()
         .filter_map(|p| p.when.as_ref())
         .map(|w| truth_table(&w.value))
-        .collect::<FxHashSet<u128>>()
+        .collect::<FxHashSet<Table>>()
         .into_iter()
         .collect();
     tables.sort_unstable();
@@ -99,20 +111,26 @@ fn distinct_truth_tables(desc: &GraphDesc) -> Vec<u128> {
 }
 
 /// Bit `mask` is set when the condition holds for `scene(mask)`.
-fn truth_table(c: &Condition) -> u128 {
+fn truth_table(c: &Condition) -> Table {
     match c {
         Condition::Has(f) => {
             let i = SceneFeature::ALL
                 .iter()
                 .position(|x| x == f)
                 .expect("every feature is in ALL");
-            (0..SCENES)
-                .filter(|m| m & (1 << i) != 0)
-                .fold(0, |t, m| t | 1 << m)
+            let mut t = [0; WORDS];
+            for m in (0..SCENES).filter(|m| m & (1 << i) != 0) {
+                t[m / 64] |= 1 << (m % 64);
+            }
+            t
         }
-        Condition::All(cs) => cs.iter().fold(u128::MAX, |t, c| t & truth_table(c)),
-        Condition::Any(cs) => cs.iter().fold(0, |t, c| t | truth_table(c)),
-        Condition::Not(c) => !truth_table(c),
+        Condition::All(cs) => cs.iter().fold([u64::MAX; WORDS], |t, c| {
+            combine(t, truth_table(c), |a, b| a & b)
+        }),
+        Condition::Any(cs) => cs
+            .iter()
+            .fold([0; WORDS], |t, c| combine(t, truth_table(c), |a, b| a | b)),
+        Condition::Not(c) => truth_table(c).map(|w| !w),
     }
 }
 
@@ -127,6 +145,7 @@ mod tests {
             Condition::Has(f[4]),
             Condition::Not(Box::new(Condition::Has(f[0]))),
             Condition::All(vec![Condition::Has(f[1]), Condition::Has(f[6])]),
+            Condition::Not(Box::new(Condition::Has(f[7]))),
             Condition::Any(vec![
                 Condition::Has(f[2]),
                 Condition::Not(Box::new(Condition::All(vec![
@@ -140,7 +159,7 @@ mod tests {
         for c in &conditions {
             let t = truth_table(c);
             for mask in 0..SCENES {
-                assert_eq!((t >> mask) & 1 == 1, c.holds(scene(mask)), "{c} at {mask}");
+                assert_eq!(holds_at(&t, mask), c.holds(scene(mask)), "{c} at {mask}");
             }
         }
     }

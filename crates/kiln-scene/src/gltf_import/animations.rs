@@ -1,7 +1,7 @@
-//! glTF animations to clips: translation, rotation and scale channels with their samplers.
-//! The file's clips are read once, aimed at its nodes; each placement of the model aims a
-//! copy at the entities its nodes became. Morph-target weight channels are skipped with a
-//! warning.
+//! glTF animations to clips: translation, rotation, scale and morph-weight channels with
+//! their samplers. The file's clips are read once, aimed at its nodes; each placement of the
+//! model aims a copy at the entities its nodes became. A weights channel of N weights
+//! becomes ceil(N / 4) channels of four (`Property::Weights`).
 
 use super::GltfFile;
 use crate::animation::{Channel, Clip, Interpolation, Property, Sampler};
@@ -29,20 +29,46 @@ pub fn read(file: &GltfFile, scene: &mut Scene) -> Result<Vec<Clip>, SceneError>
         };
         // glTF sampler index to clip sampler index.
         let mut samplers: HashMap<usize, usize> = HashMap::new();
+        // glTF sampler index of a weights channel to its first clip sampler.
+        let mut weight_samplers: HashMap<(usize, usize), usize> = HashMap::new();
         for channel in animation.channels() {
             let what = format!("animation {a} channel {}", channel.index());
             let target = channel.target();
+            let node = target.node();
+            if target.property() == gltf::animation::Property::MorphTargetWeights {
+                let Some(count) = morph_target_count(&node) else {
+                    scene.warn(
+                        file.path,
+                        format!(
+                            "{what}: animates the morph weights of node {}, whose mesh has no morph targets; skipped",
+                            node.index()
+                        ),
+                    );
+                    continue;
+                };
+                let gltf_sampler = (channel.sampler().index(), count);
+                let first_sampler = match weight_samplers.get(&gltf_sampler) {
+                    Some(&s) => s,
+                    None => {
+                        let chunks = read_weight_samplers(file, &channel, count, &what)?;
+                        weight_samplers.insert(gltf_sampler, clip.samplers.len());
+                        clip.samplers.extend(chunks);
+                        weight_samplers[&gltf_sampler]
+                    }
+                };
+                for chunk in 0..count.div_ceil(4) {
+                    clip.channels.push(Channel {
+                        entity: node.index(),
+                        property: Property::Weights { first: 4 * chunk },
+                        sampler: first_sampler + chunk,
+                    });
+                }
+                continue;
+            }
             let property = match target.property() {
                 gltf::animation::Property::Translation => Property::Translation,
                 gltf::animation::Property::Rotation => Property::Rotation,
-                gltf::animation::Property::Scale => Property::Scale,
-                gltf::animation::Property::MorphTargetWeights => {
-                    scene.warn(
-                        file.path,
-                        format!("{what}: morph target weights are not animated; skipped"),
-                    );
-                    continue;
-                }
+                _ => Property::Scale,
             };
             let gltf_sampler = channel.sampler().index();
             let sampler = match samplers.get(&gltf_sampler) {
@@ -54,7 +80,6 @@ pub fn read(file: &GltfFile, scene: &mut Scene) -> Result<Vec<Clip>, SceneError>
                     clip.samplers.len() - 1
                 }
             };
-            let node = target.node();
             if !clip.rest.iter().any(|(n, _)| *n == node.index()) {
                 let (t, r, s) = node.transform().decomposed();
                 let rotation = crate::transform::normalized_quat(Quat::from_array(r))
@@ -142,6 +167,7 @@ fn read_sampler(
         Property::Translation | Property::Scale => {
             (output.data_type(), output.dimensions()) == (DataType::F32, Dimensions::Vec3)
         }
+        Property::Weights { .. } => false,
         Property::Rotation => {
             output.dimensions() == Dimensions::Vec4
                 && (output.data_type() == DataType::F32
@@ -171,11 +197,8 @@ fn read_sampler(
             per_key
         )));
     }
+    let times = read_times(file, channel, what)?;
     let reader = channel.reader(|b| file.buffers.get(b.index()).map(|d| &d.0[..]));
-    let times: Vec<f32> = reader
-        .read_inputs()
-        .ok_or_else(|| invalid("its times cannot be read".to_string()))?
-        .collect();
     use gltf::animation::util::ReadOutputs;
     let values: Vec<Vec4> = match reader
         .read_outputs()
@@ -189,7 +212,51 @@ fn read_sampler(
             return Err(invalid("morph weights on a transform channel".to_string()));
         }
     };
-    if times.len() != input.count() || values.len() != output.count() {
+    if values.len() != output.count() {
+        return Err(invalid("its accessors read short".to_string()));
+    }
+    if values.iter().any(|v| !v.is_finite()) {
+        return Err(SceneError::new(
+            file.path,
+            SceneErrorKind::NonFinite(format!("{what}: a keyframe value is not finite")),
+        ));
+    }
+    Ok(Sampler {
+        interpolation,
+        times,
+        values,
+    })
+}
+
+/// The morph target count of the node's mesh, when it has targets.
+fn morph_target_count(node: &gltf::Node) -> Option<usize> {
+    let mesh = node.mesh()?;
+    let count = mesh.primitives().map(|p| p.morph_targets().len()).max()?;
+    (count > 0).then_some(count)
+}
+
+/// A sampler's keyframe times: float scalars, finite and increasing.
+fn read_times(
+    file: &GltfFile,
+    channel: &gltf::animation::Channel,
+    what: &str,
+) -> Result<Vec<f32>, SceneError> {
+    let invalid =
+        |m: String| SceneError::new(file.path, SceneErrorKind::Gltf(format!("{what}: {m}")));
+    let input = channel.sampler().input();
+    if (input.data_type(), input.dimensions()) != (DataType::F32, Dimensions::Scalar) {
+        return Err(invalid(format!(
+            "its times are {:?} {:?}, not float scalars",
+            input.data_type(),
+            input.dimensions()
+        )));
+    }
+    let reader = channel.reader(|b| file.buffers.get(b.index()).map(|d| &d.0[..]));
+    let times: Vec<f32> = reader
+        .read_inputs()
+        .ok_or_else(|| invalid("its times cannot be read".to_string()))?
+        .collect();
+    if times.len() != input.count() {
         return Err(invalid("its accessors read short".to_string()));
     }
     if let Some(bad) = times.iter().find(|t| !t.is_finite()) {
@@ -205,15 +272,88 @@ fn read_sampler(
             times[k + 1]
         )));
     }
-    if values.iter().any(|v| !v.is_finite()) {
+    Ok(times)
+}
+
+/// The samplers of a weights channel over `count` morph targets: ceil(count / 4) of them,
+/// the k-th holding weights 4k to 4k + 3 of every keyframe value (zero past the last).
+fn read_weight_samplers(
+    file: &GltfFile,
+    channel: &gltf::animation::Channel,
+    count: usize,
+    what: &str,
+) -> Result<Vec<Sampler>, SceneError> {
+    let invalid =
+        |m: String| SceneError::new(file.path, SceneErrorKind::Gltf(format!("{what}: {m}")));
+    let sampler = channel.sampler();
+    let interpolation = match sampler.interpolation() {
+        gltf::animation::Interpolation::Step => Interpolation::Step,
+        gltf::animation::Interpolation::Linear => Interpolation::Linear,
+        gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
+    };
+    let output = sampler.output();
+    let format_ok = output.dimensions() == Dimensions::Scalar
+        && (output.data_type() == DataType::F32
+            || (output.normalized()
+                && matches!(
+                    output.data_type(),
+                    DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16
+                )));
+    if !format_ok {
+        return Err(invalid(format!(
+            "its weights are {:?} {:?}, which glTF does not allow",
+            output.data_type(),
+            output.dimensions()
+        )));
+    }
+    let times = read_times(file, channel, what)?;
+    let per_key = match interpolation {
+        Interpolation::CubicSpline => 3,
+        _ => 1,
+    };
+    let want = times.len() * per_key * count;
+    if output.count() != want {
+        return Err(invalid(format!(
+            "{} keyframe times and {count} morph targets need {want} weights, but there are {}",
+            times.len(),
+            output.count()
+        )));
+    }
+    let reader = channel.reader(|b| file.buffers.get(b.index()).map(|d| &d.0[..]));
+    use gltf::animation::util::ReadOutputs;
+    let weights: Vec<f32> = match reader
+        .read_outputs()
+        .ok_or_else(|| invalid("its values cannot be read".to_string()))?
+    {
+        ReadOutputs::MorphTargetWeights(w) => w.into_f32().collect(),
+        _ => return Err(invalid("transform values on a weights channel".to_string())),
+    };
+    if weights.len() != want {
+        return Err(invalid("its accessors read short".to_string()));
+    }
+    if weights.iter().any(|w| !w.is_finite()) {
         return Err(SceneError::new(
             file.path,
-            SceneErrorKind::NonFinite(format!("{what}: a keyframe value is not finite")),
+            SceneErrorKind::NonFinite(format!("{what}: a keyframe weight is not finite")),
         ));
     }
-    Ok(Sampler {
-        interpolation,
-        times,
-        values,
-    })
+    // One value per keyframe entry (with cubic splines: in-tangent, value, out-tangent),
+    // each `count` weights long.
+    let entries: Vec<&[f32]> = weights.chunks_exact(count).collect();
+    Ok((0..count.div_ceil(4))
+        .map(|chunk| Sampler {
+            interpolation,
+            times: times.clone(),
+            values: entries
+                .iter()
+                .map(|e| {
+                    let mut v = [0.0; 4];
+                    for (k, slot) in v.iter_mut().enumerate() {
+                        *slot = e.get(4 * chunk + k).copied().unwrap_or(0.0);
+                    }
+                    Vec4::from(v)
+                })
+                .collect(),
+        })
+        .collect())
 }

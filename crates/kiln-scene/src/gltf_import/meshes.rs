@@ -3,6 +3,7 @@
 use super::GltfFile;
 use crate::error::{SceneError, SceneErrorKind};
 use crate::material::Material;
+use crate::mesh::deform::{MAX_MORPH_TARGETS, MorphTarget};
 use crate::mesh::topology::{Topology, to_triangle_list};
 use crate::mesh::{Mesh, VertexData};
 use crate::scene::Scene;
@@ -48,10 +49,12 @@ pub fn import(
                     continue;
                 }
             };
-            if primitive.morph_targets().len() > 0 {
+            if primitive.get(&Semantic::Joints(1)).is_some() {
                 scene.warn(
                     file.path,
-                    format!("{what}: morph targets are not supported; the base shape is used"),
+                    format!(
+                        "{what}: JOINTS_1 / WEIGHTS_1 are ignored; four joint influences are used"
+                    ),
                 );
             }
             let data = read_vertex_data(file, &primitive, topology, &what)?;
@@ -66,6 +69,28 @@ pub fn import(
                 .into_primitive(material, &what)
                 .map_err(|kind| SceneError::new(file.path, kind))?;
             primitives.push(primitive);
+        }
+        let targets: Vec<usize> = primitives.iter().map(|p| p.morph_targets.len()).collect();
+        if targets.windows(2).any(|w| w[0] != w[1]) {
+            return Err(invalid(
+                file,
+                format!(
+                    "mesh {}: its primitives have different numbers of morph targets ({targets:?})",
+                    mesh.index()
+                ),
+            ));
+        }
+        if let (Some(weights), Some(&n)) = (mesh.weights(), targets.first())
+            && weights.len() != n
+        {
+            return Err(invalid(
+                file,
+                format!(
+                    "mesh {}: {} default weights for {n} morph targets",
+                    mesh.index(),
+                    weights.len()
+                ),
+            ));
         }
         if primitives.is_empty() {
             out.push(None);
@@ -162,6 +187,33 @@ fn read_vertex_data(
         ),
         false => None,
     };
+    let (joints, weights) = match (present(Semantic::Joints(0)), present(Semantic::Weights(0))) {
+        (false, false) => (None, None),
+        (true, true) => (
+            Some(
+                reader
+                    .read_joints(0)
+                    .ok_or_else(|| missing("JOINTS_0"))?
+                    .into_u16()
+                    .collect(),
+            ),
+            Some(
+                reader
+                    .read_weights(0)
+                    .ok_or_else(|| missing("WEIGHTS_0"))?
+                    .into_f32()
+                    .map(Vec4::from)
+                    .collect(),
+            ),
+        ),
+        _ => {
+            return Err(invalid(
+                file,
+                format!("{what}: JOINTS_0 and WEIGHTS_0 must come together"),
+            ));
+        }
+    };
+    let morph_targets = read_morph_targets(file, primitive, &reader, what)?;
     Ok(VertexData {
         positions,
         normals,
@@ -169,8 +221,78 @@ fn read_vertex_data(
         uv0,
         uv1,
         colors,
+        joints,
+        weights,
+        morph_targets,
         indices: to_triangle_list(topology, &raw_indices),
     })
+}
+
+/// The primitive's morph targets: float offsets (KHR_mesh_quantization's integer ones are
+/// refused), counted against the vertices later, with the other attributes.
+fn read_morph_targets<'a, 's, F>(
+    file: &GltfFile,
+    primitive: &gltf::Primitive,
+    reader: &gltf::mesh::Reader<'a, 's, F>,
+    what: &str,
+) -> Result<Vec<MorphTarget>, SceneError>
+where
+    F: Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>,
+{
+    let count = primitive.morph_targets().len();
+    if count > MAX_MORPH_TARGETS {
+        return Err(invalid(
+            file,
+            format!("{what}: {count} morph targets; at most {MAX_MORPH_TARGETS} are supported"),
+        ));
+    }
+    for (t, target) in primitive.morph_targets().enumerate() {
+        for (name, accessor) in [
+            ("POSITION", target.positions()),
+            ("NORMAL", target.normals()),
+            ("TANGENT", target.tangents()),
+        ] {
+            if let Some(a) = accessor
+                && (a.data_type(), a.dimensions()) != (DataType::F32, Dimensions::Vec3)
+            {
+                return Err(invalid(
+                    file,
+                    format!(
+                        "{what}: morph target {t}'s {name} offsets are {:?} {:?}, not float VEC3",
+                        a.data_type(),
+                        a.dimensions()
+                    ),
+                ));
+            }
+        }
+    }
+    let read = |v: Option<gltf::accessor::Iter<'s, [f32; 3]>>| -> Option<Vec<Vec3>> {
+        v.map(|i| i.map(Vec3::from).collect())
+    };
+    let mut out = Vec::with_capacity(count);
+    for (t, ((p, n, g), target)) in reader
+        .read_morph_targets()
+        .zip(primitive.morph_targets())
+        .enumerate()
+    {
+        let (p, n, g) = (read(p), read(n), read(g));
+        for (name, accessor, data) in [
+            ("POSITION", target.positions(), p.is_some()),
+            ("NORMAL", target.normals(), n.is_some()),
+            ("TANGENT", target.tangents(), g.is_some()),
+        ] {
+            if accessor.is_some() && !data {
+                return Err(SceneError::new(
+                    file.path,
+                    SceneErrorKind::OutOfRange(format!(
+                        "{what}: morph target {t}'s {name} data lies outside its buffer"
+                    )),
+                ));
+            }
+        }
+        out.push(MorphTarget::new(p, n, g));
+    }
+    Ok(out)
 }
 
 /// The accessor formats glTF 2.0 allows for each attribute (without KHR_mesh_quantization).

@@ -1,9 +1,9 @@
 //! glTF 2.0 import (`.gltf` with external or embedded buffers, and `.glb`): meshes,
 //! materials and their textures (with KHR_texture_transform,
-//! KHR_materials_emissive_strength and KHR_materials_unlit), the node hierarchy, node
-//! animations, cameras and KHR_lights_punctual lights. Skins, morph targets (and their
-//! animated weights) and the other extensions are skipped with a warning; a file that
-//! requires an unsupported extension is refused.
+//! KHR_materials_emissive_strength and KHR_materials_unlit), the node hierarchy, skins
+//! (four joint influences per vertex), morph targets with their default and animated
+//! weights, node animations, cameras and KHR_lights_punctual lights. The other extensions
+//! are skipped with a warning; a file that requires an unsupported extension is refused.
 
 mod animations;
 
@@ -14,6 +14,7 @@ mod images;
 mod materials;
 mod meshes;
 mod nodes;
+mod skins;
 mod texture_transform;
 
 use crate::animation::Clip;
@@ -69,6 +70,8 @@ struct ImportedModel {
     meshes: Vec<Option<usize>>,
     /// The file's animations, aimed at its node indices.
     clips: Vec<Clip>,
+    /// The file's skins, aimed at its node indices.
+    skins: Vec<crate::skin::Skin>,
 }
 
 /// Loads a `.gltf` or `.glb` file as a scene of its own.
@@ -121,6 +124,7 @@ pub fn import_into(
         let node_entities =
             catch_panic(|| nodes::import(&model.document, path, &model.meshes, parent, scene))
                 .map_err(panicked)??;
+        skins::place(&model.skins, &model.document, &node_entities, path, scene)?;
         animations::place(&model.clips, &node_entities, path, scene);
         return Ok(());
     }
@@ -160,12 +164,15 @@ fn import_bytes(
     let materials = materials::import(&file, scene)?;
     let meshes = meshes::import(&file, &materials, scene)?;
     let node_entities = nodes::import(&file.document, path, &meshes, parent, scene)?;
+    let skins = skins::read(&file)?;
+    skins::place(&skins, &file.document, &node_entities, path, scene)?;
     let clips = animations::read(&file, scene)?;
     animations::place(&clips, &node_entities, path, scene);
     Ok(ImportedModel {
         document: file.document,
         meshes,
         clips,
+        skins,
     })
 }
 

@@ -77,13 +77,11 @@ fn add_node(
         .map_or_else(|| format!("node {}", node.index()), str::to_string);
     let mut entity = Entity::new(name.clone(), local);
     entity.mesh = node.mesh().and_then(|m| meshes[m.index()]);
-    let index = scene.add_entity(entity, parent);
-    if node.skin().is_some() {
-        scene.warn(
-            path,
-            format!("{label}: skinning is not supported; the mesh is drawn in its bind pose"),
-        );
+    if let Some(mesh) = entity.mesh {
+        entity.morph_weights = morph_weights(node, &scene.meshes[mesh], &label)
+            .map_err(|kind| SceneError::new(path, kind))?;
     }
+    let index = scene.add_entity(entity, parent);
     if let Some(camera) = node.camera() {
         let projection = projection(&camera, document).map_err(|m| {
             SceneError::new(
@@ -105,6 +103,33 @@ fn add_node(
         scene.entities[index].light = Some(scene.lights.len() - 1);
     }
     Ok(index)
+}
+
+/// The node's morph weights: its own `weights`, else its mesh's, else zeros; one per
+/// morph target (none when the mesh has no targets).
+fn morph_weights(
+    node: &gltf::Node,
+    mesh: &crate::mesh::Mesh,
+    label: &str,
+) -> Result<Vec<f32>, SceneErrorKind> {
+    let targets = mesh.primitives.first().map_or(0, |p| p.morph_targets.len());
+    if targets == 0 {
+        return Ok(Vec::new());
+    }
+    let given = node
+        .weights()
+        .or_else(|| node.mesh().and_then(|m| m.weights()));
+    match given {
+        None => Ok(vec![0.0; targets]),
+        Some(w) if w.len() != targets => Err(SceneErrorKind::Gltf(format!(
+            "{label}: {} morph weights for a mesh with {targets} morph targets",
+            w.len()
+        ))),
+        Some(w) if w.iter().any(|x| !x.is_finite()) => Err(SceneErrorKind::NonFinite(format!(
+            "{label}: a morph weight is not finite"
+        ))),
+        Some(w) => Ok(w.to_vec()),
+    }
 }
 
 /// The node's matrix. Decomposed transforms compose as T * R * S; every number must be

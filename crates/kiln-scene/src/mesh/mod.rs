@@ -1,11 +1,13 @@
 //! Meshes: indexed triangle lists with every attribute a renderer needs filled in.
 
+pub mod deform;
 pub mod normals;
 pub mod tangents;
 pub mod topology;
 
 use crate::aabb::Aabb;
 use crate::error::SceneErrorKind;
+use deform::{MorphTarget, SkinWeights};
 use glam::{Vec2, Vec3, Vec4};
 
 /// A mesh is one or more primitives, each with its own material. Entities refer to meshes by
@@ -48,8 +50,17 @@ pub struct Primitive {
     pub indices: Vec<u32>,
     /// Index into `Scene::materials`.
     pub material: usize,
+    /// The bind-pose box.
     pub bounds: Aabb,
     pub tangent_source: TangentSource,
+    /// The file gave no normals, so each triangle has its own three vertices (in order) and
+    /// their face normal; a posed copy gets the face normals of its posed triangles.
+    pub flat_normals: bool,
+    /// Joint influences, when the primitive can be skinned; only an entity with a skin
+    /// applies them.
+    pub skin: Option<SkinWeights>,
+    /// At most [`deform::MAX_MORPH_TARGETS`]; the entity's `morph_weights` weigh them.
+    pub morph_targets: Vec<MorphTarget>,
 }
 
 impl Primitive {
@@ -71,6 +82,10 @@ pub struct VertexData {
     pub uv0: Option<Vec<Vec2>>,
     pub uv1: Option<Vec<Vec2>>,
     pub colors: Option<Vec<Vec4>>,
+    /// Joint indices and weights (`JOINTS_0`, `WEIGHTS_0`), both or neither.
+    pub joints: Option<Vec<[u16; 4]>>,
+    pub weights: Option<Vec<Vec4>>,
+    pub morph_targets: Vec<MorphTarget>,
     /// A triangle list (strips and fans already converted).
     pub indices: Vec<u32>,
 }
@@ -85,7 +100,8 @@ impl VertexData {
         what: &str,
     ) -> Result<Primitive, SceneErrorKind> {
         self.check(what)?;
-        if self.normals.is_none() {
+        let flat_normals = self.normals.is_none();
+        if flat_normals {
             self.unweld_for_flat_normals();
         }
         let normals: Vec<Vec3> = self
@@ -107,6 +123,17 @@ impl VertexData {
                 TangentSource::Generated,
             ),
         };
+        let skin = match (self.joints.take(), self.weights.take()) {
+            (Some(j), Some(w)) => {
+                Some(SkinWeights::new(j, w, what).map_err(SceneErrorKind::Invalid)?)
+            }
+            (None, None) => None,
+            _ => {
+                return Err(SceneErrorKind::Invalid(format!(
+                    "{what}: JOINTS_0 and WEIGHTS_0 must come together"
+                )));
+            }
+        };
         let bounds = Aabb::from_points(self.positions.iter().copied()).unwrap_or(Aabb {
             min: Vec3::ZERO,
             max: Vec3::ZERO,
@@ -122,6 +149,9 @@ impl VertexData {
             material,
             bounds,
             tangent_source,
+            flat_normals,
+            skin,
+            morph_targets: self.morph_targets,
         })
     }
 
@@ -133,6 +163,8 @@ impl VertexData {
             ("UV set 0", self.uv0.as_ref().map(Vec::len)),
             ("UV set 1", self.uv1.as_ref().map(Vec::len)),
             ("vertex colors", self.colors.as_ref().map(Vec::len)),
+            ("JOINTS_0", self.joints.as_ref().map(Vec::len)),
+            ("WEIGHTS_0", self.weights.as_ref().map(Vec::len)),
         ];
         for (name, len) in lengths {
             if let Some(len) = len
@@ -141,6 +173,33 @@ impl VertexData {
                 return Err(SceneErrorKind::Invalid(format!(
                     "{what}: {name} have {len} entries but there are {n} positions"
                 )));
+            }
+        }
+        if self.morph_targets.len() > deform::MAX_MORPH_TARGETS {
+            return Err(SceneErrorKind::Invalid(format!(
+                "{what}: {} morph targets; at most {} are supported",
+                self.morph_targets.len(),
+                deform::MAX_MORPH_TARGETS
+            )));
+        }
+        for (t, target) in self.morph_targets.iter().enumerate() {
+            for (name, offsets) in [
+                ("POSITION", &target.positions),
+                ("NORMAL", &target.normals),
+                ("TANGENT", &target.tangents),
+            ] {
+                let Some(offsets) = offsets else { continue };
+                if offsets.len() != n {
+                    return Err(SceneErrorKind::Invalid(format!(
+                        "{what}: morph target {t} has {} {name} offsets but there are {n} positions",
+                        offsets.len()
+                    )));
+                }
+                if let Some(i) = offsets.iter().position(|o| !o.is_finite()) {
+                    return Err(SceneErrorKind::NonFinite(format!(
+                        "{what}: morph target {t}'s {name} offset {i} is not finite"
+                    )));
+                }
             }
         }
         if let Some((i, &v)) = self
@@ -175,6 +234,24 @@ impl VertexData {
         }
         if let Some(v) = &mut self.colors {
             *v = normals::unweld(v, &idx);
+        }
+        if let Some(v) = &mut self.joints {
+            *v = normals::unweld(v, &idx);
+        }
+        if let Some(v) = &mut self.weights {
+            *v = normals::unweld(v, &idx);
+        }
+        for target in &mut self.morph_targets {
+            for v in [
+                &mut target.positions,
+                &mut target.normals,
+                &mut target.tangents,
+            ]
+            .into_iter()
+            .flatten()
+            {
+                *v = normals::unweld(v, &idx);
+            }
         }
         self.indices = (0..self.positions.len() as u32).collect();
     }
