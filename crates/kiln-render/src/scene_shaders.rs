@@ -77,6 +77,10 @@ const FILES: &[(&str, &str)] = &[
         "scene/deferred_lighting.wgsl",
         include_str!("../../../shaders/scene/deferred_lighting.wgsl"),
     ),
+    (
+        "scene/skinning.wgsl",
+        include_str!("../../../shaders/scene/skinning.wgsl"),
+    ),
 ];
 
 /// A wgpu module for one of the scene shaders. They are tested to compose and validate, so

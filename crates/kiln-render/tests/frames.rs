@@ -294,3 +294,115 @@ fn prepass_depth_is_bit_identical_to_forward_depth() {
         assert_eq!(shaded(&ha), shaded(&hb), "{scene}");
     }
 }
+
+/// A glTF model on a floor, lit by a shadowed sun, seen by a camera at `eye` looking at
+/// `target`.
+fn model_on_floor(model: &str, eye: [f32; 3], target: [f32; 3]) -> kiln_scene::Scene {
+    let model = root().join("../shared/assets/gltf").join(model);
+    let text = format!(
+        r#"Scene(
+    materials: {{ "floor": Material(base_color: (0.6, 0.6, 0.6, 1.0), roughness: 0.8) }},
+    entities: [
+        Entity(name: "floor", mesh: Plane(size: (12.0, 12.0)), material: "floor"),
+        Entity(name: "model", model: {:?}),
+        Entity(
+            name: "sun",
+            translation: (3.0, 6.0, 4.0),
+            look_at: (0.0, 0.0, 0.0),
+            light: Directional(illuminance: 100000.0, shadows: Shadows(cascades: 2, max_distance: 20.0)),
+        ),
+        Entity(name: "camera", translation: {}, look_at: {}, camera: Perspective(fov_y_degrees: 45.0, near: 0.1)),
+    ],
+)"#,
+        model.display().to_string(),
+        tuple(eye),
+        tuple(target),
+    );
+    let dir = std::env::temp_dir().join(format!(
+        "kiln-frames-{}-{}",
+        std::process::id(),
+        model.file_stem().unwrap().to_string_lossy()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("model.scene.ron");
+    std::fs::write(&path, text).unwrap();
+    kiln_scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// `(x, y, z)`, as scene files write a vector.
+fn tuple(v: [f32; 3]) -> String {
+    format!("({:?}, {:?}, {:?})", v[0], v[1], v[2])
+}
+
+/// Skinned, morphed and node-animated models through `forward_plus` (prepass, shadow
+/// cascades, forward), each at two times: the first posed before upload, as `kiln render
+/// --time` does, the second through `pose` on the uploaded scene, as the editor's timeline
+/// does. The posed mesh must reach every pass: its shadow on the floor bends with it.
+#[test]
+fn animated_models_match_their_goldens_at_two_times() {
+    let gpu = gpu();
+    let desc = shipped("forward_plus.graph.ron");
+    for (name, model, eye, target, times) in [
+        (
+            "simple_skin",
+            "SimpleSkin/glTF/SimpleSkin.gltf",
+            [0.5, 1.4, 4.5],
+            [0.0, 1.0, 0.0],
+            [0.0, 1.0],
+        ),
+        (
+            "simple_morph",
+            "SimpleMorph/glTF/SimpleMorph.gltf",
+            [0.3, 1.4, 4.5],
+            [0.5, 1.2, 0.0],
+            [0.5, 2.0],
+        ),
+        (
+            "box_animated",
+            "BoxAnimated/glTF-Binary/BoxAnimated.glb",
+            [2.0, 3.0, 7.0],
+            [0.0, 1.2, 0.0],
+            [0.0, 2.0],
+        ),
+    ] {
+        let mut scene = model_on_floor(model, eye, target);
+        assert!(scene.warnings.is_empty(), "{name}: {:?}", scene.warnings);
+        scene.apply_animation(times[0]).unwrap();
+        let options = CompileOptions {
+            width: WIDTH,
+            height: HEIGHT,
+            features: scene.features(),
+            read_back: vec!["ldr".to_string()],
+            ..CompileOptions::default()
+        };
+        let mut sources = Sources::new();
+        let mut diags = Diagnostics::default();
+        let plan =
+            compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{:#?}", diags.items));
+        let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
+        let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
+        let mut gpu_scene = GpuScene::new(&gpu, &scene);
+        let mut exec = {
+            let inputs = ExecutorInputs {
+                scene: Some(&gpu_scene),
+                shaders,
+            };
+            Executor::new(&gpu, plan, &kinds::builtin(), &inputs, None)
+                .unwrap_or_else(|e| panic!("{e}"))
+        };
+        for (k, &time) in times.iter().enumerate() {
+            if k > 0 {
+                kiln_render::scene_gpu::pose::pose(&gpu, &mut scene, &mut gpu_scene, time).unwrap();
+            }
+            let view = FrameView::of_scene(&gpu_scene, WIDTH, HEIGHT);
+            exec.render(&gpu, Some(&gpu_scene), &view)
+                .unwrap_or_else(|e| panic!("{e}"));
+            golden(&gpu, &exec, &format!("{name}_{}s", time_label(time)));
+        }
+    }
+}
+
+/// `1.5` as `1_5`, for file names.
+fn time_label(time: f32) -> String {
+    format!("{time}").replace('.', "_")
+}

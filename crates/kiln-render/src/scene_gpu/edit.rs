@@ -101,6 +101,10 @@ impl GpuScene {
             SceneEdit::Transform(entity) => {
                 check(entity, scene.entities.len(), "entity")?;
                 self.move_subtree(queue, scene, entity);
+                // Joints may have moved, or the morph weights changed with the transform.
+                if let Some(s) = &self.skinning {
+                    s.pose(gpu, scene, &mut self.draws);
+                }
                 self.follow_lights(device, queue, scene);
                 self.camera = scene_camera(scene);
                 self.follow_bounds(scene);
@@ -127,7 +131,7 @@ impl GpuScene {
                 self.fog = scene.fog;
                 self.clouds = scene.clouds;
             }
-            SceneEdit::Entities => self.follow_entities(device, queue, scene)?,
+            SceneEdit::Entities => self.follow_entities(gpu, scene)?,
         }
         let features = scene.features();
         let replan = features != self.features;
@@ -242,12 +246,8 @@ impl GpuScene {
 
     /// Follow added or removed entities: upload only the meshes, textures and materials
     /// appended since, then lay out the instance rows and draws again.
-    fn follow_entities(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        scene: &Scene,
-    ) -> Result<(), EditError> {
+    fn follow_entities(&mut self, gpu: &crate::Gpu, scene: &Scene) -> Result<(), EditError> {
+        let (device, queue) = (&gpu.device, &gpu.queue);
         if scene.meshes.len() < self.meshes.len() {
             return Err(EditError::Removed("meshes"));
         }
@@ -277,6 +277,16 @@ impl GpuScene {
         }
         self.instance_bytes = bytes;
         self.draws = draws;
+        self.skinning = match scene.features().has(kiln_graph::SceneFeature::Skinning) {
+            true => super::skinning::Skinning::new(
+                gpu,
+                scene,
+                &self.meshes,
+                &mut self.draws,
+                &draws_of_entity,
+            ),
+            false => None,
+        };
         self.row_of_entity = row_of_entity;
         self.draws_of_entity = draws_of_entity;
         self.follow_lights(device, queue, scene);

@@ -23,6 +23,9 @@ pub struct PrimitiveBuffers {
     pub index_count: u32,
     pub material: usize,
     pub bounds: Aabb,
+    pub vertex_count: u32,
+    /// What the posing pre-pass reads, for a skinned or morphed primitive.
+    pub deform: Option<super::skinning::DeformInputs>,
 }
 
 /// Upload a mesh's primitives; a primitive without triangles has nothing to draw (`None`).
@@ -45,10 +48,16 @@ pub fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> Vec<Option<PrimitiveBu
                     .f32s(&uv_b.to_array())
                     .vec4(color);
             }
+            let deform = super::skinning::deform_inputs(device, p);
+            // The pre-pass of a deformed primitive reads its bind pose as storage.
+            let usage = match deform {
+                Some(_) => wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE,
+                None => wgpu::BufferUsages::VERTEX,
+            };
             let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(&mesh.name),
                 contents: &v.0,
-                usage: wgpu::BufferUsages::VERTEX,
+                usage,
             });
             let mut ib = Bytes::default();
             ib.u32s(&p.indices);
@@ -63,6 +72,8 @@ pub fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> Vec<Option<PrimitiveBu
                 index_count: p.indices.len() as u32,
                 material: p.material,
                 bounds: p.bounds,
+                vertex_count: p.positions.len() as u32,
+                deform,
             })
         })
         .collect()

@@ -15,6 +15,7 @@ pub mod instances;
 pub mod lights;
 pub mod materials;
 pub mod pose;
+pub mod skinning;
 pub mod textures;
 
 use bytes::Bytes;
@@ -105,6 +106,8 @@ pub struct GpuScene {
     features: kiln_graph::SceneFeatures,
     /// The scene had no materials: `materials` holds one stand-in.
     default_material: bool,
+    /// The posing pre-pass, for a scene with the `Skinning` feature.
+    skinning: Option<skinning::Skinning>,
 }
 
 /// A camera as the scene gives it: where it is, and its projection.
@@ -309,10 +312,16 @@ impl GpuScene {
             .collect();
         let Instances {
             bytes: instance_bytes,
-            draws,
+            mut draws,
             row_of_entity,
             draws_of_entity,
         } = instances::lay_out(scene, &meshes, materials.len());
+        let features = scene.features();
+        let skinning = if features.has(kiln_graph::SceneFeature::Skinning) {
+            skinning::Skinning::new(gpu, scene, &meshes, &mut draws, &draws_of_entity)
+        } else {
+            None
+        };
         let instances = storage_buffer(device, "instances", &instance_bytes);
 
         let light_table = lights::light_table(&scene.lights);
@@ -372,14 +381,24 @@ impl GpuScene {
             row_of_entity,
             draws_of_entity,
             light_table,
-            features: scene.features(),
+            features,
             default_material: scene.materials.is_empty(),
+            skinning,
         }
     }
 
     /// The light list, as the view group of generic passes binds it.
     pub fn lights_buffer(&self) -> &wgpu::Buffer {
         &self.lights
+    }
+
+    /// The posed vertex buffers of `entity`'s skinned or morphed primitives: (primitive
+    /// index in its mesh, buffer of 72-byte vertices in the mesh's space). Empty when the
+    /// entity is not deformed.
+    pub fn posed_vertices(&self, entity: usize) -> Vec<(usize, &wgpu::Buffer)> {
+        self.skinning
+            .as_ref()
+            .map_or_else(Vec::new, |s| s.posed_buffers(entity))
     }
 
     /// The scene features it was uploaded or last edited with.

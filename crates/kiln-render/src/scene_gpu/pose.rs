@@ -1,5 +1,6 @@
 //! Posing an uploaded scene at a moment of its animations: the scene's clips are sampled,
-//! and only the transforms of the entities they move are written to the GPU copy, in place.
+//! and only the transforms of the entities they move are written to the GPU copy, in place;
+//! skinned and morphed meshes are posed again on the GPU (`skinning`) as those edits land.
 //! `kiln render --time` and the editor's play and scrub both go through here.
 
 use super::GpuScene;

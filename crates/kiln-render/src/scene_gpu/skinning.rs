@@ -1,0 +1,280 @@
+//! The posing pre-pass on the GPU (`shaders/scene/skinning.wgsl`): each skinned or morphed
+//! primitive of each entity gets its own posed vertex buffer, which its draw binds instead of
+//! the shared bind-pose one, so every scene pass (prepass, shadows, forward, G-buffer) draws
+//! the same posed vertices without a variant of its own. A compute dispatch per primitive
+//! rewrites them whenever the scene is posed or a transform changes; the draws' boxes follow
+//! (`Scene::posed_primitive_bounds`). It exists only for scenes with the `Skinning` feature.
+
+use super::bytes::Bytes;
+use super::instances::{Draw, PrimitiveBuffers, VERTEX_STRIDE};
+use glam::Vec3;
+use kiln_scene::mesh::Primitive;
+use kiln_scene::scene::Scene;
+use std::ops::Range;
+use wgpu::util::DeviceExt;
+
+/// What a deformed primitive's pre-pass reads, uploaded once per mesh primitive.
+pub struct DeformInputs {
+    /// Per vertex: four joint indices (u32) and four weights.
+    influences: wgpu::Buffer,
+    /// Per target, per vertex: position, normal and tangent offsets as vec4s.
+    offsets: wgpu::Buffer,
+    targets: u32,
+    flat_normals: bool,
+    has_influences: bool,
+}
+
+/// A storage buffer of `bytes`, at least `min` long (a binding may not be empty).
+fn storage(device: &wgpu::Device, label: &str, mut bytes: Vec<u8>, min: usize) -> wgpu::Buffer {
+    bytes.resize(bytes.len().max(min), 0);
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: &bytes,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+    })
+}
+
+/// The inputs of a primitive that is skinned or morphed; `None` for one that is not.
+pub fn deform_inputs(device: &wgpu::Device, p: &Primitive) -> Option<DeformInputs> {
+    if p.skin.is_none() && p.morph_targets.is_empty() {
+        return None;
+    }
+    let mut influences = Bytes::default();
+    if let Some(skin) = &p.skin {
+        for (j, w) in skin.joints.iter().zip(&skin.weights) {
+            influences.u32s(&j.map(u32::from)).vec4(*w);
+        }
+    }
+    let mut offsets = Bytes::default();
+    for t in &p.morph_targets {
+        let at = |v: &Option<Vec<Vec3>>, i: usize| v.as_ref().map_or(Vec3::ZERO, |v| v[i]);
+        for i in 0..p.vertex_count() {
+            for o in [at(&t.positions, i), at(&t.normals, i), at(&t.tangents, i)] {
+                offsets.vec4(o.extend(0.0));
+            }
+        }
+    }
+    Some(DeformInputs {
+        influences: storage(device, "skin influences", influences.0, 32),
+        offsets: storage(device, "morph offsets", offsets.0, 48),
+        targets: p.morph_targets.len() as u32,
+        flat_normals: p.flat_normals,
+        has_influences: p.skin.is_some(),
+    })
+}
+
+/// One primitive of one entity, posed into its own buffer.
+struct PrimitiveJob {
+    group: wgpu::BindGroup,
+    /// Its draw in `GpuScene::draws`, and the primitive in the entity's mesh.
+    draw: usize,
+    primitive: usize,
+    invocations: u32,
+    posed: wgpu::Buffer,
+}
+
+/// An entity whose mesh is posed: its joint matrices and morph weights, shared by its
+/// primitives.
+struct EntityJob {
+    entity: usize,
+    joints: wgpu::Buffer,
+    weights: wgpu::Buffer,
+    primitives: Vec<PrimitiveJob>,
+}
+
+pub struct Skinning {
+    pipeline: wgpu::ComputePipeline,
+    jobs: Vec<EntityJob>,
+}
+
+impl Skinning {
+    /// The pre-pass for every deformed entity of `scene`, its draws pointed at the posed
+    /// buffers, and a first pose. `None` when nothing is deformed.
+    pub fn new(
+        gpu: &crate::Gpu,
+        scene: &Scene,
+        meshes: &[Vec<Option<PrimitiveBuffers>>],
+        draws: &mut [Draw],
+        draws_of_entity: &[Range<usize>],
+    ) -> Option<Skinning> {
+        let device = &gpu.device;
+        let deformed: Vec<usize> = (0..scene.entities.len())
+            .filter(|&e| scene.is_deformed(e))
+            .collect();
+        if deformed.is_empty() {
+            return None;
+        }
+        let module = gpu
+            .modules
+            .scene(device, "scene/skinning.wgsl")
+            .expect("the built-in skinning shader is tested to compose");
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("skinning"),
+            layout: None,
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        let layout = pipeline.get_bind_group_layout(0);
+        let mut jobs = Vec::new();
+        for entity in deformed {
+            let e = &scene.entities[entity];
+            let Some(uploaded) = e.mesh.and_then(|m| meshes.get(m)) else {
+                continue;
+            };
+            let joint_count = e
+                .skin
+                .and_then(|s| scene.skins.get(s))
+                .map_or(0, |s| s.joints.len());
+            let joints = storage(
+                device,
+                "joint matrices",
+                Vec::new(),
+                64 * joint_count.max(1),
+            );
+            let weights = storage(
+                device,
+                "morph weights",
+                Vec::new(),
+                4 * e.morph_weights.len().max(1),
+            );
+            let mut primitives = Vec::new();
+            // The entity's draws follow its mesh's primitives that have triangles, in order.
+            let mut draw = draws_of_entity[entity].start;
+            for (index, p) in uploaded.iter().enumerate() {
+                let Some(p) = p else { continue };
+                let this_draw = draw;
+                draw += 1;
+                let Some(inputs) = &p.deform else { continue };
+                let vertex_count = p.vertex_count;
+                let posed = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("posed vertices"),
+                    size: vertex_count as u64 * VERTEX_STRIDE,
+                    usage: wgpu::BufferUsages::STORAGE
+                        | wgpu::BufferUsages::VERTEX
+                        | wgpu::BufferUsages::COPY_SRC,
+                    mapped_at_creation: false,
+                });
+                let skinned = inputs.has_influences && e.skin.is_some();
+                let mut params = Bytes::default();
+                params
+                    .u32s(&[
+                        vertex_count,
+                        inputs.targets,
+                        skinned as u32,
+                        inputs.flat_normals as u32,
+                        joint_count.max(1) as u32,
+                    ])
+                    .align(16);
+                let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("skinning params"),
+                    contents: &params.0,
+                    usage: wgpu::BufferUsages::UNIFORM,
+                });
+                let buffers = [
+                    &params,
+                    &p.vertices,
+                    &inputs.influences,
+                    &inputs.offsets,
+                    &weights,
+                    &joints,
+                    &posed,
+                ];
+                let entries: Vec<wgpu::BindGroupEntry> = buffers
+                    .iter()
+                    .enumerate()
+                    .map(|(i, b)| wgpu::BindGroupEntry {
+                        binding: i as u32,
+                        resource: b.as_entire_binding(),
+                    })
+                    .collect();
+                let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("skinning"),
+                    layout: &layout,
+                    entries: &entries,
+                });
+                draws[this_draw].vertices = posed.clone();
+                primitives.push(PrimitiveJob {
+                    group,
+                    draw: this_draw,
+                    primitive: index,
+                    invocations: if inputs.flat_normals {
+                        vertex_count / 3
+                    } else {
+                        vertex_count
+                    },
+                    posed,
+                });
+            }
+            jobs.push(EntityJob {
+                entity,
+                joints,
+                weights,
+                primitives,
+            });
+        }
+        let skinning = Skinning { pipeline, jobs };
+        skinning.pose(gpu, scene, draws);
+        Some(skinning)
+    }
+
+    /// Poses every deformed entity as `scene` stands (its world transforms and morph
+    /// weights up to date): writes the joint matrices and weights, dispatches the pre-pass
+    /// and moves the draws' boxes. The work is submitted; later submissions see its result.
+    pub fn pose(&self, gpu: &crate::Gpu, scene: &Scene, draws: &mut [Draw]) {
+        let (device, queue) = (&gpu.device, &gpu.queue);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("skinning"),
+        });
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("skinning"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            for job in &self.jobs {
+                let e = &scene.entities[job.entity];
+                let matrices = scene.joint_matrices(job.entity);
+                if !matrices.is_empty() {
+                    let mut b = Bytes::default();
+                    for m in &matrices {
+                        b.mat4(*m);
+                    }
+                    queue.write_buffer(&job.joints, 0, &b.0);
+                }
+                if !e.morph_weights.is_empty() {
+                    let mut b = Bytes::default();
+                    b.f32s(&e.morph_weights);
+                    queue.write_buffer(&job.weights, 0, &b.0);
+                }
+                let mesh = &scene.meshes[e.mesh.expect("a posed entity draws a mesh")];
+                for p in &job.primitives {
+                    pass.set_bind_group(0, &p.group, &[]);
+                    pass.dispatch_workgroups(p.invocations.div_ceil(64), 1, 1);
+                    let local = scene.posed_primitive_bounds(
+                        job.entity,
+                        &mesh.primitives[p.primitive],
+                        &matrices,
+                    );
+                    let d = &mut draws[p.draw];
+                    d.local_bounds = local;
+                    let world = local.transformed(&e.world);
+                    d.bounds_min = world.min;
+                    d.bounds_max = world.max;
+                }
+            }
+        }
+        queue.submit([encoder.finish()]);
+    }
+
+    /// The posed vertex buffers of `entity`, one per deformed primitive with triangles, in
+    /// mesh order (72 bytes a vertex, `VertexIn` of scene/frame.wgsl), for readback.
+    pub fn posed_buffers(&self, entity: usize) -> Vec<(usize, &wgpu::Buffer)> {
+        self.jobs
+            .iter()
+            .filter(|j| j.entity == entity)
+            .flat_map(|j| j.primitives.iter().map(|p| (p.primitive, &p.posed)))
+            .collect()
+    }
+}
