@@ -1,6 +1,6 @@
 //! `validate_for_all_scenes` runs the stages before culling once and skips scenes that
 //! cull the same passes. It must report exactly what compiling the graph for every one of
-//! the 128 scenes reports.
+//! the 256 scenes reports.
 
 use kiln_graph::synthetic::{Defect, Mix, Rng, SynthOptions, synth_graph};
 use kiln_graph::{
@@ -17,7 +17,7 @@ fn compile_every_scene(desc: &kiln_graph::desc::GraphDesc, diags: &mut Diagnosti
         return;
     }
     let mut seen = Vec::new();
-    for mask in 0u32..128 {
+    for mask in 0u32..(1 << SceneFeature::ALL.len()) {
         let features: SceneFeatures = SceneFeature::ALL
             .into_iter()
             .enumerate()

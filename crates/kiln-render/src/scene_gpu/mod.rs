@@ -224,9 +224,12 @@ fn scene_camera(scene: &Scene) -> SceneCamera {
             let radius = b.size().length().max(1e-3);
             let eye = b.center() + Vec3::new(0.0, 0.35, 1.0).normalize() * radius * 1.2;
             let view = glam::camera::rh::view::look_at_mat4(eye, b.center(), Vec3::Y);
+            // The near plane stays well inside the eye's distance, so a model a few
+            // millimetres across (MetalRoughSpheresNoTextures) is not clipped away.
+            let near = (radius * 0.1).min(0.05);
             SceneCamera {
                 world_from_view: view.inverse(),
-                projection: kiln_scene::camera::Projection::perspective(50f32.to_radians(), 0.05),
+                projection: kiln_scene::camera::Projection::perspective(50f32.to_radians(), near),
             }
         }
     }
