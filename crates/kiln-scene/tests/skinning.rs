@@ -109,6 +109,9 @@ fn the_column_reads_u8_joints_normalized_weights_and_a_morph_target() {
     );
 }
 
+/// An edit of a glTF's JSON that makes it hostile.
+type JsonEdit = Box<dyn FnOnce(&mut serde_json::Value)>;
+
 fn bend_json(dir: &std::path::Path) -> (PathBuf, serde_json::Value) {
     let path = bend_model::write(dir);
     let json = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
@@ -149,7 +152,7 @@ fn hostile_skins_and_morphs_are_refused_with_clear_errors() {
         "{e}"
     );
 
-    let cases: Vec<(&str, Box<dyn FnOnce(&mut serde_json::Value)>, &str)> = vec![
+    let cases: Vec<(&str, JsonEdit, &str)> = vec![
         (
             "joints-without-weights",
             Box::new(|j| {
@@ -288,4 +291,48 @@ fn influences_are_checked_and_normalized() {
     assert_eq!(w.used_joints, [0, 1], "joint 2 carries no weight");
     let e = SkinWeights::new(vec![[0; 4]], vec![Vec4::new(1.0, -0.5, 0.0, 0.0)], "p").unwrap_err();
     assert!(e.contains("must be finite and not negative"), "{e}");
+}
+
+/// A model placed twice in a scene file shares its meshes but not its nodes: each placement
+/// gets a skin of its own, aimed at its own joint entities, and both pose alike in their
+/// meshes' space.
+#[test]
+fn each_placement_of_a_skinned_model_gets_its_own_skin() {
+    let dir = scratch("placed-twice");
+    let model = bend_model::write(&dir);
+    let text = format!(
+        r#"Scene(entities: [
+    Entity(name: "left", translation: (-3.0, 0.0, 0.0), model: {:?}),
+    Entity(name: "right", translation: (3.0, 0.0, 0.0), model: {:?}),
+])"#,
+        model.display().to_string(),
+        model.display().to_string()
+    );
+    let path = dir.join("twice.scene.ron");
+    std::fs::write(&path, text).unwrap();
+    let mut s = load(&path).unwrap();
+    assert_eq!(s.meshes.len(), 1, "the mesh is shared");
+    assert_eq!(s.skins.len(), 2);
+    assert_ne!(s.skins[0].joints, s.skins[1].joints);
+    s.apply_animation(1.0).unwrap();
+    let skinned: Vec<usize> = (0..s.entities.len())
+        .filter(|&e| s.entities[e].skin.is_some())
+        .collect();
+    assert_eq!(skinned.len(), 2);
+    let (a, b) = (s.joint_matrices(skinned[0]), s.joint_matrices(skinned[1]));
+    for (x, y) in a.iter().zip(&b) {
+        assert!(x.abs_diff_eq(*y, 1e-5), "{x} vs {y}");
+    }
+    // The top-left vertex (0, 2, 0) on the upper joint, turned a quarter: (-1, 1, 0) from
+    // each placement, whatever the mesh node's own 5 m offset (which skinning ignores).
+    for (entity, x) in [(skinned[0], -3.0), (skinned[1], 3.0)] {
+        let world = s.entities[entity].world;
+        let top = world.transform_point3(
+            s.joint_matrices(entity)[1].transform_point3(Vec3::new(0.0, 2.0, 0.0)),
+        );
+        assert!(
+            (top - Vec3::new(x - 1.0, 1.0, 0.0)).length() < 1e-5,
+            "{top}"
+        );
+    }
 }
