@@ -251,3 +251,99 @@ fn culling_boxes_follow_the_pose() {
         "the box grew with the swing"
     );
 }
+
+/// A grid in the xz plane with its own normals (+y) and tangents (+x): the half x > 0.25
+/// on an upper joint that is turned 30 degrees about z and then stretched 3x along x,
+/// the half x < 0 on a root joint that stays. Where a vertex and its neighbours follow one
+/// joint alone the posed surface is that joint's image of the plane, whose normal is the
+/// cross product of the images of +z and +x, and whose tangent is the image of +x. The GPU's
+/// posed normals and tangents must match them there; the bind pose's must not, nor would
+/// the stretched joint's matrix applied to the normal as to a direction: that gives
+/// (-0.87, 0.5, 0) where the surface's normal is (-0.19, 0.98, 0).
+#[test]
+fn smooth_normals_and_tangents_follow_the_posed_surface() {
+    use glam::{Mat4, Quat, Vec2, Vec4};
+    use kiln_scene::mesh::Mesh;
+    use kiln_scene::scene::Entity;
+    use kiln_scene::skin::Skin;
+    let gpu = gpu();
+    let mut scene = Scene::new(Path::new("grid"));
+    let mut data = kiln_scene::procedural::grid::grid(Vec2::new(2.0, 2.0), (8, 8), |_| 0.0);
+    let blend = |x: f32| ((x - 0.0) / 0.25).clamp(0.0, 1.0);
+    data.joints = Some(vec![[0, 1, 0, 0]; data.positions.len()]);
+    data.weights = Some(
+        data.positions
+            .iter()
+            .map(|p| Vec4::new(1.0 - blend(p.x), blend(p.x), 0.0, 0.0))
+            .collect(),
+    );
+    scene
+        .materials
+        .push(kiln_scene::material::Material::scene_default());
+    let primitive = data.into_primitive(0, "grid").unwrap();
+    assert!(!primitive.flat_normals);
+    let bind_normals = primitive.normals.clone();
+    let positions = primitive.positions.clone();
+    scene.meshes.push(Mesh {
+        name: "grid".into(),
+        primitives: vec![primitive],
+    });
+    let root_joint = scene.add_entity(Entity::new("root joint", Mat4::IDENTITY), None);
+    let upper = scene.add_entity(Entity::new("upper joint", Mat4::IDENTITY), Some(root_joint));
+    let mut grid = Entity::new("grid", Mat4::IDENTITY);
+    grid.mesh = Some(0);
+    grid.skin = Some(0);
+    scene.skins.push(Skin {
+        name: "grid".into(),
+        joints: vec![root_joint, upper],
+        inverse_bind: vec![Mat4::IDENTITY; 2],
+    });
+    scene.add_entity(grid, None);
+    let turn = Mat4::from_scale(Vec3::new(3.0, 1.0, 1.0))
+        * Mat4::from_quat(Quat::from_rotation_z(30f32.to_radians()));
+    scene.entities[upper].local = turn;
+    scene.update_world_transforms().unwrap();
+    let gpu_scene = GpuScene::new(&gpu, &scene);
+    let (_, buffer) = gpu_scene.posed_vertices(2)[0];
+    let bytes = read_buffer(&gpu, buffer, 0, buffer.size()).unwrap();
+    let floats: Vec<f32> = bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+        .collect();
+    let stride = VERTEX_STRIDE as usize / 4;
+    let image = turn.as_dmat4();
+    let plane_normal = image
+        .transform_vector3(DVec3::Z)
+        .cross(image.transform_vector3(DVec3::X))
+        .normalize();
+    let plane_tangent = image.transform_vector3(DVec3::X).normalize();
+    let mut checked = (0, 0);
+    for (i, v) in floats.chunks_exact(stride).enumerate() {
+        let n = Vec3::new(v[3], v[4], v[5]).as_dvec3();
+        let t = Vec3::new(v[6], v[7], v[8]).as_dvec3();
+        let x = positions[i].x;
+        // One grid cell is 0.25 m: these vertices and their neighbours follow one joint.
+        let (want_n, want_t) = if x >= 0.5 {
+            checked.0 += 1;
+            (plane_normal, plane_tangent)
+        } else if x <= -0.25 {
+            checked.1 += 1;
+            (DVec3::Y, DVec3::X)
+        } else {
+            continue;
+        };
+        assert!(
+            (n - want_n).length() < 1e-5,
+            "vertex {i}: normal {n}, want {want_n}"
+        );
+        assert!(
+            (t - want_t).length() < 1e-5,
+            "vertex {i}: tangent {t}, want {want_t}"
+        );
+        // Without posing, the stretched half would keep its bind-pose normal, far off.
+        if x >= 0.5 {
+            assert!((bind_normals[i].as_dvec3() - want_n).length() > 0.1);
+        }
+    }
+    assert!(checked.0 >= 18 && checked.1 >= 18, "{checked:?}");
+}
