@@ -131,6 +131,9 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         return fail(1, e);
     }
     let mut gpu_scene = GpuScene::new(&gpu, &scene);
+    for why in gpu_scene.unposed() {
+        eprintln!("warning: {why}");
+    }
     let inputs = ExecutorInputs {
         scene: Some(&gpu_scene),
         shaders,

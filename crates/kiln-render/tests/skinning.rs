@@ -347,3 +347,32 @@ fn smooth_normals_and_tangents_follow_the_posed_surface() {
     }
     assert!(checked.0 >= 18 && checked.1 >= 18, "{checked:?}");
 }
+
+/// A device that cannot bind a primitive's posing buffers draws it unposed and says why,
+/// rather than failing validation: SimpleSkin's 24 vertices need 1,728 bytes. A device
+/// with too few storage buffers per stage (WebGL-class limits) cannot pose at all.
+#[test]
+fn what_the_device_cannot_pose_is_drawn_unposed_with_a_reason() {
+    let limits = kiln_render::wgpu::Limits {
+        max_storage_buffer_binding_size: 1024,
+        ..kiln_render::wgpu::Limits::default()
+    };
+    let gpu = Gpu::headless_with_limits(limits).expect("a GPU adapter");
+    let mut scene = kiln_scene::load(&shared("SimpleSkin/glTF/SimpleSkin.gltf")).unwrap();
+    let mut gpu_scene = GpuScene::new(&gpu, &scene);
+    pose::pose(&gpu, &mut scene, &mut gpu_scene, 1.0).unwrap();
+    assert!(gpu_scene.posed_vertices(0).is_empty());
+    let why = gpu_scene.unposed();
+    assert_eq!(why.len(), 1, "{why:?}");
+    assert!(
+        why[0].contains("needs a 1728-byte storage buffer and the device binds at most 1024"),
+        "{why:?}"
+    );
+    assert!(
+        gpu_scene.draws[0].vertices.size() == 1728,
+        "the bind-pose buffer"
+    );
+    // With the adapter's limits the same scene is posed.
+    let full = GpuScene::new(&support::gpu(), &scene);
+    assert!(full.unposed().is_empty());
+}

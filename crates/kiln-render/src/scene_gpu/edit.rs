@@ -277,7 +277,9 @@ impl GpuScene {
         }
         self.instance_bytes = bytes;
         self.draws = draws;
-        self.skinning = match scene.features().has(kiln_graph::SceneFeature::Skinning) {
+        let posed = scene.features().has(kiln_graph::SceneFeature::Skinning);
+        self.posing_refused = posed.then(|| super::skinning::refusal(device)).flatten();
+        self.skinning = match posed {
             true => super::skinning::Skinning::new(
                 gpu,
                 scene,

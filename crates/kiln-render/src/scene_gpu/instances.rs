@@ -24,15 +24,17 @@ pub struct PrimitiveBuffers {
     pub material: usize,
     pub bounds: Aabb,
     pub vertex_count: u32,
-    /// What the posing pre-pass reads, for a skinned or morphed primitive.
-    pub deform: Option<super::skinning::DeformInputs>,
+    /// What the posing pre-pass reads, for a skinned or morphed primitive; why it cannot
+    /// be posed on this device, for one whose buffers are too large to bind.
+    pub deform: Option<Result<super::skinning::DeformInputs, String>>,
 }
 
 /// Upload a mesh's primitives; a primitive without triangles has nothing to draw (`None`).
 pub fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> Vec<Option<PrimitiveBuffers>> {
     mesh.primitives
         .iter()
-        .map(|p| {
+        .enumerate()
+        .map(|(index, p)| {
             if p.indices.is_empty() {
                 return None;
             }
@@ -48,11 +50,12 @@ pub fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> Vec<Option<PrimitiveBu
                     .f32s(&uv_b.to_array())
                     .vec4(color);
             }
-            let deform = super::skinning::deform_inputs(device, p);
+            let what = format!("mesh `{}` primitive {index}", mesh.name);
+            let deform = super::skinning::deform_inputs(device, p, &what);
             // The pre-pass of a deformed primitive reads its bind pose as storage.
             let usage = match deform {
-                Some(_) => wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE,
-                None => wgpu::BufferUsages::VERTEX,
+                Some(Ok(_)) => wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::STORAGE,
+                _ => wgpu::BufferUsages::VERTEX,
             };
             let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(&mesh.name),

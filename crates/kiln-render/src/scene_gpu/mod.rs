@@ -108,6 +108,8 @@ pub struct GpuScene {
     default_material: bool,
     /// The posing pre-pass, for a scene with the `Skinning` feature.
     skinning: Option<skinning::Skinning>,
+    /// Why a scene with the `Skinning` feature cannot be posed on this device at all.
+    posing_refused: Option<String>,
 }
 
 /// A camera as the scene gives it: where it is, and its projection.
@@ -325,6 +327,10 @@ impl GpuScene {
         } else {
             None
         };
+        let posing_refused = features
+            .has(kiln_graph::SceneFeature::Skinning)
+            .then(|| skinning::refusal(device))
+            .flatten();
         let instances = storage_buffer(device, "instances", &instance_bytes);
 
         let light_table = lights::light_table(&scene.lights);
@@ -387,6 +393,7 @@ impl GpuScene {
             features,
             default_material: scene.materials.is_empty(),
             skinning,
+            posing_refused,
         }
     }
 
@@ -402,6 +409,23 @@ impl GpuScene {
         self.skinning
             .as_ref()
             .map_or_else(Vec::new, |s| s.posed_buffers(entity))
+    }
+
+    /// Why some skinned or morphed primitives are drawn unposed (their buffers are larger
+    /// than the device can bind), one line each; empty when all are posed.
+    pub fn unposed(&self) -> Vec<String> {
+        if let Some(why) = &self.posing_refused {
+            return vec![why.clone()];
+        }
+        self.meshes
+            .iter()
+            .flatten()
+            .flatten()
+            .filter_map(|p| match &p.deform {
+                Some(Err(why)) => Some(why.clone()),
+                _ => None,
+            })
+            .collect()
     }
 
     /// The scene features it was uploaded or last edited with.

@@ -34,10 +34,26 @@ fn storage(device: &wgpu::Device, label: &str, mut bytes: Vec<u8>, min: usize) -
     })
 }
 
-/// The inputs of a primitive that is skinned or morphed; `None` for one that is not.
-pub fn deform_inputs(device: &wgpu::Device, p: &Primitive) -> Option<DeformInputs> {
+/// The inputs of a primitive that is skinned or morphed; `None` for one that is not, and
+/// an error for one whose buffers the device cannot bind (it is then drawn unposed).
+pub fn deform_inputs(
+    device: &wgpu::Device,
+    p: &Primitive,
+    what: &str,
+) -> Option<Result<DeformInputs, String>> {
     if p.skin.is_none() && p.morph_targets.is_empty() {
         return None;
+    }
+    // The largest buffer the pre-pass binds: the vertices (72 bytes each, read and
+    // written) or the morph offsets (48 bytes a vertex and target).
+    let n = p.vertex_count() as u64;
+    let largest = (n * VERTEX_STRIDE).max(n * 48 * p.morph_targets.len() as u64);
+    let limits = device.limits();
+    let limit = u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+    if largest > limit {
+        return Some(Err(format!(
+            "{what}: posing it needs a {largest}-byte storage buffer and the device binds at most {limit}; drawn unposed"
+        )));
     }
     let mut influences = Bytes::default();
     if let Some(skin) = &p.skin {
@@ -54,12 +70,26 @@ pub fn deform_inputs(device: &wgpu::Device, p: &Primitive) -> Option<DeformInput
             }
         }
     }
-    Some(DeformInputs {
+    Some(Ok(DeformInputs {
         influences: storage(device, "skin influences", influences.0, 32),
         offsets: storage(device, "morph offsets", offsets.0, 48),
         targets: p.morph_targets.len() as u32,
         flat_normals: p.flat_normals,
         has_influences: p.skin.is_some(),
+    }))
+}
+
+/// The storage buffers the pre-pass binds at once (`shaders/scene/skinning.wgsl`).
+const STORAGE_BUFFERS: u32 = 6;
+
+/// Why the device cannot run the pre-pass at all, if it cannot: it binds fewer storage
+/// buffers per stage than the shader's six (WebGL-class "downlevel" limits allow four).
+pub fn refusal(device: &wgpu::Device) -> Option<String> {
+    let n = device.limits().max_storage_buffers_per_shader_stage;
+    (n < STORAGE_BUFFERS).then(|| {
+        format!(
+            "skinned and morphed meshes are drawn unposed: posing binds {STORAGE_BUFFERS} storage buffers and the device allows {n} per stage"
+        )
     })
 }
 
@@ -101,7 +131,7 @@ impl Skinning {
         let deformed: Vec<usize> = (0..scene.entities.len())
             .filter(|&e| scene.is_deformed(e))
             .collect();
-        if deformed.is_empty() {
+        if deformed.is_empty() || refusal(device).is_some() {
             return None;
         }
         let module = gpu
@@ -146,7 +176,9 @@ impl Skinning {
                 let Some(p) = p else { continue };
                 let this_draw = draw;
                 draw += 1;
-                let Some(inputs) = &p.deform else { continue };
+                let Some(Ok(inputs)) = &p.deform else {
+                    continue;
+                };
                 let vertex_count = p.vertex_count;
                 let posed = device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("posed vertices"),
