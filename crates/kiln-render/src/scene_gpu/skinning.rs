@@ -49,7 +49,9 @@ pub fn deform_inputs(
     let n = p.vertex_count() as u64;
     let largest = (n * VERTEX_STRIDE).max(n * 48 * p.morph_targets.len() as u64);
     let limits = device.limits();
-    let limit = u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+    let limit = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
     if largest > limit {
         return Some(Err(format!(
             "{what}: posing it needs a {largest}-byte storage buffer and the device binds at most {limit}; drawn unposed"
