@@ -230,7 +230,7 @@ fn culling_boxes_follow_the_pose() {
     let skin = shared("SimpleSkin/glTF/SimpleSkin.gltf");
     let mut scene = kiln_scene::load(&skin).unwrap();
     let mut gpu_scene = GpuScene::new(&gpu, &scene);
-    let rest_max_x = gpu_scene.draws[0].bounds_min.x;
+    let rest_min_x = gpu_scene.draws[0].bounds_min.x;
     pose::pose(&gpu, &mut scene, &mut gpu_scene, 1.0).unwrap();
     let (got, _) = gpu_posed(&gpu, &scene, &gpu_scene);
     let d = &gpu_scene.draws[0];
@@ -247,7 +247,7 @@ fn culling_boxes_follow_the_pose() {
         }
     }
     assert!(
-        d.bounds_min.x < rest_max_x - 0.4,
+        d.bounds_min.x < rest_min_x - 0.4,
         "the box grew with the swing"
     );
 }
