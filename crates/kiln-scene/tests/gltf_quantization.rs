@@ -75,9 +75,53 @@ fn quantized_gltf(declared: bool) -> serde_json::Value {
     g
 }
 
+/// Position offsets of a morph target, i16x3 padded to 8 bytes a vertex, then normal
+/// offsets, i8x3 normalized padded to 4.
+const POSITION_OFFSETS: [[i16; 3]; 3] = [[0, 0, 100], [-300, 0, 0], [0, 0, 0]];
+const NORMAL_OFFSETS: [[i8; 3]; 3] = [[0, 127, -127], [0, 0, 0], [127, 0, 0]];
+
+fn morph_bytes() -> Vec<u8> {
+    let mut out = Vec::new();
+    for p in POSITION_OFFSETS {
+        for c in p {
+            out.extend_from_slice(&c.to_le_bytes());
+        }
+        out.extend_from_slice(&[0, 0]);
+    }
+    for n in NORMAL_OFFSETS {
+        out.extend(n.iter().map(|&c| c as u8));
+        out.push(0);
+    }
+    out
+}
+
+/// The triangle with one morph target in a second buffer, at full weight.
+fn with_morph_target(mut g: serde_json::Value) -> serde_json::Value {
+    let accessors = g["accessors"].as_array_mut().unwrap();
+    accessors.push(
+        json!({"bufferView": 1, "componentType": 5122, "count": 3, "type": "VEC3",
+                          "min": [-300, 0, 0], "max": [0, 0, 100]}),
+    );
+    accessors.push(
+        json!({"bufferView": 2, "componentType": 5120, "normalized": true,
+                          "count": 3, "type": "VEC3"}),
+    );
+    let views = g["bufferViews"].as_array_mut().unwrap();
+    views.push(json!({"buffer": 1, "byteOffset": 0, "byteLength": 24, "byteStride": 8}));
+    views.push(json!({"buffer": 1, "byteOffset": 24, "byteLength": 12, "byteStride": 4}));
+    g["buffers"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({"uri": "m.bin", "byteLength": 36}));
+    g["meshes"][0]["primitives"][0]["targets"] = json!([{"POSITION": 5, "NORMAL": 6}]);
+    g["meshes"][0]["weights"] = json!([1.0]);
+    g
+}
+
 fn write(test: &str, gltf: &serde_json::Value) -> std::path::PathBuf {
     let dir = scratch(test);
     std::fs::write(dir.join("q.bin"), vertex_bytes()).unwrap();
+    std::fs::write(dir.join("m.bin"), morph_bytes()).unwrap();
     let path = dir.join("q.gltf");
     std::fs::write(&path, serde_json::to_vec_pretty(gltf).unwrap()).unwrap();
     path
@@ -153,4 +197,33 @@ fn formats_the_extension_does_not_allow_are_refused_even_with_it() {
         .expect_err("unsigned normals")
         .to_string();
     assert!(error.contains("NORMAL"), "{error}");
+}
+
+#[test]
+fn quantized_morph_target_offsets_are_read_as_the_extension_defines_them() {
+    let scene = kiln_scene::load(&write("morph", &with_morph_target(quantized_gltf(true))))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let target = &scene.meshes[0].primitives[0].morph_targets[0];
+    assert_eq!(
+        target.positions.as_deref().unwrap(),
+        [
+            Vec3::new(0.0, 0.0, 100.0),
+            Vec3::new(-300.0, 0.0, 0.0),
+            Vec3::ZERO
+        ]
+    );
+    assert_eq!(
+        target.normals.as_deref().unwrap(),
+        [Vec3::new(0.0, 1.0, -1.0), Vec3::ZERO, Vec3::X]
+    );
+    // Plain bytes as normal offsets are not allowed even with it.
+    let mut g = with_morph_target(quantized_gltf(true));
+    g["accessors"][6]["normalized"] = json!(false);
+    let error = kiln_scene::load(&write("morph-plain-normals", &g))
+        .expect_err("plain byte normal offsets")
+        .to_string();
+    assert!(
+        error.contains("morph target 0's NORMAL offsets") && !error.contains("allowed only"),
+        "{error}"
+    );
 }

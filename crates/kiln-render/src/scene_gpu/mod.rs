@@ -15,6 +15,7 @@ pub mod instances;
 pub mod lights;
 pub mod materials;
 pub mod pose;
+pub mod skinning;
 pub mod textures;
 
 use bytes::Bytes;
@@ -105,6 +106,10 @@ pub struct GpuScene {
     features: kiln_graph::SceneFeatures,
     /// The scene had no materials: `materials` holds one stand-in.
     default_material: bool,
+    /// The posing pre-pass, for a scene with the `Skinning` feature.
+    skinning: Option<skinning::Skinning>,
+    /// Why a scene with the `Skinning` feature cannot be posed on this device at all.
+    posing_refused: Option<String>,
 }
 
 /// A camera as the scene gives it: where it is, and its projection.
@@ -225,9 +230,12 @@ fn scene_camera(scene: &Scene) -> SceneCamera {
             let radius = b.size().length().max(1e-3);
             let eye = b.center() + Vec3::new(0.0, 0.35, 1.0).normalize() * radius * 1.2;
             let view = glam::camera::rh::view::look_at_mat4(eye, b.center(), Vec3::Y);
+            // The near plane stays well inside the eye's distance, so a model a few
+            // millimetres across (MetalRoughSpheresNoTextures) is not clipped away.
+            let near = (radius * 0.1).min(0.05);
             SceneCamera {
                 world_from_view: view.inverse(),
-                projection: kiln_scene::camera::Projection::perspective(50f32.to_radians(), 0.05),
+                projection: kiln_scene::camera::Projection::perspective(50f32.to_radians(), near),
             }
         }
     }
@@ -313,10 +321,20 @@ impl GpuScene {
             .collect();
         let Instances {
             bytes: instance_bytes,
-            draws,
+            mut draws,
             row_of_entity,
             draws_of_entity,
         } = instances::lay_out(scene, &meshes, materials.len());
+        let features = scene.features();
+        let skinning = if features.has(kiln_graph::SceneFeature::Skinning) {
+            skinning::Skinning::new(gpu, scene, &meshes, &mut draws, &draws_of_entity)
+        } else {
+            None
+        };
+        let posing_refused = features
+            .has(kiln_graph::SceneFeature::Skinning)
+            .then(|| skinning::refusal(device))
+            .flatten();
         let instances = storage_buffer(device, "instances", &instance_bytes);
 
         let light_table = lights::light_table(&scene.lights);
@@ -376,14 +394,42 @@ impl GpuScene {
             row_of_entity,
             draws_of_entity,
             light_table,
-            features: scene.features(),
+            features,
             default_material: scene.materials.is_empty(),
+            skinning,
+            posing_refused,
         }
     }
 
     /// The light list, as the view group of generic passes binds it.
     pub fn lights_buffer(&self) -> &wgpu::Buffer {
         &self.lights
+    }
+
+    /// The posed vertex buffers of `entity`'s skinned or morphed primitives: (primitive
+    /// index in its mesh, buffer of 72-byte vertices in the mesh's space). Empty when the
+    /// entity is not deformed.
+    pub fn posed_vertices(&self, entity: usize) -> Vec<(usize, &wgpu::Buffer)> {
+        self.skinning
+            .as_ref()
+            .map_or_else(Vec::new, |s| s.posed_buffers(entity))
+    }
+
+    /// Why some skinned or morphed primitives are drawn unposed (their buffers are larger
+    /// than the device can bind), one line each; empty when all are posed.
+    pub fn unposed(&self) -> Vec<String> {
+        if let Some(why) = &self.posing_refused {
+            return vec![why.clone()];
+        }
+        self.meshes
+            .iter()
+            .flatten()
+            .flatten()
+            .filter_map(|p| match &p.deform {
+                Some(Err(why)) => Some(why.clone()),
+                _ => None,
+            })
+            .collect()
     }
 
     /// The scene features it was uploaded or last edited with.

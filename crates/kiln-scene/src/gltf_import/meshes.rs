@@ -3,6 +3,7 @@
 use super::{GltfFile, quantized};
 use crate::error::{SceneError, SceneErrorKind};
 use crate::material::Material;
+use crate::mesh::deform::{MAX_MORPH_TARGETS, MorphTarget};
 use crate::mesh::topology::{Topology, to_triangle_list};
 use crate::mesh::{Mesh, VertexData};
 use crate::scene::Scene;
@@ -48,10 +49,12 @@ pub fn import(
                     continue;
                 }
             };
-            if primitive.morph_targets().len() > 0 {
+            if primitive.get(&Semantic::Joints(1)).is_some() {
                 scene.warn(
                     file.path,
-                    format!("{what}: morph targets are not supported; the base shape is used"),
+                    format!(
+                        "{what}: JOINTS_1 / WEIGHTS_1 are ignored; four joint influences are used"
+                    ),
                 );
             }
             let data = read_vertex_data(file, &primitive, topology, &what)?;
@@ -66,6 +69,28 @@ pub fn import(
                 .into_primitive(material, &what)
                 .map_err(|kind| SceneError::new(file.path, kind))?;
             primitives.push(primitive);
+        }
+        let targets: Vec<usize> = primitives.iter().map(|p| p.morph_targets.len()).collect();
+        if targets.windows(2).any(|w| w[0] != w[1]) {
+            return Err(invalid(
+                file,
+                format!(
+                    "mesh {}: its primitives have different numbers of morph targets ({targets:?})",
+                    mesh.index()
+                ),
+            ));
+        }
+        if let (Some(weights), Some(&n)) = (mesh.weights(), targets.first())
+            && weights.len() != n
+        {
+            return Err(invalid(
+                file,
+                format!(
+                    "mesh {}: {} default weights for {n} morph targets",
+                    mesh.index(),
+                    weights.len()
+                ),
+            ));
         }
         if primitives.is_empty() {
             out.push(None);
@@ -169,6 +194,33 @@ fn read_vertex_data(
         ),
         false => None,
     };
+    let (joints, weights) = match (present(Semantic::Joints(0)), present(Semantic::Weights(0))) {
+        (false, false) => (None, None),
+        (true, true) => (
+            Some(
+                reader
+                    .read_joints(0)
+                    .ok_or_else(|| missing("JOINTS_0"))?
+                    .into_u16()
+                    .collect(),
+            ),
+            Some(
+                reader
+                    .read_weights(0)
+                    .ok_or_else(|| missing("WEIGHTS_0"))?
+                    .into_f32()
+                    .map(Vec4::from)
+                    .collect(),
+            ),
+        ),
+        _ => {
+            return Err(invalid(
+                file,
+                format!("{what}: JOINTS_0 and WEIGHTS_0 must come together"),
+            ));
+        }
+    };
+    let morph_targets = read_morph_targets(file, primitive, quantization, what)?;
     Ok(VertexData {
         positions,
         normals,
@@ -176,8 +228,73 @@ fn read_vertex_data(
         uv0,
         uv1,
         colors,
+        joints,
+        weights,
+        morph_targets,
         indices: to_triangle_list(topology, &raw_indices),
     })
+}
+
+/// The primitive's morph targets: float offsets, or with KHR_mesh_quantization the
+/// (normalized) signed bytes and shorts it allows; counted against the vertices later,
+/// with the other attributes.
+fn read_morph_targets(
+    file: &GltfFile,
+    primitive: &gltf::Primitive,
+    quantization: bool,
+    what: &str,
+) -> Result<Vec<MorphTarget>, SceneError> {
+    let count = primitive.morph_targets().len();
+    if count > MAX_MORPH_TARGETS {
+        return Err(invalid(
+            file,
+            format!("{what}: {count} morph targets; at most {MAX_MORPH_TARGETS} are supported"),
+        ));
+    }
+    let mut out = Vec::with_capacity(count);
+    for (t, target) in primitive.morph_targets().enumerate() {
+        let mut offsets = [None, None, None];
+        for (k, (name, accessor)) in [
+            ("POSITION", target.positions()),
+            ("NORMAL", target.normals()),
+            ("TANGENT", target.tangents()),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let Some(a) = accessor else { continue };
+            let (t_, d, normalized) = (a.data_type(), a.dimensions(), a.normalized());
+            if !quantized::allowed_offset(k == 0, t_, d, normalized, quantization) {
+                let hint = if !quantization
+                    && quantized::allowed_offset(k == 0, t_, d, normalized, true)
+                {
+                    format!(" (allowed only with {})", quantized::EXTENSION)
+                } else {
+                    String::new()
+                };
+                return Err(invalid(
+                    file,
+                    format!(
+                        "{what}: morph target {t}'s {name} offsets are {t_:?} {d:?}{}, \
+                         which glTF does not allow{hint}",
+                        if normalized { " (normalized)" } else { "" }
+                    ),
+                ));
+            }
+            let values = quantized::read::<3>(&a, &file.buffers).ok_or_else(|| {
+                SceneError::new(
+                    file.path,
+                    SceneErrorKind::OutOfRange(format!(
+                        "{what}: morph target {t}'s {name} data lies outside its buffer"
+                    )),
+                )
+            })?;
+            offsets[k] = Some(values.into_iter().map(Vec3::from).collect());
+        }
+        let [p, n, g] = offsets;
+        out.push(MorphTarget::new(p, n, g));
+    }
+    Ok(out)
 }
 
 /// Refuses an accessor format the attribute may not have: the readers would misread it.

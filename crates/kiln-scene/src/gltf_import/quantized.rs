@@ -47,6 +47,21 @@ pub fn allowed(
     }
 }
 
+/// Whether a morph target's offsets may have this format: float VEC3 in glTF 2.0; with
+/// `quantization` also signed bytes and shorts, normalized or not for positions, normalized
+/// for normals and tangents (the extension's table).
+pub fn allowed_offset(
+    position: bool,
+    data_type: DataType,
+    dimensions: Dimensions,
+    normalized: bool,
+    quantization: bool,
+) -> bool {
+    let signed = matches!(data_type, DataType::I8 | DataType::I16);
+    dimensions == Dimensions::Vec3
+        && (data_type == DataType::F32 || (quantization && signed && (position || normalized)))
+}
+
 /// An accessor's elements as `N` f32 components each, sparse substitutions applied.
 /// Normalized integers map to [0, 1] (unsigned) or [-1, 1] (signed, `max(c / 127, -1)` as
 /// glTF 2.0 section 3.11 gives), other integers to their value. `None` when the data lies
@@ -179,5 +194,13 @@ mod tests {
         assert!(allowed(&uv, U16, Vec2, true, false));
         assert!(!allowed(&uv, I16, Vec2, false, false));
         assert!(allowed(&uv, I16, Vec2, false, true));
+        // Morph target offsets: signed only; normals and tangents normalized.
+        assert!(allowed_offset(true, F32, Vec3, false, false));
+        assert!(!allowed_offset(true, I16, Vec3, false, false));
+        assert!(allowed_offset(true, I16, Vec3, false, true));
+        assert!(!allowed_offset(true, U16, Vec3, true, true));
+        assert!(allowed_offset(false, I8, Vec3, true, true));
+        assert!(!allowed_offset(false, I8, Vec3, false, true));
+        assert!(!allowed_offset(false, I8, Vec4, true, true));
     }
 }
