@@ -1,5 +1,5 @@
 //! How `validate_for_all_scenes` compares with one compile, and with compiling for every
-//! one of the 128 scenes (what it did before): `validate_cost FILE [RUNS]`. Compile and
+//! one of the 256 scenes (what it did before): `validate_cost FILE [RUNS]`. Compile and
 //! validate are medians of RUNS runs (default 5), after one run of each to warm up.
 
 use kiln_graph::{
@@ -40,7 +40,7 @@ fn main() {
     });
     let start = Instant::now();
     compile(&desc, &options, &mut Diagnostics::default());
-    for mask in 0u32..128 {
+    for mask in 0u32..1 << SceneFeature::ALL.len() {
         let features: SceneFeatures = SceneFeature::ALL
             .into_iter()
             .enumerate()
