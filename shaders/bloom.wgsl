@@ -41,7 +41,11 @@
 //
 // Parameters a benchmark can sweep: `radius` (upsample tent spacing, in texels of the
 // coarser level), `karis` (the Karis average on the first downsample, on in
-// forward_plus), and the number of levels, which is the number of passes in the graph.
+// forward_plus), and the number of levels, which is the number of passes in the graph: a
+// variant ends the chain early by having an upsample (or the tonemap) read a downsample in
+// place of the upsample before it, and the compiler culls the rest
+// (docs/sweeps/bloom/levels_*.graph.ron). Every level has a DC gain of 1, so a shorter
+// chain keeps the energy too; it only reaches less far.
 // `crates/kiln-reference/src/bloom.rs` is the same chain in f64.
 
 #import common::color

@@ -1,8 +1,10 @@
 //! `kiln bench GRAPH SCENE --sweep PASS.PARAM=v1,v2,...`: every point of the grid of swept
-//! parameters rendered as a variant of the graph, with its GPU ms (median of the frames
-//! after the first) and its FLIP, relMSE and PSNR against the reference (`--reference`,
-//! else the highest setting swept: each parameter's last value). `-o DIR` writes
-//! `sweep.csv`, `sweep.json` and `sweep.svg` (error against ms, the Pareto front marked).
+//! targets rendered as a variant of the graph, with its cost and its FLIP, relMSE and PSNR
+//! against the reference (`--reference`, else the highest setting swept: each axis's last
+//! value). The cost is the GPU ms per frame of the swept passes (median of the frames after
+//! the first), or for a sweep of scene fields the GPU ms of the environment's prefilter when
+//! the scene is built. `-o DIR` writes `sweep.csv`, `sweep.json` and `sweep.svg` (error
+//! against cost, the Pareto front marked).
 
 use kiln_compare::bench::run_sweep;
 use kiln_compare::rendered::{RenderSettings, Stage};
@@ -15,8 +17,13 @@ pub struct BenchArgs {
     pub graph: PathBuf,
     /// A *.scene.ron, .gltf or .glb file.
     pub scene: PathBuf,
-    /// A parameter and its values, cheap to expensive: `gtao.slices=1,2,3` (repeatable;
-    /// several make a grid).
+    /// A target and its values, cheap to expensive (repeatable; several make a grid):
+    /// a pass parameter `gtao.slices=1,2,3`; a resource field
+    /// `@shadow_map.size=Fixed(512, 512),Fixed(1024, 1024)`; targets linked by `+` that
+    /// take each value together; `graph=a.graph.ron,b.graph.ron`, graph files that each
+    /// extend GRAPH (costed by the passes they do not all run alike); or a field of the
+    /// scene file, `scene:environment.prefilter_samples=8,16,64`, costed by the GPU time of
+    /// the scene's IBL prefilter (swept apart from the others).
     #[arg(long, required = true, value_parser = Sweep::parse)]
     pub sweep: Vec<Sweep>,
     /// Measure errors against this graph instead of the highest setting swept.
@@ -44,7 +51,7 @@ pub fn bench(args: &BenchArgs) -> ExitCode {
         eprintln!("error: {}", message.trim_end());
         ExitCode::from(code)
     };
-    let stage = match Stage::open(&args.scene) {
+    let mut stage = match Stage::open(&args.scene) {
         Ok(s) => s,
         Err(f) => return fail(f.exit_code(), f.message()),
     };
@@ -61,7 +68,7 @@ pub fn bench(args: &BenchArgs) -> ExitCode {
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let report = run_sweep(
-        &stage,
+        &mut stage,
         &args.graph,
         &args.sweep,
         args.reference.as_deref(),

@@ -89,8 +89,8 @@ enum Command {
     /// `--fail-if` gate tripped, 2 an unreadable file, no GPU adapter, or a report that
     /// cannot be written.
     Compare(compare::CompareArgs),
-    /// Sweep pass parameters over a grid and report each point's GPU ms against its error,
-    /// with the Pareto front.
+    /// Sweep pass parameters, resource fields, graph files or scene fields over a grid and
+    /// report each point's cost (GPU ms) against its error, with the Pareto front.
     ///
     /// Exit codes: 0 swept, 1 an error in the graph, a swept value or the scene, 2 an
     /// unreadable file, no GPU adapter, or an output that cannot be written.

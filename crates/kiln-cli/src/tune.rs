@@ -10,7 +10,7 @@ use kiln_compare::rendered::{Failure, RenderSettings, Stage};
 use kiln_compare::report::ErrorReport;
 use kiln_compare::search::{Measure, Point, full_grid_best, narrowing_search};
 use kiln_compare::sweep::{Sweep, highest, settings_at};
-use kiln_compare::variant::{describe, resource_declarations, variant_text};
+use kiln_compare::variant::{Target, describe, resource_declarations, variant_text};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -126,6 +126,19 @@ pub fn tune(args: &TuneArgs) -> ExitCode {
         eprintln!("error: {}", f.message().trim_end());
         ExitCode::from(f.exit_code())
     };
+    // The result is a variant graph: it can hold pass parameters and resource fields only.
+    if let Some(t) = args
+        .params
+        .iter()
+        .flat_map(|s| &s.targets)
+        .find(|t| matches!(t, Target::Graph | Target::Scene { .. }))
+    {
+        eprintln!(
+            "error: --param {t}: kiln tune sets pass parameters and resource fields; \
+             sweep graphs and scene fields with kiln bench"
+        );
+        return ExitCode::from(2);
+    }
     let stage = match Stage::open(&args.scene) {
         Ok(s) => s,
         Err(f) => return fail(&f),

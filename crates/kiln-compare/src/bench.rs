@@ -1,24 +1,30 @@
-//! `kiln bench`'s sweep: every point of a grid of pass parameters rendered as a variant of
-//! the graph, its GPU time and its error against the reference (`--reference`, else the
-//! sweep's highest setting), and the Pareto front of time against error.
+//! `kiln bench`'s sweep: every point of a grid of pass parameters, resource fields, graph
+//! files or scene fields rendered as a variant of the graph (on the scene built with the
+//! point's scene fields), its cost and its error against the reference (`--reference`, else
+//! the sweep's highest setting), and the Pareto front of cost against error. The cost is the
+//! GPU ms per frame of the passes the sweep changes, or, for a sweep of scene fields, the GPU
+//! ms of the scene's build that they change (`Cost`).
 
+use crate::changes::differing_passes;
+use crate::graph_axis;
 use crate::rendered::{Failure, RenderSettings, RenderedGraph, Stage};
 use crate::report::ErrorReport;
+use crate::scene_axis;
 use crate::sweep::{Sweep, grid, highest, pareto_front, settings_at};
-use crate::timing::Spread;
+use crate::timing::{Spread, TimeSummary};
 use crate::variant::{
     OverlayLoader, Setting, Target, describe, resource_declarations, variant_path, variant_text,
 };
 use serde::Serialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 #[derive(Clone, Debug, Serialize)]
 pub struct PointResult {
     /// The value on each axis.
     pub values: Vec<String>,
     pub settings: Vec<Setting>,
-    /// The GPU ms of the swept passes: the sum of their medians. `None` on an adapter with
-    /// no timestamps.
+    /// The point's cost in ms, as the report's `cost` says. `None` on an adapter with no
+    /// timestamps.
     pub ms: Option<f64>,
     /// The whole frame's GPU ms, median with quartiles.
     pub total_ms: Option<Spread>,
@@ -26,6 +32,37 @@ pub struct PointResult {
     pub rel_mse: Option<f64>,
     pub psnr_db: Option<f64>,
     pub pareto: bool,
+}
+
+/// What a sweep's cost (`PointResult::ms`) measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Cost {
+    /// The GPU ms per frame of the passes the sweep changes, the sum of their medians:
+    /// those whose parameters are swept, those that use a swept resource, and, on a graph
+    /// axis, those its graphs do not all run alike (`changes::differing_passes`).
+    SweptPasses,
+    /// The GPU ms, once per scene build, of the environment map's specular prefilter, from
+    /// timestamps before its first dispatch and after its last: what the scene fields of
+    /// the environment cost.
+    Prefilter,
+}
+
+impl Cost {
+    /// The CSV column.
+    pub fn column(self) -> &'static str {
+        match self {
+            Cost::SweptPasses => "swept_ms",
+            Cost::Prefilter => "prefilter_build_ms",
+        }
+    }
+
+    /// An axis label.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Cost::SweptPasses => "GPU ms per frame of the swept passes",
+            Cost::Prefilter => "GPU ms of the IBL prefilter, once per scene build",
+        }
+    }
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -38,26 +75,42 @@ pub struct SweepReport {
     pub adapter: String,
     /// What errors are measured against.
     pub reference: String,
-    /// Each swept axis's name (`gtao.slices`, `shadows.cascades+@shadow_map.layers`).
+    /// Each swept axis's name (`gtao.slices`, `shadows.cascades+@shadow_map.layers`,
+    /// `graph`, `scene:environment.prefilter_samples`).
     pub axes: Vec<String>,
+    /// What each point's `ms` measures.
+    pub cost: Cost,
+    /// The passes whose GPU ms make the cost, when it is `SweptPasses`.
+    pub costed_passes: Vec<String>,
     pub points: Vec<PointResult>,
 }
 
-/// Render `graph` with `settings` applied, as the variant a sweep reads from memory.
+/// The graph a point extends: its value on the graph axis, else the input.
+fn base_of<'a>(graph: &'a Path, settings: &'a [Setting]) -> &'a Path {
+    settings
+        .iter()
+        .find(|s| s.target == Target::Graph)
+        .map_or(graph, |s| Path::new(&s.value))
+}
+
+/// Render `graph` with `settings` applied, as the variant a sweep reads from memory: beside
+/// the point's graph (its value on a graph axis, else `graph`), extending it by file name.
+/// Scene fields are not applied here (`run_sweep` builds the point's scene).
 pub fn render_point(
     stage: &Stage,
     graph: &Path,
     settings: &[Setting],
     render: &RenderSettings,
 ) -> Result<RenderedGraph, Failure> {
-    let path = variant_path(graph, "sweep");
-    let base = graph
+    let base = base_of(graph, settings);
+    let path = variant_path(base, "sweep");
+    let base_name = base
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let resources = resource_declarations(graph, settings).map_err(Failure::Input)?;
+    let resources = resource_declarations(base, settings).map_err(Failure::Input)?;
     let text = variant_text(
-        &base,
+        &base_name,
         &describe(settings),
         "a sweep point",
         settings,
@@ -79,6 +132,7 @@ pub fn costed_passes(sweeps: &[Sweep], plan: &kiln_graph::Plan) -> Vec<String> {
                     .filter(|p| p.accesses.iter().any(|a| &*a.resource == resource))
                     .map(|p| p.name.to_string()),
             ),
+            Target::Graph | Target::Scene { .. } => {}
         }
     }
     passes.sort();
@@ -88,16 +142,98 @@ pub fn costed_passes(sweeps: &[Sweep], plan: &kiln_graph::Plan) -> Vec<String> {
 
 /// The GPU ms of `passes` in a rendered point: the sum of their medians.
 pub fn cost_ms(rendered: &RenderedGraph, passes: &[String]) -> Option<f64> {
+    pass_ms(&rendered.times, passes)
+}
+
+fn pass_ms(times: &TimeSummary, passes: &[String]) -> Option<f64> {
     let times: Vec<f64> = passes
         .iter()
-        .filter_map(|p| rendered.times.pass(p))
+        .filter_map(|p| times.pass(p))
         .map(|s| s.median)
         .collect();
     (!times.is_empty()).then(|| times.iter().sum())
 }
 
+/// Refuse sweeps whose axes cannot be measured together: two graph axes (a point extends
+/// one graph), and scene fields with per-frame targets (their costs are of two kinds).
+pub fn check_axes(sweeps: &[Sweep]) -> Result<Cost, Failure> {
+    if sweeps.iter().filter(|s| s.is_graph()).count() > 1 {
+        return Err(Failure::Input(
+            "--sweep graph=... is given twice: a point extends one graph".into(),
+        ));
+    }
+    let targets = || sweeps.iter().flat_map(|s| &s.targets);
+    let per_frame = targets().filter(|t| t.is_per_frame()).count();
+    match (per_frame, targets().count() - per_frame) {
+        (_, 0) => Ok(Cost::SweptPasses),
+        (0, _) => Ok(Cost::Prefilter),
+        _ => Err(Failure::Input(
+            "a scene field costs build time and the other targets frame time: sweep \
+             scene:... fields apart from passes, resources and graphs"
+                .into(),
+        )),
+    }
+}
+
+/// One point as measured, before its cost is known (a graph axis's costed passes are known
+/// once every point's plan is).
+struct Measured {
+    point: Vec<usize>,
+    settings: Vec<Setting>,
+    times: TimeSummary,
+    plan: kiln_graph::Plan,
+    prefilter_ms: Option<f64>,
+    error: ErrorReport,
+}
+
+/// Builds each point's scene when the sweep has scene fields, keeping the one built last.
+struct Scenes {
+    path: PathBuf,
+    text: Option<String>,
+    built: Option<Vec<Setting>>,
+}
+
+impl Scenes {
+    fn new(path: &Path, sweeps: &[Sweep]) -> Result<Scenes, Failure> {
+        let scene_fields = sweeps
+            .iter()
+            .flat_map(|s| &s.targets)
+            .any(|t| !t.is_per_frame());
+        Ok(Scenes {
+            path: path.to_path_buf(),
+            text: if scene_fields {
+                Some(scene_axis::read_scene_text(path)?)
+            } else {
+                None
+            },
+            built: None,
+        })
+    }
+
+    /// Put the scene of `settings` on the stage, and return its prefilter's GPU ms.
+    fn stage_for(&mut self, stage: &mut Stage, settings: &[Setting]) -> Result<Option<f64>, Failure> {
+        let Some(text) = &self.text else {
+            return Ok(None);
+        };
+        let fields: Vec<Setting> = settings
+            .iter()
+            .filter(|s| !s.target.is_per_frame())
+            .cloned()
+            .collect();
+        if self.built.as_ref() != Some(&fields) {
+            stage.set_scene(scene_axis::scene_at(&self.path, text, &fields)?);
+            self.built = Some(fields);
+        }
+        Ok(stage
+            .gpu_scene
+            .environment
+            .as_ref()
+            .and_then(|e| e.prefilter_gpu_ms(&stage.gpu)))
+    }
+}
+
 pub fn run_sweep(
-    stage: &Stage,
+    stage: &mut Stage,
     graph: &Path,
     sweeps: &[Sweep],
     reference: Option<&Path>,
@@ -105,37 +241,93 @@ pub fn run_sweep(
     scene: &Path,
     on_point: &mut dyn FnMut(usize, usize, &str),
 ) -> Result<SweepReport, Failure> {
+    let cost = check_axes(sweeps)?;
+    for s in sweeps.iter().filter(|s| s.is_graph()) {
+        for value in &s.values {
+            graph_axis::check(Path::new(value), graph)?;
+        }
+    }
+    let mut scenes = Scenes::new(scene, sweeps)?;
+    if cost == Cost::Prefilter
+        && !matches!(
+            stage.scene.environment,
+            Some(kiln_scene::Environment::Map(_))
+        )
+    {
+        return Err(Failure::Input(format!(
+            "`{}` has no Hdr environment: a sweep of scene fields costs the environment \
+             map's prefilter",
+            scene.display()
+        )));
+    }
     let points = grid(sweeps);
     let against = match reference {
         Some(r) => stage.render(r, render)?,
-        None => render_point(stage, graph, &settings_at(sweeps, &highest(sweeps)), render)?,
+        None => {
+            let settings = settings_at(sweeps, &highest(sweeps));
+            scenes.stage_for(stage, &settings)?;
+            render_point(stage, graph, &settings, render)?
+        }
     };
-    let mut results = Vec::new();
+    let mut measured = Vec::new();
     for (i, point) in points.iter().enumerate() {
         let settings = settings_at(sweeps, point);
+        let prefilter_ms = scenes.stage_for(stage, &settings)?;
         let rendered = render_point(stage, graph, &settings, render)?;
         on_point(i + 1, points.len(), &rendered.name);
         let error = ErrorReport::of(&against, &rendered).map_err(Failure::Input)?;
-        results.push(PointResult {
-            ms: cost_ms(&rendered, &costed_passes(sweeps, &rendered.plan)),
-            values: sweeps
-                .iter()
-                .zip(point)
-                .map(|(s, &i)| s.values[i].clone())
-                .collect(),
+        measured.push(Measured {
+            point: point.clone(),
             settings,
-            total_ms: rendered.times.total,
-            flip_mean: error.flip.mean,
-            rel_mse: error.rel_mse,
-            psnr_db: error.psnr_db,
-            pareto: false,
+            times: rendered.times,
+            plan: rendered.plan,
+            prefilter_ms,
+            error,
         });
     }
-    let measured: Vec<(f64, f64)> = results
+    // A graph axis costs the passes its graphs, and the input, do not all run alike.
+    let mut graph_passes = Vec::new();
+    if sweeps.iter().any(Sweep::is_graph) {
+        let input = stage.plan(graph, render)?;
+        let mut plans: Vec<&kiln_graph::Plan> = vec![&input];
+        plans.extend(measured.iter().map(|m| &m.plan));
+        graph_passes = differing_passes(&plans);
+    }
+    let mut all_costed: Vec<String> = graph_passes.clone();
+    let mut results: Vec<PointResult> = measured
+        .into_iter()
+        .map(|m| {
+            let mut passes = costed_passes(sweeps, &m.plan);
+            passes.extend(graph_passes.iter().cloned());
+            passes.sort();
+            passes.dedup();
+            all_costed.extend(passes.iter().cloned());
+            PointResult {
+                ms: match cost {
+                    Cost::SweptPasses => pass_ms(&m.times, &passes),
+                    Cost::Prefilter => m.prefilter_ms,
+                },
+                values: sweeps
+                    .iter()
+                    .zip(&m.point)
+                    .map(|(s, &i)| s.values[i].clone())
+                    .collect(),
+                settings: m.settings,
+                total_ms: m.times.total,
+                flip_mean: m.error.flip.mean,
+                rel_mse: m.error.rel_mse,
+                psnr_db: m.error.psnr_db,
+                pareto: false,
+            }
+        })
+        .collect();
+    all_costed.sort();
+    all_costed.dedup();
+    let front: Vec<(f64, f64)> = results
         .iter()
         .map(|p| (p.ms.unwrap_or(f64::INFINITY), p.flip_mean))
         .collect();
-    for i in pareto_front(&measured) {
+    for i in pareto_front(&front) {
         results[i].pareto = true;
     }
     Ok(SweepReport {
@@ -147,9 +339,14 @@ pub fn run_sweep(
         adapter: stage.gpu.describe(),
         reference: match reference {
             Some(r) => r.display().to_string(),
-            None => format!("the highest setting ({})", against.name),
+            None => format!("the highest setting ({})", describe(&settings_at(sweeps, &highest(sweeps)))),
         },
         axes: sweeps.iter().map(Sweep::name).collect(),
+        cost,
+        costed_passes: match cost {
+            Cost::SweptPasses => all_costed,
+            Cost::Prefilter => Vec::new(),
+        },
         points: results,
     })
 }
@@ -170,9 +367,9 @@ impl SweepReport {
             return String::new();
         }
         let mut csv: Vec<String> = self.axes.clone();
+        csv.push(self.cost.column().to_string());
         csv.extend(
             [
-                "swept_ms",
                 "total_ms_median",
                 "total_ms_q1",
                 "total_ms_q3",
@@ -219,7 +416,7 @@ impl SweepReport {
                 .map(|(a, v)| format!("{a}={v}"))
                 .collect();
             out.push_str(&format!(
-                "{} {:<40} {:>10} ms swept {:>10} ms frame  FLIP {:.4}\n",
+                "{} {:<40} {:>10} ms cost {:>10} ms frame  FLIP {:.4}\n",
                 if p.pareto { "*" } else { " " },
                 settings.join(" "),
                 p.ms.map_or("-".into(), |ms| format!("{ms:.3}")),
@@ -228,7 +425,10 @@ impl SweepReport {
                 p.flip_mean
             ));
         }
-        out.push_str("* on the Pareto front of the swept passes' GPU ms against FLIP mean\n");
+        out.push_str(&format!(
+            "* on the Pareto front of the cost ({}) against FLIP mean\n",
+            self.cost.describe()
+        ));
         out
     }
 }

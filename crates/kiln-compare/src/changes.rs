@@ -3,6 +3,7 @@
 //! exactly that pass's change.
 
 use kiln_graph::Plan;
+use kiln_graph::plan::PlannedPass;
 use serde::Serialize;
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -102,4 +103,47 @@ pub fn param_text(value: &kiln_graph::plan::ParamValue) -> String {
         }
         ParamValue::Enum(e) => e.clone(),
     }
+}
+
+/// Whether two plans run a pass alike: the same kind, shader, parameters, slots and
+/// accesses (resource, access and whether it is optional). Transitions, loads and stores
+/// are left out: they follow from the passes around it.
+pub fn runs_alike(a: &PlannedPass, b: &PlannedPass) -> bool {
+    let accesses = |p: &PlannedPass| -> Vec<(String, String, bool)> {
+        p.accesses
+            .iter()
+            .map(|x| (x.resource.to_string(), format!("{:?}", x.access), x.optional))
+            .collect()
+    };
+    a.kind == b.kind
+        && a.shader == b.shader
+        && a.entry == b.entry
+        && a.params == b.params
+        && a.slots == b.slots
+        && accesses(a) == accesses(b)
+}
+
+/// The passes that `plans` do not all run alike: those some run and others do not, and
+/// those some run differently. What a sweep over graph files costs.
+pub fn differing_passes(plans: &[&Plan]) -> Vec<String> {
+    let mut names: Vec<&str> = plans
+        .iter()
+        .flat_map(|p| p.passes.iter().map(|pass| &*pass.name))
+        .collect();
+    names.sort_unstable();
+    names.dedup();
+    names
+        .into_iter()
+        .filter(|name| {
+            let runs: Vec<Option<&PlannedPass>> = plans
+                .iter()
+                .map(|p| p.passes.iter().find(|pass| &*pass.name == *name))
+                .collect();
+            match runs.first() {
+                Some(Some(first)) => !runs.iter().all(|r| r.is_some_and(|r| runs_alike(first, r))),
+                _ => true,
+            }
+        })
+        .map(String::from)
+        .collect()
 }

@@ -5,6 +5,7 @@
 pub mod bench;
 pub mod changes;
 pub mod gate;
+pub mod graph_axis;
 pub mod html;
 pub mod images;
 pub mod metrics;
@@ -12,6 +13,7 @@ pub mod plot;
 pub mod rendered;
 pub mod report;
 pub mod run;
+pub mod scene_axis;
 pub mod search;
 pub mod sweep;
 pub mod timing;

@@ -1,8 +1,10 @@
-//! The sweep's plot: FLIP mean against GPU ms for every point, the Pareto front joined and
-//! labelled with its settings. SVG, through plotters' SVG backend, which writes text as
+//! The sweep's plot: FLIP mean against the cost (the report's `cost`: GPU ms per frame, or
+//! of a scene build) for every point, the Pareto front joined and labelled with its
+//! settings. SVG, through plotters' SVG backend, which writes text as
 //! SVG text and needs no font on the machine.
 
-use crate::bench::SweepReport;
+use crate::bench::{Cost, SweepReport};
+use crate::graph_axis;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -15,7 +17,10 @@ pub fn write_svg(report: &SweepReport, path: &Path) -> Result<(), String> {
                 .axes
                 .iter()
                 .zip(&p.values)
-                .map(|(a, v)| format!("{}={v}", a.rsplit('.').next().unwrap_or(a)))
+                .map(|(a, v)| match a.as_str() {
+                    "graph" => graph_axis::label(v),
+                    _ => format!("{}={v}", a.rsplit('.').next().unwrap_or(a)),
+                })
                 .collect();
             p.ms.map(|ms| (ms, p.flip_mean, p.pareto, label.join(" ")))
         })
@@ -30,7 +35,7 @@ pub fn write_svg(report: &SweepReport, path: &Path) -> Result<(), String> {
         root.fill(&WHITE)?;
         let mut chart = ChartBuilder::on(&root)
             .caption(
-                format!("{}: error against GPU time", report.graph),
+                format!("{}: error against cost", report.graph),
                 ("sans-serif", 18),
             )
             .margin(16)
@@ -40,11 +45,15 @@ pub fn write_svg(report: &SweepReport, path: &Path) -> Result<(), String> {
         chart
             .configure_mesh()
             .light_line_style(WHITE)
-            .x_desc(format!(
-                "GPU ms of the swept passes, median of {} frames ({})",
-                report.frames.saturating_sub(1).max(1),
-                report.adapter
-            ))
+            .x_desc(match report.cost {
+                Cost::SweptPasses => format!(
+                    "{}, median of {} frames ({})",
+                    report.cost.describe(),
+                    report.frames.saturating_sub(1).max(1),
+                    report.adapter
+                ),
+                Cost::Prefilter => format!("{} ({})", report.cost.describe(), report.adapter),
+            })
             .y_desc(format!("FLIP mean against {}", report.reference))
             .draw()?;
         chart.draw_series(

@@ -89,6 +89,42 @@ impl Stage {
         })
     }
 
+    /// Replace the scene every later render draws: how a sweep of a scene field renders
+    /// each point on the scene built with that point's value.
+    pub fn set_scene(&mut self, scene: kiln_scene::Scene) {
+        self.gpu_scene = GpuScene::new(&self.gpu, &scene);
+        self.scene = scene;
+    }
+
+    /// The plan of the graph at `path` at the settings' size for the stage's scene,
+    /// compiled but not rendered.
+    pub fn plan(&self, path: &Path, settings: &RenderSettings) -> Result<Plan, Failure> {
+        let mut sources = Sources::new();
+        let mut diags = Diagnostics::default();
+        let desc = kiln_graph::load_graph(path, &mut FsLoader, &mut sources, &mut diags);
+        let options = CompileOptions {
+            width: settings.size.0,
+            height: settings.size.1,
+            features: self.scene.features(),
+            ..CompileOptions::default()
+        };
+        desc.and_then(|d| compile(&d, &options, &mut diags))
+            .filter(|_| !diags.has_errors())
+            .ok_or_else(|| {
+                let errors: Vec<_> = diags
+                    .items
+                    .iter()
+                    .filter(|d| d.is_error())
+                    .cloned()
+                    .collect();
+                Failure::Input(render_diagnostics(
+                    &errors,
+                    &sources,
+                    DiagnosticFormat::Human,
+                ))
+            })
+    }
+
     /// Render the graph at `path` (read from disk).
     pub fn render(&self, path: &Path, settings: &RenderSettings) -> Result<RenderedGraph, Failure> {
         self.render_with(path, &mut FsLoader, settings)

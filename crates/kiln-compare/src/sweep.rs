@@ -16,7 +16,9 @@ impl Sweep {
     /// `PASS.PARAM=v1,v2,...`, `@RESOURCE.FIELD=v1,...` (a field of the resource's
     /// declaration: `size`, `layers`, `slices`, `mips`, `format`), or targets joined by `+`.
     /// Values are graph literals; a comma inside parentheses belongs to the value
-    /// (`@shadow_map.size=Fixed(1024, 1024),Fixed(2048, 2048)`).
+    /// (`@shadow_map.size=Fixed(1024, 1024),Fixed(2048, 2048)`). `scene:FIELD.FIELD=...`
+    /// sets a field of the scene file, its values literals too. `graph=a.graph.ron,...`
+    /// sweeps graph files, each of which extends the input; it is linked with nothing.
     pub fn parse(text: &str) -> Result<Sweep, String> {
         let bad = |why: &str| format!("--sweep `{text}`: {why}");
         let (targets, values) = text
@@ -25,10 +27,28 @@ impl Sweep {
         let targets = targets
             .split('+')
             .map(|t| {
-                Target::parse(t.trim())
-                    .ok_or_else(|| bad(&format!("`{t}` is neither PASS.PARAM nor @RESOURCE.FIELD")))
+                Target::parse(t.trim()).ok_or_else(|| {
+                    bad(&format!(
+                        "`{t}` is neither PASS.PARAM, @RESOURCE.FIELD, scene:FIELD nor graph"
+                    ))
+                })
             })
             .collect::<Result<Vec<Target>, String>>()?;
+        if targets.contains(&Target::Graph) {
+            if targets.len() > 1 {
+                return Err(bad("`graph` is an axis of its own: link nothing to it"));
+            }
+            let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).collect();
+            if values.iter().any(String::is_empty) {
+                return Err(bad("an empty graph path"));
+            }
+            // Paths are written into the variant as string literals, escaped; a control
+            // character has no business in one and would garble the messages that name it.
+            if let Some(v) = values.iter().find(|v| v.chars().any(char::is_control)) {
+                return Err(bad(&format!("{v:?} holds a control character")));
+            }
+            return Ok(Sweep { targets, values });
+        }
         let values = split_top_level(values).ok_or_else(|| bad("unbalanced parentheses"))?;
         if values.iter().any(String::is_empty) {
             return Err(bad("an empty value"));
@@ -44,6 +64,11 @@ impl Sweep {
             )));
         }
         Ok(Sweep { targets, values })
+    }
+
+    /// Whether this axis sweeps graph files (`graph=...`).
+    pub fn is_graph(&self) -> bool {
+        self.targets == [Target::Graph]
     }
 
     /// How the axis is named in tables: its targets joined by `+`.
@@ -159,6 +184,14 @@ mod tests {
         assert_eq!(linked.at(2).len(), 2);
         let sizes = Sweep::parse("@shadow_map.size=Fixed(1024, 1024),Fixed(2048, 2048)").unwrap();
         assert_eq!(sizes.values, ["Fixed(1024, 1024)", "Fixed(2048, 2048)"]);
+        let graphs = Sweep::parse("graph=docs/a (1).graph.ron, b.graph.ron").unwrap();
+        assert!(graphs.is_graph());
+        assert_eq!(graphs.values, ["docs/a (1).graph.ron", "b.graph.ron"]);
+        let scene = Sweep::parse("scene:environment.prefilter_samples=8,(4, 8, 16, 16, 16)")
+            .unwrap();
+        assert_eq!(scene.name(), "scene:environment.prefilter_samples");
+        assert_eq!(scene.values, ["8", "(4, 8, 16, 16, 16)"]);
+        assert!(!scene.is_graph() && !scene.targets[0].is_per_frame());
         for bad in [
             "gtao.slices",
             "slices=1",
@@ -169,6 +202,12 @@ mod tests {
             "@r.size=Fixed(1,2",
             "@r.size=1)",
             "a.b+c=1",
+            "graph+gtao.slices=a.graph.ron",
+            "graph=a.graph.ron,,b.graph.ron",
+            "graph=a\u{1b}[2J.graph.ron",
+            "scene:=1",
+            "scene:environment..samples=1",
+            "scene:environment.samples=[1, 2]",
         ] {
             assert!(Sweep::parse(bad).is_err(), "{bad}");
         }

@@ -8,34 +8,59 @@ use kiln_graph::{FsLoader, GraphLoader};
 use std::path::{Path, PathBuf};
 
 /// What a sweep or a tuned graph sets: a pass parameter, or a field of a resource's
-/// declaration.
+/// declaration; a sweep also the graph itself (each value a graph file that extends the
+/// input) or a field of the scene file.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
 pub enum Target {
     Param { pass: String, param: String },
     Resource { resource: String, field: String },
+    /// `graph`: the graph each point extends, in place of the input.
+    Graph,
+    /// `scene:FIELD.FIELD...`: a field of the scene file, by its path of struct fields
+    /// (`scene:environment.prefilter_samples`).
+    Scene { path: Vec<String> },
+}
+
+/// A pass, resource or field name: letters, digits, `_` and `-`.
+fn is_name(s: &str) -> bool {
+    !s.is_empty()
+        && s
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
 impl Target {
-    /// `PASS.PARAM` or `@RESOURCE.FIELD`.
+    /// `PASS.PARAM`, `@RESOURCE.FIELD`, `graph` or `scene:FIELD.FIELD...`.
     pub fn parse(text: &str) -> Option<Target> {
-        let name = |s: &str| {
-            !s.is_empty()
-                && s.chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-        };
+        if text == "graph" {
+            return Some(Target::Graph);
+        }
+        if let Some(rest) = text.strip_prefix("scene:") {
+            let path: Vec<String> = rest.split('.').map(String::from).collect();
+            return path
+                .iter()
+                .all(|s| is_name(s))
+                .then_some(Target::Scene { path });
+        }
         if let Some(rest) = text.strip_prefix('@') {
             let (resource, field) = rest.split_once('.')?;
-            (name(resource) && name(field)).then(|| Target::Resource {
+            (is_name(resource) && is_name(field)).then(|| Target::Resource {
                 resource: resource.to_string(),
                 field: field.to_string(),
             })
         } else {
             let (pass, param) = text.split_once('.')?;
-            (name(pass) && name(param)).then(|| Target::Param {
+            (is_name(pass) && is_name(param)).then(|| Target::Param {
                 pass: pass.to_string(),
                 param: param.to_string(),
             })
         }
+    }
+
+    /// Whether its cost is paid per frame (passes, resources, the graph) rather than when
+    /// the scene is built.
+    pub fn is_per_frame(&self) -> bool {
+        !matches!(self, Target::Scene { .. })
     }
 }
 
@@ -44,6 +69,8 @@ impl std::fmt::Display for Target {
         match self {
             Target::Param { pass, param } => write!(f, "{pass}.{param}"),
             Target::Resource { resource, field } => write!(f, "@{resource}.{field}"),
+            Target::Graph => write!(f, "graph"),
+            Target::Scene { path } => write!(f, "scene:{}", path.join(".")),
         }
     }
 }
@@ -121,7 +148,7 @@ pub fn variant_text(
         .iter()
         .filter_map(|s| match &s.target {
             Target::Param { pass, .. } => Some(pass.as_str()),
-            Target::Resource { .. } => None,
+            _ => None,
         })
         .collect();
     passes.sort_unstable();

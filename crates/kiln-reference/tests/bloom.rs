@@ -142,6 +142,51 @@ fn a_constant_image_keeps_its_value_at_every_level() {
     }
 }
 
+/// The root-mean-square distance of an image's light from the centre of the frame, in
+/// texels of the `width`-wide input.
+fn rms_radius(image: &Image, width: usize) -> f64 {
+    let texel = width as f64 / image.width as f64;
+    let (cx, cy) = (image.width as f64 / 2.0, image.height as f64 / 2.0);
+    let (mut sum, mut moment) = (0.0, 0.0);
+    for y in 0..image.height {
+        for x in 0..image.width {
+            let v = image.texels[y * image.width + x][0];
+            let (dx, dy) = (x as f64 + 0.5 - cx, y as f64 + 0.5 - cy);
+            sum += v;
+            moment += v * (dx * dx + dy * dy) * texel * texel;
+        }
+    }
+    (moment / sum).sqrt()
+}
+
+#[test]
+fn fewer_levels_keep_the_dc_gain_and_the_light_and_spread_it_less_widely() {
+    // What a bloom sweep over levels changes (docs/sweeps/bloom/levels_*.graph.ron, which
+    // end the chain early): the result still has a DC gain of 1 and passes an impulse's
+    // light, since every level does; only the reach of the blur shrinks.
+    let (w, h) = (640, 360);
+    let mut radii = Vec::new();
+    for levels in 1..=5 {
+        let chain = BloomChain {
+            levels,
+            ..BloomChain::forward_plus()
+        };
+        for (sw, sh) in SIZES {
+            let error = worst_dc_error(&chain, sw, sh);
+            assert!(error <= 1e-12, "{levels} levels, {sw}x{sh}: DC gain off by {error:e}");
+        }
+        let result = chain
+            .run(&Image::impulse(w, h, w / 2, h / 2, [0.01; 3]))
+            .result()
+            .clone();
+        let kept = light(&result, w, h) / 0.01;
+        assert!((kept - 1.0).abs() <= LIGHT_BOUND, "{levels} levels: {kept}");
+        radii.push(rms_radius(&result, w));
+    }
+    println!("rms radius of an impulse's bloom by levels 1..5: {radii:.1?} texels");
+    assert!(radii.windows(2).all(|r| r[1] > r[0] * 1.3), "{radii:?}");
+}
+
 #[test]
 fn an_unnormalised_upsample_fails_the_dc_bound() {
     // Call of Duty's upsample adds the levels; without dividing, the gain grows per level.

@@ -28,7 +28,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(irradiance_map(&boxes)))
     });
     group.bench_function(format!("specular chain {label}"), |b| {
-        b.iter(|| black_box(specular_chain(&boxes)))
+        b.iter(|| black_box(specular_chain(&boxes, &map.prefilter_samples)))
     });
     let gpu = kiln_render::Gpu::headless().expect("a GPU adapter");
     let module = gpu
@@ -39,11 +39,13 @@ fn benches(c: &mut Criterion) {
         format!("specular chain on {} {label}", gpu.info.name),
         |b| {
             b.iter(|| {
-                let (chain, _) = kiln_render::scene_gpu::ibl_gpu::specular_chain(
+                let chain = kiln_render::scene_gpu::ibl_gpu::specular_chain(
                     (&gpu.device, &gpu.queue),
                     &module,
                     &boxes,
-                );
+                    &map.prefilter_samples,
+                )
+                .texture;
                 // Until the GPU has finished: the chain is usable then.
                 let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
                 black_box(chain)

@@ -6,7 +6,7 @@ use kiln_render::Gpu;
 use kiln_render::readback::read_texture;
 use kiln_render::scene_gpu::ibl::{equirect_direction, mip_chain, specular_chain};
 use kiln_render::scene_gpu::ibl_gpu;
-use kiln_scene::environment::EnvironmentMap;
+use kiln_scene::environment::{DEFAULT_PREFILTER_SAMPLES, EnvironmentMap};
 
 fn gpu() -> Gpu {
     Gpu::headless().unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"))
@@ -39,6 +39,7 @@ fn patch_map(width: u32, height: u32) -> EnvironmentMap {
         rgb,
         intensity: 1.0,
         rotation: 0.0,
+        prefilter_samples: DEFAULT_PREFILTER_SAMPLES,
     }
 }
 
@@ -85,25 +86,26 @@ fn level_error(gpu: &Gpu, chain: &wgpu::Texture, k: u32, want: &[[f32; 3]]) -> (
     (sum / want.len() as f64, worst)
 }
 
-fn compare(width: u32, height: u32) {
+fn compare(width: u32, height: u32, samples: &[u32; 5]) {
     let gpu = gpu();
     let map = patch_map(width, height);
     let boxes = mip_chain(&map);
-    let cpu = specular_chain(&boxes);
+    let cpu = specular_chain(&boxes, samples);
     let module = gpu
         .modules
         .scene(&gpu.device, "scene/prefilter.wgsl")
         .unwrap_or_else(|e| panic!("{e}"));
-    let (chain, levels) = ibl_gpu::specular_chain((&gpu.device, &gpu.queue), &module, &boxes);
+    let prefiltered = ibl_gpu::specular_chain((&gpu.device, &gpu.queue), &module, &boxes, samples);
+    let (chain, levels) = (&prefiltered.texture, prefiltered.levels);
     assert_eq!(levels as usize, cpu.len());
     assert_eq!(
         (chain.width(), chain.height()),
         (cpu[0].width, cpu[0].height)
     );
     for (k, level) in cpu.iter().enumerate() {
-        let (mean, worst) = level_error(&gpu, &chain, k as u32, &level.rgb);
+        let (mean, worst) = level_error(&gpu, chain, k as u32, &level.rgb);
         println!(
-            "{width}x{height} level {k}: mean {:.4}%, worst {:.3}%",
+            "{width}x{height} {samples:?} level {k}: mean {:.4}%, worst {:.3}%",
             mean * 100.0,
             worst * 100.0
         );
@@ -116,12 +118,19 @@ fn compare(width: u32, height: u32) {
 
 #[test]
 fn the_gpu_prefilter_matches_the_cpu_chain() {
-    compare(512, 256);
+    compare(512, 256, &DEFAULT_PREFILTER_SAMPLES);
+}
+
+#[test]
+fn the_gpu_prefilter_takes_the_scenes_sample_counts() {
+    // Few samples and many, unequal per level: the GPU reads each level's count as the CPU
+    // does (a count taken from another level would miss the bounds at 1 or 4 samples).
+    compare(512, 256, &[1, 4, 2, 64, 8]);
 }
 
 #[test]
 fn a_small_map_is_enlarged_on_the_gpu_as_on_the_cpu() {
-    compare(64, 32);
+    compare(64, 32, &DEFAULT_PREFILTER_SAMPLES);
 }
 
 #[test]
@@ -130,12 +139,18 @@ fn the_comparison_catches_a_wrong_roughness() {
     // the GPU chain by far more than the bounds above.
     let gpu = gpu();
     let boxes = mip_chain(&patch_map(512, 256));
-    let cpu = specular_chain(&boxes);
+    let cpu = specular_chain(&boxes, &DEFAULT_PREFILTER_SAMPLES);
     let module = gpu
         .modules
         .scene(&gpu.device, "scene/prefilter.wgsl")
         .unwrap();
-    let (chain, _) = ibl_gpu::specular_chain((&gpu.device, &gpu.queue), &module, &boxes);
+    let chain = ibl_gpu::specular_chain(
+        (&gpu.device, &gpu.queue),
+        &module,
+        &boxes,
+        &DEFAULT_PREFILTER_SAMPLES,
+    )
+    .texture;
     // Level 2 of the GPU chain against a CPU level 2 computed at level 3's roughness is not
     // available directly; compare level 1 of the GPU chain with the CPU's level 1 made blurry
     // by taking each texel from the coarser level.

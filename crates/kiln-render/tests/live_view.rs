@@ -137,4 +137,16 @@ fn a_second_scene_with_the_same_map_reuses_its_image_based_lighting() {
     }
     let _third = GpuScene::new(&gpu, &other);
     assert_eq!(gpu.environments.preparations(), before + 1);
+    // The same texels with other prefilter sample counts are prepared anew too, and the
+    // prefilter's GPU time is measured (lavapipe has timestamps).
+    if let Some(kiln_scene::environment::Environment::Map(m)) = &mut other.environment {
+        m.prefilter_samples = [4; 5];
+    }
+    let fourth = GpuScene::new(&gpu, &other);
+    assert_eq!(gpu.environments.preparations(), before + 2);
+    let ms = fourth
+        .environment
+        .as_ref()
+        .and_then(|e| e.prefilter_gpu_ms(&gpu));
+    assert!(ms.is_some_and(|ms| ms > 0.0), "{ms:?}");
 }

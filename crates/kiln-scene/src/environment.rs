@@ -27,6 +27,20 @@ impl Default for Sky {
     }
 }
 
+/// Levels of a map's specular chain that are prefiltered with the GGX lobe (perceptual
+/// roughness 0.2, 0.4, ..., 1); level 0, roughness 0, is the map itself.
+pub const PREFILTERED_LEVELS: usize = 5;
+
+/// GGX samples per texel of each prefiltered level when the scene names none. Filtered
+/// importance sampling reads each sample from the box mip whose texels match its share of
+/// the lobe, so few give a smooth result; the narrow lobes of the large first levels need
+/// fewest, and those levels hold most of the texels.
+pub const DEFAULT_PREFILTER_SAMPLES: [u32; PREFILTERED_LEVELS] = [16, 32, 48, 48, 48];
+
+/// The most samples per texel a scene may ask for: 1024 on every level of a 1k map is
+/// 179 million lookups, seconds on a software rasterizer and past what any level needs.
+pub const MAX_PREFILTER_SAMPLES: u32 = 1024;
+
 /// An equirectangular (latitude-longitude) radiance map.
 #[derive(Clone, PartialEq)]
 pub struct EnvironmentMap {
@@ -39,6 +53,9 @@ pub struct EnvironmentMap {
     pub intensity: f32,
     /// Rotation about +Y, radians.
     pub rotation: f32,
+    /// GGX samples per texel of each prefiltered level of the specular chain, each from 1
+    /// to `MAX_PREFILTER_SAMPLES`.
+    pub prefilter_samples: [u32; PREFILTERED_LEVELS],
 }
 
 impl std::fmt::Debug for EnvironmentMap {
@@ -49,6 +66,7 @@ impl std::fmt::Debug for EnvironmentMap {
             .field("height", &self.height)
             .field("intensity", &self.intensity)
             .field("rotation", &self.rotation)
+            .field("prefilter_samples", &self.prefilter_samples)
             .finish_non_exhaustive()
     }
 }

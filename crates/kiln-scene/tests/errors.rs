@@ -443,6 +443,24 @@ fn scene_file_errors_have_line_and_column() {
             .contains("expected an integer from 3 to 4096, found 2"),
         "{e}"
     );
+    // Prefilter sample counts out of range, or a tuple of the wrong length, at the value
+    // (the map is never read: the file fails to parse first).
+    for (samples, wanted) in [
+        ("0", "expected a sample count from 1 to 1024, found 0"),
+        ("1025", "expected a sample count from 1 to 1024, found 1025"),
+        ("-3", "expected a sample count from 1 to 1024, found -3"),
+        ("(16, 32, 0, 48, 48)", "found 0"),
+        ("(16, 32, 48)", "a tuple of 5 of them"),
+        ("(16, 32, 48, 48, 48, 48)", "a tuple of 5 of them"),
+        ("32.5", "a tuple of 5 of them"),
+    ] {
+        let e = ron_err(&format!(
+            "Scene(\n  environment: Hdr(path: \"x.hdr\",\n    prefilter_samples: {samples}),\n)"
+        ));
+        assert!(matches!(e.kind, SceneErrorKind::Ron(_)), "{samples}: {e}");
+        assert_eq!(e.position.map(|p| p.line), Some(3), "{samples}: {e}");
+        assert!(e.to_string().contains(wanted), "{samples}: {e}");
+    }
     let e = ron_err("Scene(materials: {\"m\": Material(roughness: 1.5)})");
     assert!(e.to_string().contains("from 0 to 1"), "{e}");
 

@@ -10,6 +10,7 @@ use kiln_scene::{
     ShadowSettings, Wrap, load, parse_scene_text,
 };
 use std::path::Path;
+use kiln_scene::environment::DEFAULT_PREFILTER_SAMPLES;
 
 fn parse(text: &str) -> Scene {
     parse_scene_text(text, Path::new("inline.scene.ron")).unwrap_or_else(|e| panic!("{e}"))
@@ -359,7 +360,36 @@ fn hdr_environment_is_decoded_to_f32() {
     assert!(sky.iter().all(|v| *v > 0.05 && *v < 50.0), "{sky:?}");
     assert_eq!(map.intensity, 0.5);
     assert!((map.rotation - std::f32::consts::FRAC_PI_2).abs() < 1e-6);
+    assert_eq!(map.prefilter_samples, DEFAULT_PREFILTER_SAMPLES);
     assert_eq!(s.features().to_string(), "environment_map");
+}
+
+#[test]
+fn an_environment_maps_prefilter_samples_are_one_count_or_one_per_level() {
+    let dir = support::scratch("hdr-samples");
+    let hdr = support::assets().join("hdr/quarry_01_1k.hdr");
+    let samples = |field: &str| {
+        let path = dir.join("env.scene.ron");
+        std::fs::write(
+            &path,
+            format!(
+                "Scene(environment: Hdr(path: {:?}{field}))",
+                hdr.display().to_string()
+            ),
+        )
+        .unwrap();
+        let s = load(&path).unwrap();
+        let Some(Environment::Map(map)) = &s.environment else {
+            panic!("an HDR map")
+        };
+        map.prefilter_samples
+    };
+    assert_eq!(samples(""), DEFAULT_PREFILTER_SAMPLES);
+    assert_eq!(samples(", prefilter_samples: 64"), [64; 5]);
+    assert_eq!(
+        samples(", prefilter_samples: (1, 2, 3, 4, 1024)"),
+        [1, 2, 3, 4, 1024]
+    );
 }
 
 #[test]

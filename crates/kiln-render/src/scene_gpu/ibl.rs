@@ -10,7 +10,7 @@
 //! -Z before the map's rotation about +Y.
 
 use glam::Vec3;
-use kiln_scene::environment::EnvironmentMap;
+use kiln_scene::environment::{EnvironmentMap, PREFILTERED_LEVELS};
 
 /// The largest finite half float: texels above it would become inf in Rgba16Float.
 pub const HALF_MAX: f32 = 65504.0;
@@ -155,11 +155,12 @@ pub const SPECULAR_LEVELS: usize = 6;
 /// 20° wide) then still has 5.6° texels.
 pub const CHAIN_MIN_WIDTH: u32 = 256;
 
-/// GGX samples per texel of prefiltered level k (index k - 1). Filtered importance
-/// sampling (Křivánek and Colbert 2008) reads each from the box mip whose texels match the
-/// sample's share of the lobe, so few samples give a smooth result; the narrow lobes of the
-/// large first levels need fewest, and those levels hold most of the texels.
-pub const SAMPLES: [u32; SPECULAR_LEVELS - 1] = [16, 32, 48, 48, 48];
+/// GGX samples per texel of each prefiltered level (index k - 1): the scene's choice
+/// (`EnvironmentMap::prefilter_samples`), one count per level below level 0.
+pub type PrefilterSamples = [u32; PREFILTERED_LEVELS];
+
+// The scene names one count per level that is prefiltered.
+const _: () = assert!(SPECULAR_LEVELS - 1 == PREFILTERED_LEVELS);
 
 fn radical_inverse(mut bits: u32) -> f32 {
     bits = bits.reverse_bits();
@@ -266,8 +267,9 @@ pub fn chain_shape(boxes: &[MipLevel]) -> ChainShape {
 
 /// The specular chain: level 0 is the map itself, level k the map prefiltered for
 /// perceptual roughness k / (levels - 1), each half the size of the one before, read from
-/// `boxes`, the map's `mip_chain`. Rows are shared between the available threads.
-pub fn specular_chain(boxes: &[MipLevel]) -> Vec<MipLevel> {
+/// `boxes`, the map's `mip_chain`, with `samples[k - 1]` GGX samples per texel of level k.
+/// Rows are shared between the available threads.
+pub fn specular_chain(boxes: &[MipLevel], samples: &PrefilterSamples) -> Vec<MipLevel> {
     let ChainShape {
         width: w0,
         height: h0,
@@ -305,7 +307,7 @@ pub fn specular_chain(boxes: &[MipLevel]) -> Vec<MipLevel> {
                         *texel = if k == 0 {
                             bilinear(&boxes[0], r)
                         } else {
-                            prefilter(boxes, r, alpha, SAMPLES[k - 1])
+                            prefilter(boxes, r, alpha, samples[k - 1])
                         }
                         .to_array();
                     }
@@ -324,6 +326,7 @@ pub fn specular_chain(boxes: &[MipLevel]) -> Vec<MipLevel> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use kiln_scene::environment::DEFAULT_PREFILTER_SAMPLES;
 
     fn map(width: u32, height: u32, f: impl Fn(Vec3) -> [f32; 3]) -> EnvironmentMap {
         let mut rgb = Vec::new();
@@ -341,6 +344,7 @@ mod tests {
             rgb,
             intensity: 1.0,
             rotation: 0.0,
+            prefilter_samples: DEFAULT_PREFILTER_SAMPLES,
         }
     }
 
@@ -446,7 +450,7 @@ mod tests {
     #[test]
     fn prefiltering_keeps_a_uniform_map_uniform_and_spreads_a_spot() {
         let m = map(64, 32, |_| [1.5, 1.0, 0.5]);
-        let chain = specular_chain(&mip_chain(&m));
+        let chain = specular_chain(&mip_chain(&m), &DEFAULT_PREFILTER_SAMPLES);
         assert_eq!(chain.len(), SPECULAR_LEVELS);
         // A 64-wide map is enlarged to 256 first.
         assert_eq!(
@@ -464,7 +468,7 @@ mod tests {
         // A bright spot around +Y: rougher levels hold less of it at its center and more
         // of it away from it.
         let m = map(64, 32, |d| if d.y > 0.98 { [100.0; 3] } else { [0.0; 3] });
-        let chain = specular_chain(&mip_chain(&m));
+        let chain = specular_chain(&mip_chain(&m), &DEFAULT_PREFILTER_SAMPLES);
         let at = |k: usize, d: Vec3| bilinear(&chain[k], d).x;
         let side = Vec3::new(0.5, 0.5, 0.0).normalize();
         assert!(at(1, Vec3::Y) > at(4, Vec3::Y));

@@ -2,17 +2,29 @@
 //! (`shaders/scene/prefilter.wgsl`), one compute dispatch per level, written straight into
 //! the mip levels of the texture the forward pass samples.
 
-use super::ibl::{ChainShape, MipLevel, SAMPLES, chain_shape};
+use super::ibl::{ChainShape, MipLevel, PrefilterSamples, chain_shape};
+use super::prefilter_timer::PrefilterTimer;
 use super::textures::half_texels;
 use wgpu::util::DeviceExt;
 
-/// The specular chain of `boxes` (the map's `mip_chain`) as an Rgba16Float texture with
-/// one mip per level, and its level count. The work is submitted, not waited for.
+/// The specular chain on the GPU.
+pub struct PrefilteredChain {
+    /// Rgba16Float, one mip per level.
+    pub texture: wgpu::Texture,
+    pub levels: u32,
+    /// The GPU time of its dispatches, on a device with timestamp queries and when there
+    /// was anything to prefilter.
+    pub timer: Option<PrefilterTimer>,
+}
+
+/// The specular chain of `boxes` (the map's `mip_chain`), level k prefiltered with
+/// `samples[k - 1]` GGX samples per texel. The work is submitted, not waited for.
 pub fn specular_chain(
     gpu: (&wgpu::Device, &wgpu::Queue),
     module: &wgpu::ShaderModule,
     boxes: &[MipLevel],
-) -> (wgpu::Texture, u32) {
+    samples: &PrefilterSamples,
+) -> PrefilteredChain {
     let (device, queue) = gpu;
     let ChainShape {
         width,
@@ -79,14 +91,17 @@ pub fn specular_chain(
     let mut encoder = device.create_command_encoder(&Default::default());
     // Uniforms and groups live until the encoder is submitted.
     let mut keep = Vec::new();
-    for k in 0..levels {
-        if k == 0 && !enlarged {
-            continue;
-        }
+    let dispatched: Vec<usize> = (0..levels).filter(|&k| k > 0 || enlarged).collect();
+    let timer = if dispatched.is_empty() {
+        None
+    } else {
+        PrefilterTimer::new(device)
+    };
+    for (index, &k) in dispatched.iter().enumerate() {
         let perceptual = k as f32 / (levels - 1).max(1) as f32;
         let mut b = super::bytes::Bytes::default();
         b.f32s(&[perceptual * perceptual])
-            .u32s(&[if k == 0 { 0 } else { SAMPLES[k - 1] }])
+            .u32s(&[if k == 0 { 0 } else { samples[k - 1] }])
             .f32s(&[texel_solid_angle, (boxes.len() - 1) as f32])
             .u32s(&[u32::from(k > 0), 0, 0, 0]);
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -124,7 +139,9 @@ pub fn specular_chain(
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("specular prefilter"),
-                timestamp_writes: None,
+                timestamp_writes: timer
+                    .as_ref()
+                    .and_then(|t| t.writes(index, dispatched.len())),
             });
             pass.set_pipeline(&pipeline);
             pass.set_bind_group(0, &group, &[]);
@@ -133,6 +150,13 @@ pub fn specular_chain(
         }
         keep.push((uniform, group));
     }
+    if let Some(t) = &timer {
+        t.resolve(&mut encoder);
+    }
     queue.submit([encoder.finish()]);
-    (chain, levels as u32)
+    PrefilteredChain {
+        texture: chain,
+        levels: levels as u32,
+        timer,
+    }
 }

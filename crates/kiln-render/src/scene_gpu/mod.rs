@@ -11,6 +11,7 @@ pub mod edit;
 pub mod ibl;
 pub mod ibl_cache;
 pub mod ibl_gpu;
+pub mod prefilter_timer;
 pub mod instances;
 pub mod lights;
 pub mod materials;
@@ -53,6 +54,14 @@ pub struct GpuEnvironment {
     pub mip_levels: u32,
     /// The texels it was made from, to tell an intensity edit from a new map.
     source: std::sync::Arc<ibl_cache::PreparedEnvironment>,
+}
+
+impl GpuEnvironment {
+    /// The GPU time its specular chain's prefilter took
+    /// (`ibl_cache::PreparedEnvironment::prefilter_gpu_ms`).
+    pub fn prefilter_gpu_ms(&self, gpu: &crate::Gpu) -> Option<f64> {
+        self.source.prefilter_gpu_ms(gpu)
+    }
 }
 
 pub struct GpuScene {

@@ -4,7 +4,9 @@ use super::checked::{Finite, vec2, vec3};
 use super::desc::*;
 use super::locate;
 use crate::camera::{Camera, Projection};
-use crate::environment::{Environment, EnvironmentMap, Sky, decode_hdr};
+use crate::environment::{
+    DEFAULT_PREFILTER_SAMPLES, Environment, EnvironmentMap, Sky, decode_hdr,
+};
 use crate::error::{Position, SceneError, SceneErrorKind};
 use crate::gltf_import;
 use crate::light::{Light, LightKind, ShadowSettings};
@@ -410,6 +412,7 @@ impl Builder<'_> {
                 path,
                 intensity,
                 rotation_degrees,
+                prefilter_samples,
             } => {
                 let position = locate::string_value(self.text, "path", path);
                 self.progress.begin(format!("decoding {path}"));
@@ -432,6 +435,9 @@ impl Builder<'_> {
                     rgb,
                     intensity: intensity.map_or(1.0, |v| v.get()),
                     rotation: rotation_degrees.map_or(0.0, |v| v.get()).to_radians(),
+                    prefilter_samples: prefilter_samples
+                        .as_ref()
+                        .map_or(DEFAULT_PREFILTER_SAMPLES, |s| s.0),
                 })
             }
         })

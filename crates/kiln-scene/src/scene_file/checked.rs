@@ -1,6 +1,7 @@
 //! Number types for scene files that check their range while the file is read, so a bad
 //! value is reported at its own line and column.
 
+use crate::environment::{MAX_PREFILTER_SAMPLES, PREFILTERED_LEVELS};
 use serde::de::{self, Deserialize, Deserializer};
 
 /// Starts the message of every non-finite number error; the loader uses it to classify the
@@ -93,6 +94,69 @@ impl<'de, const MIN: u32, const MAX: u32> Deserialize<'de> for Ranged<MIN, MAX> 
                 "expected an integer from {MIN} to {MAX}, found {v}"
             )))
         }
+    }
+}
+
+/// An environment map's GGX samples per texel: one count for every prefiltered level
+/// (`48`), or one per level, finest first (`(16, 32, 48, 48, 48)`); each from 1 to
+/// `MAX_PREFILTER_SAMPLES`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PrefilterSamples(pub [u32; PREFILTERED_LEVELS]);
+
+impl<'de> Deserialize<'de> for PrefilterSamples {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Counts;
+        fn count<E: de::Error>(v: u64) -> Result<u32, E> {
+            if (1..=u64::from(MAX_PREFILTER_SAMPLES)).contains(&v) {
+                Ok(v as u32)
+            } else {
+                Err(E::custom(format!(
+                    "expected a sample count from 1 to {MAX_PREFILTER_SAMPLES}, found {v}"
+                )))
+            }
+        }
+        impl<'de> de::Visitor<'de> for Counts {
+            type Value = PrefilterSamples;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                write!(
+                    f,
+                    "a sample count from 1 to {MAX_PREFILTER_SAMPLES}, or a tuple of \
+                     {PREFILTERED_LEVELS} of them (one per prefiltered level)"
+                )
+            }
+
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<PrefilterSamples, E> {
+                Ok(PrefilterSamples([count(v)?; PREFILTERED_LEVELS]))
+            }
+
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<PrefilterSamples, E> {
+                match u64::try_from(v) {
+                    Ok(v) => self.visit_u64(v),
+                    Err(_) => Err(E::custom(format!(
+                        "expected a sample count from 1 to {MAX_PREFILTER_SAMPLES}, found {v}"
+                    ))),
+                }
+            }
+
+            fn visit_seq<A: de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<PrefilterSamples, A::Error> {
+                let mut counts = [0; PREFILTERED_LEVELS];
+                for (i, slot) in counts.iter_mut().enumerate() {
+                    let v: u64 = seq
+                        .next_element()?
+                        .ok_or_else(|| de::Error::invalid_length(i, &self))?;
+                    *slot = count(v)?;
+                }
+                if seq.next_element::<de::IgnoredAny>()?.is_some() {
+                    return Err(de::Error::invalid_length(PREFILTERED_LEVELS + 1, &self));
+                }
+                Ok(PrefilterSamples(counts))
+            }
+        }
+        d.deserialize_any(Counts)
     }
 }
 

@@ -2,7 +2,7 @@
 //! defaults are applied in `build.rs`, in one place. docs/scene-format.md describes every
 //! field.
 
-use super::checked::{Finite, Fraction, NonNegative, Positive, Ranged};
+use super::checked::{Finite, Fraction, NonNegative, Positive, PrefilterSamples, Ranged};
 use crate::material::{Filter, Wrap};
 use crate::procedural::MAX_RESOLUTION;
 use serde::Deserialize;
@@ -198,6 +198,7 @@ pub enum EnvironmentDesc {
         path: String,
         intensity: Option<NonNegative>,
         rotation_degrees: Option<Finite>,
+        prefilter_samples: Option<PrefilterSamples>,
     },
 }
 
