@@ -124,8 +124,27 @@ fn the_gpu_prefilter_matches_the_cpu_chain() {
 #[test]
 fn the_gpu_prefilter_takes_the_scenes_sample_counts() {
     // Few samples and many, unequal per level: the GPU reads each level's count as the CPU
-    // does (a count taken from another level would miss the bounds at 1 or 4 samples).
+    // does.
     compare(512, 256, &[1, 4, 2, 64, 8]);
+}
+
+#[test]
+fn the_comparison_catches_a_wrong_sample_count() {
+    // A known-bad pairing: the GPU chain at one sample on level 1 against the CPU's at the
+    // default sixteen misses the bounds `compare` holds each level to.
+    let gpu = gpu();
+    let boxes = mip_chain(&patch_map(512, 256));
+    let cpu = specular_chain(&boxes, &DEFAULT_PREFILTER_SAMPLES);
+    let module = gpu
+        .modules
+        .scene(&gpu.device, "scene/prefilter.wgsl")
+        .unwrap();
+    let mut few = DEFAULT_PREFILTER_SAMPLES;
+    few[0] = 1;
+    let chain = ibl_gpu::specular_chain((&gpu.device, &gpu.queue), &module, &boxes, &few).texture;
+    let (mean, worst) = level_error(&gpu, &chain, 1, &cpu[1].rgb);
+    println!("level 1 at 1 sample against 16: mean {mean:.4}, worst {worst:.3}");
+    assert!(mean >= 5e-3 || worst >= 0.08, "mean {mean}, worst {worst}");
 }
 
 #[test]
