@@ -134,7 +134,10 @@ const LEVELS: [&str; 5] = [
 
 #[test]
 fn a_graph_axis_renders_each_variant_graph_and_costs_the_passes_they_change() {
-    let out = root().join(format!("target/cli-tests/bench-graphs-{}", std::process::id()));
+    let out = root().join(format!(
+        "target/cli-tests/bench-graphs-{}",
+        std::process::id()
+    ));
     let _ = std::fs::remove_dir_all(&out);
     let o = kiln(&[
         "bench",
@@ -297,7 +300,10 @@ fn bad_scene_field_sweeps_are_refused() {
     // Build time and frame time are not summed.
     let o = run(
         SPHERES,
-        &["scene:environment.prefilter_samples=8,16", "gtao.slices=1,2"],
+        &[
+            "scene:environment.prefilter_samples=8,16",
+            "gtao.slices=1,2",
+        ],
     );
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     assert!(stderr(&o).contains("apart"), "{}", stderr(&o));

@@ -26,6 +26,10 @@ pub struct PointResult {
     /// The point's cost in ms, as the report's `cost` says. `None` on an adapter with no
     /// timestamps.
     pub ms: Option<f64>,
+    /// For a sweep of scene fields: the prefilter's GPU ms from its timestamps, beside the
+    /// wall time the cost is (on lavapipe they do not follow the work).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prefilter_timestamp_ms: Option<f64>,
     /// The whole frame's GPU ms, median with quartiles.
     pub total_ms: Option<Spread>,
     pub flip_mean: f64,
@@ -41,9 +45,9 @@ pub enum Cost {
     /// those whose parameters are swept, those that use a swept resource, and, on a graph
     /// axis, those its graphs do not all run alike (`changes::differing_passes`).
     SweptPasses,
-    /// The GPU ms, once per scene build, of the environment map's specular prefilter, from
-    /// timestamps before its first dispatch and after its last: what the scene fields of
-    /// the environment cost.
+    /// The wall ms, once per scene build, of the environment map's specular prefilter,
+    /// from the call to the GPU finishing, median of three runs
+    /// (`scene_axis::prefilter_wall_ms`): what the scene fields of the environment cost.
     Prefilter,
 }
 
@@ -60,7 +64,7 @@ impl Cost {
     pub fn describe(self) -> &'static str {
         match self {
             Cost::SweptPasses => "GPU ms per frame of the swept passes",
-            Cost::Prefilter => "GPU ms of the IBL prefilter, once per scene build",
+            Cost::Prefilter => "wall ms of the IBL prefilter on the GPU, once per scene build",
         }
     }
 }
@@ -182,7 +186,8 @@ struct Measured {
     settings: Vec<Setting>,
     times: TimeSummary,
     plan: kiln_graph::Plan,
-    prefilter_ms: Option<f64>,
+    /// The prefilter's (wall ms, timestamp ms), for a sweep of scene fields.
+    prefilter_ms: (Option<f64>, Option<f64>),
     error: ErrorReport,
 }
 
@@ -210,10 +215,16 @@ impl Scenes {
         })
     }
 
-    /// Put the scene of `settings` on the stage, and return its prefilter's GPU ms.
-    fn stage_for(&mut self, stage: &mut Stage, settings: &[Setting]) -> Result<Option<f64>, Failure> {
+    /// Put the scene of `settings` on the stage, and return its prefilter's wall ms and
+    /// timestamp ms when `measure` asks for them.
+    fn stage_for(
+        &mut self,
+        stage: &mut Stage,
+        settings: &[Setting],
+        measure: bool,
+    ) -> Result<(Option<f64>, Option<f64>), Failure> {
         let Some(text) = &self.text else {
-            return Ok(None);
+            return Ok((None, None));
         };
         let fields: Vec<Setting> = settings
             .iter()
@@ -224,11 +235,21 @@ impl Scenes {
             stage.set_scene(scene_axis::scene_at(&self.path, text, &fields)?);
             self.built = Some(fields);
         }
-        Ok(stage
+        if !measure {
+            return Ok((None, None));
+        }
+        let timestamps = stage
             .gpu_scene
             .environment
             .as_ref()
-            .and_then(|e| e.prefilter_gpu_ms(&stage.gpu)))
+            .and_then(|e| e.prefilter_gpu_ms(&stage.gpu));
+        let wall = match &stage.scene.environment {
+            Some(kiln_scene::Environment::Map(map)) => {
+                Some(scene_axis::prefilter_wall_ms(&stage.gpu, map, 3)?)
+            }
+            _ => None,
+        };
+        Ok((wall, timestamps))
     }
 }
 
@@ -265,14 +286,14 @@ pub fn run_sweep(
         Some(r) => stage.render(r, render)?,
         None => {
             let settings = settings_at(sweeps, &highest(sweeps));
-            scenes.stage_for(stage, &settings)?;
+            scenes.stage_for(stage, &settings, false)?;
             render_point(stage, graph, &settings, render)?
         }
     };
     let mut measured = Vec::new();
     for (i, point) in points.iter().enumerate() {
         let settings = settings_at(sweeps, point);
-        let prefilter_ms = scenes.stage_for(stage, &settings)?;
+        let prefilter_ms = scenes.stage_for(stage, &settings, true)?;
         let rendered = render_point(stage, graph, &settings, render)?;
         on_point(i + 1, points.len(), &rendered.name);
         let error = ErrorReport::of(&against, &rendered).map_err(Failure::Input)?;
@@ -305,8 +326,9 @@ pub fn run_sweep(
             PointResult {
                 ms: match cost {
                     Cost::SweptPasses => pass_ms(&m.times, &passes),
-                    Cost::Prefilter => m.prefilter_ms,
+                    Cost::Prefilter => m.prefilter_ms.0,
                 },
+                prefilter_timestamp_ms: m.prefilter_ms.1,
                 values: sweeps
                     .iter()
                     .zip(&m.point)
@@ -339,7 +361,10 @@ pub fn run_sweep(
         adapter: stage.gpu.describe(),
         reference: match reference {
             Some(r) => r.display().to_string(),
-            None => format!("the highest setting ({})", describe(&settings_at(sweeps, &highest(sweeps)))),
+            None => format!(
+                "the highest setting ({})",
+                describe(&settings_at(sweeps, &highest(sweeps)))
+            ),
         },
         axes: sweeps.iter().map(Sweep::name).collect(),
         cost,

@@ -112,7 +112,13 @@ pub fn runs_alike(a: &PlannedPass, b: &PlannedPass) -> bool {
     let accesses = |p: &PlannedPass| -> Vec<(String, String, bool)> {
         p.accesses
             .iter()
-            .map(|x| (x.resource.to_string(), format!("{:?}", x.access), x.optional))
+            .map(|x| {
+                (
+                    x.resource.to_string(),
+                    format!("{:?}", x.access),
+                    x.optional,
+                )
+            })
             .collect()
     };
     a.kind == b.kind

@@ -33,12 +33,11 @@ pub fn check(point: &Path, input: &Path) -> Result<(), Failure> {
             Failure::Input(text)
         });
     }
-    let input_id = std::fs::canonicalize(input).map_err(|e| {
-        Failure::Environment(format!("cannot read `{}`: {e}", input.display()))
-    })?;
-    let reaches_input = sources.files().any(|(_, file)| {
-        std::fs::canonicalize(&file.name).is_ok_and(|id| id == input_id)
-    });
+    let input_id = std::fs::canonicalize(input)
+        .map_err(|e| Failure::Environment(format!("cannot read `{}`: {e}", input.display())))?;
+    let reaches_input = sources
+        .files()
+        .any(|(_, file)| std::fs::canonicalize(&file.name).is_ok_and(|id| id == input_id));
     if !reaches_input {
         return Err(Failure::Input(format!(
             "{what}: the graph does not extend `{}`; each value of a graph axis is a graph \
@@ -75,7 +74,11 @@ mod tests {
         // Another graph that does not extend it.
         let other = check(&repo().join("graphs/minimal.graph.ron"), &input).unwrap_err();
         assert_eq!(other.exit_code(), 1);
-        assert!(other.message().contains("does not extend"), "{}", other.message());
+        assert!(
+            other.message().contains("does not extend"),
+            "{}",
+            other.message()
+        );
         // A missing file is an unreadable input.
         let missing = check(&repo().join("graphs/nope.graph.ron"), &input).unwrap_err();
         assert_eq!(missing.exit_code(), 2, "{}", missing.message());

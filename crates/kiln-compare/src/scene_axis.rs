@@ -2,8 +2,8 @@
 //! scene is the scene file's text with the fields set (`kiln_graph::syntax::set`, which
 //! keeps everything else as written) and built again from it, its relative paths read
 //! from the scene's folder as before. Such a field costs the scene's build, not its
-//! frames: a sweep of scene fields measures the GPU time of the environment's specular
-//! prefilter, the one part of a build that a field changes and the GPU runs.
+//! frames: a sweep of scene fields measures the environment's specular prefilter, the one
+//! part of a build that a field changes and the GPU runs (`prefilter_wall_ms`).
 
 use crate::rendered::Failure;
 use crate::variant::{Setting, Target};
@@ -53,6 +53,44 @@ pub fn scene_at(
     })
 }
 
+/// The wall time of the specular prefilter of `map` on `gpu`: the chain made again for the
+/// measurement, from the call (which uploads the box mips and records the dispatches) to
+/// the GPU finishing, with the queue idle before; the median of `runs`. Wall time rather
+/// than timestamps, because a software rasterizer's compute timestamps do not follow the
+/// work (lavapipe's read 0.01 to 0.3 ms for prefilters that take seconds).
+pub fn prefilter_wall_ms(
+    gpu: &kiln_render::Gpu,
+    map: &kiln_scene::EnvironmentMap,
+    runs: usize,
+) -> Result<f64, Failure> {
+    let boxes = kiln_render::scene_gpu::ibl::mip_chain(map);
+    let module = gpu
+        .modules
+        .scene(&gpu.device, "scene/prefilter.wgsl")
+        .map_err(Failure::Input)?;
+    let wait = || {
+        gpu.device
+            .poll(kiln_render::wgpu::PollType::wait_indefinitely())
+            .map_err(|e| Failure::Environment(format!("waiting for the GPU: {e}")))
+    };
+    let mut times = Vec::with_capacity(runs);
+    for _ in 0..runs.max(1) {
+        wait()?;
+        let start = std::time::Instant::now();
+        let chain = kiln_render::scene_gpu::ibl_gpu::specular_chain(
+            (&gpu.device, &gpu.queue),
+            &module,
+            &boxes,
+            &map.prefilter_samples,
+        );
+        wait()?;
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+        drop(chain);
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(times[times.len() / 2])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -78,13 +116,18 @@ mod tests {
         let e = scene_at(scene, text, &[setting(&["fog", "density"], "-1")]).unwrap_err();
         assert_eq!(e.exit_code(), 1);
         assert!(
-            e.message().starts_with("scene:fog.density=-1: test.scene.ron:2:"),
+            e.message()
+                .starts_with("scene:fog.density=-1: test.scene.ron:2:"),
             "{}",
             e.message()
         );
         // A path through a field the scene does not set.
         let e = scene_at(scene, text, &[setting(&["clouds", "coverage"], "1")]).unwrap_err();
-        assert!(e.message().contains("scene:clouds.coverage=1"), "{}", e.message());
+        assert!(
+            e.message().contains("scene:clouds.coverage=1"),
+            "{}",
+            e.message()
+        );
         assert!(read_scene_text(Path::new("model.glb")).is_err());
     }
 }

@@ -187,8 +187,8 @@ mod tests {
         let graphs = Sweep::parse("graph=docs/a (1).graph.ron, b.graph.ron").unwrap();
         assert!(graphs.is_graph());
         assert_eq!(graphs.values, ["docs/a (1).graph.ron", "b.graph.ron"]);
-        let scene = Sweep::parse("scene:environment.prefilter_samples=8,(4, 8, 16, 16, 16)")
-            .unwrap();
+        let scene =
+            Sweep::parse("scene:environment.prefilter_samples=8,(4, 8, 16, 16, 16)").unwrap();
         assert_eq!(scene.name(), "scene:environment.prefilter_samples");
         assert_eq!(scene.values, ["8", "(4, 8, 16, 16, 16)"]);
         assert!(!scene.is_graph() && !scene.targets[0].is_per_frame());

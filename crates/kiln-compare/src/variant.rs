@@ -12,20 +12,27 @@ use std::path::{Path, PathBuf};
 /// input) or a field of the scene file.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
 pub enum Target {
-    Param { pass: String, param: String },
-    Resource { resource: String, field: String },
+    Param {
+        pass: String,
+        param: String,
+    },
+    Resource {
+        resource: String,
+        field: String,
+    },
     /// `graph`: the graph each point extends, in place of the input.
     Graph,
     /// `scene:FIELD.FIELD...`: a field of the scene file, by its path of struct fields
     /// (`scene:environment.prefilter_samples`).
-    Scene { path: Vec<String> },
+    Scene {
+        path: Vec<String>,
+    },
 }
 
 /// A pass, resource or field name: letters, digits, `_` and `-`.
 fn is_name(s: &str) -> bool {
     !s.is_empty()
-        && s
-            .chars()
+        && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 

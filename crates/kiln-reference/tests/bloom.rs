@@ -173,7 +173,10 @@ fn fewer_levels_keep_the_dc_gain_and_the_light_and_spread_it_less_widely() {
         };
         for (sw, sh) in SIZES {
             let error = worst_dc_error(&chain, sw, sh);
-            assert!(error <= 1e-12, "{levels} levels, {sw}x{sh}: DC gain off by {error:e}");
+            assert!(
+                error <= 1e-12,
+                "{levels} levels, {sw}x{sh}: DC gain off by {error:e}"
+            );
         }
         let result = chain
             .run(&Image::impulse(w, h, w / 2, h / 2, [0.01; 3]))

@@ -5,12 +5,12 @@ mod support;
 
 use glam::{Mat4, Vec3, Vec4};
 use kiln_graph::{SceneFeature, SceneFeatures};
+use kiln_scene::environment::DEFAULT_PREFILTER_SAMPLES;
 use kiln_scene::{
     AlphaMode, ColorSpace, Environment, Filter, LightKind, Projection, Scene, SceneSummary,
     ShadowSettings, Wrap, load, parse_scene_text,
 };
 use std::path::Path;
-use kiln_scene::environment::DEFAULT_PREFILTER_SAMPLES;
 
 fn parse(text: &str) -> Scene {
     parse_scene_text(text, Path::new("inline.scene.ron")).unwrap_or_else(|e| panic!("{e}"))

@@ -11,11 +11,11 @@ pub mod edit;
 pub mod ibl;
 pub mod ibl_cache;
 pub mod ibl_gpu;
-pub mod prefilter_timer;
 pub mod instances;
 pub mod lights;
 pub mod materials;
 pub mod pose;
+pub mod prefilter_timer;
 pub mod textures;
 
 use bytes::Bytes;

@@ -47,7 +47,11 @@ impl PrefilterTimer {
 
     /// The timestamp writes of the `index`th of `count` passes: the first writes query 0 at
     /// its start, the last query 1 at its end.
-    pub fn writes(&self, index: usize, count: usize) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+    pub fn writes(
+        &self,
+        index: usize,
+        count: usize,
+    ) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
         let (first, last) = (index == 0, index + 1 == count);
         (first || last).then_some(wgpu::ComputePassTimestampWrites {
             query_set: &self.queries,

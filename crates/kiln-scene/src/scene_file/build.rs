@@ -4,9 +4,7 @@ use super::checked::{Finite, vec2, vec3};
 use super::desc::*;
 use super::locate;
 use crate::camera::{Camera, Projection};
-use crate::environment::{
-    DEFAULT_PREFILTER_SAMPLES, Environment, EnvironmentMap, Sky, decode_hdr,
-};
+use crate::environment::{DEFAULT_PREFILTER_SAMPLES, Environment, EnvironmentMap, Sky, decode_hdr};
 use crate::error::{Position, SceneError, SceneErrorKind};
 use crate::gltf_import;
 use crate::light::{Light, LightKind, ShadowSettings};
