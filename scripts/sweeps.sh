@@ -33,7 +33,7 @@ levels=$(printf 'docs/sweeps/bloom/levels_%s.graph.ron,' 1 2 3 4 5)
 run bloom graphs/forward_plus.graph.ron "$courtyard" --sweep "graph=${levels%,}" \
     --sweep 'bloom_up_1.radius+bloom_up_2.radius+bloom_up_3.radius+bloom_up_4.radius=0.25,0.5,0.85'
 # The IBL prefilter's GGX samples per texel (every level alike, and the default per-level
-# counts between 32 and 64), against 1024: the cost is
-# the prefilter's GPU time when the scene is built, not frame time.
+# counts between 32 and 64), against 1024: the cost is the prefilter's wall time on the GPU
+# when the scene is built, not frame time.
 run ibl graphs/forward_plus.graph.ron docs/sweeps/ibl_spheres.scene.ron \
     --sweep 'scene:environment.prefilter_samples=1,2,4,8,16,32,(16, 32, 48, 48, 48),64,128,1024'

@@ -2,8 +2,8 @@
 //! targets rendered as a variant of the graph, with its cost and its FLIP, relMSE and PSNR
 //! against the reference (`--reference`, else the highest setting swept: each axis's last
 //! value). The cost is the GPU ms per frame of the swept passes (median of the frames after
-//! the first), or for a sweep of scene fields the GPU ms of the environment's prefilter when
-//! the scene is built. `-o DIR` writes `sweep.csv`, `sweep.json` and `sweep.svg` (error
+//! the first), or for a sweep of scene fields the wall ms of the environment's prefilter on
+//! the GPU when the scene is built. `-o DIR` writes `sweep.csv`, `sweep.json` and `sweep.svg` (error
 //! against cost, the Pareto front marked).
 
 use kiln_compare::bench::run_sweep;
@@ -22,8 +22,8 @@ pub struct BenchArgs {
     /// `@shadow_map.size=Fixed(512, 512),Fixed(1024, 1024)`; targets linked by `+` that
     /// take each value together; `graph=a.graph.ron,b.graph.ron`, graph files that each
     /// extend GRAPH (costed by the passes they do not all run alike); or a field of the
-    /// scene file, `scene:environment.prefilter_samples=8,16,64`, costed by the GPU time of
-    /// the scene's IBL prefilter (swept apart from the others).
+    /// scene file, `scene:environment.prefilter_samples=8,16,64`, costed by the wall time
+    /// of the scene's IBL prefilter on the GPU (swept apart from the others).
     #[arg(long, required = true, value_parser = Sweep::parse)]
     pub sweep: Vec<Sweep>,
     /// Measure errors against this graph instead of the highest setting swept.

@@ -2,8 +2,8 @@
 //! files or scene fields rendered as a variant of the graph (on the scene built with the
 //! point's scene fields), its cost and its error against the reference (`--reference`, else
 //! the sweep's highest setting), and the Pareto front of cost against error. The cost is the
-//! GPU ms per frame of the passes the sweep changes, or, for a sweep of scene fields, the GPU
-//! ms of the scene's build that they change (`Cost`).
+//! GPU ms per frame of the passes the sweep changes, or, for a sweep of scene fields, the wall
+//! ms of the part of the scene's build that they change (`Cost`).
 
 use crate::changes::differing_passes;
 use crate::graph_axis;

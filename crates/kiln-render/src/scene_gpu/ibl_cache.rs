@@ -31,7 +31,9 @@ pub struct PreparedEnvironment {
 impl PreparedEnvironment {
     /// Milliseconds of GPU time the specular chain's prefilter took, from timestamps before
     /// its first dispatch and after its last; `None` on a device without timestamp queries
-    /// or for a map with nothing to prefilter. The first call waits for the GPU.
+    /// or for a map with nothing to prefilter. The first call waits for the GPU. On lavapipe
+    /// these compute timestamps do not follow the work (a tenth of a millisecond for
+    /// seconds), so `kiln bench` costs the prefilter by wall time and reports these beside.
     pub fn prefilter_gpu_ms(&self, gpu: &crate::Gpu) -> Option<f64> {
         self.timer.as_ref()?.ms(&gpu.device, &gpu.queue)
     }
