@@ -325,7 +325,7 @@ fn each_scene_field_changes_the_frame_or_the_plan() {
 }
 
 #[test]
-fn the_environment_maps_intensity_and_rotation_change_the_frame() {
+fn the_environment_maps_intensity_rotation_and_prefilter_samples_change_the_frame() {
     let gpu = gpu();
     let graph = minimal();
     let dir = root().join("assets/scenes");
@@ -342,6 +342,11 @@ fn the_environment_maps_intensity_and_rotation_change_the_frame() {
             "rotation_degrees",
             "intensity: 20000.0)",
             "intensity: 20000.0, rotation_degrees: 90.0)",
+        ),
+        (
+            "prefilter_samples",
+            "intensity: 20000.0)",
+            "intensity: 20000.0, prefilter_samples: 1)",
         ),
     ] {
         let after = frame(&gpu, &graph, &replace(&helmets, from, to));
