@@ -298,12 +298,23 @@ fn prepass_depth_is_bit_identical_to_forward_depth() {
 /// A glTF model on a floor, lit by a shadowed sun, seen by a camera at `eye` looking at
 /// `target`.
 fn model_on_floor(model: &str, eye: [f32; 3], target: [f32; 3]) -> kiln_scene::Scene {
+    model_scene(model, eye, target, true)
+}
+
+/// The model at the origin in sunlight, seen from `eye`; on a grey floor at y = 0 or in the
+/// open.
+fn model_scene(model: &str, eye: [f32; 3], target: [f32; 3], floor: bool) -> kiln_scene::Scene {
     let model = root().join("../shared/assets/gltf").join(model);
+    let floor = if floor {
+        r#"Entity(name: "floor", mesh: Plane(size: (12.0, 12.0)), material: "floor"),"#
+    } else {
+        ""
+    };
     let text = format!(
         r#"Scene(
     materials: {{ "floor": Material(base_color: (0.6, 0.6, 0.6, 1.0), roughness: 0.8) }},
     entities: [
-        Entity(name: "floor", mesh: Plane(size: (12.0, 12.0)), material: "floor"),
+        {floor}
         Entity(name: "model", model: {:?}),
         Entity(
             name: "sun",
@@ -368,28 +379,8 @@ fn animated_models_match_their_goldens_at_two_times() {
         let mut scene = model_on_floor(model, eye, target);
         assert!(scene.warnings.is_empty(), "{name}: {:?}", scene.warnings);
         scene.apply_animation(times[0]).unwrap();
-        let options = CompileOptions {
-            width: WIDTH,
-            height: HEIGHT,
-            features: scene.features(),
-            read_back: vec!["ldr".to_string()],
-            ..CompileOptions::default()
-        };
-        let mut sources = Sources::new();
-        let mut diags = Diagnostics::default();
-        let plan =
-            compile(&desc, &options, &mut diags).unwrap_or_else(|| panic!("{:#?}", diags.items));
-        let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
-        let shaders = GenericShaders::load(&desc, &mut library, &mut sources, &mut diags);
         let mut gpu_scene = GpuScene::new(&gpu, &scene);
-        let mut exec = {
-            let inputs = ExecutorInputs {
-                scene: Some(&gpu_scene),
-                shaders,
-            };
-            Executor::new(&gpu, plan, &kinds::builtin(), &inputs, None)
-                .unwrap_or_else(|e| panic!("{e}"))
-        };
+        let mut exec = executor_for(&gpu, &desc, &scene, &gpu_scene);
         for (k, &time) in times.iter().enumerate() {
             if k > 0 {
                 kiln_render::scene_gpu::pose::pose(&gpu, &mut scene, &mut gpu_scene, time).unwrap();
@@ -400,6 +391,55 @@ fn animated_models_match_their_goldens_at_two_times() {
             golden(&gpu, &exec, &format!("{name}_{}s", time_label(time)));
         }
     }
+}
+
+/// Khronos' TextureTransformTest through `forward_plus`, seen a little from the side so
+/// that its markers and quads are all in view. Whether each transform is right is judged in
+/// `texture_transform.rs` against the model's own reference; this frame guards the rest of
+/// what reaches the screen.
+#[test]
+fn the_texture_transform_model_matches_its_golden() {
+    let gpu = gpu();
+    let desc = shipped("forward_plus.graph.ron");
+    let scene = model_scene(
+        "TextureTransformTest/glTF/TextureTransformTest.gltf",
+        [0.6, 0.4, 4.6],
+        [0.0, 0.0, 0.0],
+        false,
+    );
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    let gpu_scene = GpuScene::new(&gpu, &scene);
+    let mut exec = executor_for(&gpu, &desc, &scene, &gpu_scene);
+    let view = FrameView::of_scene(&gpu_scene, WIDTH, HEIGHT);
+    exec.render(&gpu, Some(&gpu_scene), &view)
+        .unwrap_or_else(|e| panic!("{e}"));
+    golden(&gpu, &exec, "texture_transform_test");
+}
+
+/// An executor of `desc` for the scene at the golden frames' size, reading back `ldr`.
+fn executor_for(
+    gpu: &Gpu,
+    desc: &kiln_graph::desc::GraphDesc,
+    scene: &kiln_scene::Scene,
+    gpu_scene: &GpuScene,
+) -> Executor {
+    let options = CompileOptions {
+        width: WIDTH,
+        height: HEIGHT,
+        features: scene.features(),
+        read_back: vec!["ldr".to_string()],
+        ..CompileOptions::default()
+    };
+    let mut sources = Sources::new();
+    let mut diags = Diagnostics::default();
+    let plan = compile(desc, &options, &mut diags).unwrap_or_else(|| panic!("{:#?}", diags.items));
+    let mut library = kiln_shader::ShaderLibrary::new(root().join("shaders"));
+    let shaders = GenericShaders::load(desc, &mut library, &mut sources, &mut diags);
+    let inputs = ExecutorInputs {
+        scene: Some(gpu_scene),
+        shaders,
+    };
+    Executor::new(gpu, plan, &kinds::builtin(), &inputs, None).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// `1.5` as `1_5`, for file names.
