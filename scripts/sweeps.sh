@@ -19,7 +19,10 @@ run() {
     echo "== $name"
     "$kiln" bench "$graph" "$scene" --size "$size" --frames "$frames" -o "docs/sweeps/$name" "$@"
 }
-run gtao graphs/forward_plus.graph.ron "$courtyard" --sweep gtao.slices=1,2,3,4 --sweep gtao.steps=2,4,6,8
+# GTAO is compute passes, whose timestamps on lavapipe read fractions of a millisecond for
+# seconds of work: its points cost the whole frame's wall time instead.
+run gtao graphs/forward_plus.graph.ron "$courtyard" --sweep gtao.slices=1,2,3,4 --sweep gtao.steps=2,4,6,8 \
+    --cost frame-wall
 run shadows graphs/forward_plus.graph.ron "$courtyard" \
     --sweep 'shadows.cascades+@shadow_map.layers=1,2,3,4' \
     --sweep '@shadow_map.size=Fixed(512, 512),Fixed(1024, 1024),Fixed(2048, 2048)'

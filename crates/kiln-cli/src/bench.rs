@@ -2,8 +2,8 @@
 //! targets rendered as a variant of the graph, with its cost and its FLIP, relMSE and PSNR
 //! against the reference (`--reference`, else the highest setting swept: each axis's last
 //! value). The cost is the GPU ms per frame of the swept passes (median of the frames after
-//! the first), or for a sweep of scene fields the wall ms of the environment's prefilter on
-//! the GPU when the scene is built. `-o DIR` writes `sweep.csv`, `sweep.json` and `sweep.svg` (error
+//! the first), with `--cost frame-wall` the wall ms of the whole frame, or for a sweep of
+//! scene fields the wall ms of the environment's prefilter on the GPU when the scene is built. `-o DIR` writes `sweep.csv`, `sweep.json` and `sweep.svg` (error
 //! against cost, the Pareto front marked).
 
 use kiln_compare::bench::run_sweep;
@@ -41,9 +41,21 @@ pub struct BenchArgs {
     /// Where generic passes' shaders are.
     #[arg(long, default_value = "shaders")]
     pub shaders: PathBuf,
+    /// What a point costs: `swept-passes`, the GPU ms of the passes the sweep changes,
+    /// from timestamps; or `frame-wall`, the wall ms of the whole frame, from the render
+    /// call to the GPU finishing it, for adapters whose timestamps miss work (lavapipe's
+    /// compute passes). Scene fields always cost their build.
+    #[arg(long, value_enum, default_value = "swept-passes")]
+    pub cost: CostChoice,
     /// Output format.
     #[arg(long, value_enum, default_value = "human")]
     pub format: crate::compare::CompareFormat,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CostChoice {
+    SweptPasses,
+    FrameWall,
 }
 
 pub fn bench(args: &BenchArgs) -> ExitCode {
@@ -74,6 +86,7 @@ pub fn bench(args: &BenchArgs) -> ExitCode {
         args.reference.as_deref(),
         &settings,
         &args.scene,
+        args.cost == CostChoice::FrameWall,
         &mut |done, _, name| {
             bar.set_position(done as u64);
             bar.set_message(name.to_string());

@@ -327,3 +327,53 @@ fn bad_scene_field_sweeps_are_refused() {
     assert_eq!(code(&o), 2, "{}", stderr(&o));
     assert!(stderr(&o).contains("kiln bench"), "{}", stderr(&o));
 }
+
+/// `--cost frame-wall`: each point costs its whole frame's wall time, which holds every
+/// pass's work, so it is at least the sum of the passes' timestamps; scene fields, which
+/// cost a build, refuse it.
+#[test]
+fn the_frame_wall_cost_times_whole_frames_and_is_refused_for_scene_fields() {
+    let o = kiln(&[
+        "bench",
+        "graphs/forward_plus.graph.ron",
+        "assets/scenes/courtyard.scene.ron",
+        "--sweep",
+        "gtao.slices=1,2",
+        "--cost",
+        "frame-wall",
+        "--size",
+        "96x54",
+        "--frames",
+        "3",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(json["cost"], "FrameWall");
+    assert_eq!(json["costed_passes"], serde_json::json!([]));
+    for p in json["points"].as_array().unwrap() {
+        let wall = p["ms"].as_f64().unwrap();
+        let passes = p["total_ms"]["median"].as_f64().unwrap();
+        assert!(wall >= passes && passes > 0.0, "{p}");
+    }
+    let o = kiln(&[
+        "bench",
+        "graphs/forward_plus.graph.ron",
+        SPHERES,
+        "--sweep",
+        "scene:environment.prefilter_samples=1,16",
+        "--cost",
+        "frame-wall",
+        "--size",
+        "64x36",
+        "--frames",
+        "1",
+    ]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("scene fields cost the scene's build"),
+        "{}",
+        stderr(&o)
+    );
+}

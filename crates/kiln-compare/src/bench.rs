@@ -2,8 +2,9 @@
 //! files or scene fields rendered as a variant of the graph (on the scene built with the
 //! point's scene fields), its cost and its error against the reference (`--reference`, else
 //! the sweep's highest setting), and the Pareto front of cost against error. The cost is the
-//! GPU ms per frame of the passes the sweep changes, or, for a sweep of scene fields, the wall
-//! ms of the part of the scene's build that they change (`Cost`).
+//! GPU ms per frame of the passes the sweep changes, or on request the wall ms of the whole
+//! frame, or, for a sweep of scene fields, the wall ms of the part of the scene's build that
+//! they change (`Cost`).
 
 use crate::changes::differing_passes;
 use crate::graph_axis;
@@ -49,6 +50,11 @@ pub enum Cost {
     /// from the call to the GPU finishing, median of three runs
     /// (`scene_axis::prefilter_wall_ms`): what the scene fields of the environment cost.
     Prefilter,
+    /// The wall ms per frame, from the render call to the GPU finishing it, median of the
+    /// frames after the first: the whole frame, for adapters whose timestamps miss work
+    /// (lavapipe's compute passes read fractions of a millisecond for seconds of work).
+    /// The other passes are the same at every point, so the differences are the sweep's.
+    FrameWall,
 }
 
 impl Cost {
@@ -57,6 +63,7 @@ impl Cost {
         match self {
             Cost::SweptPasses => "swept_ms",
             Cost::Prefilter => "prefilter_build_ms",
+            Cost::FrameWall => "frame_wall_ms",
         }
     }
 
@@ -65,6 +72,7 @@ impl Cost {
         match self {
             Cost::SweptPasses => "GPU ms per frame of the swept passes",
             Cost::Prefilter => "wall ms of the IBL prefilter on the GPU, once per scene build",
+            Cost::FrameWall => "wall ms per frame, render call to GPU done",
         }
     }
 }
@@ -159,8 +167,20 @@ fn pass_ms(times: &TimeSummary, passes: &[String]) -> Option<f64> {
 }
 
 /// Refuse sweeps whose axes cannot be measured together: two graph axes (a point extends
-/// one graph), and scene fields with per-frame targets (their costs are of two kinds).
-pub fn check_axes(sweeps: &[Sweep]) -> Result<Cost, Failure> {
+/// one graph), and scene fields with per-frame targets (their costs are of two kinds); and
+/// a frame's wall time (`frame_wall`) as the cost of scene fields, which cost a build.
+pub fn check_axes(sweeps: &[Sweep], frame_wall: bool) -> Result<Cost, Failure> {
+    let cost = axes_cost(sweeps)?;
+    match (cost, frame_wall) {
+        (Cost::SweptPasses, true) => Ok(Cost::FrameWall),
+        (Cost::Prefilter, true) => Err(Failure::Input(
+            "--cost frame-wall times frames, but scene fields cost the scene's build".into(),
+        )),
+        (cost, _) => Ok(cost),
+    }
+}
+
+fn axes_cost(sweeps: &[Sweep]) -> Result<Cost, Failure> {
     if sweeps.iter().filter(|s| s.is_graph()).count() > 1 {
         return Err(Failure::Input(
             "--sweep graph=... is given twice: a point extends one graph".into(),
@@ -260,9 +280,10 @@ pub fn run_sweep(
     reference: Option<&Path>,
     render: &RenderSettings,
     scene: &Path,
+    frame_wall: bool,
     on_point: &mut dyn FnMut(usize, usize, &str),
 ) -> Result<SweepReport, Failure> {
-    let cost = check_axes(sweeps)?;
+    let cost = check_axes(sweeps, frame_wall)?;
     for s in sweeps.iter().filter(|s| s.is_graph()) {
         for value in &s.values {
             graph_axis::check(Path::new(value), graph)?;
@@ -327,6 +348,7 @@ pub fn run_sweep(
                 ms: match cost {
                     Cost::SweptPasses => pass_ms(&m.times, &passes),
                     Cost::Prefilter => m.prefilter_ms.0,
+                    Cost::FrameWall => m.times.wall.map(|s| s.median),
                 },
                 prefilter_timestamp_ms: m.prefilter_ms.1,
                 values: sweeps
@@ -370,7 +392,7 @@ pub fn run_sweep(
         cost,
         costed_passes: match cost {
             Cost::SweptPasses => all_costed,
-            Cost::Prefilter => Vec::new(),
+            Cost::Prefilter | Cost::FrameWall => Vec::new(),
         },
         points: results,
     })

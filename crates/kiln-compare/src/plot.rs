@@ -46,7 +46,7 @@ pub fn write_svg(report: &SweepReport, path: &Path) -> Result<(), String> {
             .configure_mesh()
             .light_line_style(WHITE)
             .x_desc(match report.cost {
-                Cost::SweptPasses => format!(
+                Cost::SweptPasses | Cost::FrameWall => format!(
                     "{}, median of {} frames ({})",
                     report.cost.describe(),
                     report.frames.saturating_sub(1).max(1),

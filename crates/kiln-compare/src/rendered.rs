@@ -3,7 +3,7 @@
 //! rendered on one device, one uploaded scene, one camera and one size.
 
 use crate::metrics::{HdrFrame, Rgba8Frame};
-use crate::timing::TimeSummary;
+use crate::timing::{Spread, TimeSummary};
 use kiln_graph::report::{DiagnosticFormat, render_diagnostics};
 use kiln_graph::{CompileOptions, Diagnostics, FsLoader, GraphLoader, Plan, Sources, compile};
 use kiln_render::generic::GenericShaders;
@@ -189,18 +189,20 @@ impl Stage {
             .map_err(|e| Failure::Input(e.to_string()))?;
         let view = FrameView::of_scene(&self.gpu_scene, settings.size.0, settings.size.1);
         let mut frames: Vec<FrameTimes> = Vec::new();
+        let mut walls: Vec<f64> = Vec::new();
         for _ in 0..settings.frames.max(1) {
-            // The same view every frame: the frames compared show one moment.
+            // The same view every frame: the frames compared show one moment. `render`
+            // returns once the GPU has finished the frame (it reads the timestamps back, or
+            // waits), so its wall time holds all of the frame's work.
+            let start = std::time::Instant::now();
             let times = executor
                 .render(&self.gpu, Some(&self.gpu_scene), &view)
                 .map_err(|e| Failure::Input(e.to_string()))?;
+            walls.push(start.elapsed().as_secs_f64() * 1e3);
             frames.push(times);
         }
-        let steady = if frames.len() > 1 {
-            &frames[1..]
-        } else {
-            &frames[..]
-        };
+        let first_steady = usize::from(frames.len() > 1);
+        let steady = &frames[first_steady..];
         let frame = self.read_rgba8(&executor, &output)?;
         let hdr = match hdr {
             Some(name) => Some((name.clone(), self.read_hdr(&executor, &name)?)),
@@ -211,7 +213,10 @@ impl Stage {
             name: desc.name.value.to_string(),
             frame,
             hdr,
-            times: TimeSummary::of(steady),
+            times: TimeSummary {
+                wall: Spread::of(&walls[first_steady..]),
+                ..TimeSummary::of(steady)
+            },
             plan: executor.plan.clone(),
         })
     }

@@ -43,6 +43,9 @@ pub struct TimeSummary {
     pub passes: Vec<(String, Spread)>,
     /// The sum of the passes, frame by frame.
     pub total: Option<Spread>,
+    /// Wall ms per frame, from the render call to the GPU finishing the frame: the figure
+    /// that holds every pass's work where timestamps do not (lavapipe's compute passes).
+    pub wall: Option<Spread>,
 }
 
 impl TimeSummary {
@@ -70,6 +73,7 @@ impl TimeSummary {
             frames: frames.len(),
             passes,
             total: Spread::of(&totals),
+            wall: None,
         }
     }
 
