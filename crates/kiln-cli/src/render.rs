@@ -142,6 +142,9 @@ pub fn render(args: &RenderArgs) -> ExitCode {
         Ok(e) => e,
         Err(e) => return fail(1, e),
     };
+    if let Some(why) = exec.posing_fallback(Some(&gpu_scene)) {
+        eprintln!("warning: {why}");
+    }
     let mut view = FrameView::of_scene(&gpu_scene, exec.plan.width, exec.plan.height);
     let mut frames = Vec::new();
     for frame in 0..args.frames.max(1) {

@@ -141,6 +141,16 @@ pub const KINDS: &[KindSchema] = &[
         doc: "Draws opaque and masked meshes into depth (and optionally a velocity or normal target).",
     },
     KindSchema {
+        name: "skinning",
+        category: KindCategory::Scene,
+        needs_shader: false,
+        attachments: NO_ATTACHMENTS,
+        compute: true,
+        slots: &[],
+        params: Some(&[]),
+        doc: "Poses the scene's skinned and morphed meshes into their own vertex buffers when the pose changed; a side-effect pass the mesh-drawing passes run `after`.",
+    },
+    KindSchema {
         name: "shadow_cascades",
         category: KindCategory::Scene,
         needs_shader: false,

@@ -935,3 +935,32 @@ fn the_smallest_integer_reads_the_same_in_decimal_and_hex() {
         );
     }
 }
+
+#[test]
+fn a_skinning_pass_takes_no_accesses_and_must_be_a_side_effect() {
+    let skinning = "        Pass(name: \"skinning\", kind: \"skinning\", when: Has(Skinning), side_effect: true),\n";
+    let text = graph(
+        &format!("{HDR}{DEPTH}"),
+        &format!("{skinning}{PREPASS}{FORWARD}{TONEMAP}"),
+    );
+    assert!(run(&text).is_empty(), "{:#?}", run(&text));
+
+    let kept_by_nothing = text.replace(", side_effect: true", "");
+    expect(
+        &run(&kept_by_nothing),
+        "side-effect",
+        "skinning pass `skinning` writes nothing the graph reads, so only `side_effect: true` keeps it",
+        pos(&kept_by_nothing, "\"skinning\", when", 0),
+    );
+
+    let with_access = text.replace(
+        "side_effect: true",
+        "side_effect: true, reads: {\"depth\": Sampled(Depth)}",
+    );
+    expect(
+        &run(&with_access),
+        "attachments",
+        "a `skinning` pass poses the scene's own vertex buffers and takes no reads or writes",
+        pos(&with_access, "Sampled(Depth)", 0),
+    );
+}

@@ -39,7 +39,15 @@ pub struct Executor {
     captures: Captures,
     /// Captures of the previous executor that the last `new` could not keep, with why.
     pub dropped_captures: Vec<(String, String)>,
+    /// The pose generation this executor poses itself before its first pass this frame:
+    /// the scene's pose is stale and no pass of the plan poses it (`posing_fallback`).
+    fallback_pose: Option<u64>,
+    /// Frames recorded with that fallback.
+    pub fallback_poses: u64,
 }
+
+/// The label of the posing the executor records for a plan without a `skinning` pass.
+const FALLBACK_POSING: &str = "skinning (executor, no graph pass)";
 
 /// What passes are created against besides the plan: the scene (its layouts), and the
 /// generic passes' shaders.
@@ -232,6 +240,8 @@ impl Executor {
             derived: Derived::default(),
             captures: Captures::default(),
             dropped_captures: Vec::new(),
+            fallback_pose: None,
+            fallback_poses: 0,
         };
         let (captures, dropped) =
             old_captures.carry_over(gpu, &executor.plan, |name| executor.texture(name));
@@ -317,8 +327,31 @@ impl Executor {
         if let Some(g) = &self.generic_view {
             g.write_cascades(gpu, &state, self.derived.first_cascades());
         }
+        // A stale pose no pass claimed: the plan has no `skinning` pass (or culled it for
+        // features the scene no longer matches), so the executor poses before any pass draws.
+        self.fallback_pose = match (scene, self.derived.pose()) {
+            (Some(scene), None) => scene.stale_pose(),
+            _ => None,
+        };
+        if let Some(generation) = self.fallback_pose {
+            self.derived.publish_pose(generation);
+        }
         self.state = Some(state);
         Ok(())
+    }
+
+    /// Why frames of this plan pose `scene`'s skinned and morphed meshes outside the graph,
+    /// if they do: the scene has some, and the plan has no `skinning` pass to pose them at
+    /// its place in the frame. The executor then poses them before its first pass (the
+    /// meshes are still drawn posed), and that work is in no pass's timings.
+    pub fn posing_fallback(&self, scene: Option<&GpuScene>) -> Option<String> {
+        scene.filter(|s| s.poses_meshes())?;
+        (!self.plan.passes.iter().any(|p| p.kind == "skinning")).then(|| {
+            format!(
+                "graph `{}` has no kept `skinning` pass for this skinned or morphed scene: the executor poses its meshes before the first pass, outside the per-pass timings",
+                self.plan.graph
+            )
+        })
     }
 
     /// The executor's CPU work for recording the frame last updated: every pass's commands,
@@ -333,6 +366,9 @@ impl Executor {
             generic_view: self.generic_view.as_ref().and_then(|g| g.group()),
             view,
         };
+        if let (Some(scene), Some(_)) = (scene, self.fallback_pose) {
+            scene.record_pose(FALLBACK_POSING, out);
+        }
         for (i, (pass, implementation)) in self.plan.passes.iter().zip(&self.passes).enumerate() {
             let from = out.len();
             implementation.record(pass, &frame, out);
@@ -361,7 +397,10 @@ impl Executor {
         encoder.finish()
     }
 
-    /// Follow the view and record one frame's commands without submitting them.
+    /// Follow the view and record one frame's commands without submitting them. A frame
+    /// that poses the scene marks its pose current here, so the views recorded after it do
+    /// not pose again: submit frames in the order they were recorded. (A frame only
+    /// `prepare`d and `encode`d marks nothing; the next one poses again.)
     pub fn record(
         &mut self,
         gpu: &Gpu,
@@ -371,7 +410,14 @@ impl Executor {
         self.update(gpu, scene, view)?;
         let mut commands = Commands::default();
         self.prepare(scene, &mut commands);
-        Ok(self.encode(gpu, &commands))
+        let buffer = self.encode(gpu, &commands);
+        if let (Some(scene), Some(generation)) = (scene, self.derived.pose()) {
+            scene.mark_posed(generation);
+            if self.fallback_pose.is_some() {
+                self.fallback_poses += 1;
+            }
+        }
+        Ok(buffer)
     }
 
     /// Record and submit one frame of `scene` seen from `view`; wait for it and return the

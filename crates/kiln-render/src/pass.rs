@@ -40,11 +40,24 @@ impl<'a> CreateContext<'a> {
 #[derive(Default)]
 pub struct Derived {
     cascades: Vec<(Name, Cascades)>,
+    /// The pose generation this frame's `skinning` pass records, which the scene takes as
+    /// posed once the frame is recorded for submission.
+    pose: Option<u64>,
 }
 
 impl Derived {
     pub fn clear(&mut self) {
         self.cascades.clear();
+        self.pose = None;
+    }
+
+    /// This frame poses the scene's meshes up to `generation`.
+    pub fn publish_pose(&mut self, generation: u64) {
+        self.pose = Some(generation);
+    }
+
+    pub fn pose(&self) -> Option<u64> {
+        self.pose
     }
 
     pub fn publish_cascades(&mut self, resource: &Name, cascades: Cascades) {

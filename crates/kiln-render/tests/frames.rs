@@ -173,15 +173,17 @@ fn the_valley_runs_every_pass_and_the_courtyard_culls_its_volumes() {
     let gpu = gpu();
     let desc = shipped("forward_plus.graph.ron");
     let valley = run(&gpu, &desc, "assets/scenes/valley.scene.ron", &[]);
-    assert!(
-        valley.plan.culled.is_empty(),
-        "the valley needs every pass of forward_plus, but these were culled: {:?}",
-        valley
-            .plan
-            .culled
-            .iter()
-            .map(|c| (&c.pass, &c.reason))
-            .collect::<Vec<_>>()
+    // The valley has no skinned or morphed meshes: the posing pass alone is culled.
+    let culled: Vec<(&str, &str)> = valley
+        .plan
+        .culled
+        .iter()
+        .map(|c| (&*c.pass, &*c.reason))
+        .collect();
+    assert_eq!(
+        culled,
+        [("skinning", "scene has no skinned or morphed meshes")],
+        "the valley needs every other pass of forward_plus"
     );
     let courtyard = run(&gpu, &desc, "assets/scenes/courtyard.scene.ron", &[]);
     let culled: Vec<&str> = courtyard.plan.culled.iter().map(|c| &*c.pass).collect();

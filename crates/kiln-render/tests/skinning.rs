@@ -34,6 +34,8 @@ fn gpu_posed(gpu: &Gpu, scene: &Scene, gpu_scene: &GpuScene) -> (Vec<DVec3>, Vec
     let entity = (0..scene.entities.len())
         .find(|&e| scene.is_deformed(e))
         .expect("a deformed entity");
+    // Outside a frame nothing has posed the upload yet: the graph's `skinning` pass would.
+    gpu_scene.pose_now(gpu);
     let buffers = gpu_scene.posed_vertices(entity);
     let (primitive, buffer) = buffers.first().expect("a posed buffer");
     assert_eq!(*primitive, 0);
@@ -304,6 +306,7 @@ fn smooth_normals_and_tangents_follow_the_posed_surface() {
     scene.entities[upper].local = turn;
     scene.update_world_transforms().unwrap();
     let gpu_scene = GpuScene::new(&gpu, &scene);
+    gpu_scene.pose_now(&gpu);
     let (_, buffer) = gpu_scene.posed_vertices(2)[0];
     let bytes = read_buffer(&gpu, buffer, 0, buffer.size()).unwrap();
     let floats: Vec<f32> = bytes

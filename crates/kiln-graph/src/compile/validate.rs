@@ -431,6 +431,33 @@ fn check_kind_shape(
             );
         }
     }
+    if kind.name == "skinning" {
+        // It writes the scene's posed vertex buffers, which are not graph resources: it
+        // takes no accesses, and only `side_effect` keeps it.
+        if let Some(a) = pass.accesses.first() {
+            diags.push(
+                Diagnostic::error(
+                    "attachments",
+                    a.span,
+                    "a `skinning` pass poses the scene's own vertex buffers and takes no reads or writes",
+                )
+                .with_hint("order the passes that draw meshes with `after: [\"skinning\"]`"),
+            );
+        }
+        if !desc.side_effect {
+            diags.push(
+                Diagnostic::error(
+                    "side-effect",
+                    desc.kind.span,
+                    format!(
+                        "skinning pass `{}` writes nothing the graph reads, so only `side_effect: true` keeps it",
+                        desc.name.value
+                    ),
+                )
+                .with_hint("add `side_effect: true`"),
+            );
+        }
+    }
     if kind.name == "blit"
         && pass
             .accesses

@@ -14,6 +14,7 @@ mod scene_common;
 mod scene_draw;
 mod shading_inputs;
 pub mod shadow_cascades;
+pub mod skinning;
 pub mod sky;
 mod sky_luts;
 mod triangle;
@@ -61,5 +62,6 @@ pub fn builtin() -> Registry {
     r.register("compute", compute::create, plain(0));
     r.register("shadow_cascades", shadow_cascades::create, plain(0));
     r.register("sky", sky::create, plain(1));
+    r.register("skinning", skinning::create, plain(0));
     r
 }

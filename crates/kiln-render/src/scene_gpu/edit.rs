@@ -101,9 +101,11 @@ impl GpuScene {
             SceneEdit::Transform(entity) => {
                 check(entity, scene.entities.len(), "entity")?;
                 self.move_subtree(queue, scene, entity);
-                // Joints may have moved, or the morph weights changed with the transform.
+                // Joints may have moved, or the morph weights changed with the transform:
+                // the next frame's `skinning` pass poses again.
                 if let Some(s) = &self.skinning {
-                    s.pose(gpu, scene, &mut self.draws);
+                    s.follow(gpu, scene, &mut self.draws);
+                    self.pose.moved();
                 }
                 self.follow_lights(device, queue, scene);
                 self.camera = scene_camera(scene);
@@ -289,6 +291,8 @@ impl GpuScene {
             ),
             false => None,
         };
+        // New posed buffers hold nothing until a frame poses them.
+        self.pose.moved();
         self.row_of_entity = row_of_entity;
         self.draws_of_entity = draws_of_entity;
         self.follow_lights(device, queue, scene);

@@ -15,6 +15,7 @@ pub mod instances;
 pub mod lights;
 pub mod materials;
 pub mod pose;
+pub mod pose_generation;
 pub mod skinning;
 pub mod textures;
 
@@ -108,6 +109,8 @@ pub struct GpuScene {
     default_material: bool,
     /// The posing pre-pass, for a scene with the `Skinning` feature.
     skinning: Option<skinning::Skinning>,
+    /// Whether the posed vertex buffers hold the document's pose.
+    pose: pose_generation::PoseGeneration,
     /// Why a scene with the `Skinning` feature cannot be posed on this device at all.
     posing_refused: Option<String>,
 }
@@ -397,6 +400,7 @@ impl GpuScene {
             features,
             default_material: scene.materials.is_empty(),
             skinning,
+            pose: Default::default(),
             posing_refused,
         }
     }
@@ -408,11 +412,64 @@ impl GpuScene {
 
     /// The posed vertex buffers of `entity`'s skinned or morphed primitives: (primitive
     /// index in its mesh, buffer of 72-byte vertices in the mesh's space). Empty when the
-    /// entity is not deformed.
+    /// entity is not deformed. They hold the pose of the last frame recorded (`pose_now`
+    /// brings them up to date outside a frame).
     pub fn posed_vertices(&self, entity: usize) -> Vec<(usize, &wgpu::Buffer)> {
         self.skinning
             .as_ref()
             .map_or_else(Vec::new, |s| s.posed_buffers(entity))
+    }
+
+    /// Whether the scene has meshes the posing dispatch deforms (the `Skinning` feature,
+    /// on a device that can pose them).
+    pub fn poses_meshes(&self) -> bool {
+        self.skinning.is_some()
+    }
+
+    /// The pose generation a frame must dispatch to bring the posed vertex buffers up to
+    /// the document's pose; `None` when they hold it already, or the scene poses nothing.
+    pub fn stale_pose(&self) -> Option<u64> {
+        self.skinning.as_ref().and(self.pose.stale())
+    }
+
+    /// Record the posing dispatches (one compute pass labelled `label`) into a frame. The
+    /// caller marks the generation it recorded with `mark_posed` once the frame is on its
+    /// way to the queue.
+    pub fn record_pose<'a>(&'a self, label: &'a str, out: &mut crate::commands::Commands<'a>) {
+        if let Some(s) = &self.skinning {
+            s.record(label, out);
+        }
+    }
+
+    /// A frame recorded for submission poses `generation` (from `stale_pose`): the views
+    /// that record after it find the pose current.
+    pub fn mark_posed(&self, generation: u64) {
+        self.pose.posed(generation);
+    }
+
+    /// The document's pose generation, and the one the posed buffers hold (or the last
+    /// recorded frame will have written): equal when the pose is current.
+    pub fn pose_generations(&self) -> (u64, u64) {
+        (self.pose.wanted(), self.pose.current())
+    }
+
+    /// Pose now, in a submission of its own, if the pose is stale: for reading the posed
+    /// vertices back outside a frame (`posed_vertices`). Frames pose through their graph's
+    /// `skinning` pass.
+    pub fn pose_now(&self, gpu: &crate::Gpu) {
+        let Some(generation) = self.stale_pose() else {
+            return;
+        };
+        let mut commands = crate::commands::Commands::default();
+        self.record_pose("skinning", &mut commands);
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("skinning"),
+            });
+        crate::commands::encode(&mut encoder, commands.as_slice(), None);
+        gpu.queue.submit([encoder.finish()]);
+        self.mark_posed(generation);
     }
 
     /// Why some skinned or morphed primitives are drawn unposed (their buffers are larger

@@ -1,6 +1,7 @@
 //! Posing an uploaded scene at a moment of its animations: the scene's clips are sampled,
 //! and only the transforms of the entities they move are written to the GPU copy, in place;
-//! skinned and morphed meshes are posed again on the GPU (`skinning`) as those edits land.
+//! skinned and morphed meshes follow as those edits land (their joint matrices and weights
+//! are written, their pose marked stale) and the next frame's `skinning` pass poses them.
 //! `kiln render --time` and the editor's play and scrub both go through here.
 
 use super::GpuScene;

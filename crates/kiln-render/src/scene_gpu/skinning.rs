@@ -2,11 +2,14 @@
 //! primitive of each entity gets its own posed vertex buffer, which its draw binds instead of
 //! the shared bind-pose one, so every scene pass (prepass, shadows, forward, G-buffer) draws
 //! the same posed vertices without a variant of its own. A compute dispatch per primitive
-//! rewrites them whenever the scene is posed or a transform changes; the draws' boxes follow
-//! (`Scene::posed_primitive_bounds`). It exists only for scenes with the `Skinning` feature.
+//! rewrites them, recorded into a frame by the graph's `skinning` pass (or by the executor
+//! for a graph without one) when the scene was posed or a transform changed since; the
+//! draws' boxes follow at once (`Scene::posed_primitive_bounds`). It exists only for scenes
+//! with the `Skinning` feature.
 
 use super::bytes::Bytes;
 use super::instances::{Draw, PrimitiveBuffers, VERTEX_STRIDE};
+use crate::commands::{Command, Commands};
 use glam::Vec3;
 use kiln_scene::mesh::Primitive;
 use kiln_scene::scene::Scene;
@@ -121,7 +124,8 @@ pub struct Skinning {
 
 impl Skinning {
     /// The pre-pass for every deformed entity of `scene`, its draws pointed at the posed
-    /// buffers, and a first pose. `None` when nothing is deformed.
+    /// buffers, and the inputs of a first pose (which the next frame dispatches). `None`
+    /// when nothing is deformed.
     pub fn new(
         gpu: &crate::Gpu,
         scene: &Scene,
@@ -249,57 +253,58 @@ impl Skinning {
             });
         }
         let skinning = Skinning { pipeline, jobs };
-        skinning.pose(gpu, scene, draws);
+        skinning.follow(gpu, scene, draws);
         Some(skinning)
     }
 
-    /// Poses every deformed entity as `scene` stands (its world transforms and morph
-    /// weights up to date): writes the joint matrices and weights, dispatches the pre-pass
-    /// and moves the draws' boxes. The work is submitted; later submissions see its result.
-    pub fn pose(&self, gpu: &crate::Gpu, scene: &Scene, draws: &mut [Draw]) {
-        let (device, queue) = (&gpu.device, &gpu.queue);
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("skinning"),
-        });
-        {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("skinning"),
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(&self.pipeline);
-            for job in &self.jobs {
-                let e = &scene.entities[job.entity];
-                let matrices = scene.joint_matrices(job.entity);
-                if !matrices.is_empty() {
-                    let mut b = Bytes::default();
-                    for m in &matrices {
-                        b.mat4(*m);
-                    }
-                    queue.write_buffer(&job.joints, 0, &b.0);
+    /// Follows `scene`'s pose (its world transforms and morph weights up to date): writes
+    /// the joint matrices and weights the next dispatch reads, and moves the draws' boxes.
+    /// The posed vertices change only when a frame records the dispatch (`record`).
+    pub fn follow(&self, gpu: &crate::Gpu, scene: &Scene, draws: &mut [Draw]) {
+        let queue = &gpu.queue;
+        for job in &self.jobs {
+            let e = &scene.entities[job.entity];
+            let matrices = scene.joint_matrices(job.entity);
+            if !matrices.is_empty() {
+                let mut b = Bytes::default();
+                for m in &matrices {
+                    b.mat4(*m);
                 }
-                if !e.morph_weights.is_empty() {
-                    let mut b = Bytes::default();
-                    b.f32s(&e.morph_weights);
-                    queue.write_buffer(&job.weights, 0, &b.0);
-                }
-                let mesh = &scene.meshes[e.mesh.expect("a posed entity draws a mesh")];
-                for p in &job.primitives {
-                    pass.set_bind_group(0, &p.group, &[]);
-                    pass.dispatch_workgroups(p.invocations.div_ceil(64), 1, 1);
-                    let local = scene.posed_primitive_bounds(
-                        job.entity,
-                        &mesh.primitives[p.primitive],
-                        &matrices,
-                    );
-                    let d = &mut draws[p.draw];
-                    d.local_bounds = local;
-                    let world = local.transformed(&e.world);
-                    d.bounds_min = world.min;
-                    d.bounds_max = world.max;
-                }
+                queue.write_buffer(&job.joints, 0, &b.0);
+            }
+            if !e.morph_weights.is_empty() {
+                let mut b = Bytes::default();
+                b.f32s(&e.morph_weights);
+                queue.write_buffer(&job.weights, 0, &b.0);
+            }
+            let mesh = &scene.meshes[e.mesh.expect("a posed entity draws a mesh")];
+            for p in &job.primitives {
+                let local = scene.posed_primitive_bounds(
+                    job.entity,
+                    &mesh.primitives[p.primitive],
+                    &matrices,
+                );
+                let d = &mut draws[p.draw];
+                d.local_bounds = local;
+                let world = local.transformed(&e.world);
+                d.bounds_min = world.min;
+                d.bounds_max = world.max;
             }
         }
-        queue.submit([encoder.finish()]);
+    }
+
+    /// The posing dispatches, one compute pass labelled `label`: every deformed primitive
+    /// of every entity, from the joint matrices and weights `follow` last wrote.
+    pub fn record<'a>(&'a self, label: &'a str, out: &mut Commands<'a>) {
+        out.push(Command::BeginCompute {
+            label,
+            stamps: Default::default(),
+        });
+        out.push(Command::ComputePipeline(&self.pipeline));
+        for p in self.jobs.iter().flat_map(|j| &j.primitives) {
+            out.push(Command::BindGroup(0, &p.group));
+            out.push(Command::Dispatch([p.invocations.div_ceil(64), 1, 1]));
+        }
     }
 
     /// The posed vertex buffers of `entity`, one per deformed primitive with triangles, in
