@@ -199,7 +199,7 @@ fn transient_attachments_and_store_ops() {
     // The prepass depth is sampled later, so it is stored and cannot be transient.
     let depth = plan.resources.iter().find(|r| &*r.name == "depth").unwrap();
     assert!(!depth.transient_attachment);
-    let prepass = &plan.passes[0];
+    let prepass = plan.passes.iter().find(|p| &*p.name == "prepass").unwrap();
     assert_eq!(
         prepass
             .accesses

@@ -1,12 +1,16 @@
 //! What posing costs (`cargo bench -p kiln-render --bench skinning`): a grid of 65,536
 //! vertices skinned to two joints, in `minimal` at 320x180 with a shadowed sun.
 //!
-//! - `pose`: a joint turned, then the edit followed until the GPU is idle: the joint
-//!   matrices on the CPU, the pre-pass dispatch, and its completion;
+//! - `pose`: a joint turned, then the edit followed and the posing dispatched on its own
+//!   (`GpuScene::pose_now`) until the GPU is idle: the joint matrices on the CPU, the
+//!   dispatch, and its completion;
 //! - `frame, posed mesh` and `frame, static mesh`: one frame rendered and waited for, with
-//!   the grid drawn from its posed buffer (skinned) and from its bind-pose one (the same grid
-//!   without a skin). Every pass draws either the same way, so the two should cost the same;
-//!   the pre-pass's cost is `pose` alone, paid once per pose however many passes draw.
+//!   the grid drawn from its posed buffer (skinned, the pose unchanged: the `skinning` pass
+//!   records nothing) and from its bind-pose one (the same grid without a skin). Every pass
+//!   draws either the same way, so the two should cost the same;
+//! - `frame after a pose`: a joint turned and one frame rendered, whose `skinning` pass
+//!   dispatches: the posing's cost is this less `frame, posed mesh`, paid once per pose
+//!   however many passes draw.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{Mat4, Quat, Vec2, Vec4};
@@ -122,6 +126,7 @@ fn benches(c: &mut Criterion) {
                 gpu_scene
                     .apply(&gpu, &scene, &SceneEdit::Transform(upper))
                     .unwrap();
+                gpu_scene.pose_now(&gpu);
                 idle(&gpu);
                 spent += t.elapsed();
             }
@@ -146,6 +151,25 @@ fn benches(c: &mut Criterion) {
             b.iter(|| exec.render(&gpu, Some(g), &view).unwrap());
         });
     }
+    let mut exec = executor(&gpu, &scene, &gpu_scene);
+    let view = FrameView::of_scene(&gpu_scene, SIZE.0, SIZE.1);
+    c.bench_function("frame after a pose", |b| {
+        b.iter_custom(|iters| {
+            let mut spent = Duration::ZERO;
+            for i in 0..iters {
+                let angle = if i % 2 == 0 { 0.5 } else { -0.5 };
+                scene.entities[upper].local = Mat4::from_quat(Quat::from_rotation_z(angle));
+                scene.update_world_transforms().unwrap();
+                let t = Instant::now();
+                gpu_scene
+                    .apply(&gpu, &scene, &SceneEdit::Transform(upper))
+                    .unwrap();
+                exec.render(&gpu, Some(&gpu_scene), &view).unwrap();
+                spent += t.elapsed();
+            }
+            spent
+        })
+    });
 }
 
 criterion_group! {

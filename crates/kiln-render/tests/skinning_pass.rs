@@ -223,17 +223,23 @@ fn views_sharing_a_scene_pose_it_once() {
     assert!(ldr(&gpu, &small) == ldr(&gpu, &alone));
 }
 
+/// minimal's text without its `skinning` pass, and that pass's lines.
+fn minimal_and_its_skinning_pass() -> (String, String) {
+    let text = shipped_graph("minimal.graph.ron");
+    let start = text
+        .find("        Pass(\n            name: \"skinning\"")
+        .expect("minimal declares the pass");
+    let end = start + text[start..].find("        ),\n").unwrap() + "        ),\n".len();
+    let pass = text[start..end].to_string();
+    (text.replace(&pass, ""), pass)
+}
+
 /// minimal without its `skinning` pass.
 fn minimal_without_skinning() -> String {
-    let text = shipped_graph("minimal.graph.ron");
-    let line = text
-        .lines()
-        .find(|l| l.contains("kind: \"skinning\""))
-        .expect("minimal declares the pass")
-        .to_string();
-    text.replace(&format!("{line}\n"), "")
+    minimal_and_its_skinning_pass()
+        .0
         .replace("after: [\"skinning\"], ", "")
-        .replace("after: [\"skinning\"],", "")
+        .replace("            after: [\"skinning\"],\n", "")
         .replace("after: [\"sky\", \"skinning\"]", "after: [\"sky\"]")
 }
 
@@ -308,21 +314,16 @@ fn a_mesh_drawing_pass_scheduled_before_the_posing_is_refused() {
     let scene = skin_on_floor();
     let gpu_scene = GpuScene::new(&gpu, &scene);
     // The prepass no longer waits for the posing, and is declared first.
-    let text = shipped_graph("minimal.graph.ron");
-    let skin_line = text
-        .lines()
-        .find(|l| l.contains("kind: \"skinning\""))
-        .unwrap()
-        .to_string();
+    let (text, pass) = minimal_and_its_skinning_pass();
     let prepass_line = text
         .lines()
         .find(|l| l.contains("name: \"prepass\""))
         .unwrap()
         .to_string();
-    let text = text.replace(&format!("{skin_line}\n"), "").replace(
+    let text = text.replace(
         &format!("{prepass_line}\n"),
         &format!(
-            "{}\n{skin_line}\n",
+            "{}\n{pass}",
             prepass_line.replace("after: [\"skinning\"], ", "")
         ),
     );
