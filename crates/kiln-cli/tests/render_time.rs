@@ -1,5 +1,5 @@
 //! `kiln render --time T` and `--frames N --fps F` on an animated glTF model: the moment
-//! rendered is the one asked for.
+//! rendered is the one asked for; the `skinning` pass is timed where the scene has skins.
 
 mod support;
 
@@ -57,4 +57,80 @@ fn a_time_or_rate_that_is_not_a_number_is_refused() {
         let o = kiln(&args);
         assert_eq!(code(&o), 2, "{bad:?} is refused: {}", stderr(&o));
     }
+}
+
+const SKIN: &str = "../shared/assets/gltf/SimpleSkin/glTF/SimpleSkin.gltf";
+
+/// The pass lines `kiln render` prints, by name.
+fn timed_passes(stdout: &str) -> Vec<String> {
+    stdout
+        .lines()
+        .filter(|l| l.ends_with(" ms"))
+        .filter_map(|l| l.split_whitespace().next().map(String::from))
+        .collect()
+}
+
+#[test]
+fn the_skinning_pass_is_timed_on_a_skinned_scene_and_culled_on_others() {
+    let out = std::env::temp_dir().join(format!("kiln-time-{}-skin.png", std::process::id()));
+    let render = |graph: &str, model: &str, shaders: &[&str]| {
+        let mut args = vec![
+            "render",
+            graph,
+            model,
+            "-o",
+            out.to_str().unwrap(),
+            "--size",
+            "96x96",
+            "--time",
+            "0.5",
+            "--frames",
+            "3",
+        ];
+        args.extend_from_slice(shaders);
+        let o = kiln(&args);
+        assert_eq!(code(&o), 0, "{}{}", stdout(&o), stderr(&o));
+        o
+    };
+    let skinned = render("graphs/minimal.graph.ron", SKIN, &[]);
+    assert!(
+        timed_passes(&stdout(&skinned)).contains(&"skinning".to_string()),
+        "{}",
+        stdout(&skinned)
+    );
+    assert!(
+        !stderr(&skinned).contains("warning"),
+        "{}",
+        stderr(&skinned)
+    );
+    // BoxAnimated moves nodes only: no skins, so no posing pass.
+    let boxes = render("graphs/minimal.graph.ron", MODEL, &[]);
+    let passes = timed_passes(&stdout(&boxes));
+    assert!(passes.contains(&"prepass".to_string()), "{passes:?}");
+    assert!(!passes.contains(&"skinning".to_string()), "{passes:?}");
+
+    // A graph without the pass: the executor poses the skin, and says so.
+    let text = std::fs::read_to_string(root().join("graphs/minimal.graph.ron")).unwrap();
+    let start = text
+        .find("        Pass(\n            name: \"skinning\"")
+        .unwrap();
+    let end = start + text[start..].find("        ),\n").unwrap() + "        ),\n".len();
+    let without = text[..start].to_string() + &text[end..];
+    let without = without
+        .replace("after: [\"skinning\"], ", "")
+        .replace("            after: [\"skinning\"],\n", "")
+        .replace("after: [\"sky\", \"skinning\"]", "after: [\"sky\"]");
+    let graph = scratch("no_skinning.graph.ron", without.as_bytes());
+    let shaders = root().join("shaders");
+    let bare = render(
+        graph.to_str().unwrap(),
+        SKIN,
+        &["--shaders", shaders.to_str().unwrap()],
+    );
+    assert!(
+        stderr(&bare).contains("warning: graph `minimal` has no kept `skinning` pass"),
+        "{}",
+        stderr(&bare)
+    );
+    assert!(!timed_passes(&stdout(&bare)).contains(&"skinning".to_string()));
 }

@@ -168,7 +168,8 @@ fn compile_with_the_courtyard_culls_what_it_lacks() {
         text.contains("features: local_lights, sun, sun_shadows"),
         "{text}"
     );
-    // The courtyard has local lights and a shadowed sun, but no fog, clouds or blending.
+    // The courtyard has local lights and a shadowed sun, but no skins, fog, clouds or
+    // blending.
     let culled: Vec<&str> = text
         .split("\nculled\n")
         .nth(1)
@@ -180,6 +181,7 @@ fn compile_with_the_courtyard_culls_what_it_lacks() {
     assert_eq!(
         culled,
         [
+            "skinning: scene has no skinned or morphed meshes",
             "transparent: scene has no transparent materials",
             "fog_inject: scene has no fog",
             "fog_integrate: scene has no fog",
