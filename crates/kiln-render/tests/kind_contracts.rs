@@ -71,6 +71,18 @@ fn every_implementation_reads_exactly_the_parameters_its_schema_declares() {
         e.render(&gpu, Some(&gpu_scene), &view).unwrap();
         let mut e = executor(&gpu, blit_copy, None, (32, 16), &[]);
         e.render_without_scene(&gpu).unwrap();
+        // The helmets have no skins: SimpleSkin runs the `skinning` pass.
+        let skin = root().join("../shared/assets/gltf/SimpleSkin/glTF/SimpleSkin.gltf");
+        let skin = kiln_scene::load(&skin).unwrap();
+        let skin_gpu = GpuScene::new(&gpu, &skin);
+        let mut e = executor(&gpu, &minimal, Some((&skin, &skin_gpu)), (64, 32), &[]);
+        assert!(e.plan.passes.iter().any(|p| p.kind == "skinning"));
+        e.render(
+            &gpu,
+            Some(&skin_gpu),
+            &FrameView::of_scene(&skin_gpu, 64, 32),
+        )
+        .unwrap();
     });
     let registry = kinds::builtin();
     let mut checked = 0;
@@ -88,7 +100,7 @@ fn every_implementation_reads_exactly_the_parameters_its_schema_declares() {
         assert_eq!(read, declared, "`{kind}`: parameters read and declared");
         checked += 1;
     }
-    assert_eq!(checked, 8, "every built-in kind with a schema was run");
+    assert_eq!(checked, 9, "every built-in kind with a schema was run");
 }
 
 /// A ball on a plane, seen from above and to the side.

@@ -159,8 +159,8 @@ fn a_structural_edit_makes_only_the_passes_whose_inputs_changed() {
         .find("        Pass(\n            name: \"sky\"")
         .unwrap();
     let end = start + text[start..].find("        ),\n").unwrap() + "        ),\n".len();
-    let without_sky =
-        format!("{}{}", &text[..start], &text[end..]).replace(r#"after: ["sky"],"#, "");
+    let without_sky = format!("{}{}", &text[..start], &text[end..])
+        .replace(r#"after: ["sky", "skinning"],"#, r#"after: ["skinning"],"#);
     let reuse = replan(&mut rig, &text, &without_sky, (160, 96));
     assert_eq!(reuse.created, 0, "{reuse:?}");
 
