@@ -21,7 +21,7 @@ run() {
 }
 # GTAO is compute passes, whose timestamps on lavapipe read fractions of a millisecond for
 # seconds of work: its points cost the whole frame's wall time instead.
-run gtao graphs/forward_plus.graph.ron "$courtyard" --sweep gtao.slices=1,2,3,4 --sweep gtao.steps=2,4,6,8 \
+run gtao graphs/forward_plus.graph.ron "$courtyard" --sweep gtao.slices=1,2,4,8 --sweep gtao.steps=2,4,8,16 \
     --cost frame-wall
 run shadows graphs/forward_plus.graph.ron "$courtyard" \
     --sweep 'shadows.cascades+@shadow_map.layers=1,2,3,4' \
