@@ -320,9 +320,12 @@ fn a_broken_graph_file_keeps_the_last_frame_and_fixing_it_recovers() {
     let app = h.state();
     let compiled = app.session.compiled.as_ref().unwrap();
     let error = compiled.describe(compiled.errors().next().unwrap());
+    let line = 1 + good[..good.find("kind: \"depth_prepass\"").unwrap()]
+        .matches('\n')
+        .count();
     assert!(
-        error.contains("minimal.graph.ron:14:"),
-        "the error is spanned at file:line:col: {error}"
+        error.contains(&format!("minimal.graph.ron:{line}:")),
+        "the error is spanned at file:line:col (line {line}): {error}"
     );
     assert!(app.session.frames > frames, "frames go on");
     assert!(

@@ -200,7 +200,7 @@ fn hostile_skins_and_morphs_are_refused_with_clear_errors() {
                 j["accessors"][7]["componentType"] = 5123.into();
                 j["accessors"][7]["normalized"] = true.into();
             }),
-            "morph target 0's POSITION offsets are U16 Vec3, not float VEC3",
+            "morph target 0's POSITION offsets are U16 Vec3 (normalized), which glTF does not allow",
         ),
         (
             "weights-channel-count",
