@@ -6,7 +6,7 @@
 //! scene fields the wall ms of the environment's prefilter on the GPU when the scene is built. `-o DIR` writes `sweep.csv`, `sweep.json` and `sweep.svg` (error
 //! against cost, the Pareto front marked).
 
-use kiln_compare::bench::run_sweep;
+use kiln_compare::bench::{SweepOptions, run_sweep};
 use kiln_compare::rendered::{RenderSettings, Stage};
 use kiln_compare::sweep::Sweep;
 use std::path::PathBuf;
@@ -83,10 +83,12 @@ pub fn bench(args: &BenchArgs) -> ExitCode {
         &mut stage,
         &args.graph,
         &args.sweep,
-        args.reference.as_deref(),
+        &SweepOptions {
+            reference: args.reference.as_deref(),
+            frame_wall: args.cost == CostChoice::FrameWall,
+        },
         &settings,
         &args.scene,
-        args.cost == CostChoice::FrameWall,
         &mut |done, _, name| {
             bar.set_position(done as u64);
             bar.set_message(name.to_string());

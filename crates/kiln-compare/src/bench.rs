@@ -273,17 +273,25 @@ impl Scenes {
     }
 }
 
+/// What a sweep measures against, and how it costs a point.
+pub struct SweepOptions<'a> {
+    /// Errors are against this graph; `None`: the sweep's highest setting.
+    pub reference: Option<&'a Path>,
+    /// Cost each point by its whole frame's wall time (`Cost::FrameWall`).
+    pub frame_wall: bool,
+}
+
 pub fn run_sweep(
     stage: &mut Stage,
     graph: &Path,
     sweeps: &[Sweep],
-    reference: Option<&Path>,
+    options: &SweepOptions,
     render: &RenderSettings,
     scene: &Path,
-    frame_wall: bool,
     on_point: &mut dyn FnMut(usize, usize, &str),
 ) -> Result<SweepReport, Failure> {
-    let cost = check_axes(sweeps, frame_wall)?;
+    let reference = options.reference;
+    let cost = check_axes(sweeps, options.frame_wall)?;
     for s in sweeps.iter().filter(|s| s.is_graph()) {
         for value in &s.values {
             graph_axis::check(Path::new(value), graph)?;
