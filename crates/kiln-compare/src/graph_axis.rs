@@ -6,7 +6,6 @@
 //! the files its `extends` chain reads.
 
 use crate::rendered::Failure;
-use kiln_graph::report::{DiagnosticFormat, render_diagnostics};
 use kiln_graph::{Diagnostics, FsLoader, Sources};
 use std::path::Path;
 
@@ -17,17 +16,9 @@ pub fn check(point: &Path, input: &Path) -> Result<(), Failure> {
     let mut diags = Diagnostics::default();
     let loaded = kiln_graph::load_graph(point, &mut FsLoader, &mut sources, &mut diags);
     if loaded.is_none() || diags.has_errors() {
-        let errors: Vec<_> = diags
-            .items
-            .iter()
-            .filter(|d| d.is_error())
-            .cloned()
-            .collect();
-        let text = format!(
-            "{what}: {}",
-            render_diagnostics(&errors, &sources, DiagnosticFormat::Human)
-        );
-        return Err(if errors.iter().any(|d| d.code == "io") {
+        let (report, io) = crate::rendered::error_report(&diags, &sources);
+        let text = format!("{what}: {report}");
+        return Err(if io {
             Failure::Environment(text)
         } else {
             Failure::Input(text)

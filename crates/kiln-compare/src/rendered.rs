@@ -62,6 +62,22 @@ pub struct RenderedGraph {
     pub plan: Plan,
 }
 
+/// The errors among `diags` as the human format prints them, and whether one is an I/O
+/// error (the environment's fault, not the graph's).
+pub(crate) fn error_report(diags: &Diagnostics, sources: &Sources) -> (String, bool) {
+    let errors: Vec<_> = diags
+        .items
+        .iter()
+        .filter(|d| d.is_error())
+        .cloned()
+        .collect();
+    let io = errors.iter().any(|d| d.code == "io");
+    (
+        render_diagnostics(&errors, sources, DiagnosticFormat::Human),
+        io,
+    )
+}
+
 /// The device and the scene every graph of a comparison renders on.
 pub struct Stage {
     pub gpu: Gpu,
@@ -110,19 +126,7 @@ impl Stage {
         };
         desc.and_then(|d| compile(&d, &options, &mut diags))
             .filter(|_| !diags.has_errors())
-            .ok_or_else(|| {
-                let errors: Vec<_> = diags
-                    .items
-                    .iter()
-                    .filter(|d| d.is_error())
-                    .cloned()
-                    .collect();
-                Failure::Input(render_diagnostics(
-                    &errors,
-                    &sources,
-                    DiagnosticFormat::Human,
-                ))
-            })
+            .ok_or_else(|| Failure::Input(error_report(&diags, &sources).0))
     }
 
     /// Render the graph at `path` (read from disk).
@@ -140,19 +144,9 @@ impl Stage {
     ) -> Result<RenderedGraph, Failure> {
         let mut sources = Sources::new();
         let mut diags = Diagnostics::default();
-        let report = |diags: &Diagnostics, sources: &Sources| {
-            let errors: Vec<_> = diags
-                .items
-                .iter()
-                .filter(|d| d.is_error())
-                .cloned()
-                .collect();
-            let text = render_diagnostics(&errors, sources, DiagnosticFormat::Human);
-            if errors.iter().any(|d| d.code == "io") {
-                Failure::Environment(text)
-            } else {
-                Failure::Input(text)
-            }
+        let report = |diags: &Diagnostics, sources: &Sources| match error_report(diags, sources) {
+            (text, true) => Failure::Environment(text),
+            (text, false) => Failure::Input(text),
         };
         let Some(desc) = kiln_graph::load_graph(path, loader, &mut sources, &mut diags) else {
             return Err(report(&diags, &sources));

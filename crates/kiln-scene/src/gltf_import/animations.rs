@@ -169,13 +169,7 @@ fn read_sampler(
         }
         Property::Weights { .. } => false,
         Property::Rotation => {
-            output.dimensions() == Dimensions::Vec4
-                && (output.data_type() == DataType::F32
-                    || (output.normalized()
-                        && matches!(
-                            output.data_type(),
-                            DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16
-                        )))
+            output.dimensions() == Dimensions::Vec4 && float_or_normalized(&output)
         }
     };
     if !format_ok {
@@ -229,6 +223,17 @@ fn read_sampler(
 }
 
 /// The morph target count of the node's mesh, when it has targets.
+/// Rotations and morph weights may be floats or normalized integers of 8 or 16 bits
+/// (glTF 2.0, section 3.11).
+fn float_or_normalized(output: &gltf::Accessor) -> bool {
+    output.data_type() == DataType::F32
+        || (output.normalized()
+            && matches!(
+                output.data_type(),
+                DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16
+            ))
+}
+
 fn morph_target_count(node: &gltf::Node) -> Option<usize> {
     let mesh = node.mesh()?;
     let count = mesh.primitives().map(|p| p.morph_targets().len()).max()?;
@@ -292,13 +297,7 @@ fn read_weight_samplers(
         gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
     };
     let output = sampler.output();
-    let format_ok = output.dimensions() == Dimensions::Scalar
-        && (output.data_type() == DataType::F32
-            || (output.normalized()
-                && matches!(
-                    output.data_type(),
-                    DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16
-                )));
+    let format_ok = output.dimensions() == Dimensions::Scalar && float_or_normalized(&output);
     if !format_ok {
         return Err(invalid(format!(
             "its weights are {:?} {:?}, which glTF does not allow",
