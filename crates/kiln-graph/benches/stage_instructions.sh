@@ -15,7 +15,7 @@ bin=${KILN_EXAMPLES:-target/release/examples}
 case=$1
 shift
 dir=$(mktemp -d)
-stages="resolve::resolve extent::resolve_sizes validate::validate dispatch::resolve deps::build cull::cull schedule::schedule lifetimes::lifetimes usage::derive aliasing::alias assemble"
+stages="resolve::resolve extent::resolve_sizes validate::validate dispatch::resolve deps::build cull::cull schedule::schedule lifetimes::lifetimes usage::derive aliasing::alias aliasing::place_in_heap assemble"
 declare -A prev
 prev_n=
 for n in "$@"; do

@@ -19,11 +19,6 @@ pub struct Aliasing {
     pub transients: Vec<ResourceId>,
     pub textures: Vec<ResourceId>,
     pub buffers: Vec<ResourceId>,
-    /// Per transient: its heap offset.
-    pub heap_offsets: Vec<u64>,
-    pub heap_bytes: u64,
-    pub lower_bound_bytes: u64,
-    pub naive_bytes: u64,
     /// Per transient texture: its physical texture.
     pub slot_of: Vec<u32>,
     pub physical_textures: Vec<PhysicalTexture>,
@@ -33,12 +28,38 @@ pub struct Aliasing {
     pub physical_bytes: u64,
 }
 
+/// Heap placement of every used transient, with the memory figures beside it. It needs
+/// the lifetimes alone, so on large graphs it runs beside the usages (`overlap.rs`).
+pub struct HeapPlacement {
+    /// Per transient, in resource order: its heap offset.
+    pub offsets: Vec<u64>,
+    pub heap_bytes: u64,
+    pub lower_bound_bytes: u64,
+    pub naive_bytes: u64,
+}
+
+// Out of line, so that a profile (callgrind) gives its cost apart.
+#[inline(never)]
+pub fn place_in_heap(
+    g: &ResolvedGraph,
+    aligned: &[u64],
+    lifetimes: &[Option<Lifetime>],
+) -> HeapPlacement {
+    let items = transient_items(g, aligned, lifetimes);
+    let (offsets, heap_bytes) = heap::place(&items);
+    HeapPlacement {
+        offsets,
+        heap_bytes,
+        lower_bound_bytes: heap::lower_bound(&items),
+        naive_bytes: items.iter().map(|i| i.bytes).sum(),
+    }
+}
+
 // A stage: out of line, so that a profile (callgrind) gives its cost apart.
 #[inline(never)]
 pub fn alias(
     g: &ResolvedGraph,
     sizes: &[ResourceSize],
-    aligned: &[u64],
     lifetimes: &[Option<Lifetime>],
     usage: &UsageResult,
     used: &[ResourceId],
@@ -48,13 +69,6 @@ pub fn alias(
         .copied()
         .filter(|r| g.origins[r.index()] == Origin::Transient)
         .collect();
-
-    // Heap placement over every transient.
-    let items = transient_items(g, aligned, lifetimes);
-    let (heap_offsets, heap_bytes) = heap::place(&items);
-    let lower_bound_bytes = heap::lower_bound(&items);
-    let naive_bytes: u64 = items.iter().map(|i| i.bytes).sum();
-
     // Physical reuse: textures by descriptor, buffers in one arena.
     let tex: Vec<ResourceId> = transients
         .iter()
@@ -124,10 +138,6 @@ pub fn alias(
         transients,
         textures: tex,
         buffers: bufs,
-        heap_offsets,
-        heap_bytes,
-        lower_bound_bytes,
-        naive_bytes,
         slot_of,
         physical_textures,
         arena_offsets,

@@ -49,7 +49,14 @@ pub fn check_graph_budgets(desc: &GraphDesc, limits: LimitsProfile, diags: &mut 
                 let Some(culled) = cull_for_scene(front, features, &mut scene_diags, times) else {
                     continue;
                 };
-                let Some(plan) = back(front, &options, &culled, &mut scene_diags, times) else {
+                let Some(plan) = back(
+                    front,
+                    front.params.clone(),
+                    &options,
+                    &culled,
+                    &mut scene_diags,
+                    times,
+                ) else {
                     continue;
                 };
                 let figure = measured(&plan, entry.measure);

@@ -12,6 +12,7 @@ pub mod extent;
 pub mod heap;
 pub mod heap_sweep;
 pub mod lifetimes;
+pub mod overlap;
 pub mod physical;
 pub mod resolve;
 pub mod scenes;
@@ -145,9 +146,11 @@ pub fn compile_timed(
     diags: &mut Diagnostics,
     times: &mut StageTimes,
 ) -> Option<Plan> {
-    let front = front(desc, options, diags, times)?;
+    let mut front = front(desc, options, diags, times)?;
     let culled = cull_for_scene(&front, options.features, diags, times)?;
-    back(&front, options, &culled, diags, times)
+    // This compile makes one plan: its parameters move into it instead of being copied.
+    let params = std::mem::take(&mut front.params);
+    back(&front, params, options, &culled, diags, times)
 }
 
 /// What the stages before culling find. None of it depends on the scene's features, so
@@ -174,11 +177,27 @@ pub(crate) fn front<'d>(
     let sizes = times.run("sizes", || {
         extent::resolve_sizes(&g, options.width, options.height, &limits, diags)
     });
-    let params = times.run("validate", || {
-        validate::validate(&g, &sizes, &limits, &options.limits, diags)
-    });
-    let dispatches = times.run("dispatch", || dispatch::resolve(&g, &sizes, &limits, diags));
-    let dg = times.run("dependencies", || deps::build(&g, diags));
+    // `deps` needs neither the sizes nor what validate finds: on large graphs it runs
+    // beside them, with its own diagnostics, appended after theirs as if it ran last.
+    let ((params, dispatches), (dg, deps_diags, deps_time)) = overlap::overlap(
+        g.pass_count(),
+        || {
+            let params = times.run("validate", || {
+                validate::validate(&g, &sizes, &limits, &options.limits, diags)
+            });
+            let dispatches =
+                times.run("dispatch", || dispatch::resolve(&g, &sizes, &limits, diags));
+            (params, dispatches)
+        },
+        || {
+            let start = std::time::Instant::now();
+            let mut deps_diags = Diagnostics::default();
+            let dg = deps::build(&g, &mut deps_diags);
+            (dg, deps_diags, start.elapsed())
+        },
+    );
+    diags.extend(deps_diags);
+    times.0.push(("dependencies", deps_time));
     if diags.has_errors() {
         return None;
     }
@@ -252,9 +271,11 @@ fn no_output(front: &Front) -> Diagnostic {
     }
 }
 
-/// Schedule, lifetimes, usages, aliasing and the plan.
+/// Schedule, lifetimes, usages, aliasing and the plan, which takes `params` (the
+/// front's, or a copy where one front makes several plans).
 fn back(
     front: &Front,
+    params: Vec<Vec<(String, validate::ParamValue)>>,
     options: &CompileOptions,
     culled: &cull::CullResult,
     diags: &mut Diagnostics,
@@ -286,66 +307,81 @@ fn back(
     });
     let order = scheduled.order;
     let lifetimes = times.run("lifetimes", || plan_lifetimes(&order));
-    let mut usage = times.run("usages", || {
-        usage::derive(g, &order, &culled.dropped, &lifetimes)
-    });
-    let read_back: Vec<ResourceId> = read_back
-        .into_iter()
-        .filter(|&r| {
-            let used = lifetimes[r.index()].is_some();
-            if !used {
-                diags.push(Diagnostic::global(
-                    "read-back",
-                    format!(
-                        "cannot read back `{}`: no pass kept for this scene uses it",
-                        g.resource_name(r)
-                    ),
-                ));
+    // Heap placement needs only the lifetimes: on large graphs it runs beside the usages
+    // and physical reuse, which need the usages.
+    let (reused, (heap, heap_time)) = overlap::overlap(
+        g.pass_count(),
+        || {
+            let mut usage = times.run("usages", || {
+                usage::derive(g, &order, &culled.dropped, &lifetimes)
+            });
+            let read_back: Vec<ResourceId> = read_back
+                .into_iter()
+                .filter(|&r| {
+                    let used = lifetimes[r.index()].is_some();
+                    if !used {
+                        diags.push(Diagnostic::global(
+                            "read-back",
+                            format!(
+                                "cannot read back `{}`: no pass kept for this scene uses it",
+                                g.resource_name(r)
+                            ),
+                        ));
+                    }
+                    used
+                })
+                .collect();
+            allow_copies(g, &read_back, &mut usage);
+            let captured: Vec<ResourceId> = captured
+                .into_iter()
+                .filter(|&r| {
+                    let used = lifetimes[r.index()].is_some();
+                    if !used {
+                        diags.push(capture_warning(format!(
+                            "cannot capture `{}`: no pass kept for this scene uses it",
+                            g.resource_name(r)
+                        )));
+                    }
+                    used
+                })
+                .collect();
+            allow_copies(g, &captured, &mut usage);
+            if diags.has_errors() {
+                return None;
             }
-            used
-        })
-        .collect();
-    allow_copies(g, &read_back, &mut usage);
-    let captured: Vec<ResourceId> = captured
-        .into_iter()
-        .filter(|&r| {
-            let used = lifetimes[r.index()].is_some();
-            if !used {
-                diags.push(capture_warning(format!(
-                    "cannot capture `{}`: no pass kept for this scene uses it",
-                    g.resource_name(r)
-                )));
+            for (r, size) in sizes.iter().enumerate() {
+                if let ResourceSize::Texture(t) = size
+                    && (t.mips > 1 || t.depth_or_layers > 1)
+                {
+                    usage.transient_attachment[r] = false;
+                }
             }
-            used
-        })
-        .collect();
-    allow_copies(g, &captured, &mut usage);
-    if diags.has_errors() {
-        return None;
-    }
-    for (r, size) in sizes.iter().enumerate() {
-        if let ResourceSize::Texture(t) = size
-            && (t.mips > 1 || t.depth_or_layers > 1)
-        {
-            usage.transient_attachment[r] = false;
-        }
-    }
+            let used: Vec<ResourceId> = (0..g.resource_count())
+                .map(|r| ResourceId(r as u32))
+                .filter(|r| lifetimes[r.index()].is_some())
+                .collect();
+            let aliased = times.run("aliasing", || {
+                aliasing::alias(g, sizes, &lifetimes, &usage, &used)
+            });
+            Some((usage, used, aliased))
+        },
+        || {
+            let start = std::time::Instant::now();
+            let heap = aliasing::place_in_heap(g, &aligned, &lifetimes);
+            (heap, start.elapsed())
+        },
+    );
+    times.0.push(("heap placement", heap_time));
+    let (usage, used, aliased) = reused?;
     let edge_count = dg.edges.len();
     let edges = planned_edges(g, dg);
-    let used: Vec<ResourceId> = (0..g.resource_count())
-        .map(|r| ResourceId(r as u32))
-        .filter(|r| lifetimes[r.index()].is_some())
-        .collect();
-    let aliased = times.run("aliasing", || {
-        aliasing::alias(g, sizes, &aligned, &lifetimes, &usage, &used)
-    });
     Some(times.run("plan", || {
         assemble(
             g,
             options,
             sizes,
             &aligned,
-            front.params.clone(),
+            params,
             culled,
             &order,
             scheduled.choice,
@@ -356,6 +392,7 @@ fn back(
             &front.dispatches,
             used,
             aliased,
+            heap,
         )
     }))
 }
@@ -379,15 +416,18 @@ fn assemble(
     dispatches: &[Option<crate::plan::PlannedDispatch>],
     used: Vec<ResourceId>,
     aliased: aliasing::Aliasing,
+    heap: aliasing::HeapPlacement,
 ) -> Plan {
+    let aliasing::HeapPlacement {
+        offsets: heap_offsets,
+        heap_bytes,
+        lower_bound_bytes,
+        naive_bytes,
+    } = heap;
     let aliasing::Aliasing {
         transients,
         textures: tex,
         buffers: bufs,
-        heap_offsets,
-        heap_bytes,
-        lower_bound_bytes,
-        naive_bytes,
         slot_of,
         physical_textures,
         arena_offsets,
@@ -402,41 +442,42 @@ fn assemble(
         at
     };
     let (transient_at, tex_at, buf_at) = (position(&transients), position(&tex), position(&bufs));
-    let resources: Vec<PlannedResource> = used
-        .iter()
-        .map(|&r| {
-            let i = r.index();
-            let desc = match sizes[i] {
-                ResourceSize::Texture(t) => ResourceShape::Texture {
-                    format: t.format,
-                    width: t.width,
-                    height: t.height,
-                    depth_or_layers: t.depth_or_layers,
-                    dimension: if t.is_3d {
-                        wgpu_types::TextureDimension::D3
-                    } else {
-                        wgpu_types::TextureDimension::D2
+    let build_resources = || -> Vec<PlannedResource> {
+        used.iter()
+            .map(|&r| {
+                let i = r.index();
+                let desc = match sizes[i] {
+                    ResourceSize::Texture(t) => ResourceShape::Texture {
+                        format: t.format,
+                        width: t.width,
+                        height: t.height,
+                        depth_or_layers: t.depth_or_layers,
+                        dimension: if t.is_3d {
+                            wgpu_types::TextureDimension::D3
+                        } else {
+                            wgpu_types::TextureDimension::D2
+                        },
+                        mips: t.mips,
+                        samples: t.samples,
                     },
-                    mips: t.mips,
-                    samples: t.samples,
-                },
-                ResourceSize::Buffer(b) => ResourceShape::Buffer { size: b },
-            };
-            PlannedResource {
-                name: g.name_of(r),
-                origin: g.origins[i],
-                desc,
-                usages: usage::Usages(usage.usages[i]),
-                lifetime: lifetimes[i].expect("used"),
-                bytes: sizes[i].bytes(),
-                heap_bytes: aligned[i],
-                transient_attachment: usage.transient_attachment[i],
-                physical_slot: tex_at[i].map(|k| slot_of[k]),
-                arena_offset: buf_at[i].map(|k| arena_offsets[k]),
-                heap_offset: transient_at[i].map(|k| heap_offsets[k]),
-            }
-        })
-        .collect();
+                    ResourceSize::Buffer(b) => ResourceShape::Buffer { size: b },
+                };
+                PlannedResource {
+                    name: g.name_of(r),
+                    origin: g.origins[i],
+                    desc,
+                    usages: usage::Usages(usage.usages[i]),
+                    lifetime: lifetimes[i].expect("used"),
+                    bytes: sizes[i].bytes(),
+                    heap_bytes: aligned[i],
+                    transient_attachment: usage.transient_attachment[i],
+                    physical_slot: tex_at[i].map(|k| slot_of[k]),
+                    arena_offset: buf_at[i].map(|k| arena_offsets[k]),
+                    heap_offset: transient_at[i].map(|k| heap_offsets[k]),
+                }
+            })
+            .collect()
+    };
     let tiled: Vec<bool> = (0..g.resource_count())
         .map(|r| usage.transient_attachment[r] && g.origins[r] == Origin::Transient)
         .collect();
@@ -457,43 +498,48 @@ fn assemble(
         .map(|r| sizes[r.index()].bytes())
         .sum();
 
-    let passes: Vec<PlannedPass> = order
-        .iter()
-        .enumerate()
-        .map(|(step, &p)| {
-            let d = &g.desc.passes[p.index()];
-            PlannedPass {
-                name: g.desc.passes[p.index()].name.value.clone(),
-                declared_index: p.index(),
-                kind: g.passes[p.index()]
-                    .kind
-                    .expect("kinds are known when there are no errors")
-                    .name,
-                shader: d.shader.as_ref().map(|s| s.value.clone()),
-                entry: d.entry.as_ref().map(|s| s.value.clone()),
-                label: d.label.clone(),
-                group: d.group.clone(),
-                side_effect: d.side_effect,
-                params: std::mem::take(&mut params[p.index()]),
-                slots: g.passes[p.index()]
-                    .slots
-                    .iter()
-                    .filter(|(_, r)| !cull::is_dropped(&culled.dropped, p, *r))
-                    .map(|(s, r)| (s.clone(), g.name_of(*r)))
-                    .collect(),
-                // In the order the pass declares its reads.
-                defaulted: g.passes[p.index()]
-                    .accesses
-                    .iter()
-                    .filter(|a| cull::is_dropped(&culled.dropped, p, a.resource))
-                    .map(|a| g.name_of(a.resource))
-                    .collect(),
-                accesses: std::mem::take(&mut usage.accesses[step]),
-                transitions: std::mem::take(&mut usage.transitions[step]),
-                dispatch: dispatches[p.index()],
-            }
-        })
-        .collect();
+    let build_passes = || -> Vec<PlannedPass> {
+        order
+            .iter()
+            .enumerate()
+            .map(|(step, &p)| {
+                let d = &g.desc.passes[p.index()];
+                PlannedPass {
+                    name: g.desc.passes[p.index()].name.value.clone(),
+                    declared_index: p.index(),
+                    kind: g.passes[p.index()]
+                        .kind
+                        .expect("kinds are known when there are no errors")
+                        .name,
+                    shader: d.shader.as_ref().map(|s| s.value.clone()),
+                    entry: d.entry.as_ref().map(|s| s.value.clone()),
+                    label: d.label.clone(),
+                    group: d.group.clone(),
+                    side_effect: d.side_effect,
+                    params: std::mem::take(&mut params[p.index()]),
+                    slots: g.passes[p.index()]
+                        .slots
+                        .iter()
+                        .filter(|(_, r)| !cull::is_dropped(&culled.dropped, p, *r))
+                        .map(|(s, r)| (s.clone(), g.name_of(*r)))
+                        .collect(),
+                    // In the order the pass declares its reads.
+                    defaulted: g.passes[p.index()]
+                        .accesses
+                        .iter()
+                        .filter(|a| cull::is_dropped(&culled.dropped, p, a.resource))
+                        .map(|a| g.name_of(a.resource))
+                        .collect(),
+                    accesses: std::mem::take(&mut usage.accesses[step]),
+                    transitions: std::mem::take(&mut usage.transitions[step]),
+                    dispatch: dispatches[p.index()],
+                }
+            })
+            .collect()
+    };
+    // The pass and resource lists share nothing they write: on large graphs they are
+    // built at once.
+    let (passes, resources) = overlap::overlap(order.len(), build_passes, build_resources);
     let unused_resources = (0..g.resource_count())
         .filter(|&r| lifetimes[r].is_none())
         .map(|r| g.desc.resources[r].name.value.clone())

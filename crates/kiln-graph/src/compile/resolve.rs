@@ -127,25 +127,14 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         }
         pass_ids.insert(&p.name.value, PassIndex(i as u32));
     }
-    let resource_names = || desc.resources.iter().map(|r| r.name.value.as_ref());
-    let pass_names = || desc.passes.iter().map(|p| p.name.value.as_ref());
-
-    let broken = &desc.broken;
-    let unknown_resource = |name: &str, span: Span| {
-        let d = Diagnostic::error(
-            "unknown-resource",
-            span,
-            format!("unknown resource `{name}`"),
-        );
-        match did_you_mean(name, resource_names()) {
-            Some(h) => d.with_hint(h),
-            None => d.with_hint("declare it under `resources`"),
-        }
+    let names = Names {
+        desc,
+        resource_ids: &resource_ids,
+        pass_ids: &pass_ids,
     };
-
     let output = resource_ids.get(desc.output.value.as_str()).copied();
-    if output.is_none() && !broken.contains(&desc.output.value) {
-        diags.push(unknown_resource(&desc.output.value, desc.output.span));
+    if output.is_none() && !desc.broken.contains(&desc.output.value) {
+        diags.push(names.unknown_resource(&desc.output.value, desc.output.span));
     }
     let mut origins: Vec<Origin> = desc.resources.iter().map(|r| r.origin.value).collect();
     if let Some(out) = output {
@@ -172,121 +161,17 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         }
     }
 
-    let mut passes = Vec::with_capacity(desc.passes.len());
-    // Which pass last accessed each resource, and where: finds a resource listed twice in
-    // one pass without a table per pass.
-    let mut seen_by: Vec<(u32, Span)> = vec![(u32::MAX, desc.output.span); desc.resources.len()];
-    for (pi, p) in desc.passes.iter().enumerate() {
-        let kind = kinds::kind(&p.kind.value);
-        if kind.is_none() {
-            let d = Diagnostic::error(
-                "unknown-kind",
-                p.kind.span,
-                format!("unknown pass kind `{}`", p.kind.value),
-            );
-            let known = kinds::kind_names().collect::<Vec<_>>().join(", ");
-            diags.push(match did_you_mean(&p.kind.value, kinds::kind_names()) {
-                Some(h) => d.with_hint(format!("{h} (known kinds: {known})")),
-                None => d.with_hint(format!("known kinds: {known}")),
-            });
-        }
-        let mut accesses = Vec::with_capacity(p.reads.len() + p.writes.len());
-        let mut incomplete = false;
-        for a in p.reads.iter().chain(&p.writes) {
-            let Some(&id) = resource_ids.get(a.resource.value.as_str()) else {
-                incomplete = true;
-                if !broken.contains(&a.resource.value) {
-                    diags.push(unknown_resource(&a.resource.value, a.resource.span));
-                }
-                continue;
-            };
-            if seen_by[id.index()].0 == pi as u32 {
-                let first = &seen_by[id.index()].1;
-                diags.push(
-                    Diagnostic::error(
-                        "read-write-conflict",
-                        a.resource.span,
-                        format!("pass `{}` both reads and writes `{}`", p.name.value, a.resource.value),
-                    )
-                    .with_label(*first, "also accessed here")
-                    .with_hint("use `StorageReadWrite` or `Color(Load)` to update in place, or write a new resource"),
-                );
-                continue;
-            }
-            seen_by[id.index()] = (pi as u32, a.resource.span);
-            let is_texture = matches!(desc.resources[id.index()].kind, ResourceKind::Texture(_));
-            if let Some(texture_only) = a.access.value.texture_only()
-                && texture_only != is_texture
-            {
-                let (what, other) = if is_texture {
-                    ("texture", "buffer")
-                } else {
-                    ("buffer", "texture")
-                };
-                diags.push(
-                    Diagnostic::error(
-                        "access-kind",
-                        a.access.span,
-                        format!(
-                            "`{}` is a {what}, but `{}` is a {other} access",
-                            a.resource.value,
-                            a.access.value.name()
-                        ),
-                    )
-                    .with_label(desc.resources[id.index()].span, "declared here"),
-                );
-                continue;
-            }
-            accesses.push(PassAccess {
-                resource: id,
-                access: a.access.value,
-                optional: a.optional,
-                name_span: a.resource.span,
-                span: a.access.span,
-            });
-        }
-        let mut after = Vec::new();
-        for a in &p.after {
-            match pass_ids.get(a.value.as_str()) {
-                Some(&id) if id.index() == pi => diags.push(
-                    Diagnostic::warning(
-                        "after-self",
-                        a.span,
-                        format!("pass `{}` is `after` itself, which orders nothing", a.value),
-                    )
-                    .with_hint("remove it, or name the pass this one must follow"),
-                ),
-                Some(&id) => after.push(id),
-                None if broken.contains(&a.value) => {}
-                None => {
-                    let d = Diagnostic::error(
-                        "unknown-pass",
-                        a.span,
-                        format!("unknown pass `{}`", a.value),
-                    );
-                    diags.push(match did_you_mean(&a.value, pass_names()) {
-                        Some(h) => d.with_hint(h),
-                        None => d,
-                    });
-                }
-            }
-        }
-        let mut slots = Vec::new();
-        for (slot, res) in &p.slots {
-            match resource_ids.get(res.value.as_str()) {
-                Some(&id) => slots.push((slot.value.clone(), id)),
-                None if broken.contains(&res.value) => {}
-                None => diags.push(unknown_resource(&res.value, res.span)),
-            }
-        }
-        passes.push(ResolvedPass {
-            kind,
-            accesses,
-            after,
-            slots,
-            incomplete,
-        });
-    }
+    // Each pass resolves on its own, so on large graphs the two halves of the list
+    // resolve at once (`overlap.rs`); their diagnostics join in pass order.
+    let half = desc.passes.len() / 2;
+    let ((mut passes, first_diags), (second, second_diags)) = super::overlap::overlap(
+        desc.passes.len(),
+        || names.resolve_passes(0..half),
+        || names.resolve_passes(half..desc.passes.len()),
+    );
+    passes.extend(second);
+    diags.extend(first_diags);
+    diags.extend(second_diags);
     // A resource declared in this file that no pass touches is likely a typo or leftover.
     // Resources a variant inherits from its base and leaves unused are expected.
     let mut used = vec![false; desc.resources.len()];
@@ -317,6 +202,158 @@ pub fn resolve<'d>(desc: &'d GraphDesc, diags: &mut Diagnostics) -> ResolvedGrap
         passes,
         origins,
         resource_ids,
+    }
+}
+
+/// What resolving a pass needs: the name tables, built once for every pass.
+struct Names<'a, 'd> {
+    desc: &'d GraphDesc,
+    resource_ids: &'a FxHashMap<&'d str, ResourceId>,
+    pass_ids: &'a FxHashMap<&'d str, PassIndex>,
+}
+
+impl Names<'_, '_> {
+    fn unknown_resource(&self, name: &str, span: Span) -> Diagnostic {
+        let d = Diagnostic::error(
+            "unknown-resource",
+            span,
+            format!("unknown resource `{name}`"),
+        );
+        match did_you_mean(
+            name,
+            self.desc.resources.iter().map(|r| r.name.value.as_ref()),
+        ) {
+            Some(h) => d.with_hint(h),
+            None => d.with_hint("declare it under `resources`"),
+        }
+    }
+
+    /// The passes in `range`, with what was wrong in them.
+    fn resolve_passes(&self, range: std::ops::Range<usize>) -> (Vec<ResolvedPass>, Diagnostics) {
+        let (desc, resource_ids, pass_ids) = (self.desc, self.resource_ids, self.pass_ids);
+        let broken = &desc.broken;
+        let pass_names = || desc.passes.iter().map(|p| p.name.value.as_ref());
+        let unknown_resource = |name: &str, span: Span| self.unknown_resource(name, span);
+        let mut diags = Diagnostics::default();
+        let mut passes = Vec::with_capacity(range.len());
+        // Which pass last accessed each resource, and where: finds a resource listed twice
+        // in one pass without a table per pass.
+        let mut seen_by: Vec<(u32, Span)> =
+            vec![(u32::MAX, desc.output.span); desc.resources.len()];
+        for pi in range {
+            let p = &desc.passes[pi];
+            let kind = kinds::kind(&p.kind.value);
+            if kind.is_none() {
+                let d = Diagnostic::error(
+                    "unknown-kind",
+                    p.kind.span,
+                    format!("unknown pass kind `{}`", p.kind.value),
+                );
+                let known = kinds::kind_names().collect::<Vec<_>>().join(", ");
+                diags.push(match did_you_mean(&p.kind.value, kinds::kind_names()) {
+                    Some(h) => d.with_hint(format!("{h} (known kinds: {known})")),
+                    None => d.with_hint(format!("known kinds: {known}")),
+                });
+            }
+            let mut accesses = Vec::with_capacity(p.reads.len() + p.writes.len());
+            let mut incomplete = false;
+            for a in p.reads.iter().chain(&p.writes) {
+                let Some(&id) = resource_ids.get(a.resource.value.as_str()) else {
+                    incomplete = true;
+                    if !broken.contains(&a.resource.value) {
+                        diags.push(unknown_resource(&a.resource.value, a.resource.span));
+                    }
+                    continue;
+                };
+                if seen_by[id.index()].0 == pi as u32 {
+                    let first = &seen_by[id.index()].1;
+                    diags.push(
+                        Diagnostic::error(
+                            "read-write-conflict",
+                            a.resource.span,
+                            format!("pass `{}` both reads and writes `{}`", p.name.value, a.resource.value),
+                        )
+                        .with_label(*first, "also accessed here")
+                        .with_hint("use `StorageReadWrite` or `Color(Load)` to update in place, or write a new resource"),
+                    );
+                    continue;
+                }
+                seen_by[id.index()] = (pi as u32, a.resource.span);
+                let is_texture =
+                    matches!(desc.resources[id.index()].kind, ResourceKind::Texture(_));
+                if let Some(texture_only) = a.access.value.texture_only()
+                    && texture_only != is_texture
+                {
+                    let (what, other) = if is_texture {
+                        ("texture", "buffer")
+                    } else {
+                        ("buffer", "texture")
+                    };
+                    diags.push(
+                        Diagnostic::error(
+                            "access-kind",
+                            a.access.span,
+                            format!(
+                                "`{}` is a {what}, but `{}` is a {other} access",
+                                a.resource.value,
+                                a.access.value.name()
+                            ),
+                        )
+                        .with_label(desc.resources[id.index()].span, "declared here"),
+                    );
+                    continue;
+                }
+                accesses.push(PassAccess {
+                    resource: id,
+                    access: a.access.value,
+                    optional: a.optional,
+                    name_span: a.resource.span,
+                    span: a.access.span,
+                });
+            }
+            let mut after = Vec::new();
+            for a in &p.after {
+                match pass_ids.get(a.value.as_str()) {
+                    Some(&id) if id.index() == pi => diags.push(
+                        Diagnostic::warning(
+                            "after-self",
+                            a.span,
+                            format!("pass `{}` is `after` itself, which orders nothing", a.value),
+                        )
+                        .with_hint("remove it, or name the pass this one must follow"),
+                    ),
+                    Some(&id) => after.push(id),
+                    None if broken.contains(&a.value) => {}
+                    None => {
+                        let d = Diagnostic::error(
+                            "unknown-pass",
+                            a.span,
+                            format!("unknown pass `{}`", a.value),
+                        );
+                        diags.push(match did_you_mean(&a.value, pass_names()) {
+                            Some(h) => d.with_hint(h),
+                            None => d,
+                        });
+                    }
+                }
+            }
+            let mut slots = Vec::new();
+            for (slot, res) in &p.slots {
+                match resource_ids.get(res.value.as_str()) {
+                    Some(&id) => slots.push((slot.value.clone(), id)),
+                    None if broken.contains(&res.value) => {}
+                    None => diags.push(unknown_resource(&res.value, res.span)),
+                }
+            }
+            passes.push(ResolvedPass {
+                kind,
+                accesses,
+                after,
+                slots,
+                incomplete,
+            });
+        }
+        (passes, diags)
     }
 }
 

@@ -51,7 +51,7 @@ pub fn validate_for_all_scenes(desc: &GraphDesc, limits: LimitsProfile, diags: &
     let Some(culled) = cull_for_scene(&front, all.features, diags, times) else {
         return;
     };
-    if back(&front, &all, &culled, diags, times).is_none() {
+    if back(&front, front.params.clone(), &all, &culled, diags, times).is_none() {
         return;
     }
     let mut seen: HashSet<(&'static str, String)> = HashSet::new();
