@@ -3,9 +3,14 @@
 //! largest per-channel difference together with the number of pixels that differ at all.
 //!
 //! Lavapipe renders the same frame to the same bytes (its run-to-run noise is exactly 0),
-//! so there the criterion is exact. Other adapters round differently; for them a pixel may
-//! be off by a few steps where a triangle edge or a filtered sample lands elsewhere, but
-//! only on a small share of the frame.
+//! so on the machine that made a golden the criterion is exact. It compiles shaders for
+//! the host CPU, though, and CPUs differ in how they round: the goldens made on one 2-core
+//! cloud machine came out 1 step off in 569 to 2,295 of 57,600 pixels on another with the
+//! same driver (llvmpipe, LLVM 15.0.6, 256 bits). So each golden records the CPU and
+//! driver that made it ([`renderer_identity`]), exact there and within 1 step on a small
+//! share of the frame elsewhere. Other adapters round differently again; for them a pixel
+//! may be off by a few steps where a triangle edge or a filtered sample lands elsewhere,
+//! but only on a small share of the frame.
 
 /// How two 8-bit RGBA images of one size differ.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,18 +66,55 @@ impl Tolerance {
         differing_share: 1e-3,
     };
 
-    /// The tolerance for frames rendered on `info`.
-    pub fn for_adapter(info: &wgpu::AdapterInfo) -> Tolerance {
-        if info.device_type == wgpu::DeviceType::Cpu && info.name.contains("llvmpipe") {
+    /// For lavapipe on another CPU than the golden's: 1 step, on at most 5% of the
+    /// pixels. Measured on another machine than the goldens': 1 step, on 1.0% to 4.0% of
+    /// the pixels of all 17 goldens.
+    pub const LAVAPIPE_ELSEWHERE: Tolerance = Tolerance {
+        max_channel: 1,
+        differing_share: 0.05,
+    };
+
+    /// The tolerance for frames rendered on `info` against a golden made on `made_on`
+    /// (a [`renderer_identity`]; `None` when its maker was not recorded).
+    pub fn for_golden(info: &wgpu::AdapterInfo, made_on: Option<&str>) -> Tolerance {
+        if !(info.device_type == wgpu::DeviceType::Cpu && info.name.contains("llvmpipe")) {
+            Tolerance::OTHER_ADAPTERS
+        } else if made_on == Some(renderer_identity(info).as_str()) {
             Tolerance::EXACT
         } else {
-            Tolerance::OTHER_ADAPTERS
+            Tolerance::LAVAPIPE_ELSEWHERE
         }
     }
 
     pub fn accepts(&self, d: &ImageDiff) -> bool {
         d.max_channel <= self.max_channel
             && d.differing_pixels as f64 <= self.differing_share * d.pixels as f64
+    }
+}
+
+/// The CPU and driver a frame is rendered with, as a golden records it: llvmpipe's output
+/// depends on both.
+pub fn renderer_identity(info: &wgpu::AdapterInfo) -> String {
+    format!("{}; {} {}", cpu_identity(), info.driver, info.driver_info)
+}
+
+/// The CPU's vendor, model name, family and model, from `/proc/cpuinfo` (`unknown CPU`
+/// where there is none).
+fn cpu_identity() -> String {
+    let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let field = |key: &str| {
+        info.lines()
+            .find(|l| l.split(':').next().is_some_and(|k| k.trim() == key))
+            .and_then(|l| l.split_once(':'))
+            .map(|(_, v)| v.trim().to_string())
+    };
+    match (field("vendor_id"), field("model name")) {
+        (Some(vendor), Some(model)) => format!(
+            "{vendor} {model} (family {}, model {})",
+            field("cpu family").unwrap_or_default(),
+            field("model").unwrap_or_default()
+        ),
+        _ => String::from("unknown CPU"),
     }
 }
 
@@ -101,6 +143,31 @@ mod tests {
         assert!(d.max_channel >= 40);
         assert!(!Tolerance::EXACT.accepts(&d));
         assert!(!Tolerance::OTHER_ADAPTERS.accepts(&d));
+        assert!(!Tolerance::LAVAPIPE_ELSEWHERE.accepts(&d));
+    }
+
+    /// `changed` steps added to the first channel of every `every`-th pixel.
+    fn spread(golden: &[u8], every: usize, steps: u8) -> ImageDiff {
+        let mut changed = golden.to_vec();
+        for px in (0..golden.len() / 4).step_by(every) {
+            changed[4 * px] = changed[4 * px].wrapping_add(steps);
+        }
+        diff(golden, &changed)
+    }
+
+    #[test]
+    fn another_cpu_may_move_a_few_percent_of_the_pixels_by_one_step_and_no_more() {
+        let golden = frame(320, 180);
+        // What another CPU did to forward_plus on the courtyard: 2,005 pixels, 1 step.
+        let measured = spread(&golden, 57_600 / 2_005, 1);
+        assert!(measured.differing_pixels >= 2_005);
+        assert!(Tolerance::LAVAPIPE_ELSEWHERE.accepts(&measured));
+        assert!(!Tolerance::EXACT.accepts(&measured));
+        // One step on a tenth of the frame, or two steps on one pixel, is a change.
+        assert!(!Tolerance::LAVAPIPE_ELSEWHERE.accepts(&spread(&golden, 10, 1)));
+        let mut two_steps = golden.clone();
+        two_steps[4 * 1000] = two_steps[4 * 1000].wrapping_add(2);
+        assert!(!Tolerance::LAVAPIPE_ELSEWHERE.accepts(&diff(&golden, &two_steps)));
     }
 
     #[test]

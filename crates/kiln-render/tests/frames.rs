@@ -72,8 +72,45 @@ fn rgba(gpu: &Gpu, exec: &Executor, name: &str) -> Vec<u8> {
         .unwrap()
 }
 
+/// Which CPU and driver made each golden (`tests/golden/made_on.txt`, one
+/// `NAME<TAB>IDENTITY` line each): its frames are exact there only.
+fn made_on_path() -> std::path::PathBuf {
+    root().join("tests/golden/made_on.txt")
+}
+
+fn made_on(name: &str) -> Option<String> {
+    let text = std::fs::read_to_string(made_on_path()).ok()?;
+    text.lines()
+        .filter(|l| !l.starts_with('#'))
+        .find_map(|l| l.split_once('\t').filter(|(n, _)| *n == name))
+        .map(|(_, identity)| identity.to_string())
+}
+
+/// Records that this machine made `name`'s golden. The tests of this file run at once,
+/// so the file is rewritten under one lock.
+fn record_made_on(name: &str, identity: &str) {
+    static FILE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _held = FILE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let text = std::fs::read_to_string(made_on_path()).unwrap_or_default();
+    let mut entries: std::collections::BTreeMap<String, String> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .filter_map(|l| l.split_once('\t'))
+        .map(|(n, i)| (n.to_string(), i.to_string()))
+        .collect();
+    entries.insert(name.to_string(), identity.to_string());
+    let mut out = String::from(
+        "# The CPU and driver that made each golden, written by UPDATE_GOLDEN=1: lavapipe's\n# frames are exact on them, within 1 step on 5% of the pixels elsewhere.\n",
+    );
+    for (n, i) in entries {
+        out.push_str(&format!("{n}\t{i}\n"));
+    }
+    std::fs::write(made_on_path(), out).unwrap();
+}
+
 /// Compares with the golden under `kiln_render::golden`'s criterion: bit-exact on
-/// lavapipe, whose frames do not vary from run to run.
+/// lavapipe with the CPU and driver that made the golden, whose frames do not vary from
+/// run to run.
 fn golden(gpu: &Gpu, exec: &Executor, name: &str) {
     let pixels = rgba(gpu, exec, "ldr");
     let path = root().join("tests/golden").join(format!("{name}.png"));
@@ -86,13 +123,22 @@ fn golden(gpu: &Gpu, exec: &Executor, name: &str) {
             image::ExtendedColorType::Rgba8,
         )
         .unwrap();
+        record_made_on(name, &golden::renderer_identity(&gpu.info));
         return;
     }
     let expected = image::open(&path)
         .unwrap_or_else(|e| panic!("{}: {e}; run with UPDATE_GOLDEN=1", path.display()))
         .to_rgba8();
     let d = golden::diff(expected.as_raw(), &pixels);
-    let tolerance = golden::Tolerance::for_adapter(&gpu.info);
+    let maker = made_on(name);
+    let tolerance = golden::Tolerance::for_golden(&gpu.info, maker.as_deref());
+    eprintln!(
+        "{name}: {} of {} pixels differ, by up to {} steps, from a golden made on {}",
+        d.differing_pixels,
+        d.pixels,
+        d.max_channel,
+        maker.as_deref().unwrap_or("an unrecorded machine")
+    );
     if !tolerance.accepts(&d) {
         let actual = path.with_extension("actual.png");
         image::save_buffer(
