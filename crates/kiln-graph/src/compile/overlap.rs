@@ -97,16 +97,21 @@ mod tests {
         }
     }
 
-    #[test]
-    fn an_overlapped_compile_makes_the_plan_and_diagnostics_of_a_serial_one() {
-        let text = synth_graph(&SynthOptions {
+    /// A frame of every mix, three times the passes that overlap.
+    fn large_frame(defect: Defect, conditional_percent: u64) -> String {
+        synth_graph(&SynthOptions {
             passes: 3 * OVERLAP_MIN_PASSES,
             seed: 3,
-            defect: Defect::None,
-            conditional_percent: 10,
+            defect,
+            conditional_percent,
             mix: Mix::only("all").expect("a known mix"),
         })
-        .text();
+        .text()
+    }
+
+    #[test]
+    fn an_overlapped_compile_makes_the_plan_and_diagnostics_of_a_serial_one() {
+        let text = large_frame(Defect::None, 10);
         let [overlapped, serial] = compile_both_ways(&text);
         assert!(overlapped.0.is_some(), "{:?}", overlapped.1.first());
         assert_eq!(overlapped, serial);
@@ -123,15 +128,7 @@ mod tests {
         assert!(overlapped.0.is_none());
         assert!(overlapped.1.len() >= 2, "{:?}", overlapped.1);
         assert_eq!(overlapped, serial);
-        let defect = synth_graph(&SynthOptions {
-            passes: 3 * OVERLAP_MIN_PASSES,
-            seed: 3,
-            defect: Defect::ReadNeverWritten,
-            conditional_percent: 0,
-            mix: Mix::only("all").expect("a known mix"),
-        })
-        .text();
-        let [overlapped, serial] = compile_both_ways(&defect);
+        let [overlapped, serial] = compile_both_ways(&large_frame(Defect::ReadNeverWritten, 0));
         assert!(
             overlapped.1.iter().any(|d| d.contains("never-written")),
             "{:?}",
