@@ -10,14 +10,16 @@
 //
 // Along the ray: `steps` uniform steps over its stretch between the altitudes where the
 // layer can hold cloud at its coverage (`cloud_support`; up to the depth and `far_m`). Each
-// step takes the extinction at its quarter points, one for each half, and the light at its
-// middle; each half is integrated exactly for constant extinction and source (Hillaire
-// 2015), Beer–Lambert through it. The second extinction sample costs one more pair of
-// texture reads against the light march's six, and took the relMSE of the default case
-// from 7.7e-3 to 2.8e-3 (the transmittance's from 7.4e-4 to 1.4e-4). At each step with
-// cloud, the optical depth towards the sun over `light_steps` steps up to where that ray
-// leaves those altitudes (or `light_far_m`), spaced quadratically so the samples crowd near
-// the point, where the light's transmittance changes fastest. The sunlight scattered there
+// step takes the extinction at its quarter points, one for each half, and the light once,
+// at the centroid of what the step scatters (T(t) sigma(t) over its two halves); each half
+// is integrated exactly for constant extinction and source (Hillaire 2015), Beer–Lambert
+// through it. The second extinction sample costs one more pair of texture reads against
+// the light march's six, and took the relMSE of the default case from 7.7e-3 to 2.8e-3;
+// the light at the centroid instead of the step's middle, free, took it to 1.8e-3 (README,
+// "Accuracy"). At each step with cloud, the optical depth towards the sun over
+// `light_steps` samples up to where that ray leaves those altitudes (or `light_far_m`), by
+// the trapezoid rule on stretches that grow geometrically from the point
+// (`optical_depth_to_sun`). The sunlight scattered there
 // is Wrenninge's multiple-scattering octaves (2013): octave i scatters
 // `octave_scattering`^i as much, sees `octave_extinction`^i of the optical depth, and
 // `octave_anisotropy`^i of the dual-lobe Henyey–Greenstein phase's anisotropy (`g_forward`
@@ -61,11 +63,16 @@ fn phase(cos_theta: f32, scale: f32) -> f32 {
         + (1.0 - params.forward_weight) * henyey_greenstein(cos_theta, scale * params.g_back);
 }
 
-// Optical depth from `p` towards the sun, to where that ray leaves the clouds' altitudes
-// or `light_far_m`.
-// Sample j of n sits at length * ((j + 0.5) / n)^2, the midpoint rule in x for s = length
-// x^2, ds = 2 length x dx.
-fn optical_depth_to_sun(p: vec3<f32>, to_sun: vec3<f32>) -> f32 {
+// Optical depth from `p`, where the extinction is `sigma_here`, towards the sun, to where
+// that ray leaves the clouds' altitudes or `light_far_m`.
+// The trapezoid rule over light_steps + 1 stretches, each longer than the one before by the
+// same factor, the last SPREAD times the first, with the samples at the joints between
+// them: the first stretch ends close to the point, where the light's transmittance changes
+// fastest, and the ray's two ends are known without a read (the point's own extinction,
+// and 0 where the ray leaves the altitudes that can hold cloud). With the spread fixed,
+// every stretch shrinks as light_steps grows, so the sum converges to the integral.
+const SPREAD: f32 = 5.0;
+fn optical_depth_to_sun(p: vec3<f32>, to_sun: vec3<f32>, sigma_here: f32) -> f32 {
     let bounds = cloud_support();
     var exit = 3.0e38;
     if to_sun.y > 1e-12 {
@@ -75,12 +82,29 @@ fn optical_depth_to_sun(p: vec3<f32>, to_sun: vec3<f32>) -> f32 {
     }
     let length = max(min(exit, params.light_far_m), 0.0);
     let n = params.light_steps;
+    if n == 0u {
+        return 0.0;
+    }
+    // Stretch i is h r^i, r = SPREAD^(1/n); they add up to length: h = length (r - 1) / (r^(n+1) - 1).
+    let growth = pow(SPREAD, 1.0 / f32(n));
+    var h = length * (growth - 1.0) / (SPREAD * growth - 1.0);
+    var s = 0.0;
+    var previous = sigma_here;
     var tau = 0.0;
     for (var j = 0u; j < n; j = j + 1u) {
-        let x = (f32(j) + 0.5) / f32(n);
-        tau = tau + cloud_extinction(p + to_sun * (length * x * x), params.erosion) * 2.0 * length * x;
+        s = s + h;
+        let sigma = cloud_extinction(p + to_sun * s, params.erosion);
+        tau = tau + 0.5 * (previous + sigma) * h;
+        previous = sigma;
+        h = h * growth;
     }
-    return tau / f32(max(n, 1u));
+    // The last stretch ends at the layer's exit, where the extinction is 0, or at
+    // light_far_m inside it, where it is taken as the last sample's.
+    var last = 0.0;
+    if exit > params.light_far_m {
+        last = previous;
+    }
+    return tau + 0.5 * (previous + last) * max(length - s, 0.0);
 }
 
 // Σ a^i exp(-b^i tau) P(θ, c^i) over the octaves.
@@ -96,6 +120,17 @@ fn octave_sum(tau: f32, cos_theta: f32) -> f32 {
         c = c * params.octave_anisotropy;
     }
     return sum;
+}
+
+// ∫₀ʰ u σ e^(−σu) du: the first moment of the light that a stretch of length `h` and
+// constant extinction `sigma` scatters, from its start. (1 − e^(−x)(1 + x)) / σ at x = σh
+// loses every digit in f32 for small x, where its series h (x/2 − x²/3 + x³/8) holds.
+fn scattering_moment(sigma: f32, h: f32) -> f32 {
+    let x = sigma * h;
+    if x < 1e-2 {
+        return h * x * (0.5 - x * (1.0 / 3.0 - 0.125 * x));
+    }
+    return (1.0 - exp(-x) * (1.0 + x)) / sigma;
 }
 
 // Distance from the camera to the surface under `pixel` (along its ray), or a huge one
@@ -143,12 +178,19 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             if sigma_near + sigma_far <= 0.0 {
                 continue;
             }
-            let near_step = exp(-sigma_near * 0.5 * dt);
-            let far_step = exp(-sigma_far * 0.5 * dt);
+            let half_dt = 0.5 * dt;
+            let near_step = exp(-sigma_near * half_dt);
+            let far_step = exp(-sigma_far * half_dt);
             if has_sun {
-                let p = camera + dir * t;
-                let source = octave_sum(optical_depth_to_sun(p, to_sun), cos_theta);
                 let opacity = (1.0 - near_step) + near_step * (1.0 - far_step);
+                // The light is taken where the step scatters on average: the centroid of
+                // T(t) sigma(t) over it, for the two halves' constant extinctions.
+                let moment = scattering_moment(sigma_near, half_dt)
+                    + near_step * (half_dt * (1.0 - far_step) + scattering_moment(sigma_far, half_dt));
+                let at = clamp(moment / opacity, 0.0, dt);
+                let p = camera + dir * (t - half_dt + at);
+                let here = select(sigma_far, sigma_near, at < half_dt);
+                let source = octave_sum(optical_depth_to_sun(p, to_sun, here), cos_theta);
                 gathered = gathered + transmittance * source * opacity;
             }
             transmittance = transmittance * near_step * far_step;

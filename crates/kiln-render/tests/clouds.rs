@@ -438,22 +438,22 @@ fn error(c: &Clouds, reference: &[Sample]) -> Error {
 }
 
 /// The target for the in-scattered light and the transmittance at the default steps:
-/// relMSE at most 1e-3. Every case meets it for the transmittance; none for the light at
-/// 64 view steps and 6 light steps (README, "Accuracy"): the error curves show both step
-/// counts limiting it, and the 8-bit noise textures' floor well below it (the
-/// transmittance reaches 1e-4 at 256 steps).
+/// relMSE at most 1e-3. Every case meets it for the transmittance; for the light only g
+/// 0.99 does at 64 view steps and 6 light steps (README, "Accuracy"): the error curves
+/// show both step counts limiting the others, and the 8-bit noise textures' floor below it
+/// everywhere but above the layer (2.0e-3 at 512 and 64 steps).
 const TARGET: f64 = 1e-3;
 
 /// The bounds each case is held to: about 1.5 times what it measures now, against
-/// regressions, with the target where a case meets it.
+/// regressions, with the target for the transmittance.
 fn bounds(case: &str) -> (f64, f64) {
     match case {
-        BELOW => (4.3e-3, TARGET),
-        "coverage 1" => (4e-2, TARGET),
-        "camera inside the layer" => (1.6e-2, TARGET),
-        "camera above the layer, ground through the gaps" => (1.1e-2, TARGET),
-        "sun at the horizon, ahead" => (0.22, TARGET),
-        G_NEAR_ONE => (2.5e-3, TARGET),
+        BELOW => (3.2e-3, TARGET),
+        "coverage 1" => (2.9e-2, TARGET),
+        "camera inside the layer" => (6.7e-3, TARGET),
+        "camera above the layer, ground through the gaps" => (6.1e-3, TARGET),
+        "sun at the horizon, ahead" => (0.33, TARGET),
+        G_NEAR_ONE => (6e-5, TARGET),
         other => panic!("no bounds for {other}"),
     }
 }
@@ -662,6 +662,43 @@ fn the_bounds_catch_no_light_march_no_erosion_swapped_lobes_and_one_octave() {
         ("one octave", Params { octaves: 1, ..p }),
     ] {
         let e = error(&render_on(&gpu, &case.scene, &bad), reference(0));
+        println!(
+            "{what}: relMSE light {:.2e}, transmittance {:.2e}",
+            e.light, e.transmittance
+        );
+        assert!(
+            e.light > light_bound || e.transmittance > transmittance_bound,
+            "{what}: {e:?}"
+        );
+    }
+}
+
+/// The one case within the target is held to 1.5 times what it measures; a forward lobe of
+/// 0.95 against the reference's 0.99, and half the light steps, each fail that bound.
+#[test]
+fn the_g_near_one_bound_catches_a_softer_lobe_and_fewer_light_steps() {
+    let gpu = gpu();
+    let k = cases().iter().position(|c| c.name == G_NEAR_ONE).unwrap();
+    let case = &cases()[k];
+    let (light_bound, transmittance_bound) = bounds(case.name);
+    let p = case.params;
+    for (what, bad) in [
+        (
+            "g_forward 0.95",
+            Params {
+                g_forward: 0.95,
+                ..p
+            },
+        ),
+        (
+            "light_steps 3",
+            Params {
+                light_steps: 3,
+                ..p
+            },
+        ),
+    ] {
+        let e = error(&render_on(&gpu, &case.scene, &bad), reference(k));
         println!(
             "{what}: relMSE light {:.2e}, transmittance {:.2e}",
             e.light, e.transmittance
