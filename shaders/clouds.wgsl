@@ -72,7 +72,9 @@ fn phase(cos_theta: f32, scale: f32) -> f32 {
 // and 0 where the ray leaves the altitudes that can hold cloud). With the spread fixed,
 // every stretch shrinks as light_steps grows, so the sum converges to the integral.
 const SPREAD: f32 = 5.0;
-fn optical_depth_to_sun(p: vec3<f32>, to_sun: vec3<f32>, sigma_here: f32) -> f32 {
+// `stretches` is (r, the first stretch over the whole ray), the same for every ray
+// (`light_stretches`).
+fn optical_depth_to_sun(p: vec3<f32>, to_sun: vec3<f32>, sigma_here: f32, stretches: vec2<f32>) -> f32 {
     let bounds = cloud_support();
     var exit = 3.0e38;
     if to_sun.y > 1e-12 {
@@ -85,9 +87,7 @@ fn optical_depth_to_sun(p: vec3<f32>, to_sun: vec3<f32>, sigma_here: f32) -> f32
     if n == 0u {
         return 0.0;
     }
-    // Stretch i is h r^i, r = SPREAD^(1/n); they add up to length: h = length (r - 1) / (r^(n+1) - 1).
-    let growth = pow(SPREAD, 1.0 / f32(n));
-    var h = length * (growth - 1.0) / (SPREAD * growth - 1.0);
+    var h = length * stretches.y;
     var s = 0.0;
     var previous = sigma_here;
     var tau = 0.0;
@@ -96,7 +96,7 @@ fn optical_depth_to_sun(p: vec3<f32>, to_sun: vec3<f32>, sigma_here: f32) -> f32
         let sigma = cloud_extinction(p + to_sun * s, params.erosion);
         tau = tau + 0.5 * (previous + sigma) * h;
         previous = sigma;
-        h = h * growth;
+        h = h * stretches.x;
     }
     // The last stretch ends at the layer's exit, where the extinction is 0, or at
     // light_far_m inside it, where it is taken as the last sample's.
@@ -122,15 +122,24 @@ fn octave_sum(tau: f32, cos_theta: f32) -> f32 {
     return sum;
 }
 
+// Stretch i of the light march is h r^i with r = SPREAD^(1/n), so that the n + 1 of them
+// add up to the ray when h is its length times (r - 1) / (r^(n+1) - 1) = (r - 1) / (SPREAD
+// r - 1). Returns (r, that fraction).
+fn light_stretches(n: u32) -> vec2<f32> {
+    let r = pow(SPREAD, 1.0 / f32(max(n, 1u)));
+    return vec2<f32>(r, (r - 1.0) / (SPREAD * r - 1.0));
+}
+
 // ∫₀ʰ u σ e^(−σu) du: the first moment of the light that a stretch of length `h` and
 // constant extinction `sigma` scatters, from its start. (1 − e^(−x)(1 + x)) / σ at x = σh
 // loses every digit in f32 for small x, where its series h (x/2 − x²/3 + x³/8) holds.
-fn scattering_moment(sigma: f32, h: f32) -> f32 {
+// `transmitted` is e^(−x), which the march has already.
+fn scattering_moment(sigma: f32, h: f32, transmitted: f32) -> f32 {
     let x = sigma * h;
     if x < 1e-2 {
         return h * x * (0.5 - x * (1.0 / 3.0 - 0.125 * x));
     }
-    return (1.0 - exp(-x) * (1.0 + x)) / sigma;
+    return (1.0 - transmitted * (1.0 + x)) / sigma;
 }
 
 // Distance from the camera to the surface under `pixel` (along its ray), or a huge one
@@ -170,6 +179,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let to_sun = view.sun_direction.xyz;
         let has_sun = view.sun_direction.w > 0.5;
         let cos_theta = dot(dir, to_sun);
+        let stretches = light_stretches(params.light_steps);
         var gathered = 0.0;
         for (var k = 0u; k < params.steps; k = k + 1u) {
             let t = start + (f32(k) + 0.5) * dt;
@@ -185,12 +195,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 let opacity = (1.0 - near_step) + near_step * (1.0 - far_step);
                 // The light is taken where the step scatters on average: the centroid of
                 // T(t) sigma(t) over it, for the two halves' constant extinctions.
-                let moment = scattering_moment(sigma_near, half_dt)
-                    + near_step * (half_dt * (1.0 - far_step) + scattering_moment(sigma_far, half_dt));
+                let moment = scattering_moment(sigma_near, half_dt, near_step)
+                    + near_step * (half_dt * (1.0 - far_step) + scattering_moment(sigma_far, half_dt, far_step));
                 let at = clamp(moment / opacity, 0.0, dt);
                 let p = camera + dir * (t - half_dt + at);
                 let here = select(sigma_far, sigma_near, at < half_dt);
-                let source = octave_sum(optical_depth_to_sun(p, to_sun, here), cos_theta);
+                let source = octave_sum(optical_depth_to_sun(p, to_sun, here, stretches), cos_theta);
                 gathered = gathered + transmittance * source * opacity;
             }
             transmittance = transmittance * near_step * far_step;
