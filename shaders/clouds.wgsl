@@ -15,11 +15,12 @@
 // is integrated exactly for constant extinction and source (Hillaire 2015), Beer–Lambert
 // through it. The second extinction sample costs one more pair of texture reads against
 // the light march's six, and took the relMSE of the default case from 7.7e-3 to 2.8e-3;
-// the light at the centroid instead of the step's middle, free, took it to 1.8e-3 (README,
-// "Accuracy"). At each step with cloud, the optical depth towards the sun over
-// `light_steps` samples up to where that ray leaves those altitudes (or `light_far_m`), by
-// the trapezoid rule on stretches that grow geometrically from the point
-// (`optical_depth_to_sun`). The sunlight scattered there
+// the light at the centroid instead of the step's middle, free, took it to 1.8e-3. At each
+// step with cloud, the optical depth towards the sun over `light_steps` samples up to where
+// that ray leaves those altitudes (or `light_far_m`), by the trapezoid rule on stretches
+// that grow geometrically from the point (`optical_depth_to_sun`); against the midpoint
+// rule on quadratically spaced samples it measured 2.2e-3 on the default case and less on
+// four of the other five (README, "Accuracy"). The sunlight scattered there
 // is Wrenninge's multiple-scattering octaves (2013): octave i scatters
 // `octave_scattering`^i as much, sees `octave_extinction`^i of the optical depth, and
 // `octave_anisotropy`^i of the dual-lobe Henyey–Greenstein phase's anisotropy (`g_forward`
