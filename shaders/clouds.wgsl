@@ -198,7 +198,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 // T(t) sigma(t) over it, for the two halves' constant extinctions.
                 let moment = scattering_moment(sigma_near, half_dt, near_step)
                     + near_step * (half_dt * (1.0 - far_step) + scattering_moment(sigma_far, half_dt, far_step));
-                let at = clamp(moment / opacity, 0.0, dt);
+                // An opacity that rounds to 0 scatters nothing: any point will do.
+                let at = select(half_dt, clamp(moment / opacity, 0.0, dt), opacity > 0.0);
                 let p = camera + dir * (t - half_dt + at);
                 let here = select(sigma_far, sigma_near, at < half_dt);
                 let source = octave_sum(optical_depth_to_sun(p, to_sun, here, stretches), cos_theta);
