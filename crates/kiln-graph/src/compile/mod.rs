@@ -177,26 +177,34 @@ pub(crate) fn front<'d>(
     let sizes = times.run("sizes", || {
         extent::resolve_sizes(&g, options.width, options.height, &limits, diags)
     });
-    // `deps` needs neither the sizes nor what validate finds: on large graphs it runs
-    // beside them, with its own diagnostics, appended after theirs as if it ran last.
-    let ((params, dispatches), (dg, deps_diags, deps_time)) = overlap::overlap(
-        g.pass_count(),
-        || {
-            let params = times.run("validate", || {
-                validate::validate(&g, &sizes, &limits, &options.limits, diags)
-            });
-            let dispatches =
-                times.run("dispatch", || dispatch::resolve(&g, &sizes, &limits, diags));
-            (params, dispatches)
-        },
-        || {
-            let start = std::time::Instant::now();
-            let mut deps_diags = Diagnostics::default();
-            let dg = deps::build(&g, &mut deps_diags);
-            (dg, deps_diags, start.elapsed())
-        },
-    );
+    // `deps` needs neither the sizes nor what validate finds: on large graphs validate
+    // and dispatch run beside it. `deps` stays on this thread, where the largest graphs
+    // spend most of their time (millions of edges) and its allocations were measured to
+    // be faster; each side's diagnostics join in the order the stages are listed.
+    let ((dg, deps_diags, deps_time), (params, dispatches, checks_diags, checks_times)) =
+        overlap::overlap(
+            g.pass_count(),
+            || {
+                let start = std::time::Instant::now();
+                let mut deps_diags = Diagnostics::default();
+                let dg = deps::build(&g, &mut deps_diags);
+                (dg, deps_diags, start.elapsed())
+            },
+            || {
+                let mut checks_diags = Diagnostics::default();
+                let mut checks_times = StageTimes::default();
+                let params = checks_times.run("validate", || {
+                    validate::validate(&g, &sizes, &limits, &options.limits, &mut checks_diags)
+                });
+                let dispatches = checks_times.run("dispatch", || {
+                    dispatch::resolve(&g, &sizes, &limits, &mut checks_diags)
+                });
+                (params, dispatches, checks_diags, checks_times)
+            },
+        );
+    diags.extend(checks_diags);
     diags.extend(deps_diags);
+    times.0.extend(checks_times.0);
     times.0.push(("dependencies", deps_time));
     if diags.has_errors() {
         return None;
