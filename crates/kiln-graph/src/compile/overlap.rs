@@ -5,7 +5,9 @@
 //! not the usages and physical reuse that follow them. On a graph of thousands of passes
 //! each takes milliseconds, so the second runs on a scoped thread while the first runs on
 //! the caller's. A thread costs tens of microseconds to start, more than small graphs
-//! take to compile, so below `OVERLAP_MIN_PASSES` (or with one core) they run in turn.
+//! take to compile, so below `OVERLAP_MIN_PASSES` (or with one core, or with
+//! `KILN_SERIAL_COMPILE=1` in the environment, to measure the difference) they run in
+//! turn.
 //! Either way each closure sees the same inputs and the results are combined in the same
 //! order, so the plan and its diagnostics do not depend on which way they ran.
 
@@ -24,7 +26,7 @@ where
 {
     let serial = match forced_for_tests() {
         Some(serial) => serial,
-        None => passes < OVERLAP_MIN_PASSES || !second_core(),
+        None => passes < OVERLAP_MIN_PASSES || !second_core() || serial_asked(),
     };
     if serial {
         let a = first();
@@ -40,6 +42,12 @@ where
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
         (a, b)
     })
+}
+
+/// `KILN_SERIAL_COMPILE=1`: every stage on the calling thread.
+fn serial_asked() -> bool {
+    static SERIAL: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *SERIAL.get_or_init(|| std::env::var_os("KILN_SERIAL_COMPILE").is_some_and(|v| v == "1"))
 }
 
 fn second_core() -> bool {
