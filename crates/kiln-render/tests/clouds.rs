@@ -632,6 +632,22 @@ fn clouds_never_draw_in_front_of_nearer_geometry() {
     assert!(wall > 1000 && sky_clouded > 1000, "{wall} {sky_clouded}");
 }
 
+/// Case `k` rendered with `bad` instead of its own parameters fails the case's bounds, in
+/// light or in transmittance.
+fn assert_fails_the_bounds(gpu: &kiln_render::Gpu, k: usize, what: &str, bad: &Params) {
+    let case = &cases()[k];
+    let (light_bound, transmittance_bound) = bounds(case.name);
+    let e = error(&render_on(gpu, &case.scene, bad), reference(k));
+    println!(
+        "{what}: relMSE light {:.2e}, transmittance {:.2e}",
+        e.light, e.transmittance
+    );
+    assert!(
+        e.light > light_bound || e.transmittance > transmittance_bound,
+        "{what}: {e:?}"
+    );
+}
+
 /// Known-bad inputs of the bounds, on the first case: no light march (`light_steps` 0: no
 /// self-shadowing), the erosion dropped, the phase's lobes swapped, and single scattering
 /// alone (one octave) must each fail them.
@@ -640,7 +656,6 @@ fn the_bounds_catch_no_light_march_no_erosion_swapped_lobes_and_one_octave() {
     let gpu = gpu();
     let case = &cases()[0];
     assert_eq!(case.name, BELOW);
-    let (light_bound, transmittance_bound) = bounds(case.name);
     let p = case.params;
     for (what, bad) in [
         (
@@ -661,15 +676,7 @@ fn the_bounds_catch_no_light_march_no_erosion_swapped_lobes_and_one_octave() {
         ),
         ("one octave", Params { octaves: 1, ..p }),
     ] {
-        let e = error(&render_on(&gpu, &case.scene, &bad), reference(0));
-        println!(
-            "{what}: relMSE light {:.2e}, transmittance {:.2e}",
-            e.light, e.transmittance
-        );
-        assert!(
-            e.light > light_bound || e.transmittance > transmittance_bound,
-            "{what}: {e:?}"
-        );
+        assert_fails_the_bounds(&gpu, 0, what, &bad);
     }
 }
 
@@ -679,9 +686,7 @@ fn the_bounds_catch_no_light_march_no_erosion_swapped_lobes_and_one_octave() {
 fn the_g_near_one_bound_catches_a_softer_lobe_and_fewer_light_steps() {
     let gpu = gpu();
     let k = cases().iter().position(|c| c.name == G_NEAR_ONE).unwrap();
-    let case = &cases()[k];
-    let (light_bound, transmittance_bound) = bounds(case.name);
-    let p = case.params;
+    let p = cases()[k].params;
     for (what, bad) in [
         (
             "g_forward 0.95",
@@ -698,15 +703,7 @@ fn the_g_near_one_bound_catches_a_softer_lobe_and_fewer_light_steps() {
             },
         ),
     ] {
-        let e = error(&render_on(&gpu, &case.scene, &bad), reference(k));
-        println!(
-            "{what}: relMSE light {:.2e}, transmittance {:.2e}",
-            e.light, e.transmittance
-        );
-        assert!(
-            e.light > light_bound || e.transmittance > transmittance_bound,
-            "{what}: {e:?}"
-        );
+        assert_fails_the_bounds(&gpu, k, what, &bad);
     }
 }
 

@@ -181,14 +181,14 @@ pub(crate) fn front<'d>(
     // and dispatch run beside it. `deps` stays on this thread, where the largest graphs
     // spend most of their time (millions of edges) and its allocations were measured to
     // be faster; each side's diagnostics join in the order the stages are listed.
-    let ((dg, deps_diags, deps_time), (params, dispatches, checks_diags, checks_times)) =
+    let ((dg, deps_diags, deps_times), (params, dispatches, checks_diags, checks_times)) =
         overlap::overlap(
             g.pass_count(),
             || {
-                let start = std::time::Instant::now();
                 let mut deps_diags = Diagnostics::default();
-                let dg = deps::build(&g, &mut deps_diags);
-                (dg, deps_diags, start.elapsed())
+                let mut deps_times = StageTimes::default();
+                let dg = deps_times.run("dependencies", || deps::build(&g, &mut deps_diags));
+                (dg, deps_diags, deps_times)
             },
             || {
                 let mut checks_diags = Diagnostics::default();
@@ -205,7 +205,7 @@ pub(crate) fn front<'d>(
     diags.extend(checks_diags);
     diags.extend(deps_diags);
     times.0.extend(checks_times.0);
-    times.0.push(("dependencies", deps_time));
+    times.0.extend(deps_times.0);
     if diags.has_errors() {
         return None;
     }
@@ -317,7 +317,7 @@ fn back(
     let lifetimes = times.run("lifetimes", || plan_lifetimes(&order));
     // Heap placement needs only the lifetimes: on large graphs it runs beside the usages
     // and physical reuse, which need the usages.
-    let (reused, (heap, heap_time)) = overlap::overlap(
+    let (reused, (heap, heap_times)) = overlap::overlap(
         g.pass_count(),
         || {
             let mut usage = times.run("usages", || {
@@ -374,12 +374,14 @@ fn back(
             Some((usage, used, aliased))
         },
         || {
-            let start = std::time::Instant::now();
-            let heap = aliasing::place_in_heap(g, &aligned, &lifetimes);
-            (heap, start.elapsed())
+            let mut heap_times = StageTimes::default();
+            let heap = heap_times.run("heap placement", || {
+                aliasing::place_in_heap(g, &aligned, &lifetimes)
+            });
+            (heap, heap_times)
         },
     );
-    times.0.push(("heap placement", heap_time));
+    times.0.extend(heap_times.0);
     let (usage, used, aliased) = reused?;
     let edge_count = dg.edges.len();
     let edges = planned_edges(g, dg);

@@ -233,7 +233,6 @@ impl Names<'_, '_> {
         let (desc, resource_ids, pass_ids) = (self.desc, self.resource_ids, self.pass_ids);
         let broken = &desc.broken;
         let pass_names = || desc.passes.iter().map(|p| p.name.value.as_ref());
-        let unknown_resource = |name: &str, span: Span| self.unknown_resource(name, span);
         let mut diags = Diagnostics::default();
         let mut passes = Vec::with_capacity(range.len());
         // Which pass last accessed each resource, and where: finds a resource listed twice
@@ -261,7 +260,7 @@ impl Names<'_, '_> {
                 let Some(&id) = resource_ids.get(a.resource.value.as_str()) else {
                     incomplete = true;
                     if !broken.contains(&a.resource.value) {
-                        diags.push(unknown_resource(&a.resource.value, a.resource.span));
+                        diags.push(self.unknown_resource(&a.resource.value, a.resource.span));
                     }
                     continue;
                 };
@@ -342,7 +341,7 @@ impl Names<'_, '_> {
                 match resource_ids.get(res.value.as_str()) {
                     Some(&id) => slots.push((slot.value.clone(), id)),
                     None if broken.contains(&res.value) => {}
-                    None => diags.push(unknown_resource(&res.value, res.span)),
+                    None => diags.push(self.unknown_resource(&res.value, res.span)),
                 }
             }
             passes.push(ResolvedPass {
