@@ -78,12 +78,18 @@ fn made_on_path() -> std::path::PathBuf {
     root().join("tests/golden/made_on.txt")
 }
 
-fn made_on(name: &str) -> Option<String> {
-    let text = std::fs::read_to_string(made_on_path()).ok()?;
+/// The file's entries, golden name to identity; none when it is missing.
+fn made_on_entries() -> std::collections::BTreeMap<String, String> {
+    let text = std::fs::read_to_string(made_on_path()).unwrap_or_default();
     text.lines()
         .filter(|l| !l.starts_with('#'))
-        .find_map(|l| l.split_once('\t').filter(|(n, _)| *n == name))
-        .map(|(_, identity)| identity.to_string())
+        .filter_map(|l| l.split_once('\t'))
+        .map(|(n, i)| (n.to_string(), i.to_string()))
+        .collect()
+}
+
+fn made_on(name: &str) -> Option<String> {
+    made_on_entries().remove(name)
 }
 
 /// Records that this machine made `name`'s golden. The tests of this file run at once,
@@ -91,13 +97,7 @@ fn made_on(name: &str) -> Option<String> {
 fn record_made_on(name: &str, identity: &str) {
     static FILE: std::sync::Mutex<()> = std::sync::Mutex::new(());
     let _held = FILE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    let text = std::fs::read_to_string(made_on_path()).unwrap_or_default();
-    let mut entries: std::collections::BTreeMap<String, String> = text
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .filter_map(|l| l.split_once('\t'))
-        .map(|(n, i)| (n.to_string(), i.to_string()))
-        .collect();
+    let mut entries = made_on_entries();
     entries.insert(name.to_string(), identity.to_string());
     let mut out = String::from(
         "# The CPU and driver that made each golden, written by UPDATE_GOLDEN=1: lavapipe's\n# frames are exact on them, within 1 step on 5% of the pixels elsewhere.\n",
